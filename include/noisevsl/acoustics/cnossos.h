@@ -1,0 +1,103 @@
+// CNOSSOS-EU road traffic noise source model (Directive 2002/49/EC, Annex II §2.2 as
+// replaced by Commission Directive (EU) 2015/996, coefficients Appendix F; optionally
+// the coefficients of Commission Delegated Directive (EU) 2021/1226).
+//
+// Units: speed km/h, flow veh/h, temperature °C, slope % (positive uphill in the
+// driving direction), sound power levels dB re 1 pW (per metre for line sources).
+// Octave bands 63..8000 Hz (band index 0..7). See docs/acoustics.md, clause by clause.
+//
+// An EmissionModel is immutable once created: coefficients for one set, one road
+// surface and one set of corrections are resolved into flat per-category arrays, so
+// evaluating a vehicle costs a few log10/pow calls and no allocation or look-up by name.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "noisevsl/common/status.h"
+
+namespace noisevsl::acoustics {
+
+inline constexpr int kBands = 8;
+using BandLevels = std::array<double, kBands>;
+inline constexpr std::array<int, kBands> kBandCentresHz = {63, 125, 250, 500, 1000, 2000, 4000, 8000};
+
+// Vehicle categories of §2.2.1 (Table 2.2.a): 1 light, 2 medium heavy, 3 heavy,
+// 4a powered two-wheelers ≤ 50 cc, 4b powered two-wheelers > 50 cc.
+enum class Category : std::uint8_t { k1 = 0, k2 = 1, k3 = 2, k4a = 3, k4b = 4 };
+inline constexpr int kCategories = 5;
+inline constexpr std::array<Category, kCategories> kAllCategories = {
+    Category::k1, Category::k2, Category::k3, Category::k4a, Category::k4b};
+constexpr int Index(Category c) { return static_cast<int>(c); }
+// "1", "2", "3", "4a", "4b".
+std::string_view CategoryName(Category c);
+std::optional<Category> ParseCategory(std::string_view name);
+
+enum class CoefficientSet : std::uint8_t { k2015, k2021 };
+std::string_view CoefficientSetName(CoefficientSet s);  // "2015" / "2021"
+std::optional<CoefficientSet> ParseCoefficientSet(std::string_view name);
+
+enum class JunctionType : std::uint8_t { kNone, kCrossing, kRoundabout };
+
+// A two-way road is modelled as half the flow uphill and half downhill (§2.2.4 leaves
+// the direction to the source line; see docs/acoustics.md).
+enum class SlopeDirection : std::uint8_t { kOneWay, kTwoWay };
+
+// Everything about the road and its surroundings that corrects the emission.
+struct RoadConditions {
+  std::string surface = "DEF";  // "DEF" (reference surface) or "NL01".."NL14"
+  double temperature_c = 20.0;
+  double slope_percent = 0.0;
+  SlopeDirection slope_direction = SlopeDirection::kOneWay;
+  JunctionType junction = JunctionType::kNone;
+  double junction_distance_m = 0.0;
+  double studded_months = 0.0;    // Ts, months per year with studded tyres (0..12)
+  double studded_fraction = 0.0;  // Pm, share of category-1 vehicles equipped (0..1)
+};
+
+class EmissionModel {
+ public:
+  // Validates the conditions (unknown surface, months outside 0..12, ...) against the
+  // embedded coefficient file; errors name the field ("surface", "studded_tyres.months").
+  static Result<EmissionModel> Create(CoefficientSet set, const RoadConditions& road);
+
+  // Single-vehicle sound power per band, LW,i,m (dB re 1 pW), rolling ⊕ propulsion.
+  // Speeds below 20 km/h are evaluated at 20 km/h.
+  [[nodiscard]] BandLevels VehicleLw(Category c, double speed_kmh) const;
+  // A-weighted single-vehicle sound power LW,A,m (dB(A) re 1 pW).
+  [[nodiscard]] double VehicleLwA(Category c, double speed_kmh) const;
+  // Line source per metre for one category: LW,i,m + 10 lg(Q/(1000 v)) (paper Eq. 2).
+  // Returns -inf for zero flow. Flow term uses max(v, 20 km/h) like the power term.
+  [[nodiscard]] BandLevels LineLw(Category c, double flow_vph, double speed_kmh) const;
+  [[nodiscard]] double LineLwA(Category c, double flow_vph, double speed_kmh) const;
+
+  [[nodiscard]] CoefficientSet coefficient_set() const { return set_; }
+  [[nodiscard]] const RoadConditions& road() const { return road_; }
+
+ private:
+  EmissionModel() = default;
+  CoefficientSet set_ = CoefficientSet::k2015;
+  RoadConditions road_;
+  // Resolved per-category, per-band terms (filled by Create).
+  struct PerCategory {
+    BandLevels rolling_a{};    // AR + alpha + junction CR + temperature + (4a/4b: unused)
+    BandLevels rolling_b{};    // BR + beta
+    BandLevels propulsion_a{};  // AP + min(alpha,0)?? see docs: propulsion surface term + CP
+    BandLevels propulsion_b{};  // BP
+    bool has_rolling = true;
+  };
+  std::array<PerCategory, kCategories> cat_{};
+  friend class EmissionModelBuilder;
+};
+
+// Traffic of one category on a line source.
+struct CategoryFlow {
+  Category category;
+  double flow_vph;
+  double speed_kmh;
+};
+
+}  // namespace noisevsl::acoustics

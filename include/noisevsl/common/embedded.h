@@ -1,0 +1,18 @@
+// Data files linked into the program (see cmake/Embed.cmake), byte for byte as shipped
+// in data/ and configs/, so the installed program needs no data directory.
+#pragma once
+
+#include <string_view>
+
+namespace noisevsl::embedded {
+
+// data/cnossos/coefficients.json: CNOSSOS-EU coefficient sets 2015 and 2021, with provenance.
+std::string_view CnossosCoefficientsJson();
+// configs/paper.toml: the paper's experiment, the default configuration.
+std::string_view PaperConfigToml();
+// data/bast/zst5651_2021.csv: BASt hourly counts, station 5651 (A 4), 2021, the default demand.
+std::string_view BastDefaultCsv();
+// Name under which configurations refer to the embedded BASt file.
+inline constexpr std::string_view kBastDefaultName = "builtin:zst5651_2021.csv";
+
+}  // namespace noisevsl::embedded

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds with warnings as errors, runs every test (fast + sumo).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh -DNOISEVSL_WERROR=ON
+export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
+ctest --test-dir build --output-on-failure --parallel "$(nproc)" "$@"

@@ -1,0 +1,23 @@
+// Subcommands of the noisevsl program. Each Add*Command registers its options on the
+// root app and returns the action to run when that subcommand was chosen. Actions
+// return the process exit code (0 ok, 2 user error; see Status::ExitCode).
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace noisevsl::cli {
+
+using Action = std::function<int()>;
+
+Action AddEmissionCommand(CLI::App& root);    // emission_cmd.cc
+Action AddControlCommand(CLI::App& root);     // control_cmd.cc
+Action AddReportCommand(CLI::App& root);      // report_cmd.cc
+Action AddConfigCommand(CLI::App& root);      // config_cmd.cc: check / print the default
+#ifdef NOISEVSL_WITH_SUMO
+Action AddRunCommand(CLI::App& root);         // run_cmd.cc: one (scenario, seed)
+Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in parallel
+#endif
+
+}  // namespace noisevsl::cli

@@ -1,0 +1,32 @@
+# One test program per subsystem, mirroring src/. Labels: fast (no SUMO), sumo.
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+set(NOISEVSL_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+function(noisevsl_test_suite name label)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${name} ${srcs})
+  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock rapidcheck nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_${name} PRIVATE
+    NOISEVSL_TEST_DATA_DIR="${NOISEVSL_TEST_DATA_DIR}"
+    NOISEVSL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    NOISEVSL_BINARY="$<TARGET_FILE:noisevsl>")
+  add_dependencies(test_${name} noisevsl)
+  gtest_discover_tests(test_${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(suite common acoustics traffic control config live report cli)
+  noisevsl_test_suite(${suite} fast noisevsl_core)
+endforeach()
+if(NOISEVSL_WITH_SUMO)
+  foreach(suite sim experiment)
+    noisevsl_test_suite(${suite} sumo noisevsl_sumo)
+  endforeach()
+  # Fast tests of SUMO-independent parts of the sim/experiment layers (fakes).
+  noisevsl_test_suite(sim_fast fast noisevsl_sumo)
+endif()
