@@ -1,0 +1,106 @@
+// The noise-aware VSL controller (paper §II-D, Tables I–II): every control interval it
+// evaluates the line-source emission indicator L'W,eq,line (paper Eq. 2–3, dB(A) re
+// 1 pW per metre) of every stage with the observed flows and the stage-implied speeds,
+// picks the least restrictive stage meeting L_target(t), and moves one stage toward it
+// after N_persist consecutive intervals in the same direction. Core night enforces the
+// last stage; detector outages hold, then fall back to a failsafe stage. Every rule
+// and every choice the paper leaves open: docs/controller.md §3–§5. Depends only on
+// estimated traffic state (no SUMO).
+#pragma once
+
+#include <array>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/control/target.h"
+#include "noisevsl/traffic/estimator.h"
+
+namespace noisevsl::control {
+
+enum class Reason {
+  kHold,               // desired == active
+  kPersisting,         // desired != active, persistence counter below N_persist
+  kStepDown,           // moved one stage more restrictive (k + 1)
+  kStepUp,             // moved one stage less restrictive (k − 1)
+  kCoreNightEnforced,  // core night: last stage enforced
+  kCoreNightExit,      // first interval after core night (normal rules, no move)
+  kNoDataHold,         // no data, outage shorter than the timeout: stage held
+  kFailsafe,           // no data for >= timeout: failsafe stage
+  kRecovered,          // first interval with data after an outage (normal rules, no move)
+};
+// "hold", "persisting", "step_down", "step_up", "core_night", "core_night_exit",
+// "no_data_hold", "failsafe", "recovered".
+std::string_view ReasonName(Reason r);
+
+inline constexpr int kMaxStages = 16;
+
+struct Decision {
+  double time_s = 0;  // clock time of the decision (s since local midnight of day 1)
+  int num_stages = 0;
+  // L'W,eq,line per stage (dB(A)); -inf when no vehicle was observed; NaN without data.
+  std::array<double, kMaxStages> indicator_dba{};
+  double target_dba = 0;
+  int desired_stage = 0, active_stage = 0, previous_stage = 0;
+  int persistence_count = 0;  // after this decision
+  int direction = 0;          // sign of the counted change: +1 more restrictive, −1 less, 0
+  bool data_ok = true;
+  bool core_night = false;
+  int no_data_intervals = 0;  // consecutive intervals without data, including this one
+  Reason reason = Reason::kHold;
+  config::StageSpec limits;  // of the active stage
+};
+
+class Controller {
+ public:
+  // Validates spec.stages (ValidateStages), persist_intervals >= 1, interval_s > 0,
+  // outage.timeout_s > 0, outage.failsafe_stage and initial_stage in [0, N−1].
+  static Result<Controller> Create(const config::ControlSpec& spec,
+                                   const acoustics::EmissionModel& model, TargetProfile target,
+                                   int initial_stage = 0);
+
+  // One control interval with data. Flows that are not finite and > 0 count as zero.
+  Decision Decide(const traffic::TrafficState& state, double clock_s);
+  // One control interval without data (detector outage).
+  Decision DecideNoData(double clock_s);
+
+  // L'W,eq,line (dB(A)) at stage k for the given state; -inf if every flow is zero.
+  [[nodiscard]] double StageIndicatorDba(const traffic::TrafficState& state, int k) const;
+  // Least restrictive stage whose indicator <= target_dba, else N−1 (paper Eq. 4).
+  [[nodiscard]] int DesiredStage(const std::array<double, kMaxStages>& indicator_dba,
+                                 double target_dba) const;
+
+  [[nodiscard]] int active_stage() const { return active_; }
+  [[nodiscard]] int num_stages() const { return static_cast<int>(stages_.size()); }
+  [[nodiscard]] const config::StageSpec& stage(int k) const { return stages_[k]; }
+  [[nodiscard]] const TargetProfile& target() const { return target_; }
+
+ private:
+  Controller(const acoustics::EmissionModel& model, TargetProfile target)
+      : model_(model), target_(std::move(target)) {}
+
+  acoustics::EmissionModel model_;
+  TargetProfile target_;
+  std::vector<config::StageSpec> stages_;
+  // speed_kmh_[k][m]: speed of category m at stage k (its group's limit).
+  std::array<std::array<double, acoustics::kCategories>, kMaxStages> speed_kmh_{};
+  int persist_ = 5;
+  double interval_s_ = 60;
+  double timeout_s_ = 600;
+  int failsafe_stage_ = 0;
+  int active_ = 0;
+  int count_ = 0;
+  int direction_ = 0;
+  int no_data_intervals_ = 0;
+  bool was_core_night_ = false;
+};
+
+// Validates a stage table: non-empty, at most kMaxStages, both limits finite and > 0,
+// both non-increasing in k. All errors, one per line, each naming
+// "control.stages[k].pass_kmh" / "control.stages[k].hgv_kmh".
+Status ValidateStages(const std::vector<config::StageSpec>& stages);
+
+}  // namespace noisevsl::control
