@@ -30,3 +30,17 @@ if(NOISEVSL_WITH_SUMO)
   # Fast tests of SUMO-independent parts of the sim/experiment layers (fakes).
   noisevsl_test_suite(sim_fast fast noisevsl_sumo)
 endif()
+
+# Every public header compiles alone (libosmium rule): one translation unit per header,
+# built as part of the tests.
+file(GLOB_RECURSE NOISEVSL_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/noisevsl/*.h)
+set(header_tus)
+foreach(h ${NOISEVSL_PUBLIC_HEADERS})
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${h})
+  string(MAKE_C_IDENTIFIER ${rel} id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cc)
+  file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${rel}\"  // must compile alone\n")
+  list(APPEND header_tus ${tu})
+endforeach()
+add_library(noisevsl_header_check OBJECT ${header_tus})
+target_link_libraries(noisevsl_header_check PRIVATE noisevsl_core)
