@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -64,6 +65,9 @@ class Controller {
 
   // One control interval with data. Flows that are not finite and > 0 count as zero.
   Decision Decide(const traffic::TrafficState& state, double clock_s);
+  // The same rules on precomputed per-stage indicators (e.g. replayed from a decision
+  // log); indicator_dba.size() must equal num_stages() (asserted).
+  Decision DecideWithIndicators(std::span<const double> indicator_dba, double clock_s);
   // One control interval without data (detector outage).
   Decision DecideNoData(double clock_s);
 
