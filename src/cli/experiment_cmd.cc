@@ -1,17 +1,131 @@
+// noisevsl experiment [--config FILE] [--out DIR] [--seeds N] [--jobs J] [--scenarios S1,S3]
+//                     [--force] [--no-report]
+// Every (scenario, seed) of the configuration, each in its own process, resumable
+// (docs/running.md). Exit: 0 all runs ok, 2 user error, 3 I/O, 4 a run failed, 130 interrupted.
 #ifdef NOISEVSL_WITH_SUMO
-#include "cli/commands.h"
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <fmt/core.h>
 
-namespace noisevsl::cli {
+#include "cli/commands.h"
+#include "noisevsl/common/embedded.h"
+#include "noisevsl/common/env.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/experiment/experiment.h"
+#include "noisevsl/experiment/run.h"
+#if __has_include("noisevsl/report/report.h")
+#include "noisevsl/report/report.h"
+#define NOISEVSL_HAVE_REPORT 1
+#endif
 
-// PLACEHOLDER: replaced by the subsystem's owner.
+namespace noisevsl::cli {
+namespace {
+
+struct ExperimentArgs {
+  std::string config;
+  std::string out = "results";
+  int seeds = 0;
+  int jobs = 0;
+  std::vector<std::string> scenarios;
+  bool force = false;
+  bool no_report = false;
+};
+
+int Fail(const Status& s) {
+  std::fflush(stdout);
+  fmt::print(stderr, "noisevsl experiment: {}\n", s.message());
+  return s.ExitCode();
+}
+
+std::string ShellQuote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./=:,+") == std::string::npos) {
+    return s;
+  }
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+int Run(const ExperimentArgs& a) {
+  Result<config::Scenario> scenario = config::LoadScenario(a.config);
+  if (!scenario.ok()) return Fail(scenario.status());
+  std::string text;
+  if (a.config.empty()) {
+    text = std::string(embedded::PaperConfigToml());
+  } else {
+    Result<std::string> r = Env::Default()->ReadFile(a.config);
+    if (!r.ok()) return Fail(r.status());
+    text = std::move(*r);
+  }
+
+  experiment::ExperimentOptions o;
+  o.out_dir = a.out;
+  o.seeds = a.seeds;
+  o.jobs = a.jobs;
+  o.scenarios = a.scenarios;
+  o.force = a.force;
+  std::string resume = "noisevsl experiment";
+  if (!a.config.empty()) resume += " --config " + ShellQuote(a.config);
+  resume += " --out " + ShellQuote(a.out);
+  if (a.seeds > 0) resume += fmt::format(" --seeds {}", a.seeds);
+  if (a.jobs > 0) resume += fmt::format(" --jobs {}", a.jobs);
+  if (!a.scenarios.empty()) {
+    std::string list;
+    for (const std::string& s : a.scenarios) list += (list.empty() ? "" : ",") + s;
+    resume += " --scenarios " + list;
+  }
+  o.resume_command = resume;
+
+  Result<experiment::ExperimentResult> r =
+      experiment::RunExperiment(*scenario, text, o, &experiment::RunOne);
+  if (!r.ok()) return Fail(r.status());
+  if (r->cancelled) return 130;
+
+  if (!a.no_report) {
+#ifdef NOISEVSL_HAVE_REPORT
+    Status rs = report::WriteReport(a.out);
+    if (!rs.ok()) {
+      fmt::print(stderr, "noisevsl experiment: report: {}\n", rs.message());
+      if (r->failed == 0) return rs.ExitCode();
+    }
+#else
+    // TODO(report): report::WriteReport(dir) is not in the tree yet
+    // (include/noisevsl/report/report.h); run `noisevsl report DIR` once it is.
+    fmt::print(stderr, "noisevsl experiment: report not built (noisevsl report is not available yet)\n");
+#endif
+  }
+  if (r->failed > 0) {
+    fmt::print(stderr, "noisevsl experiment: {} run(s) failed (see {}/summary.json)\n", r->failed,
+               a.out);
+    return 4;
+  }
+  return 0;
+}
+
+}  // namespace
+
 Action AddExperimentCommand(CLI::App& root) {
-  root.add_subcommand("experiment", "(not yet implemented)");
-  return [] {
-    fmt::print(stderr, "noisevsl experiment: not implemented yet\n");
-    return 70;
-  };
+  auto args = std::make_shared<ExperimentArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "experiment", "Run every (scenario, seed) of a configuration in parallel processes (resumable)");
+  cmd->add_option("--config", args->config, "Configuration TOML (default: the embedded configs/paper.toml)");
+  cmd->add_option("--out", args->out, "Experiment folder (default: results)");
+  cmd->add_option("--seeds", args->seeds, "Use only the first N seeds of experiment.seeds")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: number of cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--scenarios", args->scenarios,
+                  "Only these scenarios (comma-separated; a controller scenario pulls in the "
+                  "calibration scenario)")
+      ->delimiter(',');
+  cmd->add_flag("--force", args->force,
+                "If DIR holds another configuration's results, delete its runs and start anew");
+  cmd->add_flag("--no-report", args->no_report, "Do not write the report after the summary");
+  return [args] { return Run(*args); };
 }
 
 }  // namespace noisevsl::cli

@@ -1,0 +1,92 @@
+// Experiment-level results, SUMO-free (docs/outputs.md "Experiment folder"):
+//  * the resume rule: is a run folder complete?
+//  * calibration of the S2 period means L̄_p from the S1 runs (paper §III-C) and
+//    DIR/calibration.json,
+//  * aggregation over seeds: DIR/summary.json (mean and sample standard deviation, n − 1,
+//    over the successful seeds, of every number of run.json's leq_dba, speed_kmh,
+//    stability and stages; paper §III-A "averaged across all replications") and
+//    DIR/summary_runs.csv (one row per run).
+// Levels are averaged arithmetically in dB over seeds, as the paper's tables do.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
+
+namespace noisevsl::experiment {
+
+// L̄_p published in the paper §III-C (for calibration.json's comparison column); nullopt
+// for a period name the paper does not have.
+std::optional<double> PaperMeanLevelDba(const std::string& period_name);
+
+// The resume rule: run_dir/run.json exists, parses, has "ok": true and the given
+// config_hash, scenario and seed.
+bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
+                   const std::string& scenario, std::uint32_t seed);
+
+// The period means L̄_p the controller scenarios use, and where they came from.
+struct Calibration {
+  std::string method;                     // "baseline" or "config"
+  std::vector<std::string> period_names;  // order of control.target.periods
+  std::vector<double> mean_level_dba;     // L̄_p
+  double delta_l_db = 0;                  // ΔL (target = L̄_p − ΔL)
+  // "baseline" only: [period][run] the per-run period means, and their sample sd.
+  std::vector<std::vector<double>> per_run_dba;
+  std::vector<double> sd_over_runs_dba;
+  std::vector<std::string> source_runs;   // "runs/S1_seed1", ...
+};
+
+// Reads control_60s.csv of a run folder: the clock_s and indicator_obs_dba columns
+// (empty field = -inf, a window without vehicles).
+Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* clock_s,
+                           std::vector<double>* indicator_dba);
+
+// "baseline": for every source run, control::CalibratePeriodMeans over its whole
+// indicator_obs_dba series (arithmetic mean of the dB samples per period); L̄_p is the
+// mean over runs of these per-run means (each seed weighs equally). `dir` is the
+// experiment folder, `source_runs` are relative to it.
+Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
+                                      const std::vector<std::string>& source_runs);
+// "config": the periods' configured mean_level_dba (all must be given).
+Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec);
+
+// calibration.json text (docs/outputs.md), deterministic.
+std::string CalibrationJson(const Calibration& calibration, const std::string& config_hash);
+// Reads DIR/calibration.json: L̄_p in the order of spec.periods. Errors: missing file
+// (kNotFound), other config hash or period names (kInvalidInput). For `noisevsl run` of a
+// controller scenario in a cluster workflow.
+Result<std::vector<double>> LoadCalibration(const std::string& dir,
+                                            const config::TargetSpec& spec,
+                                            const std::string& config_hash);
+
+// One planned run of the experiment and its outcome.
+struct RunRecord {
+  std::string scenario;
+  std::uint32_t seed = 0;
+  bool ok = false;
+  std::string dir;    // relative to the experiment folder: "runs/S1_seed1"
+  std::string error;  // when !ok
+};
+
+struct SummaryInput {
+  std::string config_hash;
+  std::vector<std::uint32_t> seeds;
+  std::vector<std::string> scenarios;  // in configuration order
+  std::vector<RunRecord> runs;
+  std::optional<Calibration> calibration;
+};
+
+// summary.json text: reads run.json of every ok run below `dir`. Holds no wall times, so
+// the same runs give the same bytes however they were scheduled or resumed.
+Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input);
+// summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,
+// speed_{car,hgv,all}_24h_kmh,teleports,dir,error (levels/speeds with 3 decimals).
+Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input);
+// Writes both atomically.
+Status WriteSummary(const std::string& dir, const SummaryInput& input);
+
+}  // namespace noisevsl::experiment
