@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -58,6 +59,13 @@ struct RoadConditions {
   double studded_fraction = 0.0;  // Pm, share of category-1 vehicles equipped (0..1)
 };
 
+// Traffic of one category on a line source.
+struct CategoryFlow {
+  Category category;
+  double flow_vph;
+  double speed_kmh;
+};
+
 class EmissionModel {
  public:
   // Validates the conditions (unknown surface, months outside 0..12, ...) against the
@@ -74,30 +82,63 @@ class EmissionModel {
   [[nodiscard]] BandLevels LineLw(Category c, double flow_vph, double speed_kmh) const;
   [[nodiscard]] double LineLwA(Category c, double flow_vph, double speed_kmh) const;
 
+  // Energetic sum over categories of LineLw / LineLwA (paper Eq. 3); -inf when every
+  // flow is zero or the span is empty. A category may appear more than once.
+  [[nodiscard]] BandLevels LineLwTotal(std::span<const CategoryFlow> flows) const;
+  [[nodiscard]] double LineLwATotal(std::span<const CategoryFlow> flows) const;
+
+  // Rolling, propulsion and total single-vehicle LW per band (dB re 1 pW); rolling is
+  // -inf for categories 4a/4b (no rolling source, §2.2.3).
+  struct VehicleSpectrum {
+    BandLevels rolling{}, propulsion{}, total{};
+  };
+  [[nodiscard]] VehicleSpectrum VehicleComponents(Category c, double speed_kmh) const;
+
+  // Speed range (km/h) for which the road surface correction was derived (Table F-4).
+  // Outside it the formulas are extrapolated (nothing is clamped); callers that care count
+  // the occurrences with InSurfaceSpeedRange.
+  [[nodiscard]] double surface_vmin_kmh() const { return surface_vmin_kmh_; }
+  [[nodiscard]] double surface_vmax_kmh() const { return surface_vmax_kmh_; }
+  [[nodiscard]] bool InSurfaceSpeedRange(double speed_kmh) const {
+    return speed_kmh >= surface_vmin_kmh_ && speed_kmh <= surface_vmax_kmh_;
+  }
+
   [[nodiscard]] CoefficientSet coefficient_set() const { return set_; }
   [[nodiscard]] const RoadConditions& road() const { return road_; }
 
  private:
   EmissionModel() = default;
+  // Resolved per-category constants (filled by Create); v in km/h, floored at 20:
+  //   rolling    LWR,i = roll_a[i] + roll_b[i]·lg(v/70) + ΔLstud,i(v)
+  //   propulsion LWP,i = prop_a[i] + prop_b[i]·v + ΔLWP,grad(v)
+  // roll_a = AR + α + CR·jf + K(20 − τ), roll_b = BR + β,
+  // prop_a = AP − BP + min(α, 0) + CP·jf, prop_b = BP / 70; *_w: the same + A-weighting.
+  struct Gradient {
+    double g0 = 0, g1 = 0;  // ΔLWP,grad = g0 + g1·v for one direction
+  };
+  struct PerCategory {
+    BandLevels roll_a{}, roll_b{}, prop_a{}, prop_b{};
+    BandLevels roll_a_w{}, prop_a_w{};
+    Gradient up{}, down{};  // down used only for two-way roads
+    bool has_rolling = true;
+    bool studded = false;   // category 1 with ps > 0
+  };
+  [[nodiscard]] double GradientDb(const PerCategory& pc, double v) const;
+  [[nodiscard]] double StuddedDb(int band, double v) const;
+  // Per-band energies 10^(L/10) of rolling and propulsion at floored speed v.
+  void BandEnergies(const PerCategory& pc, double v, bool a_weighted, BandLevels& rolling,
+                    BandLevels& propulsion) const;
+  [[nodiscard]] double VehicleEnergyA(const PerCategory& pc, double v) const;
+
   CoefficientSet set_ = CoefficientSet::k2015;
   RoadConditions road_;
-  // Resolved per-category, per-band terms (filled by Create).
-  struct PerCategory {
-    BandLevels rolling_a{};    // AR + alpha + junction CR + temperature + (4a/4b: unused)
-    BandLevels rolling_b{};    // BR + beta
-    BandLevels propulsion_a{};  // AP + min(alpha,0)?? see docs: propulsion surface term + CP
-    BandLevels propulsion_b{};  // BP
-    bool has_rolling = true;
-  };
   std::array<PerCategory, kCategories> cat_{};
-  friend class EmissionModelBuilder;
+  bool two_way_ = false;
+  double studded_ps_ = 0;                 // Pm·Ts/12
+  BandLevels studded_a_{}, studded_b_{};  // Table F-2
+  double studded_vmin_ = 50, studded_vmax_ = 90;
+  double surface_vmin_kmh_ = 0, surface_vmax_kmh_ = 0;
 };
 
-// Traffic of one category on a line source.
-struct CategoryFlow {
-  Category category;
-  double flow_vph;
-  double speed_kmh;
-};
 
 }  // namespace noisevsl::acoustics

@@ -1,0 +1,254 @@
+// Parsing, evaluation and JSON output of one emission case (noisevsl emission --input).
+#include "noisevsl/acoustics/emission_case.h"
+
+#include <cmath>
+#include <initializer_list>
+#include <set>
+#include <string>
+
+#include <fmt/core.h>
+
+#include <nlohmann/json.hpp>
+
+#include "noisevsl/acoustics/levels.h"
+
+namespace noisevsl::acoustics {
+namespace {
+
+using nlohmann::json;
+
+struct DuplicateKey {
+  std::string key;
+};
+
+std::string TypeName(const json& j) { return j.type_name(); }
+
+// Rejects keys of `obj` not in `allowed`; path is the object's key path ("" for the root).
+Status CheckKeys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed) {
+  for (const auto& [key, value] : obj.items()) {
+    bool ok = false;
+    for (std::string_view a : allowed) ok = ok || a == key;
+    if (!ok) {
+      std::string list;
+      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      return Status::InvalidInput(
+          fmt::format("{}{}: unknown key; expected one of {}", path.empty() ? "" : path + ".", key, list));
+    }
+  }
+  return Status::Ok();
+}
+
+std::string Join(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+// Reads an optional finite number; `lo`/`hi` bound it (inclusive unless lo_open).
+Status OptNumber(const json& obj, const std::string& path, std::string_view key, double& out, double lo, double hi,
+                 bool lo_open, bool required) {
+  auto it = obj.find(key);
+  const std::string kp = Join(path, key);
+  const std::string range = fmt::format("{}{}, {}]", lo_open ? "(" : "[", lo, hi);
+  if (it == obj.end()) {
+    if (required) return Status::InvalidInput(fmt::format("{}: missing; expected a number in {}", kp, range));
+    return Status::Ok();
+  }
+  if (!it->is_number()) {
+    return Status::InvalidInput(fmt::format("{}: expected a number in {}, got {} {}", kp, range, TypeName(*it), it->dump()));
+  }
+  const double v = it->get<double>();
+  if (!std::isfinite(v) || (lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+    return Status::InvalidInput(fmt::format("{}: expected a number in {}, got {}", kp, range, it->dump()));
+  }
+  out = v;
+  return Status::Ok();
+}
+
+Result<const json*> OptObject(const json& obj, std::string_view key) {
+  auto it = obj.find(key);
+  if (it == obj.end()) return static_cast<const json*>(nullptr);
+  if (!it->is_object()) return Status::InvalidInput(fmt::format("{}: expected an object, got {}", key, TypeName(*it)));
+  return &*it;
+}
+
+Result<EmissionCase> ParseRoot(const json& root) {
+  if (!root.is_object()) return Status::InvalidInput(fmt::format("expected a JSON object, got {}", TypeName(root)));
+  NOISEVSL_RETURN_IF_ERROR(CheckKeys(root, "", {"coefficients", "surface", "temperature_c", "slope_percent", "two_way",
+                                                "junction", "studded_tyres", "traffic"}));
+  EmissionCase c;
+  if (auto it = root.find("coefficients"); it != root.end()) {
+    std::string name;
+    if (it->is_string()) name = it->get<std::string>();
+    else if (it->is_number_integer()) name = std::to_string(it->get<long long>());
+    auto set = ParseCoefficientSet(name);
+    if (!set) return Status::InvalidInput(fmt::format("coefficients: expected \"2015\" or \"2021\", got {}", it->dump()));
+    c.coefficients = *set;
+  }
+  if (auto it = root.find("surface"); it != root.end()) {
+    if (!it->is_string()) return Status::InvalidInput(fmt::format("surface: expected a string, got {}", TypeName(*it)));
+    c.road.surface = it->get<std::string>();
+  }
+  NOISEVSL_RETURN_IF_ERROR(OptNumber(root, "", "temperature_c", c.road.temperature_c, -30, 60, false, false));
+  NOISEVSL_RETURN_IF_ERROR(OptNumber(root, "", "slope_percent", c.road.slope_percent, -100, 100, false, false));
+  if (auto it = root.find("two_way"); it != root.end()) {
+    if (!it->is_boolean()) return Status::InvalidInput(fmt::format("two_way: expected true or false, got {}", it->dump()));
+    c.road.slope_direction = it->get<bool>() ? SlopeDirection::kTwoWay : SlopeDirection::kOneWay;
+  }
+  auto junction = OptObject(root, "junction");
+  if (!junction.ok()) return junction.status();
+  if (*junction != nullptr) {
+    const json& j = **junction;
+    NOISEVSL_RETURN_IF_ERROR(CheckKeys(j, "junction", {"type", "distance_m"}));
+    auto t = j.find("type");
+    if (t == j.end() || !t->is_string() || (*t != "crossing" && *t != "roundabout")) {
+      return Status::InvalidInput(fmt::format("junction.type: expected \"crossing\" or \"roundabout\", got {}",
+                                              t == j.end() ? std::string("nothing") : t->dump()));
+    }
+    c.road.junction = *t == "crossing" ? JunctionType::kCrossing : JunctionType::kRoundabout;
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(j, "junction", "distance_m", c.road.junction_distance_m, 0, 1e6, false, true));
+  }
+  auto studded = OptObject(root, "studded_tyres");
+  if (!studded.ok()) return studded.status();
+  if (*studded != nullptr) {
+    const json& s = **studded;
+    NOISEVSL_RETURN_IF_ERROR(CheckKeys(s, "studded_tyres", {"months", "fraction"}));
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "months", c.road.studded_months, 0, 12, false, true));
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "fraction", c.road.studded_fraction, 0, 1, false, true));
+  }
+  auto traffic = root.find("traffic");
+  if (traffic == root.end()) return Status::InvalidInput("traffic: missing; expected an array of {category, flow_vph, speed_kmh}");
+  if (!traffic->is_array() || traffic->empty()) {
+    return Status::InvalidInput(fmt::format("traffic: expected a non-empty array, got {}", traffic->dump()));
+  }
+  std::array<int, kCategories> seen;
+  seen.fill(-1);
+  for (std::size_t n = 0; n < traffic->size(); ++n) {
+    const json& t = (*traffic)[n];
+    const std::string path = fmt::format("traffic[{}]", n);
+    if (!t.is_object()) return Status::InvalidInput(fmt::format("{}: expected an object, got {}", path, TypeName(t)));
+    NOISEVSL_RETURN_IF_ERROR(CheckKeys(t, path, {"category", "flow_vph", "speed_kmh"}));
+    auto cat_it = t.find("category");
+    std::optional<Category> cat;
+    if (cat_it != t.end() && cat_it->is_string()) cat = ParseCategory(cat_it->get<std::string>());
+    if (!cat) {
+      return Status::InvalidInput(fmt::format("{}.category: expected one of \"1\", \"2\", \"3\", \"4a\", \"4b\", got {}", path,
+                                              cat_it == t.end() ? std::string("nothing") : cat_it->dump()));
+    }
+    if (seen[Index(*cat)] >= 0) {
+      return Status::InvalidInput(fmt::format("{}.category: duplicate category \"{}\" (also traffic[{}]); give one entry per "
+                                              "category with its total flow and mean speed",
+                                              path, CategoryName(*cat), seen[Index(*cat)]));
+    }
+    seen[Index(*cat)] = static_cast<int>(n);
+    CategoryFlow f{*cat, 0, 0};
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(t, path, "flow_vph", f.flow_vph, 0, 1e6, false, true));
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(t, path, "speed_kmh", f.speed_kmh, 0, 300, true, true));
+    c.traffic.push_back(f);
+  }
+  // Road conditions: the model's own validation (surface names etc.).
+  auto model = EmissionModel::Create(c.coefficients, c.road);
+  if (!model.ok()) return model.status();
+  return c;
+}
+
+std::pair<int, int> LineColumn(std::string_view text, std::size_t byte) {
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+json Levels(const BandLevels& b) {
+  json a = json::array();
+  for (double v : b) a.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+  return a;
+}
+json Level(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_view source_name) {
+  json root;
+  try {
+    // Duplicate keys: nlohmann keeps the last silently; reject them instead.
+    std::vector<std::set<std::string>> keys;
+    auto cb = [&keys](int /*depth*/, json::parse_event_t ev, json& parsed) {
+      if (ev == json::parse_event_t::object_start) keys.emplace_back();
+      else if (ev == json::parse_event_t::object_end) keys.pop_back();
+      else if (ev == json::parse_event_t::key && !keys.empty()) {
+        std::string k = parsed.get<std::string>();
+        if (!keys.back().insert(k).second) throw DuplicateKey{std::move(k)};
+      }
+      return true;
+    };
+    root = json::parse(json_text.begin(), json_text.end(), cb);
+  } catch (const json::parse_error& e) {
+    const auto [line, col] = LineColumn(json_text, e.byte);
+    std::string what = e.what();
+    if (auto p = what.find(": "); p != std::string::npos) what = what.substr(p + 2);
+    return Status::InvalidInput(fmt::format("{}:{}:{}: malformed JSON: {}", source_name, line, col, what));
+  } catch (const DuplicateKey& d) {
+    return Status::InvalidInput(fmt::format("{}: duplicate key \"{}\"", source_name, d.key));
+  } catch (const json::exception& e) {
+    return Status::InvalidInput(fmt::format("{}: {}", source_name, e.what()));
+  }
+  auto c = ParseRoot(root);
+  if (!c.ok()) return c.status().WithContext(source_name);
+  return c;
+}
+
+Result<EmissionResult> EvaluateEmissionCase(const EmissionCase& c) {
+  auto model = EmissionModel::Create(c.coefficients, c.road);
+  if (!model.ok()) return model.status();
+  EmissionResult r;
+  r.coefficients = c.coefficients;
+  r.surface = c.road.surface;
+  r.surface_vmin_kmh = model->surface_vmin_kmh();
+  r.surface_vmax_kmh = model->surface_vmax_kmh();
+  r.lw_line_db = model->LineLwTotal(c.traffic);
+  r.lw_line_dba = model->LineLwATotal(c.traffic);
+  for (const CategoryFlow& f : c.traffic) {
+    CategoryEmission e;
+    e.category = f.category;
+    e.speed_used_kmh = std::max(f.speed_kmh, 20.0);
+    e.in_surface_speed_range = model->InSurfaceSpeedRange(e.speed_used_kmh);
+    e.lw_vehicle_db = model->VehicleLw(f.category, f.speed_kmh);
+    e.lw_vehicle_dba = model->VehicleLwA(f.category, f.speed_kmh);
+    e.lw_line_db = model->LineLw(f.category, f.flow_vph, f.speed_kmh);
+    e.lw_line_dba = model->LineLwA(f.category, f.flow_vph, f.speed_kmh);
+    r.categories.push_back(e);
+  }
+  return r;
+}
+
+std::string EmissionResultToJson(const EmissionResult& r) {
+  json out;  // nlohmann's default object is sorted by key: deterministic
+  json bands = json::array();
+  for (int f : kBandCentresHz) bands.push_back(f);
+  out["bands_hz"] = bands;
+  out["coefficients"] = std::string(CoefficientSetName(r.coefficients));
+  out["surface"] = r.surface;
+  out["surface_speed_range_kmh"] = json::array({r.surface_vmin_kmh, r.surface_vmax_kmh});
+  out["lw_line_db"] = Levels(r.lw_line_db);
+  out["lw_line_dba"] = Level(r.lw_line_dba);
+  json cats = json::object();
+  for (const CategoryEmission& e : r.categories) {
+    json c;
+    c["speed_used_kmh"] = e.speed_used_kmh;
+    c["in_surface_speed_range"] = e.in_surface_speed_range;
+    c["lw_vehicle_db"] = Levels(e.lw_vehicle_db);
+    c["lw_vehicle_dba"] = Level(e.lw_vehicle_dba);
+    c["lw_line_db"] = Levels(e.lw_line_db);
+    c["lw_line_dba"] = Level(e.lw_line_dba);
+    cats[std::string(CategoryName(e.category))] = c;
+  }
+  out["categories"] = cats;
+  return out.dump(2) + "\n";
+}
+
+}  // namespace noisevsl::acoustics
