@@ -10,6 +10,7 @@ target_compile_definitions(noisevsl_core PUBLIC NOISEVSL_VERSION="${PROJECT_VERS
 noisevsl_embed(noisevsl_core noisevsl_cnossos_json ${PROJECT_SOURCE_DIR}/data/cnossos/coefficients.json)
 noisevsl_embed(noisevsl_core noisevsl_paper_toml ${PROJECT_SOURCE_DIR}/configs/paper.toml)
 noisevsl_embed(noisevsl_core noisevsl_bast_csv ${PROJECT_SOURCE_DIR}/data/bast/zst5651_2021.csv)
+noisevsl_embed(noisevsl_core noisevsl_paper_results_json ${PROJECT_SOURCE_DIR}/data/paper/paper_results.json)
 
 # The SUMO edge: libsumo adapter and the experiment runner.
 if(NOISEVSL_WITH_SUMO)

@@ -1,15 +1,50 @@
-#include "cli/commands.h"
+// `noisevsl report DIR`: (re)builds the results report of an experiment folder.
+#include <memory>
+#include <string>
 
 #include <fmt/core.h>
 
+#include "cli/commands.h"
+#include "noisevsl/report/report.h"
+
 namespace noisevsl::cli {
 
-// PLACEHOLDER: replaced by the subsystem's owner.
 Action AddReportCommand(CLI::App& root) {
-  root.add_subcommand("report", "(not yet implemented)");
-  return [] {
-    fmt::print(stderr, "noisevsl report: not implemented yet\n");
-    return 70;
+  CLI::App* cmd = root.add_subcommand(
+      "report", "Write tables, gnuplot figures, report.md and report.html of an experiment folder");
+  struct Args {
+    std::string dir;
+    bool no_figures = false;
+    bool require_figures = false;
+    std::string gnuplot = "gnuplot";
+    report::Tolerances tol;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("DIR", args->dir, "Experiment folder (with summary.json)")->required();
+  cmd->add_flag("--no-figures", args->no_figures, "Write figure data and gnuplot scripts but do not run gnuplot");
+  cmd->add_flag("--require-figures", args->require_figures, "Fail (exit 4) when a figure cannot be drawn");
+  cmd->add_option("--gnuplot", args->gnuplot, "gnuplot program (name on PATH or path)")->capture_default_str();
+  cmd->add_option("--tol-level-db", args->tol.level_db, "Tolerance for ΔLeq (dB)")->capture_default_str();
+  cmd->add_option("--tol-speed-kmh", args->tol.speed_kmh, "Tolerance for mean speeds (km/h)")->capture_default_str();
+  cmd->add_option("--tol-share-pp", args->tol.share_pp, "Tolerance for stage shares (percentage points)")
+      ->capture_default_str();
+  return [args] {
+    report::ReportOptions options;
+    options.figures = !args->no_figures;
+    options.require_figures = args->require_figures;
+    options.gnuplot = args->gnuplot;
+    options.tolerances = args->tol;
+    auto outcome = report::BuildReport(args->dir, options);
+    if (!outcome.ok()) {
+      fmt::print(stderr, "noisevsl report: {}\n", outcome.status().ToString());
+      return outcome.status().ExitCode();
+    }
+    for (const auto& w : outcome->warnings) fmt::print(stderr, "noisevsl report: warning: {}\n", w);
+    int rendered = 0;
+    for (const auto& f : outcome->figures.figures) rendered += f.rendered ? 1 : 0;
+    fmt::print("wrote {}/report.html, {}/report.md, {} tables, {} of {} figures\n", args->dir, args->dir,
+               outcome->tables.tables.size() + 1, rendered, outcome->figures.figures.size());
+    return 0;
   };
 }
 

@@ -9,6 +9,8 @@ extern const char noisevsl_paper_toml_begin[];
 extern const char noisevsl_paper_toml_end[];
 extern const char noisevsl_bast_csv_begin[];
 extern const char noisevsl_bast_csv_end[];
+extern const char noisevsl_paper_results_json_begin[];
+extern const char noisevsl_paper_results_json_end[];
 }
 
 namespace noisevsl::embedded {
@@ -23,5 +25,8 @@ std::string_view CnossosCoefficientsJson() {
 }
 std::string_view PaperConfigToml() { return Span(noisevsl_paper_toml_begin, noisevsl_paper_toml_end); }
 std::string_view BastDefaultCsv() { return Span(noisevsl_bast_csv_begin, noisevsl_bast_csv_end); }
+std::string_view PaperResultsJson() {
+  return Span(noisevsl_paper_results_json_begin, noisevsl_paper_results_json_end);
+}
 
 }  // namespace noisevsl::embedded

@@ -12,6 +12,8 @@ std::string_view CnossosCoefficientsJson();
 std::string_view PaperConfigToml();
 // data/bast/zst5651_2021.csv: BASt hourly counts, station 5651 (A 4), 2021, the default demand.
 std::string_view BastDefaultCsv();
+// data/paper/paper_results.json: the paper's published numbers (Tables III-V, §III-C, §IV-C).
+std::string_view PaperResultsJson();
 // Name under which configurations refer to the embedded BASt file.
 inline constexpr std::string_view kBastDefaultName = "builtin:zst5651_2021.csv";
 

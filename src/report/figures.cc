@@ -1,0 +1,727 @@
+#include "noisevsl/report/figures.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
+#include <utility>
+
+#include <fmt/core.h>
+
+extern char** environ;
+
+namespace noisevsl::report {
+namespace {
+
+constexpr int kWidth = 1100;
+constexpr int kHeight = 480;
+constexpr double kBinS = 300;  // Fig. 4 smoothing: 5 min Leq
+
+std::string ScenarioColour(const std::string& name, std::size_t index) {
+  if (name == "S1") return "#0072B2";
+  if (name == "S2") return "#D55E00";
+  if (name == "S3") return "#009E73";
+  static const char* kOthers[] = {"#CC79A7", "#56B4E9", "#E69F00", "#000000"};
+  return kOthers[index % 4];
+}
+
+std::string PeriodColour(const std::string& period) {
+  if (period == "day") return "#FFF4CC";
+  if (period == "evening") return "#FCE0C8";
+  if (period == "night") return "#DCE3F0";
+  return "#EEEEEE";
+}
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  return fmt::format("{:.4f}", v);
+}
+
+// Text inside a double-quoted gnuplot string.
+std::string GpText(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+struct RunSeries {
+  std::uint32_t seed = 0;
+  bool has_control = false, has_receiver = false;
+  ControlSeries control;
+  ReceiverSeries receiver;
+};
+
+struct PeriodSpan {
+  std::string name;
+  double from_h = 0, to_h = 0;
+};
+
+// Contiguous runs of the same period in one control series; each row covers the interval
+// ending at its clock_s.
+std::vector<PeriodSpan> PeriodSpans(const ControlSeries& c) {
+  std::vector<PeriodSpan> out;
+  if (c.clock_s.empty()) return out;
+  const double dt = c.clock_s.size() > 1 ? c.clock_s[1] - c.clock_s[0] : 60;
+  for (std::size_t i = 0; i < c.clock_s.size(); ++i) {
+    const double from = (c.clock_s[i] - dt) / 3600, to = c.clock_s[i] / 3600;
+    if (out.empty() || out.back().name != c.period[i]) {
+      out.push_back({c.period[i], from, to});
+    } else {
+      out.back().to_h = to;
+    }
+  }
+  return out;
+}
+
+std::string ShadePeriods(const std::vector<PeriodSpan>& spans, bool labels) {
+  std::string s;
+  int obj = 1;
+  for (const auto& p : spans) {
+    s += fmt::format("set object {} rect from {:.4f}, graph 0 to {:.4f}, graph 1 behind fc rgb \"{}\" fs solid 1.0 noborder\n",
+                     obj, p.from_h, p.to_h, PeriodColour(p.name));
+    if (labels && p.to_h - p.from_h > 1.5) {
+      s += fmt::format("set label {} \"{}\" at {:.4f}, graph 0.96 center font \",10\" tc rgb \"#555555\" front\n", obj,
+                       GpText(p.name), 0.5 * (p.from_h + p.to_h));
+    }
+    ++obj;
+  }
+  return s;
+}
+
+std::string Preamble(const std::string& id, const std::string& title) {
+  return fmt::format(
+      "# {}\n"
+      "# Written by `noisevsl report` with the data files in this folder. Re-make with\n"
+      "#   gnuplot {}.gp        (writes ../{}.png and ../{}.svg; -e \"out='dir/'\" writes elsewhere)\n"
+      "if (!exists(\"out\")) out = \"../\"\n"
+      "set encoding utf8\n"
+      "set datafile separator \",\"\n"
+      "set datafile columnheaders\n",
+      title, id, id, id);
+}
+
+std::string Script(const std::string& id, const std::string& title, const std::string& body, int height = kHeight) {
+  std::string s = Preamble(id, title);
+  s += fmt::format(
+      "set terminal pngcairo size {},{} enhanced font \"DejaVu Sans,11\" background rgb \"white\"\n"
+      "set output out.\"{}.png\"\n",
+      kWidth, height, id);
+  s += body + "unset output\n";
+  s += fmt::format(
+      "set terminal svg size {},{} dynamic enhanced font \"DejaVu Sans,11\" background rgb \"white\"\n"
+      "set output out.\"{}.svg\"\n",
+      kWidth, height, id);
+  s += body + "unset output\n";
+  return s;
+}
+
+std::string ClockAxis(double min_h, double max_h) {
+  return fmt::format("set xrange [{:.0f}:{:.0f}]\n{}\nset xlabel \"Local time (hh:mm)\"\n", std::floor(min_h),
+                     std::ceil(max_h), ClockTics(min_h, max_h, 2));
+}
+
+std::string StageLabel(int k, const ControlSeries& c) {
+  for (std::size_t i = 0; i < c.active_stage.size(); ++i) {
+    if (std::llround(c.active_stage[i]) == k && std::isfinite(c.pass_kmh[i]) && std::isfinite(c.hgv_kmh[i])) {
+      return fmt::format("{} ({:.0f}/{:.0f})", k, c.pass_kmh[i], c.hgv_kmh[i]);
+    }
+  }
+  return fmt::format("{}", k);
+}
+
+MeanSd Stat(const std::vector<double>& v) { return ComputeMeanSd(v); }
+
+std::string Lo(const MeanSd& s) { return Num(std::isfinite(s.sd) ? s.mean - s.sd : s.mean); }
+std::string Hi(const MeanSd& s) { return Num(std::isfinite(s.sd) ? s.mean + s.sd : s.mean); }
+
+}  // namespace
+
+std::string ClockTics(double min_h, double max_h, int step_h) {
+  const long lo = std::lround(std::floor(min_h));
+  const long hi = std::lround(std::ceil(max_h));
+  std::string s = "set xtics (";
+  bool first = true;
+  for (long h = lo; h <= hi; h += step_h) {
+    s += fmt::format("{}\"{:02d}:00\" {}", first ? "" : ", ", ((h % 24) + 24) % 24, h);
+    first = false;
+  }
+  return s + ")";
+}
+
+std::uint32_t RepresentativeSeed(const ScenarioResults& scenario) {
+  auto it = scenario.leq_dba.find("24h");
+  if (it == scenario.leq_dba.end() || !std::isfinite(it->second.mean)) return 0;
+  std::uint32_t best = 0;
+  double best_d = 0;
+  for (const auto& r : scenario.runs) {
+    if (!r.ok || !r.has_run_json) continue;
+    auto l = r.leq_dba.find("24h");
+    if (l == r.leq_dba.end() || !std::isfinite(l->second)) continue;
+    const double d = std::fabs(l->second - it->second.mean);
+    if (best == 0 || d < best_d || (d == best_d && r.seed < best)) {
+      best = r.seed;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperResults& paper,
+                                  const ReportTables& tables, const std::string& figures_dir, Env* env) {
+  FigureSet set;
+  const std::string data_dir = figures_dir + "/data";
+  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(data_dir));
+  auto write = [&](const std::string& name, const std::string& text) {
+    return env->WriteFileAtomic(data_dir + "/" + name, text);
+  };
+
+  // ---- load time series ----
+  std::map<std::string, std::vector<RunSeries>> series;
+  double min_h = 1e300, max_h = -1e300;
+  for (const auto& s : results.scenarios) {
+    for (const auto& r : s.runs) {
+      if (!r.ok) continue;
+      RunSeries rs;
+      rs.seed = r.seed;
+      const std::string base = results.dir + "/" + r.dir + "/";
+      const std::string cpath = base + "control_60s.csv";
+      if (env->FileExists(cpath)) {
+        auto text = env->ReadFile(cpath);
+        if (!text.ok()) return text.status();
+        auto c = ParseControlCsv(*text, cpath);
+        if (!c.ok()) return c.status();
+        rs.control = std::move(*c);
+        rs.has_control = true;
+        for (double t : rs.control.clock_s) {
+          min_h = std::min(min_h, t / 3600 - 1.0 / 60);
+          max_h = std::max(max_h, t / 3600);
+        }
+      } else {
+        set.warnings.push_back(cpath + ": missing; left out of Figs. 3 and 5");
+      }
+      const std::string rpath = base + "receiver_10s.csv";
+      if (env->FileExists(rpath)) {
+        auto text = env->ReadFile(rpath);
+        if (!text.ok()) return text.status();
+        auto rc = ParseReceiverCsv(*text, rpath);
+        if (!rc.ok()) return rc.status();
+        rs.receiver = std::move(*rc);
+        rs.has_receiver = true;
+      } else {
+        set.warnings.push_back(rpath + ": missing; left out of Fig. 4");
+      }
+      series[s.name].push_back(std::move(rs));
+    }
+  }
+  if (min_h > max_h) {
+    min_h = 7;
+    max_h = 31;
+  }
+  std::vector<PeriodSpan> spans;
+  for (const auto& [name, runs] : series) {
+    for (const auto& r : runs) {
+      if (spans.empty() && r.has_control) spans = PeriodSpans(r.control);
+    }
+  }
+  std::string periods_csv = "period,from_h,to_h\n";
+  for (const auto& p : spans) periods_csv += fmt::format("{},{},{}\n", p.name, Num(p.from_h), Num(p.to_h));
+  NOISEVSL_RETURN_IF_ERROR(write("periods.csv", periods_csv));
+  const std::string shade = ShadePeriods(spans, true);
+  const std::string clock = ClockAxis(min_h, max_h);
+
+  // ---- Fig. 2: demand ----
+  {
+    Figure f;
+    f.id = "fig2_demand";
+    f.title = "Fig. 2 — Diurnal traffic demand (BASt hourly counts)";
+    std::string csv = "clock_h,total_vph,hgv_share_pct\n";
+    const std::string path = results.dir + "/demand_hourly.csv";
+    double dmin = min_h, dmax = max_h;
+    if (env->FileExists(path)) {
+      auto text = env->ReadFile(path);
+      if (!text.ok()) return text.status();
+      auto d = ParseDemandCsv(*text, path);
+      if (!d.ok()) return d.status();
+      for (std::size_t i = 0; i < d->clock_h.size(); ++i) {
+        csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]), Num(d->hgv_share_pct[i]));
+        dmin = std::min(dmin, d->clock_h[i]);
+        dmax = std::max(dmax, d->clock_h[i] + 1);
+      }
+      f.has_data = !d->clock_h.empty();
+    } else {
+      set.warnings.push_back(path + ": missing; no Fig. 2");
+    }
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+    f.caption =
+        "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share (line, right "
+        "axis), per simulated hour, plotted at the hour's middle. Shading: assessment periods.";
+    std::string body = shade + ClockAxis(dmin, dmax) +
+                       "set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
+                       "set yrange [0:*]\nset y2range [0:*]\nset ytics nomirror\nset y2tics\n"
+                       "set boxwidth 0.85\nset style fill solid 0.7 noborder\nset grid ytics lc rgb \"#DDDDDD\"\n"
+                       "set key top left opaque box\nset title \"" +
+                       GpText(f.title) +
+                       "\"\nplot \"fig2_demand.csv\" using \"clock_h\":\"total_vph\" with boxes lc rgb \"#5A7FA8\" "
+                       "title \"total volume (veh/h)\", \\\n     \"\" using \"clock_h\":\"hgv_share_pct\" axes x1y2 "
+                       "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%)\"\n";
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+    set.figures.push_back(std::move(f));
+  }
+
+  // Representative S2 seed (Fig. 5; its target profile feeds Fig. 3).
+  const ScenarioResults* ctrl = nullptr;
+  for (const auto& s : results.scenarios) {
+    if (s.has_stages && ctrl == nullptr) ctrl = &s;
+  }
+  const RunSeries* rep = nullptr;
+  if (ctrl != nullptr) {
+    set.representative_seed = RepresentativeSeed(*ctrl);
+    for (const auto& r : series[ctrl->name]) {
+      if (r.seed == set.representative_seed && r.has_control) rep = &r;
+    }
+  }
+
+  // ---- Fig. 3: S1 indicator ± 1σ and the target ----
+  {
+    Figure f;
+    f.id = "fig3_indicator";
+    f.title = "Fig. 3 — S1 baseline emission indicator and the control target";
+    std::map<long long, std::vector<double>> ind;
+    int nseeds = 0;
+    for (const auto& r : series["S1"]) {
+      if (!r.has_control) continue;
+      ++nseeds;
+      for (std::size_t i = 0; i < r.control.clock_s.size(); ++i) {
+        ind[std::llround(r.control.clock_s[i])].push_back(r.control.indicator_obs_dba[i]);
+      }
+    }
+    std::map<long long, double> target;
+    if (rep != nullptr) {
+      for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+        target[std::llround(rep->control.clock_s[i])] = rep->control.target_dba[i];
+      }
+    }
+    // Transition rows: the target differs from its period's plateau (most frequent value).
+    std::map<std::string, std::map<long long, int>> counts;
+    std::map<long long, std::string> period_at;
+    if (rep != nullptr) {
+      for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+        const double t = rep->control.target_dba[i];
+        if (std::isfinite(t)) counts[rep->control.period[i]][std::llround(t * 1e4)]++;
+        period_at[std::llround(rep->control.clock_s[i])] = rep->control.period[i];
+      }
+    }
+    std::map<std::string, long long> plateau;
+    for (const auto& [p, c] : counts) {
+      plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+    }
+    std::vector<long long> keys;
+    for (const auto& [k, v] : ind) keys.push_back(k);
+    for (const auto& [k, v] : target) {
+      if (!ind.count(k)) keys.push_back(k);
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<char> in_transition(keys.size(), 0);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      auto t = target.find(keys[i]);
+      if (t == target.end() || !std::isfinite(t->second)) continue;
+      auto pl = plateau.find(period_at[keys[i]]);
+      in_transition[i] = pl != plateau.end() && std::llround(t->second * 1e4) != pl->second;
+    }
+    std::string csv = "clock_h,indicator_mean_dba,indicator_sd_dba,indicator_lo_dba,indicator_hi_dba,n,target_dba,"
+                      "target_plateau_dba,target_transition_dba\n";
+    std::string windows;
+    double win_start = kNaN;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      MeanSd s;
+      if (auto it = ind.find(keys[i]); it != ind.end()) s = Stat(it->second);
+      const double t = target.count(keys[i]) ? target[keys[i]] : kNaN;
+      const bool tr = in_transition[i];
+      const bool near = tr || (i > 0 && in_transition[i - 1]) || (i + 1 < keys.size() && in_transition[i + 1]);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", Num(keys[i] / 3600.0), Num(s.mean), Num(s.sd), Lo(s), Hi(s),
+                         s.n, Num(t), tr ? "NaN" : Num(t), near ? Num(t) : "NaN");
+      f.has_data = f.has_data || std::isfinite(s.mean);
+      if (tr && !std::isfinite(win_start)) win_start = keys[i] / 3600.0;
+      if (!tr && std::isfinite(win_start)) {
+        windows += fmt::format("set arrow from {0:.4f}, graph 0 to {0:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n"
+                               "set arrow from {1:.4f}, graph 0 to {1:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n",
+                               win_start, keys[i - 1] / 3600.0);
+        win_start = kNaN;
+      }
+    }
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+    f.caption = fmt::format(
+        "Emission indicator of S1 (Eq. 2–3 with observed flows and speeds, control_60s.csv indicator_obs_dba) per "
+        "control interval: mean (line) ± 1σ (band) over {} seed(s). Black: the control target L_target(t) of the "
+        "S2 run with seed {} (control_60s.csv target_dba); dashed where it is interpolated between periods, the "
+        "transition windows are marked by dotted vertical lines. Shading: assessment periods.",
+        nseeds, set.representative_seed == 0 ? std::string("n/a") : std::to_string(set.representative_seed));
+    if (rep == nullptr) set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
+    std::string body = shade + windows + clock +
+                       "set ylabel \"Emission indicator L_{W,eq,line} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+                       "set key bottom left opaque box\nset title \"" +
+                       GpText(f.title) +
+                       "\"\nplot \"fig3_indicator.csv\" using \"clock_h\":\"indicator_lo_dba\":\"indicator_hi_dba\" "
+                       "with filledcurves fc rgb \"#0072B2\" fs transparent solid 0.25 noborder title \"S1 ±1σ over "
+                       "seeds\", \\\n     \"\" using \"clock_h\":\"indicator_mean_dba\" with lines lc rgb \"#0072B2\" "
+                       "lw 1.5 title \"S1 indicator (mean)\", \\\n     \"\" using \"clock_h\":\"target_plateau_dba\" "
+                       "with lines lc rgb \"black\" lw 2.5 title \"L_{target}\", \\\n     \"\" using "
+                       "\"clock_h\":\"target_transition_dba\" with lines lc rgb \"black\" lw 2.5 dt 2 title "
+                       "\"L_{target} (transition)\"\n";
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+    set.figures.push_back(std::move(f));
+  }
+
+  // ---- Fig. 4: receiver level, 5 min Leq, mean ± 1σ per scenario ----
+  {
+    Figure f;
+    f.id = "fig4_receiver";
+    f.title = "Fig. 4 — Receiver sound pressure level (5 min Leq)";
+    std::map<long long, std::map<std::string, std::vector<double>>> bins;  // bin → scenario → per seed
+    std::map<std::string, int> nseeds;
+    for (const auto& s : results.scenarios) {
+      for (const auto& r : series[s.name]) {
+        if (!r.has_receiver) continue;
+        ++nseeds[s.name];
+        std::map<long long, std::pair<double, int>> acc;  // bin → (energy sum, samples)
+        for (std::size_t i = 0; i < r.receiver.clock_s.size(); ++i) {
+          // A sample at clock_s covers (clock_s − Δt, clock_s]; bin by its start.
+          const long long b = static_cast<long long>(std::floor((r.receiver.clock_s[i] - 1e-6) / kBinS));
+          auto& a = acc[b];
+          if (std::isfinite(r.receiver.lp_dba[i])) a.first += std::pow(10.0, r.receiver.lp_dba[i] / 10);
+          a.second += 1;
+        }
+        for (const auto& [b, a] : acc) {
+          bins[b][s.name].push_back(a.first > 0 ? 10 * std::log10(a.first / a.second) : kNaN);
+        }
+      }
+    }
+    std::string header = "clock_h";
+    for (const auto& s : results.scenarios) {
+      header += fmt::format(",{0}_mean_dba,{0}_sd_dba,{0}_lo_dba,{0}_hi_dba,{0}_n", s.name);
+    }
+    std::string csv = header + "\n";
+    for (const auto& [b, per] : bins) {
+      csv += Num((b + 0.5) * kBinS / 3600);
+      for (const auto& s : results.scenarios) {
+        MeanSd st;
+        if (auto it = per.find(s.name); it != per.end()) st = Stat(it->second);
+        csv += fmt::format(",{},{},{},{},{}", Num(st.mean), Num(st.sd), Lo(st), Hi(st), st.n);
+        f.has_data = f.has_data || std::isfinite(st.mean);
+      }
+      csv += "\n";
+    }
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+    std::string seeds_text;
+    for (const auto& s : results.scenarios) {
+      seeds_text += fmt::format("{}{}: {}", seeds_text.empty() ? "" : ", ", s.name, nseeds[s.name]);
+    }
+    f.caption = fmt::format(
+        "Receiver level (receiver_10s.csv lp_dba, the energetic sum over vehicles on E2) smoothed for readability "
+        "to a 5 min Leq per seed (energy mean of the 10 s samples; samples without a vehicle count as silence), "
+        "then mean (line) ± 1σ (band) over seeds ({} seeds). The paper plots the 60 s Leq. Shading: assessment "
+        "periods.",
+        seeds_text);
+    std::string plot = "plot ";
+    std::size_t idx = 0;
+    for (const auto& s : results.scenarios) {
+      const std::string c = ScenarioColour(s.name, idx++);
+      plot += fmt::format(
+          "{}\"fig4_receiver.csv\" using \"clock_h\":\"{}_lo_dba\":\"{}_hi_dba\" with filledcurves fc rgb \"{}\" fs "
+          "transparent solid 0.2 noborder notitle, \\\n     \"\" using \"clock_h\":\"{}_mean_dba\" with lines lc rgb "
+          "\"{}\" lw 1.5 title \"{} (mean ± 1σ)\"",
+          idx == 1 ? "" : ", \\\n     ", s.name, s.name, c, s.name, c, s.name);
+    }
+    std::string body = shade + clock +
+                       "set ylabel \"Receiver level L_{eq,5min} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+                       "set key bottom left opaque box\nset title \"" +
+                       GpText(f.title) + "\"\n" + plot + "\n";
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+    set.figures.push_back(std::move(f));
+  }
+
+  // ---- Fig. 5: stage evolution of the representative controller seed ----
+  {
+    Figure f;
+    f.id = "fig5_stages";
+    f.title = "Fig. 5 — VSL stage evolution" +
+              (ctrl != nullptr ? fmt::format(" of {}, seed {}", ctrl->name, set.representative_seed) : std::string());
+    std::string csv = "clock_h,active_stage,desired_stage\n";
+    int max_stage = 4;
+    if (rep != nullptr) {
+      for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+        csv += fmt::format("{},{},{}\n", Num(rep->control.clock_s[i] / 3600), Num(rep->control.active_stage[i]),
+                           Num(rep->control.desired_stage[i]));
+        max_stage = std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
+      }
+      f.has_data = !rep->control.clock_s.empty();
+    }
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+    f.caption = fmt::format(
+        "Active stage (solid) and the controller's desired stage (dotted) per control interval of the "
+        "representative seed {}: the {} run whose 24 h Leq is closest to the {} mean over seeds. Tick labels: "
+        "stage (car/HGV limit, km/h). Shading: assessment periods.",
+        set.representative_seed, ctrl != nullptr ? ctrl->name : "controller", ctrl != nullptr ? ctrl->name : "");
+    std::string ytics = "set ytics (";
+    for (int k = 0; k <= max_stage; ++k) {
+      ytics += fmt::format("{}\"{}\" {}", k ? ", " : "", rep != nullptr ? StageLabel(k, rep->control) : std::to_string(k), k);
+    }
+    ytics += ")\n";
+    std::string body = shade + clock + ytics +
+                       fmt::format("set yrange [-0.5:{}.5]\n", max_stage) +
+                       "set ylabel \"Active stage (car/HGV km/h)\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+                       "set key bottom right opaque box\nset title \"" +
+                       GpText(f.title) +
+                       "\"\nplot \"fig5_stages.csv\" using \"clock_h\":\"desired_stage\" with steps lc rgb \"#777777\" "
+                       "lw 1 dt 3 title \"desired stage\", \\\n     \"\" using \"clock_h\":\"active_stage\" with steps lc "
+                       "rgb \"#D55E00\" lw 2.5 title \"active stage\"\n";
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+    set.figures.push_back(std::move(f));
+  }
+
+  // ---- Fig. 6: stability indicators ----
+  {
+    Figure f;
+    f.id = "fig6_stability";
+    f.title = "Fig. 6 — Traffic stability at E1";
+    const Table* ts = tables.Find("stability_e1");
+    std::string csv = "class,metric,scenario,x,mean,sd,paper\n";
+    const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"}, {"HGV", "hgv"}};
+    const std::vector<std::pair<std::string, std::string>> metrics = {{"speed sd", "speed_sd_mps"},
+                                                                      {"max deceleration", "max_decel_mps2"},
+                                                                      {"reversals", "reversals"}};
+    const std::size_t ns = results.scenarios.size();
+    const double width = 0.8 / static_cast<double>(std::max<std::size_t>(ns, 1));
+    for (std::size_t ci = 0; ci < classes.size(); ++ci) {
+      for (const auto& [label, metric] : metrics) {
+        for (std::size_t si = 0; si < ns; ++si) {
+          const auto& s = results.scenarios[si];
+          const TableRow* r = ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
+          const double x = static_cast<double>(ci) + (static_cast<double>(si) - (static_cast<double>(ns) - 1) / 2) * width;
+          csv += fmt::format("{},{},{},{},{},{},{}\n", classes[ci].second, metric, s.name, Num(x),
+                             Num(r ? r->ours.mean : kNaN), Num(r ? r->ours.sd : kNaN),
+                             Num(r && r->paper ? *r->paper : kNaN));
+          f.has_data = f.has_data || (r != nullptr && std::isfinite(r->ours.mean));
+        }
+      }
+    }
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+    f.caption =
+        "Stability indicators at E1 (stability_e1.csv via run.json): mean over seeds (bars) with ±1 sd error bars, "
+        "per vehicle class and scenario; black diamonds: the paper's values (§IV-C; it gives no reversal counts).";
+    std::string body = "set multiplot layout 1,3 title \"" + GpText(f.title) + "\"\n" +
+                       fmt::format("set boxwidth {:.4f}\n", width * 0.95) +
+                       "set style fill solid 0.85 noborder\nset xrange [-0.6:1.6]\nset xtics (\"car\" 0, \"HGV\" 1)\n"
+                       "set yrange [0:*]\nset grid ytics lc rgb \"#DDDDDD\"\nset bars 2\n";
+    const std::vector<std::pair<std::string, std::string>> panels = {
+        {"speed_sd_mps", "Speed standard deviation (m/s)"},
+        {"max_decel_mps2", "Maximum deceleration (m/s^2)"},
+        {"reversals", "Acceleration reversals (per vehicle)"}};
+    for (std::size_t pi = 0; pi < panels.size(); ++pi) {
+      body += fmt::format("set ylabel \"{}\"\n", panels[pi].second);
+      body += pi == 0 ? "set key top left opaque box\n" : "unset key\n";
+      std::string plot = "plot ";
+      for (std::size_t si = 0; si < ns; ++si) {
+        const auto& s = results.scenarios[si];
+        const std::string sel = fmt::format("(strcol(\"scenario\") eq \"{}\" && strcol(\"metric\") eq \"{}\" ? "
+                                            "column(\"x\") : NaN)",
+                                            s.name, panels[pi].first);
+        plot += fmt::format(
+            "{}\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title \"{}\", \\\n     \"\" using "
+            "{}:\"mean\":\"sd\" with yerrorbars lc rgb \"black\" pt 0 lw 1.2 notitle, \\\n     \"\" using "
+            "{}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}",
+            si == 0 ? "" : ", \\\n     ", sel, ScenarioColour(s.name, si), s.name, sel, sel,
+            si == 0 ? "title \"paper\"" : "notitle");
+      }
+      body += plot + "\n";
+    }
+    body += "unset multiplot\n";
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body, 440)));
+    set.figures.push_back(std::move(f));
+  }
+
+  // ---- Fig. 7 (beyond the paper): ΔLeq vs mean speed ----
+  {
+    Figure f;
+    f.id = "fig7_tradeoff";
+    f.title = "Mobility–noise trade-off: ΔLeq vs S1 against mean speed";
+    const Table* t3 = tables.Find("table3_overall");
+    const Table* t4 = tables.Find("table4_periods");
+    std::string csv = "scenario,period,speed_mean_kmh,speed_sd_kmh,dleq_mean_db,dleq_sd_db,paper_speed_kmh,paper_dleq_db\n";
+    std::vector<std::string> periods = {"24h"};
+    for (const auto& p : results.periods) periods.push_back(p);
+    for (const auto& s : results.scenarios) {
+      for (const auto& p : periods) {
+        const TableRow* sp = nullptr;
+        const TableRow* dl = nullptr;
+        if (p == "24h" && t3 != nullptr) {
+          sp = t3->Find({"Mean speed all", s.name});
+          dl = t3->Find({"ΔLeq vs S1", s.name});
+        } else if (t4 != nullptr) {
+          sp = t4->Find({p, "Mean speed all", s.name});
+          dl = t4->Find({p, "ΔLeq vs S1", s.name});
+        }
+        const bool is_base = s.name == "S1";
+        const double dm = is_base ? 0.0 : (dl ? dl->ours.mean : kNaN);
+        const double ds = is_base ? 0.0 : (dl ? dl->ours.sd : kNaN);
+        const double pd = is_base ? 0.0 : (dl && dl->paper ? *dl->paper : kNaN);
+        csv += fmt::format("{},{},{},{},{},{},{},{}\n", s.name, p, Num(sp ? sp->ours.mean : kNaN),
+                           Num(sp ? sp->ours.sd : kNaN), Num(dm), Num(ds), Num(sp && sp->paper ? *sp->paper : kNaN),
+                           Num(sp && sp->paper ? pd : kNaN));
+        f.has_data = f.has_data || (sp != nullptr && std::isfinite(sp->ours.mean) && std::isfinite(dm));
+      }
+    }
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+    f.caption =
+        "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of all vehicles "
+        "(x) and ΔLeq vs S1 (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: sd of paired "
+        "per-seed differences), open symbols: the paper's Tables III/IV. Up-right is better mobility, down is "
+        "quieter.";
+    const std::vector<std::pair<std::string, std::pair<int, int>>> shapes = {
+        {"24h", {7, 6}}, {"day", {9, 8}}, {"evening", {5, 4}}, {"night", {13, 12}}};
+    std::string plot = "plot ";
+    bool first = true;
+    for (std::size_t si = 0; si < results.scenarios.size(); ++si) {
+      const auto& s = results.scenarios[si];
+      const std::string c = ScenarioColour(s.name, si);
+      for (const auto& [p, pts] : shapes) {
+        const std::string sel = fmt::format("(strcol(\"scenario\") eq \"{}\" && strcol(\"period\") eq \"{}\" ? ", s.name, p);
+        plot += fmt::format(
+            "{}\"fig7_tradeoff.csv\" using {}column(\"speed_mean_kmh\") : NaN):\"dleq_mean_db\":\"speed_sd_kmh\":"
+            "\"dleq_sd_db\" with xyerrorbars pt {} ps 1.5 lc rgb \"{}\" {}, \\\n     \"\" using "
+            "{}column(\"paper_speed_kmh\") : NaN):\"paper_dleq_db\" with points pt {} ps 1.8 lw 1.5 lc rgb \"{}\" notitle",
+            first ? "" : ", \\\n     ", sel, pts.first, c, p == "24h" ? "title \"" + s.name + "\"" : "notitle", sel,
+            pts.second, c);
+        first = false;
+      }
+    }
+    for (const auto& [p, pts] : shapes) {
+      plot += fmt::format(", \\\n     NaN with points pt {} ps 1.5 lc rgb \"#444444\" title \"{}\"", pts.first,
+                          p == "24h" ? "24 h" : p);
+    }
+    plot += ", \\\n     NaN with points pt 6 ps 1.5 lc rgb \"#444444\" title \"paper (open)\"";
+    std::string body = "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs S1 (dB)\"\n"
+                       "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title \"" +
+                       GpText(f.title) + "\"\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot + "\n";
+    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+    set.figures.push_back(std::move(f));
+  }
+  (void)paper;
+  for (auto& f : set.figures) {
+    if (!f.has_data) f.missing_reason = "no data for this figure in the experiment folder";
+  }
+  return set;
+}
+
+namespace {
+
+struct SpawnResult {
+  int spawn_errno = 0;
+  int exit_code = -1;
+};
+
+SpawnResult Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& cwd,
+                  const std::string& stderr_path) {
+  SpawnResult out;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, stderr_path.empty() ? "/dev/null" : stderr_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> storage;
+  storage.push_back(program);
+  for (const auto& a : args) storage.push_back(a);
+  std::vector<char*> argv;
+  for (auto& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    out.spawn_errno = rc;
+    return out;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      out.spawn_errno = errno;
+      return out;
+    }
+  }
+  if (WIFEXITED(status)) {
+    out.exit_code = WEXITSTATUS(status);
+    // posix_spawnp reports a missing program as exit 127 on some libcs.
+    if (out.exit_code == 127) out.spawn_errno = ENOENT;
+  } else {
+    out.exit_code = 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool GnuplotAvailable(const std::string& gnuplot) {
+  const SpawnResult r = Spawn(gnuplot, {"--version"}, "", "");
+  return r.spawn_errno == 0 && r.exit_code == 0;
+}
+
+Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::string& gnuplot, Env* env) {
+  Status first_error;
+  const std::string data_dir = figures_dir + "/data";
+  if (!GnuplotAvailable(gnuplot)) {
+    const std::string why = fmt::format("gnuplot (\"{}\") not found or not runnable; install gnuplot-nox", gnuplot);
+    for (auto& f : set->figures) {
+      if (f.has_data) f.missing_reason = why;
+    }
+    return Status::External(why);
+  }
+  for (auto& f : set->figures) {
+    if (!f.has_data) continue;
+    const std::string log = data_dir + "/." + f.id + ".gnuplot.log";
+    const SpawnResult r = Spawn(gnuplot, {"-e", "out='../.tmp-'", f.id + ".gp"}, data_dir, log);
+    std::string log_text;
+    if (auto t = env->ReadFile(log); t.ok()) log_text = *t;
+    (void)env->RemoveFile(log);
+    Status st;
+    if (r.spawn_errno != 0) {
+      st = Status::External(fmt::format("{}: cannot run gnuplot: {}", f.id, std::strerror(r.spawn_errno)));
+    } else if (r.exit_code != 0) {
+      if (log_text.size() > 600) log_text = log_text.substr(0, 600) + "...";
+      st = Status::External(fmt::format("{}/{}.gp: gnuplot exited with {}: {}", data_dir, f.id, r.exit_code, log_text));
+    }
+    for (const char* ext : {"png", "svg"}) {
+      const std::string tmp = figures_dir + "/.tmp-" + f.id + "." + ext;
+      if (st.ok()) {
+        auto bytes = env->ReadFile(tmp);
+        if (!bytes.ok() || bytes->empty()) {
+          st = Status::External(fmt::format("{}/{}.gp: gnuplot wrote no {} file", data_dir, f.id, ext));
+        } else {
+          st = env->WriteFileAtomic(figures_dir + "/" + f.id + "." + ext, *bytes);
+        }
+      }
+      if (env->FileExists(tmp)) (void)env->RemoveFile(tmp);
+    }
+    if (st.ok()) {
+      f.rendered = true;
+      f.missing_reason.clear();
+    } else {
+      f.missing_reason = st.message();
+      if (first_error.ok()) first_error = st;
+    }
+  }
+  return first_error;
+}
+
+}  // namespace noisevsl::report
