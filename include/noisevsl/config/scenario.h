@@ -26,6 +26,9 @@ struct AcousticsSpec {
 // Which speed limit a CNOSSOS category follows.
 enum class LimitGroup : std::uint8_t { kPassenger, kHgv };
 
+// Most stages a configuration may define.
+inline constexpr int kMaxStages = 16;
+
 // One VSL stage (paper Table II). Invariant: stages non-increasing in both limits.
 struct StageSpec {
   double pass_kmh = 0;
@@ -40,6 +43,12 @@ struct PeriodSpec {
   std::optional<double> mean_level_dba;  // L̄_p if given; else calibrated from S1
 };
 
+// Where the period means L̄_p of the control target come from (paper §III-C).
+enum class TargetCalibration : std::uint8_t {
+  kConfig,    // "config": the periods' mean_level_dba as given (all required)
+  kBaseline,  // "baseline": computed from the calibration scenario's runs (the paper)
+};
+
 // [control.target]
 struct TargetSpec {
   std::vector<PeriodSpec> periods;       // ordered by start_h
@@ -47,6 +56,7 @@ struct TargetSpec {
   double smooth_half_width_s = 3600;     // T_smooth
   std::string night_period = "night";    // the period whose core enforces the last stage
   bool enforce_core_night = true;
+  TargetCalibration calibrate = TargetCalibration::kBaseline;
 };
 
 // [control.outage]: behaviour of the live controller when detector data stops.
@@ -84,7 +94,8 @@ enum class FlaggedPolicy : std::uint8_t { kUse, kSkip, kFail };
 
 // [demand]: hourly volumes per CNOSSOS category from a BASt file.
 struct DemandSpec {
-  std::string bast_file;            // a path, or embedded::kBastDefaultName
+  std::string bast_file;            // resolved (absolute) path, or embedded::kBastDefaultName
+  std::uint64_t bast_file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
   std::string direction = "R1";     // "R1" or "R2"
   DayGroup day_group = DayGroup::kTueThu;
   std::string date;                 // "2021-06-15" when day_group == kDate
@@ -174,5 +185,12 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
                                const std::string& base_dir);
 // Reads a file (or, for an empty path, the embedded configs/paper.toml) and parses it.
 Result<Scenario> LoadScenario(const std::string& path);
+
+// The canonical serialisation Scenario::hash is computed from: one "key.path=value"
+// line per parsed value in a fixed order, numbers as {:.17g}, the demand file as the
+// FNV-1a 64 digest of its bytes (not its path). See docs/configuration.md.
+std::string CanonicalText(const Scenario& scenario);
+// FNV-1a 64 of `bytes`.
+std::uint64_t Fnv1a64(std::string_view bytes);
 
 }  // namespace noisevsl::config

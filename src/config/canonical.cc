@@ -1,0 +1,185 @@
+// CanonicalText: the normalised serialisation Scenario::hash is computed from.
+// Changing the order or the format of these lines changes every hash: bump
+// kCanonicalVersion and say so in docs/configuration.md.
+#include <fmt/core.h>
+
+#include "noisevsl/config/scenario.h"
+
+namespace noisevsl::config {
+namespace {
+
+constexpr int kCanonicalVersion = 1;
+
+class Writer {
+ public:
+  void Num(std::string_view key, double v) { out_ += fmt::format("{}={:.17g}\n", key, v); }
+  void Int(std::string_view key, long long v) { out_ += fmt::format("{}={}\n", key, v); }
+  void Str(std::string_view key, std::string_view v) {
+    // Quote and escape so that no value can forge a line.
+    std::string esc;
+    for (char c : v) {
+      if (c == '\\' || c == '"') esc += '\\';
+      if (c == '\n') {
+        esc += "\\n";
+        continue;
+      }
+      esc += c;
+    }
+    out_ += fmt::format("{}=\"{}\"\n", key, esc);
+  }
+  void Bool(std::string_view key, bool v) { out_ += fmt::format("{}={}\n", key, v ? "true" : "false"); }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+std::string_view JunctionName(acoustics::JunctionType j) {
+  switch (j) {
+    case acoustics::JunctionType::kNone: return "none";
+    case acoustics::JunctionType::kCrossing: return "crossing";
+    case acoustics::JunctionType::kRoundabout: return "roundabout";
+  }
+  return "?";
+}
+
+std::string_view DayName(const DemandSpec& d) {
+  switch (d.day_group) {
+    case DayGroup::kDate: return d.date;
+    case DayGroup::kAllDays: return "all";
+    case DayGroup::kTueThu: return "tue-thu";
+    case DayGroup::kSaturday: return "saturday";
+    case DayGroup::kSundayHoliday: return "sunday-holiday";
+  }
+  return "?";
+}
+
+std::string_view FlaggedName(FlaggedPolicy f) {
+  switch (f) {
+    case FlaggedPolicy::kUse: return "use";
+    case FlaggedPolicy::kSkip: return "skip";
+    case FlaggedPolicy::kFail: return "fail";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string CanonicalText(const Scenario& s) {
+  Writer w;
+  w.Int("canonical_version", kCanonicalVersion);
+  const auto& a = s.acoustics;
+  w.Str("acoustics.coefficients", acoustics::CoefficientSetName(a.coefficients));
+  w.Str("acoustics.surface", a.road.surface);
+  w.Num("acoustics.temperature_c", a.road.temperature_c);
+  w.Num("acoustics.slope_percent", a.road.slope_percent);
+  w.Bool("acoustics.two_way", a.road.slope_direction == acoustics::SlopeDirection::kTwoWay);
+  w.Str("acoustics.junction", JunctionName(a.road.junction));
+  w.Num("acoustics.junction_distance_m", a.road.junction_distance_m);
+  w.Num("acoustics.studded_tyres.months", a.road.studded_months);
+  w.Num("acoustics.studded_tyres.fraction", a.road.studded_fraction);
+
+  const auto& c = s.control;
+  w.Num("control.window_s", c.window_s);
+  w.Num("control.interval_s", c.interval_s);
+  w.Int("control.persist_intervals", c.persist_intervals);
+  for (std::size_t k = 0; k < c.stages.size(); ++k) {
+    w.Num(fmt::format("control.stages[{}].pass_kmh", k), c.stages[k].pass_kmh);
+    w.Num(fmt::format("control.stages[{}].hgv_kmh", k), c.stages[k].hgv_kmh);
+  }
+  for (acoustics::Category cat : acoustics::kAllCategories) {
+    w.Str(fmt::format("control.groups.{}", acoustics::CategoryName(cat)),
+          c.groups[acoustics::Index(cat)] == LimitGroup::kPassenger ? "pass" : "hgv");
+  }
+  const auto& t = c.target;
+  w.Num("control.target.delta_l_db", t.delta_l_db);
+  w.Num("control.target.smooth_half_width_s", t.smooth_half_width_s);
+  w.Str("control.target.night_period", t.night_period);
+  w.Bool("control.target.enforce_core_night", t.enforce_core_night);
+  w.Str("control.target.calibrate", t.calibrate == TargetCalibration::kConfig ? "config" : "baseline");
+  for (std::size_t i = 0; i < t.periods.size(); ++i) {
+    const auto& p = t.periods[i];
+    w.Str(fmt::format("control.target.periods[{}].name", i), p.name);
+    w.Num(fmt::format("control.target.periods[{}].start_h", i), p.start_h);
+    if (p.mean_level_dba) w.Num(fmt::format("control.target.periods[{}].mean_level_dba", i), *p.mean_level_dba);
+  }
+  w.Num("control.outage.timeout_s", c.outage.timeout_s);
+  w.Int("control.outage.failsafe_stage", c.outage.failsafe_stage);
+
+  const auto& co = s.corridor;
+  w.Num("corridor.warmup_m", co.warmup_m);
+  w.Num("corridor.e1_m", co.e1_m);
+  w.Num("corridor.e2_m", co.e2_m);
+  w.Int("corridor.lanes", co.lanes);
+  w.Num("corridor.lane_width_m", co.lane_width_m);
+  w.Num("corridor.entry_speed_kmh", co.entry_speed_kmh);
+
+  const auto& d = s.demand;
+  w.Str("demand.bast_file_fnv1a64", fmt::format("{:016x}", d.bast_file_fnv));
+  w.Str("demand.direction", d.direction);
+  w.Str("demand.day", DayName(d));
+  w.Str("demand.flagged", FlaggedName(d.flagged));
+  w.Num("demand.scale", d.scale);
+  for (const auto& [k, v] : d.class_map) w.Str("demand.class_map." + k, v);
+  for (const auto& [k, v] : d.calibrate_to_dba) w.Num("demand.calibrate_to_dba." + k, v);
+
+  for (std::size_t i = 0; i < s.fleet.classes.size(); ++i) {
+    const auto& v = s.fleet.classes[i];
+    const std::string p = fmt::format("fleet.classes[{}].", i);
+    w.Str(p + "category", acoustics::CategoryName(v.category));
+    w.Str(p + "vclass", v.vclass);
+    w.Num(p + "length_m", v.length_m);
+    w.Num(p + "max_speed_kmh", v.max_speed_kmh);
+    w.Num(p + "accel_scale", v.accel_scale);
+    w.Num(p + "decel_scale", v.decel_scale);
+  }
+  for (std::size_t i = 0; i < s.fleet.profiles.size(); ++i) {
+    const auto& v = s.fleet.profiles[i];
+    const std::string p = fmt::format("fleet.profiles[{}].", i);
+    w.Str(p + "name", v.name);
+    w.Num(p + "probability", v.probability);
+    w.Num(p + "speed_factor_mean", v.speed_factor_mean);
+    w.Num(p + "speed_factor_dev", v.speed_factor_dev);
+    w.Num(p + "tau_s", v.tau_s);
+    w.Num(p + "min_gap_m", v.min_gap_m);
+    w.Num(p + "accel_mps2", v.accel_mps2);
+    w.Num(p + "decel_mps2", v.decel_mps2);
+    w.Num(p + "sigma", v.sigma);
+    w.Num(p + "lc_speed_gain", v.lc_speed_gain);
+    w.Num(p + "lc_keep_right", v.lc_keep_right);
+    w.Num(p + "lc_cooperative", v.lc_cooperative);
+    w.Num(p + "lc_assertive", v.lc_assertive);
+  }
+
+  const auto& e = s.evaluation;
+  w.Num("evaluation.receiver_offset_m", e.receiver_offset_m);
+  w.Num("evaluation.receiver_height_m", e.receiver_height_m);
+  w.Num("evaluation.source_height_m", e.source_height_m);
+  w.Num("evaluation.sample_interval_s", e.sample_interval_s);
+  w.Num("evaluation.leq_window_s", e.leq_window_s);
+  w.Num("evaluation.start_h", e.start_h);
+  w.Num("evaluation.duration_h", e.duration_h);
+  w.Num("evaluation.discard_h", e.discard_h);
+  w.Num("evaluation.step_length_s", e.step_length_s);
+
+  for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
+    const auto& sc = s.scenarios[i];
+    const std::string p = fmt::format("scenarios[{}].", i);
+    w.Str(p + "name", sc.name);
+    // description is cosmetic: not part of the hash.
+    w.Str(p + "kind", sc.kind == ScenarioKind::kStatic ? "static" : "controller");
+    if (sc.kind == ScenarioKind::kStatic) {
+      w.Num(p + "pass_kmh", sc.limits.pass_kmh);
+      w.Num(p + "hgv_kmh", sc.limits.hgv_kmh);
+    }
+  }
+
+  for (std::size_t i = 0; i < s.experiment.seeds.size(); ++i) {
+    w.Int(fmt::format("experiment.seeds[{}]", i), s.experiment.seeds[i]);
+  }
+  w.Str("experiment.calibration_scenario", s.experiment.calibration_scenario);
+  w.Int("experiment.max_teleports", s.experiment.max_teleports);
+  return w.Take();
+}
+
+}  // namespace noisevsl::config

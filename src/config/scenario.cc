@@ -1,0 +1,650 @@
+// ParseScenario / LoadScenario: TOML → validated Scenario (docs/configuration.md).
+#include "noisevsl/config/scenario.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include <fmt/core.h>
+#include <toml++/toml.h>
+
+#include "config/toml_reader.h"
+#include "noisevsl/common/embedded.h"
+#include "noisevsl/common/env.h"
+
+namespace noisevsl::config {
+namespace {
+
+using internal::ErrorList;
+using internal::Range;
+using internal::TableReader;
+
+constexpr double kMaxSpeedKmh = 200;
+const Range kSpeedRange = Range::OpenClosed(0, kMaxSpeedKmh);
+constexpr std::array<std::string_view, 8> kBastClasses = {"Pkw", "Lfw", "PmA", "Mot",
+                                                          "Bus", "LoA", "Lzg", "Son"};
+constexpr std::array<std::string_view, 6> kClassTargets = {"1", "2", "3", "4a", "4b", "share"};
+constexpr std::array<std::string_view, 18> kRoadVClasses = {
+    "passenger", "private", "taxi",      "bus",   "coach",     "delivery",
+    "truck",     "trailer", "motorcycle", "moped", "evehicle",  "emergency",
+    "authority", "army",    "vip",        "hov",   "custom1",   "custom2"};
+
+std::vector<StageSpec> PaperStages() {  // paper Table II
+  return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
+}
+
+std::vector<PeriodSpec> PaperPeriods() {  // paper §III-C
+  return {{"day", 7, 89.54}, {"evening", 19, 88.10}, {"night", 23, 80.01}};
+}
+
+std::map<std::string, std::string> DefaultClassMap() {
+  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"}, {"LoA", "2"},
+          {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
+}
+
+std::vector<VehicleClassSpec> PaperClasses() {
+  using acoustics::Category;
+  return {{Category::k1, "passenger", 4.5, 200, 1, 1},
+          {Category::k2, "truck", 8.0, 80, 1, 1},
+          {Category::k3, "trailer", 16.5, 80, 1, 1},
+          {Category::k4b, "motorcycle", 2.2, 200, 1, 1}};
+}
+
+std::vector<DriverProfile> PaperProfiles() {  // /work/shared/notes/libsumo.md (assumptions)
+  DriverProfile c{"conservative", 0.3, 0.95, 0.05, 1.6, 3.0, 2.0, 4.0, 0.6, 0.5, 2, 1, 0.8};
+  DriverProfile n{"normal", 0.5, 1.02, 0.07, 1.2, 2.5, 2.6, 4.5, 0.5, 1, 1, 0.8, 1};
+  DriverProfile a{"aggressive", 0.2, 1.12, 0.07, 1.0, 1.5, 3.2, 5.0, 0.3, 2, 0.3, 0.3, 1.5};
+  return {c, n, a};
+}
+
+std::vector<ScenarioSpec> PaperScenarios() {
+  return {{"S1", "baseline, static 100/80 km/h", ScenarioKind::kStatic, {100, 80}},
+          {"S2", "noise-aware VSL controller", ScenarioKind::kController, {}},
+          {"S3", "static low, 60/60 km/h", ScenarioKind::kStatic, {60, 60}}};
+}
+
+bool ValidSurface(std::string_view s) {
+  if (s == "DEF") return true;
+  if (s.size() != 4 || s.substr(0, 2) != "NL") return false;
+  if (s[2] < '0' || s[2] > '9' || s[3] < '0' || s[3] > '9') return false;
+  const int n = (s[2] - '0') * 10 + (s[3] - '0');
+  return n >= 1 && n <= 14;
+}
+
+bool ValidDate(std::string_view d) {
+  if (d.size() != 10 || d[4] != '-' || d[7] != '-') return false;
+  for (int i : {0, 1, 2, 3, 5, 6, 8, 9}) {
+    if (d[i] < '0' || d[i] > '9') return false;
+  }
+  const int y = std::stoi(std::string(d.substr(0, 4)));
+  const int m = std::stoi(std::string(d.substr(5, 2)));
+  const int day = std::stoi(std::string(d.substr(8, 2)));
+  if (m < 1 || m > 12 || day < 1) return false;
+  static constexpr std::array<int, 12> kDays = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  const int max_day = kDays[m - 1] + (m == 2 && leap ? 1 : 0);
+  return day <= max_day;
+}
+
+// A CNOSSOS category given as "1".."4b" (or the integers 1, 2, 3).
+std::optional<acoustics::Category> ReadCategory(const toml::node& n) {
+  if (auto s = n.as_string()) return acoustics::ParseCategory(s->get());
+  if (auto i = n.as_integer()) {
+    if (i->get() >= 1 && i->get() <= 3) return static_cast<acoustics::Category>(i->get() - 1);
+  }
+  return std::nullopt;
+}
+
+void ReadAcoustics(TableReader r, AcousticsSpec* a) {
+  static constexpr std::array<std::string_view, 2> kSets = {"2015", "2021"};
+  std::string set;
+  if (r.Choice("coefficients", &set, kSets)) a->coefficients = *acoustics::ParseCoefficientSet(set);
+  std::string surface;
+  if (r.String("surface", &surface)) {
+    if (ValidSurface(surface)) {
+      a->road.surface = surface;
+    } else {
+      r.Error("surface", fmt::format("expected \"DEF\" or \"NL01\"..\"NL14\", got \"{}\"", surface));
+    }
+  }
+  r.Number("temperature_c", &a->road.temperature_c, Range::Closed(-50, 60));
+  r.Number("slope_percent", &a->road.slope_percent, Range::Closed(-12, 12));
+  bool two_way = a->road.slope_direction == acoustics::SlopeDirection::kTwoWay;
+  if (r.Bool("two_way", &two_way)) {
+    a->road.slope_direction =
+        two_way ? acoustics::SlopeDirection::kTwoWay : acoustics::SlopeDirection::kOneWay;
+  }
+  static constexpr std::array<std::string_view, 3> kJunctions = {"none", "crossing", "roundabout"};
+  std::string junction;
+  if (r.Choice("junction", &junction, kJunctions)) {
+    a->road.junction = junction == "none"       ? acoustics::JunctionType::kNone
+                       : junction == "crossing" ? acoustics::JunctionType::kCrossing
+                                                : acoustics::JunctionType::kRoundabout;
+  }
+  r.Number("junction_distance_m", &a->road.junction_distance_m, Range::NonNegative());
+  TableReader st = r.Sub("studded_tyres");
+  st.Number("months", &a->road.studded_months, Range::Closed(0, 12));
+  st.Number("fraction", &a->road.studded_fraction, Range::Closed(0, 1));
+  st.Finish();
+  r.Finish();
+}
+
+void ReadStages(TableReader& r, std::vector<StageSpec>* stages) {
+  if (!r.Has("stages")) {
+    *stages = PaperStages();
+    return;
+  }
+  stages->clear();
+  std::vector<int> lines;
+  std::size_t count = 0;
+  const bool present = r.Tables(
+      "stages",
+      [&](TableReader& s, int) {
+        StageSpec st{-1, -1};  // -1: invalid, monotonicity not checked for that limit
+        s.RequiredNumber("pass_kmh", &st.pass_kmh, kSpeedRange);
+        s.RequiredNumber("hgv_kmh", &st.hgv_kmh, kSpeedRange);
+        stages->push_back(st);
+        lines.push_back(s.Line());
+      },
+      &count);
+  if (!present) return;
+  if (count == 0 || count > static_cast<std::size_t>(kMaxStages)) {
+    r.Error("stages", fmt::format("expected 1 to {} [[control.stages]] tables, got {}", kMaxStages, count));
+  }
+  for (std::size_t k = 1; k < stages->size(); ++k) {
+    const StageSpec& prev = (*stages)[k - 1];
+    const StageSpec& cur = (*stages)[k];
+    const std::string path = fmt::format("{}[{}]", r.KeyPath("stages"), k);
+    if (prev.pass_kmh > 0 && cur.pass_kmh > prev.pass_kmh) {
+      r.errors()->Add(lines[k], path + ".pass_kmh",
+                      fmt::format("must be <= stages[{}].pass_kmh ({}), got {} (limits are non-increasing in k)",
+                                  k - 1, prev.pass_kmh, cur.pass_kmh));
+    }
+    if (prev.hgv_kmh > 0 && cur.hgv_kmh > prev.hgv_kmh) {
+      r.errors()->Add(lines[k], path + ".hgv_kmh",
+                      fmt::format("must be <= stages[{}].hgv_kmh ({}), got {} (limits are non-increasing in k)",
+                                  k - 1, prev.hgv_kmh, cur.hgv_kmh));
+    }
+  }
+}
+
+void ReadTarget(TableReader r, TargetSpec* t) {
+  r.Number("delta_l_db", &t->delta_l_db, Range::Closed(0, 30));
+  r.Number("smooth_half_width_s", &t->smooth_half_width_s, Range::Closed(0, 43200));
+  r.String("night_period", &t->night_period, true);
+  r.Bool("enforce_core_night", &t->enforce_core_night);
+  static constexpr std::array<std::string_view, 2> kCal = {"config", "baseline"};
+  std::string cal;
+  if (r.Choice("calibrate", &cal, kCal)) {
+    t->calibrate = cal == "config" ? TargetCalibration::kConfig : TargetCalibration::kBaseline;
+  }
+  std::vector<int> lines;
+  if (r.Has("periods")) {
+    t->periods.clear();
+    std::size_t count = 0;
+    if (r.Tables(
+            "periods",
+            [&](TableReader& p, int) {
+              PeriodSpec ps;
+              p.RequiredString("name", &ps.name);
+              ps.start_h = -1;
+              p.RequiredNumber("start_h", &ps.start_h, Range::ClosedOpen(0, 24));
+              double mean = 0;
+              if (p.Number("mean_level_dba", &mean, Range::Closed(0, 200))) ps.mean_level_dba = mean;
+              t->periods.push_back(ps);
+              lines.push_back(p.Line());
+            },
+            &count) &&
+        count < 2) {
+      r.Error("periods", fmt::format("expected at least 2 [[{}]] tables, got {}", r.KeyPath("periods"), count));
+    }
+  } else {
+    t->periods = PaperPeriods();
+    lines.assign(t->periods.size(), r.Line());
+  }
+  const std::string ppath = r.KeyPath("periods");
+  std::set<std::string> names;
+  bool starts_ok = true;
+  for (std::size_t i = 0; i < t->periods.size(); ++i) {
+    const PeriodSpec& p = t->periods[i];
+    if (p.start_h < 0) starts_ok = false;
+    if (!p.name.empty() && !names.insert(p.name).second) {
+      r.errors()->Add(lines[i], fmt::format("{}[{}].name", ppath, i),
+                      fmt::format("duplicate period name \"{}\"", p.name));
+    }
+    if (i > 0 && p.start_h >= 0 && t->periods[i - 1].start_h >= 0 &&
+        p.start_h <= t->periods[i - 1].start_h) {
+      starts_ok = false;
+      r.errors()->Add(lines[i], fmt::format("{}[{}].start_h", ppath, i),
+                      fmt::format("must be > periods[{}].start_h ({}), got {} (start hours strictly increasing)",
+                                  i - 1, t->periods[i - 1].start_h, p.start_h));
+    }
+    if (t->calibrate == TargetCalibration::kConfig && !p.mean_level_dba) {
+      r.errors()->Add(lines[i], fmt::format("{}[{}].mean_level_dba", ppath, i),
+                      "required when control.target.calibrate = \"config\": expected a number in [0, 200]");
+    }
+  }
+  if (names.find(t->night_period) == names.end() && !t->periods.empty()) {
+    r.Error("night_period", fmt::format("expected the name of one of control.target.periods, got \"{}\"",
+                                        t->night_period));
+  }
+  if (starts_ok && t->periods.size() >= 2) {
+    for (std::size_t i = 0; i < t->periods.size(); ++i) {
+      const double start = t->periods[i].start_h;
+      const double end = i + 1 < t->periods.size() ? t->periods[i + 1].start_h : t->periods[0].start_h + 24;
+      const double length_s = (end - start) * 3600;
+      if (2 * t->smooth_half_width_s > length_s) {
+        r.Error("smooth_half_width_s",
+                fmt::format("2 x smooth_half_width_s ({} s) must be <= the length of period \"{}\" ({} s)",
+                            2 * t->smooth_half_width_s, t->periods[i].name, length_s));
+      }
+    }
+  }
+  r.Finish();
+}
+
+void ReadControl(TableReader r, ControlSpec* c) {
+  r.Number("window_s", &c->window_s, Range::OpenClosed(0, 86400));
+  r.Number("interval_s", &c->interval_s, Range::OpenClosed(0, 86400));
+  r.Int("persist_intervals", &c->persist_intervals, 1, 10000);
+  ReadStages(r, &c->stages);
+  {
+    TableReader g = r.Sub("groups");
+    static constexpr std::array<std::string_view, 2> kGroups = {"pass", "hgv"};
+    for (acoustics::Category cat : acoustics::kAllCategories) {
+      std::string v;
+      if (g.Choice(acoustics::CategoryName(cat), &v, kGroups)) {
+        c->groups[acoustics::Index(cat)] = v == "pass" ? LimitGroup::kPassenger : LimitGroup::kHgv;
+      }
+    }
+    g.Finish();
+  }
+  ReadTarget(r.Sub("target"), &c->target);
+  {
+    TableReader o = r.Sub("outage");
+    o.Number("timeout_s", &c->outage.timeout_s, Range::Positive());
+    const int max_stage = std::max<int>(0, static_cast<int>(c->stages.size()) - 1);
+    o.Int("failsafe_stage", &c->outage.failsafe_stage, 0, max_stage);
+    if (!o.Has("failsafe_stage") && c->outage.failsafe_stage > max_stage) {
+      o.Error("failsafe_stage", fmt::format("default {} is out of range for {} stages: set it in [0, {}]",
+                                            c->outage.failsafe_stage, c->stages.size(), max_stage));
+    }
+    o.Finish();
+  }
+  r.Finish();
+}
+
+void ReadCorridor(TableReader r, CorridorSpec* c) {
+  r.Number("warmup_m", &c->warmup_m, Range::Positive());
+  r.Number("e1_m", &c->e1_m, Range::Positive());
+  r.Number("e2_m", &c->e2_m, Range::Positive());
+  r.Int("lanes", &c->lanes, 1, 8);
+  r.Number("lane_width_m", &c->lane_width_m, Range::OpenClosed(0, 10));
+  r.Number("entry_speed_kmh", &c->entry_speed_kmh, kSpeedRange);
+  r.Finish();
+}
+
+void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
+  d->bast_file = std::string(embedded::kBastDefaultName);
+  std::string file;
+  if (r.String("bast_file", &file, true)) d->bast_file = file;
+  static constexpr std::array<std::string_view, 2> kDirs = {"R1", "R2"};
+  r.Choice("direction", &d->direction, kDirs);
+  std::string day;
+  if (r.String("day", &day)) {
+    if (day == "tue-thu") {
+      d->day_group = DayGroup::kTueThu;
+    } else if (day == "all") {
+      d->day_group = DayGroup::kAllDays;
+    } else if (day == "saturday") {
+      d->day_group = DayGroup::kSaturday;
+    } else if (day == "sunday-holiday") {
+      d->day_group = DayGroup::kSundayHoliday;
+    } else if (ValidDate(day)) {
+      d->day_group = DayGroup::kDate;
+      d->date = day;
+    } else if (day.size() == 10 && day[4] == '-' && day[7] == '-') {
+      r.Error("day", fmt::format("expected a calendar date \"YYYY-MM-DD\", got \"{}\"", day));
+    } else {
+      r.Error("day", fmt::format("expected \"tue-thu\", \"all\", \"saturday\", \"sunday-holiday\" or a "
+                                 "date \"YYYY-MM-DD\", got \"{}\"", day));
+    }
+  }
+  static constexpr std::array<std::string_view, 3> kFlagged = {"use", "skip", "fail"};
+  std::string flagged;
+  if (r.Choice("flagged", &flagged, kFlagged)) {
+    d->flagged = flagged == "use" ? FlaggedPolicy::kUse
+                 : flagged == "skip" ? FlaggedPolicy::kSkip
+                                     : FlaggedPolicy::kFail;
+  }
+  r.Number("scale", &d->scale, Range::OpenClosed(0, 100));
+  d->class_map = DefaultClassMap();
+  if (r.Has("class_map")) {
+    TableReader m = r.Sub("class_map");
+    if (m.table() != nullptr) {
+      d->class_map.clear();
+      for (const auto& [k, v] : *m.table()) {
+        const std::string key(k.str());
+        if (std::find(kBastClasses.begin(), kBastClasses.end(), key) == kBastClasses.end()) {
+          m.Get(key);
+          m.ErrorAt(&v, key, "unknown BASt class: expected one of Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg, Son");
+          continue;
+        }
+        std::string target;
+        if (m.Choice(key, &target, kClassTargets)) d->class_map[key] = target;
+      }
+      for (std::string_view cls : kBastClasses) {
+        if (!m.Has(cls)) {
+          m.Error("", fmt::format("missing BASt class \"{}\": map all of Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg, Son "
+                                  "(to 1, 2, 3, 4a, 4b or \"share\")", cls));
+        }
+      }
+    }
+    m.Finish();
+  }
+  {
+    TableReader c = r.Sub("calibrate_to_dba");
+    if (c.table() != nullptr) {
+      for (const auto& [k, v] : *c.table()) {
+        double level = 0;
+        if (c.Number(k.str(), &level, Range::Closed(0, 200))) d->calibrate_to_dba[std::string(k.str())] = level;
+      }
+    }
+    c.Finish();
+  }
+  r.Finish();
+
+  // Resolve and read the demand file (its digest enters the hash).
+  if (d->bast_file == embedded::kBastDefaultName) {
+    d->bast_file_fnv = Fnv1a64(embedded::BastDefaultCsv());
+  } else {
+    std::filesystem::path p(d->bast_file);
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    p = p.lexically_normal();
+    d->bast_file = p.string();
+    auto contents = Env::Default()->ReadFile(d->bast_file);
+    if (!contents.ok()) {
+      r.Error("bast_file", fmt::format("cannot read the demand file \"{}\" (resolved against \"{}\"): {}",
+                                       d->bast_file, base_dir, contents.status().message()));
+    } else {
+      d->bast_file_fnv = Fnv1a64(*contents);
+    }
+  }
+}
+
+void ReadFleet(TableReader r, FleetSpec* f) {
+  if (r.Has("classes")) {
+    f->classes.clear();
+    std::size_t count = 0;
+    std::set<acoustics::Category> seen;
+    if (r.Tables(
+            "classes",
+            [&](TableReader& t, int) {
+              VehicleClassSpec v;
+              const toml::node* cn = t.Get("category");
+              if (cn == nullptr) {
+                t.Error("category", "required key missing: expected a CNOSSOS category \"1\", \"2\", \"3\", \"4a\" or \"4b\"");
+              } else if (auto cat = ReadCategory(*cn)) {
+                v.category = *cat;
+                if (!seen.insert(*cat).second) {
+                  t.Error("category", fmt::format("duplicate vehicle class for category \"{}\"",
+                                                  acoustics::CategoryName(*cat)));
+                }
+              } else {
+                t.Error("category", fmt::format("expected a CNOSSOS category \"1\", \"2\", \"3\", \"4a\" or \"4b\", got {}",
+                                                internal::DescribeNode(*cn)));
+              }
+              std::string vc;
+              if (t.String("vclass", &vc)) {
+                if (std::find(kRoadVClasses.begin(), kRoadVClasses.end(), vc) == kRoadVClasses.end()) {
+                  t.Error("vclass", fmt::format("expected a SUMO road vehicle class (passenger, truck, trailer, "
+                                                "bus, coach, delivery, motorcycle, moped, ...), got \"{}\"", vc));
+                } else {
+                  v.vclass = vc;
+                }
+              }
+              t.Number("length_m", &v.length_m, Range::OpenClosed(0, 30));
+              t.Number("max_speed_kmh", &v.max_speed_kmh, Range::OpenClosed(0, 300));
+              t.Number("accel_scale", &v.accel_scale, Range::OpenClosed(0, 10));
+              t.Number("decel_scale", &v.decel_scale, Range::OpenClosed(0, 10));
+              f->classes.push_back(v);
+            },
+            &count) &&
+        count == 0) {
+      r.Error("classes", "expected at least one [[fleet.classes]] table");
+    }
+  } else {
+    f->classes = PaperClasses();
+  }
+  if (r.Has("profiles")) {
+    f->profiles.clear();
+    std::size_t count = 0;
+    std::set<std::string> names;
+    double sum = 0;
+    if (r.Tables(
+            "profiles",
+            [&](TableReader& t, int) {
+              DriverProfile p;
+              if (t.RequiredString("name", &p.name) && !names.insert(p.name).second) {
+                t.Error("name", fmt::format("duplicate profile name \"{}\"", p.name));
+              }
+              t.RequiredNumber("probability", &p.probability, Range::Closed(0, 1));
+              sum += p.probability;
+              t.Number("speed_factor_mean", &p.speed_factor_mean, Range::OpenClosed(0, 3));
+              t.Number("speed_factor_dev", &p.speed_factor_dev, Range::Closed(0, 1));
+              t.Number("tau_s", &p.tau_s, Range::OpenClosed(0, 10));
+              t.Number("min_gap_m", &p.min_gap_m, Range::Closed(0, 20));
+              t.Number("accel_mps2", &p.accel_mps2, Range::OpenClosed(0, 10));
+              t.Number("decel_mps2", &p.decel_mps2, Range::OpenClosed(0, 15));
+              t.Number("sigma", &p.sigma, Range::Closed(0, 1));
+              t.Number("lc_speed_gain", &p.lc_speed_gain, Range::NonNegative());
+              t.Number("lc_keep_right", &p.lc_keep_right, Range::NonNegative());
+              t.Number("lc_cooperative", &p.lc_cooperative, Range::Closed(0, 1));
+              t.Number("lc_assertive", &p.lc_assertive, Range::Positive());
+              f->profiles.push_back(p);
+            },
+            &count)) {
+      if (count == 0) {
+        r.Error("profiles", "expected at least one [[fleet.profiles]] table");
+      } else if (std::fabs(sum - 1.0) > 1e-9) {
+        r.Error("profiles", fmt::format("probabilities must sum to 1 (within 1e-9), got {:.12g}", sum));
+      }
+    }
+  } else {
+    f->profiles = PaperProfiles();
+  }
+  r.Finish();
+}
+
+void ReadEvaluation(TableReader r, EvaluationSpec* e, const CorridorSpec& corridor) {
+  const bool offset_given = r.Number("receiver_offset_m", &e->receiver_offset_m, Range::Positive());
+  r.Number("receiver_height_m", &e->receiver_height_m, Range::NonNegative());
+  r.Number("source_height_m", &e->source_height_m, Range::NonNegative());
+  r.Number("sample_interval_s", &e->sample_interval_s, Range::Positive());
+  r.Number("leq_window_s", &e->leq_window_s, Range::Positive());
+  r.Number("start_h", &e->start_h, Range::ClosedOpen(0, 24));
+  r.Number("duration_h", &e->duration_h, Range::OpenClosed(0, 24 * 14));
+  r.Number("discard_h", &e->discard_h, Range::NonNegative());
+  r.Number("step_length_s", &e->step_length_s, Range::OpenClosed(0, 1));
+  const double half_width = corridor.lanes * corridor.lane_width_m / 2;
+  if (e->receiver_offset_m <= half_width) {
+    r.Error("receiver_offset_m",
+            fmt::format("receiver inside the road: expected a number > {} (lanes x lane_width_m / 2), got {}{}",
+                        half_width, e->receiver_offset_m, offset_given ? "" : " (default)"));
+  }
+  if (e->discard_h >= e->duration_h) {
+    r.Error("discard_h", fmt::format("must be < duration_h ({}), got {}", e->duration_h, e->discard_h));
+  }
+  if (e->sample_interval_s < e->step_length_s) {
+    r.Error("sample_interval_s", fmt::format("must be >= step_length_s ({}), got {}", e->step_length_s,
+                                             e->sample_interval_s));
+  }
+  r.Finish();
+}
+
+void ReadScenarios(TableReader& r, std::vector<ScenarioSpec>* out) {
+  if (!r.Has("scenarios")) {
+    *out = PaperScenarios();
+    return;
+  }
+  out->clear();
+  std::size_t count = 0;
+  std::set<std::string> names;
+  if (r.Tables(
+          "scenarios",
+          [&](TableReader& t, int) {
+            ScenarioSpec s;
+            if (t.RequiredString("name", &s.name) && !names.insert(s.name).second) {
+              t.Error("name", fmt::format("duplicate scenario name \"{}\"", s.name));
+            }
+            t.String("description", &s.description);
+            static constexpr std::array<std::string_view, 2> kKinds = {"static", "controller"};
+            std::string kind = "static";
+            t.Choice("kind", &kind, kKinds);
+            s.kind = kind == "static" ? ScenarioKind::kStatic : ScenarioKind::kController;
+            if (s.kind == ScenarioKind::kStatic) {
+              t.RequiredNumber("pass_kmh", &s.limits.pass_kmh, kSpeedRange);
+              t.RequiredNumber("hgv_kmh", &s.limits.hgv_kmh, kSpeedRange);
+            } else {
+              for (std::string_view k : {"pass_kmh", "hgv_kmh"}) {
+                if (t.Get(k) != nullptr) t.Error(k, "only allowed for kind = \"static\"");
+              }
+            }
+            out->push_back(s);
+          },
+          &count) &&
+      count == 0) {
+    r.Error("scenarios", "expected at least one [[scenarios]] table");
+  }
+}
+
+void ReadExperiment(TableReader r, ExperimentSpec* e) {
+  if (const toml::array* seeds = r.Array("seeds")) {
+    e->seeds.clear();
+    std::set<std::int64_t> seen;
+    if (seeds->empty()) r.Error("seeds", "expected a non-empty array of integers");
+    for (std::size_t i = 0; i < seeds->size(); ++i) {
+      const toml::node& n = (*seeds)[i];
+      const std::string path = fmt::format("{}[{}]", r.KeyPath("seeds"), i);
+      auto v = n.as_integer();
+      if (v == nullptr || v->get() < 0 || v->get() > 2147483647) {
+        r.errors()->Add(&n, path, fmt::format("expected an integer in [0, 2147483647], got {}",
+                                              internal::DescribeNode(n)));
+        continue;
+      }
+      if (!seen.insert(v->get()).second) {
+        r.errors()->Add(&n, path, fmt::format("duplicate seed {}", v->get()));
+        continue;
+      }
+      e->seeds.push_back(static_cast<std::uint32_t>(v->get()));
+    }
+  }
+  r.String("calibration_scenario", &e->calibration_scenario, true);
+  r.Int("max_teleports", &e->max_teleports, 0, 1000000000);
+  r.Finish();
+}
+
+// Checks that need several sections.
+void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
+  // Every category the class map produces needs a vehicle class.
+  std::set<acoustics::Category> have;
+  for (const auto& c : s.fleet.classes) have.insert(c.category);
+  for (const auto& [bast, target] : s.demand.class_map) {
+    std::vector<std::string> cats;
+    if (target == "share") {
+      cats = {"1", "2", "3"};
+    } else {
+      cats = {target};
+    }
+    for (const auto& name : cats) {
+      auto cat = acoustics::ParseCategory(name);
+      if (cat && have.find(*cat) == have.end()) {
+        errors->Add(root.LineOfKey("fleet"), "fleet.classes",
+                    fmt::format("no vehicle class for category \"{}\" (demand.class_map.{} = \"{}\")", name,
+                                bast, target));
+      }
+    }
+  }
+  // calibrate_to_dba names periods.
+  std::set<std::string> periods;
+  for (const auto& p : s.control.target.periods) periods.insert(p.name);
+  for (const auto& [name, level] : s.demand.calibrate_to_dba) {
+    if (periods.find(name) == periods.end()) {
+      errors->Add(root.LineOfKey("demand"), "demand.calibrate_to_dba." + name,
+                  "unknown period: expected the name of one of control.target.periods");
+    }
+  }
+  // The calibration scenario must exist (and be static) when a controller needs it.
+  const bool has_controller = std::any_of(s.scenarios.begin(), s.scenarios.end(), [](const ScenarioSpec& x) {
+    return x.kind == ScenarioKind::kController;
+  });
+  if (has_controller && s.control.target.calibrate == TargetCalibration::kBaseline) {
+    auto it = std::find_if(s.scenarios.begin(), s.scenarios.end(), [&](const ScenarioSpec& x) {
+      return x.name == s.experiment.calibration_scenario;
+    });
+    if (it == s.scenarios.end() || it->kind != ScenarioKind::kStatic) {
+      errors->Add(root.LineOfKey("experiment"), "experiment.calibration_scenario",
+                  fmt::format("expected the name of a static scenario (control.target.calibrate = \"baseline\"), "
+                              "got \"{}\"", s.experiment.calibration_scenario));
+    }
+  }
+}
+
+}  // namespace
+
+std::uint64_t Fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& source_name,
+                               const std::string& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    return Status::InvalidInput(fmt::format("{}:{}:{}: TOML syntax error: {}", source_name,
+                                            e.source().begin.line, e.source().begin.column,
+                                            e.description()));
+  }
+  ErrorList errors(source_name);
+  TableReader r(&root, "", &errors);
+  Scenario s;
+  s.source_name = source_name;
+  ReadAcoustics(r.Sub("acoustics"), &s.acoustics);
+  ReadControl(r.Sub("control"), &s.control);
+  ReadCorridor(r.Sub("corridor"), &s.corridor);
+  ReadDemand(r.Sub("demand"), &s.demand, base_dir);
+  ReadFleet(r.Sub("fleet"), &s.fleet);
+  ReadEvaluation(r.Sub("evaluation"), &s.evaluation, s.corridor);
+  ReadScenarios(r, &s.scenarios);
+  ReadExperiment(r.Sub("experiment"), &s.experiment);
+  r.Finish();
+  if (errors.empty()) CrossChecks(s, r, &errors);
+  if (!errors.empty()) return Status::InvalidInput(errors.Join());
+  s.hash = fmt::format("{:016x}", Fnv1a64(CanonicalText(s)));
+  return s;
+}
+
+Result<Scenario> LoadScenario(const std::string& path) {
+  if (path.empty()) {
+    std::error_code ec;
+    const std::string cwd = std::filesystem::current_path(ec).string();
+    return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd);
+  }
+  auto text = Env::Default()->ReadFile(path);
+  if (!text.ok()) return text.status();
+  std::filesystem::path p(path);
+  std::error_code ec;
+  std::filesystem::path dir = std::filesystem::absolute(p, ec).parent_path();
+  return ParseScenario(*text, path, dir.string());
+}
+
+}  // namespace noisevsl::config
