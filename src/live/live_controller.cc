@@ -46,12 +46,14 @@ void LiveController::DecideCurrent() {
   } else {
     traffic::TrafficState state;
     if (aggregate_stream_) {
-      traffic::Aggregate a = sum_;
-      for (int m = 0; m < acoustics::kCategories; ++m) {
-        a.mean_speed_kmh[m] = a.count[m] > 0 ? speed_sum_[m] / a.count[m] : 0.0;
+      traffic::Aggregate a = first_;
+      if (aggregates_in_interval_ > 1) {  // several: counts summed, count-weighted speeds
+        a = sum_;
+        for (int m = 0; m < acoustics::kCategories; ++m) {
+          a.mean_speed_kmh[m] = a.count[m] > 0 ? speed_sum_[m] / a.count[m] : 0.0;
+        }
+        a.start_s = out.end_s - a.length_s;
       }
-      if (a.length_s <= 0) a.length_s = T;  // heartbeat-only is impossible here; defensive
-      a.start_s = out.end_s - a.length_s;
       state = traffic::StateFromAggregate(a);
     } else {
       state = estimator_.Estimate(out.end_s);
@@ -65,6 +67,7 @@ void LiveController::DecideCurrent() {
   // Reset the per-interval accumulators.
   ++current_index_;
   current_records_ = 0;
+  aggregates_in_interval_ = 0;
   sum_ = traffic::Aggregate{};
   sum_.length_s = 0;
   speed_sum_ = {};
@@ -112,6 +115,7 @@ Status LiveController::Add(const Record& record) {
       break;
     case RecordKind::kAggregate:
       ++stats_.aggregates;
+      if (aggregates_in_interval_++ == 0) first_ = record.aggregate;
       sum_.length_s += record.aggregate.length_s;
       for (int m = 0; m < acoustics::kCategories; ++m) {
         sum_.count[m] += record.aggregate.count[m];

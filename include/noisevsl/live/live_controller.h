@@ -84,7 +84,10 @@ class LiveController {
   double last_time_s_ = 0;
   std::int64_t current_index_ = 0;  // current interval (index·T, (index+1)·T]
   int current_records_ = 0;
-  // Aggregates ending in the current interval, summed.
+  // Aggregates ending in the current interval: the first as is (used unchanged when it
+  // is the only one) and the sum of all.
+  int aggregates_in_interval_ = 0;
+  traffic::Aggregate first_{};
   traffic::Aggregate sum_{};
   std::array<double, acoustics::kCategories> speed_sum_{};  // Σ count·speed
 };
