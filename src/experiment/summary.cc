@@ -145,6 +145,18 @@ std::vector<std::string_view> SplitCsv(std::string_view line) {
   return fields;
 }
 
+// Index of the period containing clock_s (mod 24 h): the last period whose start is <=
+// the hour, cyclically (the same rule as control::TargetProfile::PeriodIndex).
+size_t PeriodOfClock(const config::TargetSpec& spec, double clock_s) {
+  double h = std::fmod(clock_s / 3600.0, 24.0);
+  if (h < 0) h += 24.0;
+  size_t best = spec.periods.size() - 1;  // before the first start: the last period
+  for (size_t p = 0; p < spec.periods.size(); ++p) {
+    if (spec.periods[p].start_h <= h) best = p;
+  }
+  return best;
+}
+
 }  // namespace
 
 std::optional<double> PaperMeanLevelDba(const std::string& period_name) {
@@ -229,13 +241,35 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   const size_t np = spec.periods.size();
   for (const config::PeriodSpec& p : spec.periods) cal.period_names.push_back(p.name);
   cal.per_run_dba.assign(np, {});
+  cal.period_source.assign(np, "baseline");
   std::vector<double> clock, ind;
   for (const std::string& run : source_runs) {
     NOISEVSL_RETURN_IF_ERROR(ReadIndicatorSeries(dir + "/" + run, &clock, &ind));
+    // Periods the series never reaches keep their configured mean: one placeholder sample
+    // at the period start makes CalibratePeriodMeans accept the series, and that period's
+    // result is replaced by the configured value below.
+    std::vector<bool> seen(np, false);
+    for (size_t i = 0; i < clock.size(); ++i) {
+      if (std::isfinite(ind[i])) seen[PeriodOfClock(spec, clock[i])] = true;
+    }
+    for (size_t p = 0; p < np; ++p) {
+      if (seen[p]) continue;
+      if (!spec.periods[p].mean_level_dba) {
+        return Status::InvalidInput(fmt::format(
+            "calibration: {}/control_60s.csv has no indicator sample in period \"{}\" and "
+            "control.target.periods[{}].mean_level_dba is not set",
+            run, spec.periods[p].name, p));
+      }
+      clock.push_back(spec.periods[p].start_h * 3600.0);
+      ind.push_back(*spec.periods[p].mean_level_dba);
+      cal.period_source[p] = "config";
+    }
     Result<std::vector<double>> means = control::CalibratePeriodMeans(spec, clock, ind);
     if (!means.ok()) return means.status().WithContext(run + "/control_60s.csv");
     if (means->size() != np) return Status::Internal("CalibratePeriodMeans: wrong period count");
-    for (size_t p = 0; p < np; ++p) cal.per_run_dba[p].push_back((*means)[p]);
+    for (size_t p = 0; p < np; ++p) {
+      cal.per_run_dba[p].push_back(seen[p] ? (*means)[p] : *spec.periods[p].mean_level_dba);
+    }
   }
   for (size_t p = 0; p < np; ++p) {
     const std::vector<double>& xs = cal.per_run_dba[p];
@@ -288,6 +322,7 @@ std::string CalibrationJson(const Calibration& cal, const std::string& config_ha
     const std::optional<double> paper = PaperMeanLevelDba(cal.period_names[p]);
     e["paper_mean_level_dba"] = paper ? Json(*paper) : Json(nullptr);
     if (cal.method == "baseline") {
+      e["source"] = cal.period_source[p];
       e["sd_over_runs_dba"] = cal.sd_over_runs_dba[p];
       e["per_run_dba"] = cal.per_run_dba[p];
     }

@@ -219,6 +219,25 @@ TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
   EXPECT_NE(cal.status().message().find("indicator_obs_dba"), std::string::npos);
 }
 
+TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMean) {
+  const std::string dir = FreshDir("calshort");
+  // 07:00–08:00 only (a short study): day samples, no evening or night sample.
+  Write(dir + "/runs/S1_seed1/control_60s.csv", "clock_s,indicator_obs_dba\n25200,84\n27000,86\n");
+  config::TargetSpec t = ThreePeriods();
+  Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
+  ASSERT_FALSE(cal.ok());  // no configured mean to fall back on
+  EXPECT_NE(cal.status().message().find("no indicator sample in period \"evening\""), std::string::npos)
+      << cal.status().message();
+  t.periods[1].mean_level_dba = 88.10;
+  t.periods[2].mean_level_dba = 80.01;
+  cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
+  ASSERT_TRUE(cal.ok()) << cal.status().ToString();
+  EXPECT_DOUBLE_EQ(cal->mean_level_dba[0], 85.0);
+  EXPECT_DOUBLE_EQ(cal->mean_level_dba[1], 88.10);
+  EXPECT_DOUBLE_EQ(cal->mean_level_dba[2], 80.01);
+  EXPECT_EQ(cal->period_source, (std::vector<std::string>{"baseline", "config", "config"}));
+}
+
 TEST(ExperimentCalibration, FromConfigNeedsEveryMean) {
   config::TargetSpec t = ThreePeriods();
   EXPECT_FALSE(CalibrationFromConfig(t).ok());

@@ -38,6 +38,9 @@ struct Calibration {
   std::vector<std::vector<double>> per_run_dba;
   std::vector<double> sd_over_runs_dba;
   std::vector<std::string> source_runs;   // "runs/S1_seed1", ...
+  // Per period: "baseline", or "config" for a period the simulated window never reaches
+  // (short studies), which keeps its configured mean_level_dba.
+  std::vector<std::string> period_source;
 };
 
 // Reads control_60s.csv of a run folder: the clock_s and indicator_obs_dba columns
@@ -47,7 +50,9 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
 
 // "baseline": for every source run, control::CalibratePeriodMeans over its whole
 // indicator_obs_dba series (arithmetic mean of the dB samples per period); L̄_p is the
-// mean over runs of these per-run means (each seed weighs equally). `dir` is the
+// mean over runs of these per-run means (each seed weighs equally). A period without a
+// finite sample in a run (a simulated window shorter than 24 h) keeps its configured
+// mean_level_dba (period_source "config"); without one it is an error. `dir` is the
 // experiment folder, `source_runs` are relative to it.
 Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
                                       const std::vector<std::string>& source_runs);
