@@ -1,0 +1,235 @@
+// Fuzz entry functions: one per parser of user input (configuration TOML, BASt CSV,
+// emission-case JSON, live detector JSONL), shared by the libFuzzer targets in fuzz/ and
+// by tests/common/fuzz_regression_test.cc, which replays fuzz/corpus/ and fuzz/regressions/.
+// Header-only and SUMO-free: it needs nothing but noisevsl_core. docs/fuzzing.md.
+//
+// Each Run* function feeds `input` to the parser, exercises what a caller does next with
+// a successful result (profile selection, evaluation, canonical text) and returns:
+//   - the parser's own Status: OK, or an error that must be InvalidInput with a
+//     non-empty message (the contract checked by Acceptable());
+//   - Status::Internal("fuzz invariant: ...") when a successful result breaks an
+//     invariant its header documents (a parser bug the fuzzer should report).
+// The Fuzz* functions have the libFuzzer signature and abort() on an unacceptable Status.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include <fmt/format.h>
+
+#include "noisevsl/acoustics/emission_case.h"
+#include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/demand/bast.h"
+#include "noisevsl/live/records.h"
+
+namespace noisevsl::fuzz {
+
+// OK, or a user error (InvalidInput) with a message saying what was wrong.
+inline bool Acceptable(const Status& s) {
+  return s.ok() || (s.code() == StatusCode::kInvalidInput && !s.message().empty());
+}
+
+inline Status Invariant(std::string_view what) {
+  return Status::Internal("fuzz invariant: " + std::string(what));
+}
+
+// The parser's error must be a user error prefixed as documented (source name first).
+inline Status CheckedError(const Status& s, std::string_view prefix) {
+  if (s.ok() || !Acceptable(s)) return s;
+  if (!prefix.empty() && s.message().compare(0, prefix.size(), prefix) != 0) {
+    return Invariant("error message does not start with \"" + std::string(prefix) + "\": " + s.message());
+  }
+  return s;
+}
+
+// Configuration: config::ParseScenario. Relative paths resolve against a directory that
+// does not exist. The loader reads the file named by demand.bast_file; inputs that could
+// name a device or kernel file (/dev/zero would never end) are skipped (docs/fuzzing.md).
+inline Status RunConfig(std::string_view input) {
+  for (std::string_view bad : {"dev/", "proc/", "sys/", "\\u", "\\U"}) {
+    if (input.find(bad) != std::string_view::npos) return Status::Ok();
+  }
+  auto r = config::ParseScenario(input, "fuzz.toml", "/nonexistent/noisevsl-fuzz/base");
+  if (!r.ok()) return CheckedError(r.status(), "fuzz.toml");
+  const config::Scenario& s = *r;
+  const auto& stages = s.control.stages;
+  if (stages.empty() || stages.size() > static_cast<std::size_t>(config::kMaxStages)) {
+    return Invariant("control.stages: count outside [1, kMaxStages]");
+  }
+  for (std::size_t i = 1; i < stages.size(); ++i) {
+    if (stages[i].pass_kmh > stages[i - 1].pass_kmh || stages[i].hgv_kmh > stages[i - 1].hgv_kmh) {
+      return Invariant("control.stages: limits increase from one stage to the next");
+    }
+  }
+  const auto& periods = s.control.target.periods;
+  for (std::size_t i = 0; i < periods.size(); ++i) {
+    if (!(periods[i].start_h >= 0 && periods[i].start_h <= 24)) {
+      return Invariant("control.target.periods: start_h outside [0, 24]");
+    }
+    if (i > 0 && !(periods[i].start_h > periods[i - 1].start_h)) {
+      return Invariant("control.target.periods: start_h not strictly increasing");
+    }
+  }
+  if (s.hash.size() != 16) return Invariant("hash: not 16 hex digits");
+  if (fmt::format("{:016x}", config::Fnv1a64(config::CanonicalText(s))) != s.hash) {
+    return Invariant("hash: CanonicalText is not deterministic");
+  }
+  return Status::Ok();
+}
+
+// BASt hourly file: demand::ParseBastCsv, then SelectProfile for several selections.
+inline Status RunBast(std::string_view input) {
+  auto r = demand::ParseBastCsv(input, "fuzz.csv");
+  if (!r.ok()) return CheckedError(r.status(), "fuzz.csv");
+  const demand::BastTable& t = *r;
+  if (t.rows.empty()) return Invariant("ParseBastCsv: ok with no rows");
+  for (const demand::BastRow& row : t.rows) {
+    if (row.hour < 1 || row.hour > 24 || row.weekday < 1 || row.weekday > 7 || row.month < 1 ||
+        row.month > 12 || row.day < 1 || row.day > 31) {
+      return Invariant("BastRow: hour/weekday/date field out of range");
+    }
+    for (const auto& dir : row.dir) {
+      for (const demand::BastValue& v : dir) {
+        if (v.count < 0) return Invariant("BastRow: negative count");
+      }
+    }
+  }
+  const demand::BastRow& first = t.rows.front();
+  for (int variant = 0; variant < 6; ++variant) {
+    config::DemandSpec spec;
+    spec.direction = variant % 2 == 0 ? "R1" : "R2";
+    spec.day_group = variant < 2   ? config::DayGroup::kAllDays
+                     : variant < 4 ? config::DayGroup::kTueThu
+                                   : config::DayGroup::kDate;
+    spec.date = fmt::format("{:04d}-{:02d}-{:02d}", first.year, first.month, first.day);
+    spec.flagged = variant == 1 ? config::FlaggedPolicy::kSkip
+                   : variant == 5 ? config::FlaggedPolicy::kFail
+                                  : config::FlaggedPolicy::kUse;
+    if (variant == 3) spec.class_map = {{"Pkw", "1"}, {"Lzg", "3"}, {"Son", "none"}, {"Bus", "share"}};
+    demand::DemandAnomalies an;
+    auto p = demand::SelectProfile(t, spec, &an);
+    if (!p.ok()) {
+      Status e = CheckedError(p.status(), "");
+      if (!Acceptable(e)) return e;
+      continue;
+    }
+    if (p->days_used < 1) return Invariant("SelectProfile: ok with no day used");
+    for (const auto& hour : p->flow_vph) {
+      for (double q : hour) {
+        if (!std::isfinite(q) || q < 0) return Invariant("SelectProfile: flow not finite or negative");
+      }
+    }
+    if (demand::HourlyFlows(*p, 6, 25).size() != 25) return Invariant("HourlyFlows: count != 25");
+  }
+  return Status::Ok();
+}
+
+// Emission case JSON: acoustics::ParseEmissionCase, then EvaluateEmissionCase (which the
+// header says cannot fail on a parsed case) and EmissionResultToJson.
+inline Status RunEmission(std::string_view input) {
+  auto r = acoustics::ParseEmissionCase(input, "fuzz.json");
+  if (!r.ok()) return CheckedError(r.status(), "fuzz.json");
+  if (r->traffic.empty()) return Invariant("ParseEmissionCase: ok with no traffic");
+  auto e = acoustics::EvaluateEmissionCase(*r);
+  if (!e.ok()) return Invariant("EvaluateEmissionCase failed on a parsed case: " + e.status().message());
+  if (std::isnan(e->lw_line_dba)) return Invariant("EvaluateEmissionCase: lw_line_dba is NaN");
+  for (const auto& c : e->categories) {
+    if (!std::isfinite(c.lw_vehicle_dba)) return Invariant("EvaluateEmissionCase: lw_vehicle_dba not finite");
+    if (std::isnan(c.lw_line_dba)) return Invariant("EvaluateEmissionCase: lw_line_dba is NaN");
+  }
+  const std::string json = acoustics::EmissionResultToJson(*e);
+  if (json.empty() || json.back() != '\n') return Invariant("EmissionResultToJson: not ending in '\\n'");
+  return Status::Ok();
+}
+
+// Live detector stream: every line to live::ParseRecordLine with one ParseContext (as
+// `noisevsl control` does); lines not starting with '{' also to ParseIsoLocalTime.
+// Returns the first line's error ("line N: ...") or OK; every line's error is checked.
+inline Status RunLive(std::string_view input) {
+  live::ParseContext ctx;
+  Status first_error;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos <= input.size()) {
+    std::size_t nl = input.find('\n', pos);
+    if (nl == std::string_view::npos) nl = input.size();
+    const std::string_view line = input.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    if (!line.empty() && line.front() != '{') {
+      live::ParseContext time_ctx = ctx;
+      auto t = live::ParseIsoLocalTime(line, &time_ctx);
+      if (!t.ok() && !Acceptable(t.status())) return t.status();
+      if (t.ok() && !(*t >= 0 && *t <= live::kMaxRecordTimeS)) {
+        return Invariant("ParseIsoLocalTime: time outside [0, kMaxRecordTimeS]");
+      }
+    }
+    auto r = live::ParseRecordLine(line, &ctx);
+    if (!r.ok()) {
+      if (!Acceptable(r.status())) return r.status();
+      if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
+      continue;
+    }
+    const live::Record& rec = *r;
+    if (!(rec.time_s >= 0 && rec.time_s <= live::kMaxRecordTimeS)) {
+      return Invariant("Record: time_s outside [0, kMaxRecordTimeS]");
+    }
+    if (!(rec.OrderTime() >= rec.time_s && rec.OrderTime() <= live::kMaxRecordTimeS)) {
+      return Invariant("Record: OrderTime outside [time_s, kMaxRecordTimeS]");
+    }
+    if (rec.kind == live::RecordKind::kPassage) {
+      if (rec.passage.time_s != rec.time_s) return Invariant("Record: passage.time_s != time_s");
+      if (!(rec.passage.speed_kmh >= 0 && rec.passage.speed_kmh <= 400)) {
+        return Invariant("Record: passage speed outside [0, 400]");
+      }
+    } else if (rec.kind == live::RecordKind::kAggregate) {
+      if (rec.aggregate.start_s != rec.time_s) return Invariant("Record: aggregate.start_s != time_s");
+      for (int i = 0; i < acoustics::kCategories; ++i) {
+        if (rec.aggregate.count[static_cast<std::size_t>(i)] < 0) return Invariant("Record: negative count");
+        const double v = rec.aggregate.mean_speed_kmh[static_cast<std::size_t>(i)];
+        if (!(v >= 0 && v <= 400)) return Invariant("Record: aggregate speed outside [0, 400]");
+      }
+    }
+  }
+  return first_error;
+}
+
+// libFuzzer-shaped wrappers: abort (a finding) on anything but OK or a clear user error.
+inline int CheckOrAbort(const char* target, const Status& s) {
+  if (!Acceptable(s)) {
+    std::fprintf(stderr, "%s: unacceptable status: %s\n", target, s.ToString().c_str());
+    std::abort();
+  }
+  return 0;
+}
+inline std::string_view AsText(const std::uint8_t* data, std::size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+inline int FuzzConfig(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("config", RunConfig(AsText(data, size)));
+}
+inline int FuzzBast(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("bast", RunBast(AsText(data, size)));
+}
+inline int FuzzEmission(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("emission", RunEmission(AsText(data, size)));
+}
+inline int FuzzLive(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("live", RunLive(AsText(data, size)));
+}
+
+// The targets by name (the folder names under fuzz/corpus/ and fuzz/regressions/).
+struct Target {
+  const char* name;
+  Status (*run)(std::string_view);
+};
+inline constexpr Target kTargets[] = {
+    {"config", &RunConfig}, {"bast", &RunBast}, {"emission", &RunEmission}, {"live", &RunLive}};
+
+}  // namespace noisevsl::fuzz
