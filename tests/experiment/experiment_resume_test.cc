@@ -1,0 +1,189 @@
+// End to end with SUMO: `noisevsl experiment` on a short study (S1 + S2 × 2 seeds, 1 h
+// evaluated, S2 calibrated from S1), SIGKILLed after its first complete run and started
+// again: complete runs are neither redone nor touched, and the final summary.json is
+// byte-identical to that of an uninterrupted experiment.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Starts NOISEVSL_BINARY with args, stdout/stderr to log.
+pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<char*> argv;
+  std::string bin = NOISEVSL_BINARY;
+  argv.push_back(bin.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int WaitExit(pid_t pid) {
+  int ws = 0;
+  while (waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+}
+
+struct FileId {
+  ino_t inode;
+  std::int64_t mtime_ns;
+  std::string content;
+  bool operator==(const FileId&) const = default;
+};
+
+// Every file below a complete run folder.
+std::map<std::string, FileId> Snapshot(const std::string& run_dir) {
+  std::map<std::string, FileId> out;
+  for (const auto& e : fs::recursive_directory_iterator(run_dir)) {
+    if (!e.is_regular_file()) continue;
+    struct stat st {};
+    stat(e.path().c_str(), &st);
+    out[e.path().string()] = {st.st_ino,
+                              static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec,
+                              ReadAll(e.path().string())};
+  }
+  return out;
+}
+
+std::vector<std::string> CompleteRuns(const std::string& dir) {
+  std::vector<std::string> out;
+  if (!fs::exists(dir + "/runs")) return out;
+  for (const auto& e : fs::directory_iterator(dir + "/runs")) {
+    const std::string j = e.path().string() + "/run.json";
+    if (!fs::exists(j)) continue;
+    try {
+      if (nlohmann::json::parse(ReadAll(j)).value("ok", false)) out.push_back(e.path().string());
+    } catch (...) {
+    }
+  }
+  return out;
+}
+
+class ExperimentEndToEnd : public testing::Test {
+ protected:
+  void SetUp() override {
+    setenv("SUMO_HOME", "/usr/share/sumo", 0);
+    base_ = testing::TempDir() + "/noisevsl_e2e_" + std::to_string(getpid());
+    fs::remove_all(base_);
+    fs::create_directories(base_);
+    // configs/short.toml with the paper's calibration rule and a 1 h evaluation window.
+    std::string text = ReadAll(std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml");
+    ASSERT_FALSE(text.empty());
+    auto replace = [&](const std::string& from, const std::string& to) {
+      const size_t at = text.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      text.replace(at, from.size(), to);
+    };
+    replace("calibrate = \"config\"", "calibrate = \"baseline\"");
+    replace("duration_h = 2.0", "duration_h = 1.5");
+    config_ = base_ + "/e2e.toml";
+    std::ofstream(config_) << text;
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(base_);
+  }
+  std::vector<std::string> Args(const std::string& out) {
+    return {"experiment", "--config", config_, "--out", out, "--scenarios", "S1,S2", "--jobs", "2", "--no-report"};
+  }
+  std::string base_, config_;
+};
+
+TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
+  const std::string dir = base_ + "/killed";
+  const pid_t pid = Spawn(Args(dir), base_ + "/killed1.log");
+  ASSERT_GT(pid, 0);
+  // Wait for the first complete run, then SIGKILL the experiment (no clean-up possible).
+  bool seen = false;
+  for (int i = 0; i < 6000 && !seen; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    seen = !CompleteRuns(dir).empty();
+    int ws = 0;
+    ASSERT_EQ(waitpid(pid, &ws, WNOHANG), 0) << "experiment ended early:\n" << ReadAll(base_ + "/killed1.log");
+  }
+  ASSERT_TRUE(seen) << ReadAll(base_ + "/killed1.log");
+  kill(pid, SIGKILL);
+  EXPECT_EQ(WaitExit(pid), 128 + SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // children die with the parent
+  const std::vector<std::string> done = CompleteRuns(dir);
+  ASSERT_FALSE(done.empty());
+  ASSERT_LT(done.size(), 4u) << "killed too late to test the resume";
+  std::map<std::string, FileId> before;
+  for (const std::string& run : done) before.merge(Snapshot(run));
+  EXPECT_FALSE(fs::exists(dir + "/summary.json"));
+
+  const pid_t again = Spawn(Args(dir), base_ + "/killed2.log");
+  ASSERT_EQ(WaitExit(again), 0) << ReadAll(base_ + "/killed2.log");
+  const std::string log2 = ReadAll(base_ + "/killed2.log");
+  EXPECT_NE(log2.find(std::to_string(done.size()) + " already complete"), std::string::npos) << log2;
+  for (const std::string& run : done) {
+    const std::string name = fs::path(run).filename().string();
+    EXPECT_EQ(log2.find("runs/" + name + " done"), std::string::npos) << name << " was redone";
+  }
+  std::map<std::string, FileId> after;
+  for (const std::string& run : done) after.merge(Snapshot(run));
+  EXPECT_EQ(before.size(), after.size());
+  for (const auto& [path, id] : before) {
+    ASSERT_TRUE(after.count(path)) << path;
+    EXPECT_TRUE(after[path] == id) << path << " changed";
+  }
+  EXPECT_EQ(CompleteRuns(dir).size(), 4u);
+
+  // The same experiment, uninterrupted.
+  const std::string clean = base_ + "/clean";
+  const pid_t ref = Spawn(Args(clean), base_ + "/clean.log");
+  ASSERT_EQ(WaitExit(ref), 0) << ReadAll(base_ + "/clean.log");
+  const std::string s_resumed = ReadAll(dir + "/summary.json");
+  ASSERT_FALSE(s_resumed.empty());
+  EXPECT_EQ(s_resumed, ReadAll(clean + "/summary.json"));
+  EXPECT_EQ(ReadAll(dir + "/summary_runs.csv"), ReadAll(clean + "/summary_runs.csv"));
+  EXPECT_EQ(ReadAll(dir + "/calibration.json"), ReadAll(clean + "/calibration.json"));
+  const nlohmann::json cal = nlohmann::json::parse(ReadAll(dir + "/calibration.json"));
+  EXPECT_EQ(cal["method"], "baseline");
+  EXPECT_EQ(cal["periods"][0]["source"], "baseline");  // day: from the S1 runs
+  EXPECT_EQ(cal["source_runs"].size(), 2u);
+
+  // A different configuration is refused in the same folder (exit 2), nothing touched.
+  std::ofstream(config_, std::ios::app) << "\n[corridor]\nlanes = 2\n";
+  const pid_t other = Spawn(Args(dir), base_ + "/other.log");
+  EXPECT_EQ(WaitExit(other), 2) << ReadAll(base_ + "/other.log");
+  EXPECT_NE(ReadAll(base_ + "/other.log").find("--force"), std::string::npos);
+  EXPECT_EQ(ReadAll(dir + "/summary.json"), s_resumed);
+}
+
+}  // namespace
