@@ -136,7 +136,11 @@ Decision Controller::DecideWithIndicators(std::span<const double> indicator_dba,
   d.target_dba = target_.TargetDba(clock_s);
   d.core_night = target_.InCoreNight(clock_s);
   d.data_ok = true;
-  for (int k = 0; k < n; ++k) d.indicator_dba[k] = indicator_dba[k];
+  for (int k = 0; k < n; ++k) {  // a short span (a caller bug) reads as "no stage meets"
+    d.indicator_dba[k] = k < static_cast<int>(indicator_dba.size())
+                             ? indicator_dba[k]
+                             : std::numeric_limits<double>::infinity();
+  }
   d.desired_stage = DesiredStage(d.indicator_dba, d.target_dba);
   const bool recovered = no_data_intervals_ > 0;
   no_data_intervals_ = 0;
