@@ -313,6 +313,7 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
 
   ProcessPool pool;
   bool forwarded = false, killed = false;
+  double cancel_s = 0;
   const bool restore_handlers = true;
   ResetCancel();
   InstallCancelSignalHandlers();
@@ -324,10 +325,13 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
         const int sig = g_cancel_signal.load() != 0 ? g_cancel_signal.load() : SIGTERM;
         pool.SignalAll(sig);
         forwarded = true;
+        cancel_s = env->NowSeconds();
         display.Event(fmt::format(
-            "interrupted: waiting for {} running run(s) to stop (signal again to kill them)",
-            pool.running()));
-      } else if (!killed && g_cancel_signals.load() >= 2) {
+            "interrupted: waiting up to {:.0f} s for {} running run(s) to stop (signal again to "
+            "kill them now)",
+            options.cancel_grace_s, pool.running()));
+      } else if (!killed && (g_cancel_signals.load() >= 2 ||
+                             env->NowSeconds() - cancel_s > options.cancel_grace_s)) {
         pool.SignalAll(SIGKILL);
         killed = true;
       }

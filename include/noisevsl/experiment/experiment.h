@@ -10,7 +10,7 @@
 // Resume: DIR/config_hash.txt must match (else refused unless force); a run folder whose
 // run.json is complete (IsCompleteRun) is skipped, any other content is deleted and redone.
 // Interrupt (SIGINT/SIGTERM): forwarded to the children, which stop (cancel.h); partial
-// run folders are deleted; a second signal kills the children.
+// run folders are deleted; a second signal, or cancel_grace_s, kills the children.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +42,9 @@ struct ExperimentOptions {
   std::FILE* progress = stderr;
   double progress_interval_s = 30;
   std::string resume_command;          // printed after an interrupt
+  // After an interrupt, children still running this long after the signal are killed
+  // (SIGKILL); their partial folders are deleted either way.
+  double cancel_grace_s = 10;
   // Called in the parent after each run ended (tests; e.g. to send a signal).
   std::function<void(const RunRecord&)> on_run_finished;
 };
