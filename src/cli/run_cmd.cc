@@ -1,16 +1,128 @@
 #ifdef NOISEVSL_WITH_SUMO
-#include "cli/commands.h"
+// noisevsl run --scenario S2 --seed 3 --out DIR [--config FILE] [--period-means day=..,...]
+// One (scenario, seed) into DIR/runs/<scenario>_seed<seed>/, so a cluster scheduler can
+// spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
+// if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <fmt/core.h>
 
+#include "cli/commands.h"
+#include "noisevsl/common/env.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/experiment/run.h"
+#include "noisevsl/experiment/summary.h"
+
 namespace noisevsl::cli {
 
-// PLACEHOLDER: replaced by the subsystem's owner.
+namespace {
+
+// "day=86.2,evening=85,night=77" → one value per period, in the order of the periods.
+Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const config::TargetSpec& target) {
+  std::map<std::string, double> given;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      return Status::InvalidInput(fmt::format("--period-means: expected NAME=dBA, got \"{}\"", item));
+    }
+    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size() || !std::isfinite(v)) {
+      return Status::InvalidInput(fmt::format("--period-means: {}: expected a number, got \"{}\"", name, value));
+    }
+    given[name] = v;
+    pos = comma + 1;
+  }
+  std::vector<double> out;
+  for (const auto& p : target.periods) {
+    auto it = given.find(p.name);
+    if (it == given.end()) return Status::InvalidInput(fmt::format("--period-means: missing period \"{}\"", p.name));
+    out.push_back(it->second);
+    given.erase(it);
+  }
+  if (!given.empty()) {
+    return Status::InvalidInput(fmt::format("--period-means: unknown period \"{}\"", given.begin()->first));
+  }
+  return out;
+}
+
+}  // namespace
+
 Action AddRunCommand(CLI::App& root) {
-  root.add_subcommand("run", "(not yet implemented)");
-  return [] {
-    fmt::print(stderr, "noisevsl run: not implemented yet\n");
-    return 70;
+  CLI::App* cmd = root.add_subcommand("run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
+  struct Options {
+    std::string scenario, out, config, period_means;
+    std::uint32_t seed = 1;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)")->required();
+  cmd->add_option("--seed", o->seed, "SUMO random seed")->required();
+  cmd->add_option("--out", o->out, "experiment folder DIR")->required();
+  cmd->add_option("--config", o->config, "configuration TOML (default: the embedded configs/paper.toml)");
+  cmd->add_option("--period-means", o->period_means,
+                  "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
+  cmd->add_flag("--quiet", o->quiet, "no progress output");
+
+  return [o]() -> int {
+    auto scenario = config::LoadScenario(o->config);
+    if (!scenario.ok()) {
+      fmt::print(stderr, "noisevsl run: {}\n", scenario.status().message());
+      return scenario.status().ExitCode();
+    }
+    experiment::RunRequest req;
+    req.scenario = &scenario.value();
+    req.scenario_name = o->scenario;
+    req.seed = o->seed;
+    req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
+    const config::TargetSpec& target = scenario->control.target;
+    std::string means_source = "configuration";
+    if (!o->period_means.empty()) {
+      auto m = ParsePeriodMeans(o->period_means, target);
+      if (!m.ok()) {
+        fmt::print(stderr, "noisevsl run: {}\n", m.status().message());
+        return 2;
+      }
+      req.period_means_dba = m.value();
+      means_source = "--period-means";
+    } else if (Env::Default()->FileExists(o->out + "/calibration.json")) {
+      auto m = experiment::LoadCalibration(o->out, target, scenario->hash);
+      if (!m.ok()) {
+        fmt::print(stderr, "noisevsl run: {}\n", m.status().message());
+        return m.status().ExitCode();
+      }
+      req.period_means_dba = m.value();
+      means_source = o->out + "/calibration.json";
+    }
+    const double duration_h = scenario->evaluation.duration_h;
+    if (!o->quiet) {
+      req.progress = [duration_h](double h) {
+        fmt::print(stderr, "\r  {:5.2f} / {:.2f} h simulated", h, duration_h);
+        std::fflush(stderr);
+      };
+    }
+    const Status st = experiment::RunOne(req);
+    if (!o->quiet) fmt::print(stderr, "\n");
+    if (!st.ok()) {
+      fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
+      return st.ExitCode();
+    }
+    fmt::print("{} (period means: {})\n", req.out_dir, means_source);
+    return 0;
   };
 }
 

@@ -1,0 +1,120 @@
+// The simulation run loop of one (scenario, seed), independent of SUMO: it drives any
+// sim::Simulator step by step with explicit phases per step
+//   step → sense (E1 passages) → account (stability on E1 every step; receiver and E2
+//   speeds every sample_interval_s) → estimate (WindowEstimator, every control.interval_s)
+//   → decide (Controller; static scenarios keep their limits but still evaluate every
+//   stage's indicator) → actuate (Simulator::SetLimits when the limits change),
+// and collects everything docs/outputs.md asks of a run folder. Clock: clock_s =
+// start_h·3600 + time_s. Only time after discard_h is evaluated. docs/simulation.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/acoustics/levels.h"
+#include "noisevsl/common/env.h"
+#include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/control/controller.h"
+#include "noisevsl/experiment/receiver.h"
+#include "noisevsl/experiment/stability.h"
+#include "noisevsl/sim/simulator.h"
+
+namespace noisevsl::experiment {
+
+struct LoopSpec {
+  const config::Scenario* scenario = nullptr;
+  const config::ScenarioSpec* run = nullptr;          // the scenario being run
+  const acoustics::EmissionModel* model = nullptr;
+  // L̄_p per period; overrides the configuration's mean_level_dba when not empty. Required
+  // (here or in the configuration) for controller scenarios; optional for static ones
+  // (without it their target_dba column stays empty).
+  std::vector<double> period_means_dba;
+  ReceiverPosition receiver;
+  std::function<void(double sim_hours_done)> progress;  // every 10 simulated minutes
+};
+
+inline constexpr int kGroupCar = 0, kGroupHgv = 1, kGroupAll = 2;  // speed classes
+
+struct ReceiverRow {
+  double time_s, clock_s, lp_dba, leq_dba;  // -inf: silence
+  int vehicles;
+};
+
+struct ControlRow {
+  double time_s, clock_s;
+  int period;
+  std::array<double, acoustics::kCategories> flow_vph;
+  double indicator_obs_dba;
+  std::array<double, control::kMaxStages> indicator_dba;
+  double target_dba;  // NaN: no target
+  int desired_stage, active_stage, persistence_count;  // -1: no matching stage (static)
+  std::string_view reason;  // static string
+  double pass_kmh, hgv_kmh;
+  std::array<double, 3> speed_e2_kmh;  // car, hgv, all; NaN: no vehicle sample
+};
+
+// Mean of samples, count.
+struct MeanAcc {
+  double sum = 0;
+  std::int64_t n = 0;
+  void Add(double v) { sum += v; ++n; }
+  [[nodiscard]] double Mean() const;  // NaN if empty
+};
+
+struct RunResult {
+  std::string scenario_name;
+  bool controller = false;
+  int num_stages = 0;
+  std::vector<std::string> period_names;
+  std::optional<std::vector<double>> period_means_dba;  // as used (resolved)
+  std::vector<ReceiverRow> receiver;
+  std::vector<ControlRow> control;
+  std::vector<VehicleStability> stability;   // evaluated vehicles
+  std::vector<std::string> stability_names;  // vehicle names, parallel to `stability`
+  // Per period p (0..P-1) and, at index P, the 24 h evaluated.
+  std::vector<acoustics::EnergyAccumulator> leq;
+  std::vector<std::array<MeanAcc, 3>> speed_kmh;  // [period][car, hgv, all]
+  std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
+  std::vector<std::int64_t> transitions;                   // [period]
+  ClassStability stability_car, stability_hgv;
+  sim::Counters counters;
+  std::int64_t clamped_speeds = 0;  // receiver vehicle samples below 20 km/h
+  double sim_time_s = 0;
+};
+
+// Runs the loop to scenario.evaluation.duration_h. Errors: kInvalidInput (intervals that
+// are not multiples of the step length, missing period means), kExternal (simulator
+// step failed; teleport storm: more than experiment.max_teleports teleports).
+Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec);
+
+// What run.json records besides the RunResult.
+struct RunMeta {
+  std::uint32_t seed = 0;
+  std::string config_hash, sumo_version, noisevsl_version;
+  double wall_time_s = 0;
+  std::int64_t demand_gaps = 0;
+  std::vector<std::pair<std::string, std::int64_t>> extra_anomalies;  // demand anomalies
+};
+
+// File contents (docs/outputs.md), deterministic.
+std::string ReceiverCsv(const RunResult& record);
+std::string ControlCsv(const RunResult& record);
+std::string StabilityCsv(const RunResult& record);
+std::string RunJson(const RunResult& record, const RunMeta& meta);
+// run.json of a failed run: {"ok": false, "error": ...}.
+std::string FailedRunJson(const std::string& scenario, std::uint32_t seed,
+                          const std::string& config_hash, const Status& error);
+
+// Writes the three CSV files, then run.json last, each atomically.
+Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::string& dir,
+                       Env* env);
+
+}  // namespace noisevsl::experiment

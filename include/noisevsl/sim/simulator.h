@@ -1,0 +1,126 @@
+// Simulator: the narrow interface between the run loop and a microscopic traffic
+// simulator (paper §III-A: warm-up, E1 perception/adjustment, E2 evaluation). The run
+// loop (experiment/run_loop.h) needs nothing more than this, so the loop, the receiver and
+// the stability metrics are tested without SUMO against ScriptedSimulator; StartSumo
+// (sim/sumo_simulator.h) is the libsumo implementation. Units: s, m, m/s, m/s², km/h.
+// What is read from SUMO how often: docs/simulation.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/traffic/estimator.h"
+
+namespace noisevsl::sim {
+
+enum class Zone : std::uint8_t { kE1, kE2 };
+
+// One vehicle in a zone at the current step. `handle` is a small integer assigned by the
+// simulator on the vehicle's entry to E1 (stable for the vehicle's life). Which fields are
+// filled depends on the zone: E1 fills speed and acceleration (stability, every step);
+// E2 fills the source position and speed (receiver and space-mean speed, every sample).
+struct VehicleSample {
+  int handle = -1;
+  acoustics::Category category = acoustics::Category::k1;
+  double x_m = 0, y_m = 0;  // E2 only: source position (vehicle centre), network coords
+  double speed_mps = 0;
+  double accel_mps2 = 0;    // E1 only
+};
+
+// Cumulative event counts since the start of the simulation.
+struct Counters {
+  std::int64_t teleports = 0;         // vehicles that started a teleport
+  std::int64_t collisions = 0;        // colliding vehicles, summed over steps
+  std::int64_t emergency_brakes = 0;  // vehicles braking harder than their decel, summed
+  std::int64_t inserted = 0;          // departed vehicles
+  std::int64_t arrived = 0;
+  std::int64_t unmapped_classes = 0;  // vehicles whose type maps to no CNOSSOS category
+};
+
+// Fixed geometry of the corridor the simulator runs (x along the driving direction).
+struct CorridorGeometry {
+  double e1_start_m = 1000, e2_start_m = 2000, e2_end_m = 3000;
+  double centreline_y_m = 0;  // y of the carriageway centreline
+};
+
+class Simulator {
+ public:
+  virtual ~Simulator() = default;
+  // Advances one step.
+  virtual Status Step() = 0;
+  // Simulation time (s since start) after the last Step.
+  [[nodiscard]] virtual double TimeS() const = 0;
+  // Appends the vehicles that entered E1 during the last step(s) since the previous call:
+  // time of the step they were first seen on E1, category, speed then (km/h).
+  virtual void TakeE1Entries(std::vector<traffic::Observation>* out) = 0;
+  // Appends the handles of vehicles that left E1 onto E2 since the previous call.
+  virtual void TakeE1Exits(std::vector<int>* out) = 0;
+  // Replaces *out with the vehicles now on `zone` (reuses its capacity).
+  virtual void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) = 0;
+  // Speed limits of the controlled zone (E1 and E2): passenger group via the lane limit,
+  // HGV group via each vehicle's speed factor (docs/simulation.md §Actuation).
+  virtual Status SetLimits(double pass_kmh, double hgv_kmh) = 0;
+  [[nodiscard]] virtual Counters counters() const = 0;
+  // Name of the vehicle behind a handle ("" if unknown); not for hot paths.
+  [[nodiscard]] virtual std::string VehicleName(int handle) const = 0;
+};
+
+// ---- A scripted fake for tests ------------------------------------------------------
+
+// A scripted vehicle enters E1 (x = e1_start_m) at enter_s and drives along the centreline
+// at min(free_speed_mps, its group's current limit) on E1 and E2 (instant speed changes;
+// acceleration = Δv/Δt), leaving at e2_end_m.
+struct ScriptedVehicle {
+  acoustics::Category category = acoustics::Category::k1;
+  double enter_s = 0;
+  double free_speed_mps = 30;
+  double lateral_offset_m = 0;  // y relative to the centreline
+};
+
+struct LimitCall {
+  double time_s, pass_kmh, hgv_kmh;
+};
+
+class ScriptedSimulator final : public Simulator {
+ public:
+  ScriptedSimulator(CorridorGeometry geometry, std::vector<ScriptedVehicle> vehicles,
+                    std::array<config::LimitGroup, acoustics::kCategories> groups,
+                    double step_length_s);
+  Status Step() override;
+  [[nodiscard]] double TimeS() const override { return time_s_; }
+  void TakeE1Entries(std::vector<traffic::Observation>* out) override;
+  void TakeE1Exits(std::vector<int>* out) override;
+  void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) override;
+  Status SetLimits(double pass_kmh, double hgv_kmh) override;
+  [[nodiscard]] Counters counters() const override { return counters_; }
+  [[nodiscard]] std::string VehicleName(int handle) const override;
+
+  [[nodiscard]] const std::vector<LimitCall>& limit_calls() const { return limit_calls_; }
+
+ private:
+  struct State {
+    double x_m = 0, speed_mps = 0, accel_mps2 = 0;
+    bool active = false, done = false;
+  };
+  [[nodiscard]] double LimitMps(acoustics::Category c) const;
+
+  CorridorGeometry geo_;
+  std::vector<ScriptedVehicle> vehicles_;  // sorted by enter_s
+  std::vector<State> state_;
+  std::array<config::LimitGroup, acoustics::kCategories> groups_;
+  double dt_;
+  double time_s_ = 0;
+  double pass_kmh_ = 1e9, hgv_kmh_ = 1e9;
+  std::vector<traffic::Observation> entries_;
+  std::vector<int> exits_;
+  std::vector<LimitCall> limit_calls_;
+  Counters counters_;
+};
+
+}  // namespace noisevsl::sim

@@ -1,0 +1,47 @@
+// The libsumo implementation of sim::Simulator (SUMO 1.15, in this process; one simulation
+// per process). Sensing, actuation and what is read from SUMO how often: docs/simulation.md.
+//   - every step: Edge::getLastStepVehicleIDs(E1) and, per vehicle on E1, getSpeed and
+//     getAcceleration (stability, E1 entries = first step a vehicle is on E1, with the
+//     spot speed then); exits from E1 = vehicles gone from E1 whose road is now E2;
+//     Simulation counters (teleports, collisions, emergency stops, departed, arrived) and
+//     getArrivedIDList (to forget arrived vehicles).
+//   - per vehicle once, on entry to E1: type id (→ CNOSSOS category), speed factor, length.
+//   - every receiver sample: Edge::getLastStepVehicleIDs(E2), getPosition, getSpeed.
+//   - actuation: Edge::setMaxSpeed(E1, E2) for the passenger limit; HGV-group vehicles in
+//     E1 ∪ E2 get Vehicle::setSpeedFactor(sf0 · min(1, v_hgv / v_lane)) on entry and on
+//     every limit change (no hard cap; the warm-up edge keeps its baseline limit).
+// libsumo exceptions are caught here and returned as Status::External.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/sim/simulator.h"
+
+namespace noisevsl::sim {
+
+struct SumoStartOptions {
+  std::string config_file;       // the .sumocfg
+  std::string e1_edge, e2_edge;  // edge ids of the controlled zone
+  std::uint32_t seed = 1;
+  double step_length_s = 1;
+  std::array<config::LimitGroup, acoustics::kCategories> groups{};
+  // vType id → CNOSSOS category (sim::CategoryFromTypeId); called once per vehicle.
+  std::function<std::optional<acoustics::Category>(std::string_view type_id)> category_of;
+  std::vector<std::string> extra_args;  // appended to the SUMO command line
+};
+
+// Starts SUMO (restores std::cout's format state afterwards). Errors: kExternal with
+// SUMO's message. The returned simulator closes SUMO when destroyed.
+Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& options);
+
+}  // namespace noisevsl::sim

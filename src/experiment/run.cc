@@ -1,0 +1,135 @@
+// RunOne: one (scenario, seed) with SUMO through libsumo — demand → SUMO files → libsumo →
+// RunLoop → run folder (docs/outputs.md). On failure the CSV files are removed and a
+// run.json with "ok": false is written, so nothing looks complete.
+#include "noisevsl/experiment/run.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/core.h>
+
+#include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/env.h"
+#include "noisevsl/demand/bast.h"
+#include "noisevsl/experiment/receiver.h"
+#include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/sim/simulator.h"
+#include "noisevsl/sim/sumo_files.h"
+#include "noisevsl/sim/sumo_info.h"
+#include "noisevsl/sim/sumo_simulator.h"
+
+namespace noisevsl::experiment {
+
+namespace {
+
+constexpr const char* kRunFiles[] = {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"};
+
+struct Demand {
+  std::vector<std::array<double, 5>> hourly;
+  demand::DemandAnomalies anomalies;
+};
+
+Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::EmissionModel& model) {
+  auto table = demand::LoadBast(sc.demand.bast_file);
+  if (!table.ok()) return table.status();
+  Demand d;
+  auto profile = demand::SelectProfile(table.value(), sc.demand, &d.anomalies);
+  if (!profile.ok()) return profile.status();
+  demand::DailyProfile p = std::move(profile).value();
+  if (!sc.demand.calibrate_to_dba.empty()) {
+    auto cal = demand::CalibrateProfile(p, sc.control.target, sc.demand.calibrate_to_dba, model,
+                                        sc.control.stages.front(), sc.control.groups);
+    if (!cal.ok()) return cal.status();
+    p = std::move(cal).value();
+  }
+  for (const auto& h : demand::HourlyFlows(p, sc.evaluation.start_h, sc.evaluation.duration_h)) {
+    d.hourly.push_back(h);
+  }
+  return d;
+}
+
+Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, double wall_start) {
+  const config::Scenario& sc = *req.scenario;
+  auto model = acoustics::EmissionModel::Create(sc.acoustics.coefficients, sc.acoustics.road);
+  if (!model.ok()) return model.status();
+  auto demand = BuildDemand(sc, model.value());
+  if (!demand.ok()) return demand.status();
+  const std::string sumo_dir = req.out_dir + "/sumo";
+  auto files = sim::WriteSumoFiles(sc, demand->hourly, sumo_dir);
+  if (!files.ok()) return files.status();
+
+  sim::SumoStartOptions opts;
+  opts.config_file = files->config_file;
+  opts.e1_edge = files->ids.e1_edge;
+  opts.e2_edge = files->ids.e2_edge;
+  opts.seed = req.seed;
+  opts.step_length_s = sc.evaluation.step_length_s;
+  opts.groups = sc.control.groups;
+  opts.category_of = [](std::string_view id) { return sim::CategoryFromTypeId(id); };
+  auto simulator = sim::StartSumo(opts);
+  if (!simulator.ok()) return simulator.status();
+
+  LoopSpec loop;
+  loop.scenario = &sc;
+  loop.run = &spec;
+  loop.model = &model.value();
+  loop.period_means_dba = req.period_means_dba;
+  const sim::CorridorGeometry geo{files->e1_start_m, files->e2_start_m, files->e2_end_m, files->centreline_y_m};
+  loop.receiver = ReceiverAtE2Midpoint(geo, sc.evaluation.receiver_offset_m, sc.evaluation.receiver_height_m);
+  loop.progress = req.progress;
+  auto record = RunLoop(*simulator.value(), loop);
+  simulator.value().reset();  // closes SUMO before the files are written
+  if (!record.ok()) return record.status();
+
+  RunMeta meta;
+  meta.seed = req.seed;
+  meta.config_hash = sc.hash;
+  meta.sumo_version = sim::LinkedSumoVersion();
+  meta.noisevsl_version = NOISEVSL_VERSION;
+  meta.wall_time_s = env->NowSeconds() - wall_start;
+  const demand::DemandAnomalies& a = demand->anomalies;
+  meta.demand_gaps = a.skipped_hours;
+  meta.extra_anomalies = {{"demand_flagged_values", a.flagged_values},
+                          {"demand_unmapped_classes", a.unmapped_classes},
+                          {"demand_clock_change_hours", a.clock_change_hours},
+                          {"demand_identity_failures", a.identity_failures}};
+  return WriteRunOutputs(record.value(), meta, req.out_dir, env);
+}
+
+}  // namespace
+
+std::string RunDirName(const std::string& scenario_name, std::uint32_t seed) {
+  return fmt::format("{}_seed{}", scenario_name, seed);
+}
+
+Status RunOne(const RunRequest& req) {
+  if (req.scenario == nullptr) return Status::InvalidInput("RunOne: no scenario");
+  const config::ScenarioSpec* spec = nullptr;
+  std::string names;
+  for (const auto& s : req.scenario->scenarios) {
+    if (s.name == req.scenario_name) spec = &s;
+    names += names.empty() ? s.name : fmt::format(", {}", s.name);
+  }
+  if (spec == nullptr) {
+    return Status::InvalidInput(fmt::format("unknown scenario \"{}\" (the configuration has: {})",
+                                            req.scenario_name, names));
+  }
+  if (req.out_dir.empty()) return Status::InvalidInput("RunOne: empty output folder");
+  Env* env = Env::Default();
+  const double wall_start = env->NowSeconds();
+  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(req.out_dir));
+  // A stale run.json must not survive a new attempt.
+  if (env->FileExists(req.out_dir + "/run.json")) NOISEVSL_RETURN_IF_ERROR(env->RemoveFile(req.out_dir + "/run.json"));
+  Status st = Run(req, *spec, env, wall_start);
+  if (!st.ok()) {
+    for (const char* f : kRunFiles) {
+      const std::string path = req.out_dir + "/" + f;
+      if (env->FileExists(path)) (void)env->RemoveFile(path);
+    }
+    (void)env->WriteFileAtomic(req.out_dir + "/run.json",
+                               FailedRunJson(req.scenario_name, req.seed, req.scenario->hash, st));
+  }
+  return st;
+}
+
+}  // namespace noisevsl::experiment

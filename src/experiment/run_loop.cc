@@ -1,0 +1,256 @@
+// The SUMO-independent run loop of one (scenario, seed): see run_loop.h for the phases.
+#include "noisevsl/experiment/run_loop.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/core.h>
+
+#include "noisevsl/acoustics/levels.h"
+#include "noisevsl/control/target.h"
+#include "noisevsl/traffic/estimator.h"
+
+namespace noisevsl::experiment {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kProgressEveryS = 600;
+
+// Number of steps in `interval_s`, or 0 if not a positive whole multiple of dt.
+std::int64_t StepsIn(double interval_s, double dt) {
+  const double k = interval_s / dt;
+  const double r = std::round(k);
+  if (!(r >= 1) || std::fabs(k - r) > 1e-9 * r) return 0;
+  return static_cast<std::int64_t>(r);
+}
+
+int StageOf(const std::vector<config::StageSpec>& stages, const config::StageSpec& s) {
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    if (stages[k].pass_kmh == s.pass_kmh && stages[k].hgv_kmh == s.hgv_kmh) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+}  // namespace
+
+double MeanAcc::Mean() const { return n > 0 ? sum / static_cast<double>(n) : kNaN; }
+
+Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
+  const config::Scenario& sc = *spec.scenario;
+  const config::ScenarioSpec& run = *spec.run;
+  const config::EvaluationSpec& ev = sc.evaluation;
+  const bool is_controller = run.kind == config::ScenarioKind::kController;
+  const double dt = ev.step_length_s;
+
+  // --- Validate the time grid --------------------------------------------------------
+  const std::int64_t sample_steps = StepsIn(ev.sample_interval_s, dt);
+  const std::int64_t control_steps = StepsIn(sc.control.interval_s, dt);
+  const std::int64_t progress_steps = std::max<std::int64_t>(1, StepsIn(kProgressEveryS, dt));
+  if (sample_steps == 0) {
+    return Status::InvalidInput(fmt::format(
+        "evaluation.sample_interval_s: expected a whole multiple of step_length_s ({}), got {}", dt,
+        ev.sample_interval_s));
+  }
+  if (control_steps == 0) {
+    return Status::InvalidInput(fmt::format(
+        "control.interval_s: expected a whole multiple of evaluation.step_length_s ({}), got {}", dt,
+        sc.control.interval_s));
+  }
+  const std::int64_t window_samples = StepsIn(ev.leq_window_s, ev.sample_interval_s);
+  if (window_samples == 0) {
+    return Status::InvalidInput(fmt::format(
+        "evaluation.leq_window_s: expected a whole multiple of sample_interval_s ({}), got {}",
+        ev.sample_interval_s, ev.leq_window_s));
+  }
+  const std::int64_t end_steps = static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / dt));
+  const double discard_s = ev.discard_h * 3600.0;
+  const double clock0_s = ev.start_h * 3600.0;
+
+  // --- Target, controller, estimator -------------------------------------------------
+  config::ControlSpec control = sc.control;
+  const std::size_t num_periods = control.target.periods.size();
+  bool has_target = true;
+  if (!spec.period_means_dba.empty()) {
+    if (spec.period_means_dba.size() != num_periods) {
+      return Status::InvalidInput(fmt::format("period means: expected {} values (one per control.target.periods), got {}",
+                                              num_periods, spec.period_means_dba.size()));
+    }
+    for (std::size_t p = 0; p < num_periods; ++p) control.target.periods[p].mean_level_dba = spec.period_means_dba[p];
+  } else {
+    for (const auto& p : control.target.periods) has_target = has_target && p.mean_level_dba.has_value();
+  }
+  if (!has_target) {
+    if (is_controller) {
+      return Status::InvalidInput(fmt::format(
+          "scenario {}: the controller needs a mean level L̄_p for every period of control.target.periods "
+          "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
+          run.name));
+    }
+    for (auto& p : control.target.periods) {
+      if (!p.mean_level_dba) p.mean_level_dba = 0.0;  // placeholder: periods only
+    }
+  }
+  std::vector<double> means;
+  for (const auto& p : control.target.periods) means.push_back(*p.mean_level_dba);
+  auto profile = control::TargetProfile::Create(control.target, means);
+  if (!profile.ok()) return profile.status();
+  const control::TargetProfile target = profile.value();
+  auto ctl = control::Controller::Create(control, *spec.model, target, 0);
+  if (!ctl.ok()) return ctl.status();
+  control::Controller controller = std::move(ctl).value();
+  auto est = traffic::WindowEstimator::Create(control.window_s);
+  if (!est.ok()) return est.status();
+  traffic::WindowEstimator estimator = std::move(est).value();
+  auto rec_or = Receiver::Create(*spec.model, spec.receiver, ev.source_height_m);
+  if (!rec_or.ok()) return rec_or.status();
+  const Receiver receiver = rec_or.value();
+
+  RunResult rec;
+  rec.scenario_name = run.name;
+  rec.controller = is_controller;
+  rec.num_stages = controller.num_stages();
+  for (const auto& p : control.target.periods) rec.period_names.push_back(p.name);
+  if (has_target) rec.period_means_dba = means;
+  const std::size_t P = num_periods;
+  rec.leq.assign(P + 1, {});
+  rec.speed_kmh.assign(P + 1, {});
+  rec.stage_intervals.assign(P, std::vector<std::int64_t>(static_cast<std::size_t>(rec.num_stages), 0));
+  rec.transitions.assign(P, 0);
+  rec.receiver.reserve(static_cast<std::size_t>(end_steps / sample_steps + 1));
+  rec.control.reserve(static_cast<std::size_t>(end_steps / control_steps + 1));
+
+  StabilityTracker stability(control.groups);
+  SlidingLeq leq60(static_cast<std::size_t>(window_samples));
+  std::vector<traffic::Observation> entries;
+  std::vector<int> exits;
+  std::vector<sim::VehicleSample> on_e1, on_e2;
+  entries.reserve(256);
+  exits.reserve(64);
+  on_e1.reserve(512);
+  on_e2.reserve(512);
+  std::array<MeanAcc, 3> interval_speed{};
+
+  // --- Initial limits (t = 0) -----------------------------------------------------------
+  config::StageSpec limits = is_controller ? controller.stage(controller.active_stage()) : run.limits;
+  const int static_stage = is_controller ? -1 : StageOf(control.stages, run.limits);
+  NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
+  int prev_active = is_controller ? controller.active_stage() : static_stage;
+
+  for (std::int64_t n = 1; n <= end_steps; ++n) {
+    // step
+    Status st = simulator.Step();
+    if (!st.ok()) return st;
+    const double t = static_cast<double>(n) * dt;
+    const bool evaluated = t > discard_s + 1e-9;
+
+    // sense: passages at the E1 entrance
+    entries.clear();
+    simulator.TakeE1Entries(&entries);
+    for (const traffic::Observation& o : entries) estimator.Add(o);
+
+    // account: stability on E1 (every step)
+    simulator.VehiclesOn(sim::Zone::kE1, &on_e1);
+    stability.Observe(t, on_e1);
+    exits.clear();
+    simulator.TakeE1Exits(&exits);
+    for (int h : exits) {
+      const double entry = stability.EntryTime(h);
+      stability.Finish(h, entry >= discard_s);
+    }
+    stability.DropStale();
+
+    // account: receiver and E2 speeds (every sample_interval_s)
+    if (n % sample_steps == 0) {
+      simulator.VehiclesOn(sim::Zone::kE2, &on_e2);
+      const ReceiverSample s = receiver.Sample(on_e2);
+      leq60.Add(s.lp_dba);
+      if (evaluated) {
+        const double clock = clock0_s + t;
+        const std::size_t p = static_cast<std::size_t>(target.PeriodIndex(clock));
+        rec.receiver.push_back({t, clock, s.lp_dba, leq60.LeqDb(), s.vehicles});
+        rec.leq[p].Add(s.lp_dba);
+        rec.leq[P].Add(s.lp_dba);
+        rec.clamped_speeds += s.clamped;
+        for (const sim::VehicleSample& v : on_e2) {
+          const double kmh = v.speed_mps * 3.6;
+          const int g = control.groups[acoustics::Index(v.category)] == config::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
+          rec.speed_kmh[p][g].Add(kmh);
+          rec.speed_kmh[p][kGroupAll].Add(kmh);
+          rec.speed_kmh[P][g].Add(kmh);
+          rec.speed_kmh[P][kGroupAll].Add(kmh);
+          interval_speed[g].Add(kmh);
+          interval_speed[kGroupAll].Add(kmh);
+        }
+      }
+    }
+
+    // estimate → decide → actuate (every control interval)
+    if (n % control_steps == 0) {
+      const double clock = clock0_s + t;
+      const traffic::TrafficState state = estimator.Estimate(t);
+      ControlRow row{};
+      row.time_s = t;
+      row.clock_s = clock;
+      row.period = target.PeriodIndex(clock);
+      std::array<acoustics::CategoryFlow, acoustics::kCategories> flows{};
+      std::size_t nf = 0;
+      for (acoustics::Category c : acoustics::kAllCategories) {
+        const traffic::CategoryState& cs = state.categories[acoustics::Index(c)];
+        row.flow_vph[acoustics::Index(c)] = cs.flow_vph;
+        if (cs.count > 0) flows[nf++] = {c, cs.flow_vph, cs.mean_speed_kmh};
+      }
+      row.indicator_obs_dba = spec.model->LineLwATotal(std::span(flows.data(), nf));
+      row.target_dba = has_target ? target.TargetDba(clock) : kNaN;
+      if (is_controller) {
+        const control::Decision d = controller.Decide(state, clock);
+        row.indicator_dba = d.indicator_dba;
+        row.desired_stage = d.desired_stage;
+        row.active_stage = d.active_stage;
+        row.persistence_count = d.persistence_count;
+        row.reason = control::ReasonName(d.reason);
+        limits = d.limits;
+      } else {
+        for (int k = 0; k < rec.num_stages; ++k) row.indicator_dba[k] = controller.StageIndicatorDba(state, k);
+        row.desired_stage = row.active_stage = static_stage;
+        row.persistence_count = 0;
+        row.reason = "static";
+      }
+      row.pass_kmh = limits.pass_kmh;
+      row.hgv_kmh = limits.hgv_kmh;
+      for (int g = 0; g < 3; ++g) row.speed_e2_kmh[g] = interval_speed[g].Mean();
+      interval_speed = {};
+      // actuate
+      if (is_controller && row.active_stage != prev_active) {
+        NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
+      }
+      if (evaluated) {
+        const std::size_t p = static_cast<std::size_t>(row.period);
+        if (row.active_stage >= 0) ++rec.stage_intervals[p][static_cast<std::size_t>(row.active_stage)];
+        if (row.active_stage != prev_active) ++rec.transitions[p];
+        rec.control.push_back(row);
+      }
+      prev_active = row.active_stage;
+
+      const sim::Counters c = simulator.counters();
+      if (c.teleports > sc.experiment.max_teleports) {
+        return Status::External(fmt::format(
+            "teleport storm: {} teleports by t = {:.0f} s, more than experiment.max_teleports = {} "
+            "(demand too high for the corridor, or a broken network)",
+            c.teleports, t, sc.experiment.max_teleports));
+      }
+    }
+    if (spec.progress && n % progress_steps == 0) spec.progress(t / 3600.0);
+  }
+
+  rec.counters = simulator.counters();
+  rec.stability = stability.records();
+  rec.stability_names.reserve(rec.stability.size());
+  for (const VehicleStability& v : rec.stability) rec.stability_names.push_back(simulator.VehicleName(v.handle));
+  rec.stability_car = stability.Summary(config::LimitGroup::kPassenger);
+  rec.stability_hgv = stability.Summary(config::LimitGroup::kHgv);
+  rec.sim_time_s = static_cast<double>(end_steps) * dt;
+  return rec;
+}
+
+}  // namespace noisevsl::experiment

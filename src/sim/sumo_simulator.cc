@@ -1,0 +1,246 @@
+// libsumo adapter: the Simulator interface over an in-process SUMO 1.15 simulation.
+#include "noisevsl/sim/sumo_simulator.h"
+
+#include <algorithm>
+#include <exception>
+#include <iostream>
+#include <unordered_map>
+
+#include <fmt/core.h>
+#include <libsumo/libsumo.h>
+
+namespace noisevsl::sim {
+
+namespace {
+
+class SumoSimulator final : public Simulator {
+ public:
+  explicit SumoSimulator(const SumoStartOptions& o)
+      : e1_(o.e1_edge), e2_(o.e2_edge), groups_(o.groups), category_of_(o.category_of) {
+    handle_of_.reserve(4096);
+    e1_samples_.reserve(512);
+  }
+  ~SumoSimulator() override {
+    try {
+      libsumo::Simulation::close();
+    } catch (...) {  // closing a failed simulation: nothing to report
+    }
+  }
+
+  Status Step() override {
+    if (!deferred_.ok()) return deferred_;
+    try {
+      libsumo::Simulation::step();
+      ++tick_;
+      time_s_ = libsumo::Simulation::getTime();
+      counters_.teleports += libsumo::Simulation::getStartingTeleportNumber();
+      counters_.collisions += libsumo::Simulation::getCollidingVehiclesNumber();
+      counters_.emergency_brakes += libsumo::Simulation::getEmergencyStoppingVehiclesNumber();
+      counters_.inserted += libsumo::Simulation::getDepartedNumber();
+      const int arrived = libsumo::Simulation::getArrivedNumber();
+      counters_.arrived += arrived;
+      if (arrived > 0) {
+        for (const std::string& id : libsumo::Simulation::getArrivedIDList()) {
+          auto it = handle_of_.find(id);
+          if (it == handle_of_.end()) continue;
+          info_[static_cast<std::size_t>(it->second)].alive = false;
+          handle_of_.erase(it);
+        }
+      }
+      // E1: every step (entries, exits, stability samples).
+      const std::vector<std::string> ids = libsumo::Edge::getLastStepVehicleIDs(e1_);
+      e1_samples_.clear();
+      e1_now_.clear();
+      for (const std::string& id : ids) {
+        auto it = handle_of_.find(id);
+        const bool is_new = it == handle_of_.end();
+        const int h = is_new ? NewVehicle(id) : it->second;
+        Info& info = info_[static_cast<std::size_t>(h)];
+        info.last_e1_tick = tick_;
+        if (!info.mapped) continue;
+        VehicleSample s;
+        s.handle = h;
+        s.category = info.category;
+        s.speed_mps = libsumo::Vehicle::getSpeed(id);
+        s.accel_mps2 = libsumo::Vehicle::getAcceleration(id);
+        if (is_new) entries_.push_back({time_s_, info.category, s.speed_mps * 3.6});
+        e1_samples_.push_back(s);
+        e1_now_.push_back(h);
+      }
+      for (int h : e1_prev_) {
+        const Info& info = info_[static_cast<std::size_t>(h)];
+        if (info.last_e1_tick == tick_ || !info.alive) continue;
+        if (libsumo::Vehicle::getRoadID(names_[static_cast<std::size_t>(h)]) == e2_) exits_.push_back(h);
+      }
+      std::swap(e1_prev_, e1_now_);
+    } catch (const std::exception& e) {
+      return Status::External(fmt::format("SUMO step at t = {} s: {}", time_s_, e.what()));
+    }
+    return Status::Ok();
+  }
+
+  [[nodiscard]] double TimeS() const override { return time_s_; }
+
+  void TakeE1Entries(std::vector<traffic::Observation>* out) override {
+    out->insert(out->end(), entries_.begin(), entries_.end());
+    entries_.clear();
+  }
+  void TakeE1Exits(std::vector<int>* out) override {
+    out->insert(out->end(), exits_.begin(), exits_.end());
+    exits_.clear();
+  }
+
+  void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) override {
+    if (zone == Zone::kE1) {
+      out->assign(e1_samples_.begin(), e1_samples_.end());
+      return;
+    }
+    out->clear();
+    try {
+      ++e2_tick_;
+      for (const std::string& id : libsumo::Edge::getLastStepVehicleIDs(e2_)) {
+        auto it = handle_of_.find(id);
+        const int h = it == handle_of_.end() ? NewVehicle(id) : it->second;
+        Info& info = info_[static_cast<std::size_t>(h)];
+        info.last_e2_tick = e2_tick_;
+        if (!info.mapped) continue;
+        const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
+        VehicleSample s;
+        s.handle = h;
+        s.category = info.category;
+        s.x_m = p.x - info.half_length_m;  // front bumper → centre (road along +x)
+        s.y_m = p.y;
+        s.speed_mps = libsumo::Vehicle::getSpeed(id);
+        out->push_back(s);
+      }
+      // HGVs that left the controlled zone get their own speed factor back.
+      std::size_t keep = 0;
+      for (int h : zone_hgv_) {
+        Info& info = info_[static_cast<std::size_t>(h)];
+        if (!info.alive) continue;
+        if (info.last_e1_tick != tick_ && info.last_e2_tick != e2_tick_) {
+          libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], info.sf0);
+          continue;
+        }
+        zone_hgv_[keep++] = h;
+      }
+      zone_hgv_.resize(keep);
+    } catch (const std::exception& e) {
+      if (deferred_.ok()) deferred_ = Status::External(fmt::format("SUMO read of E2 at t = {} s: {}", time_s_, e.what()));
+    }
+  }
+
+  Status SetLimits(double pass_kmh, double hgv_kmh) override {
+    if (!(pass_kmh > 0) || !(hgv_kmh > 0)) {
+      return Status::InvalidInput(fmt::format("speed limits must be > 0, got {}/{} km/h", pass_kmh, hgv_kmh));
+    }
+    try {
+      if (pass_kmh != pass_kmh_) {
+        libsumo::Edge::setMaxSpeed(e1_, pass_kmh / 3.6);
+        libsumo::Edge::setMaxSpeed(e2_, pass_kmh / 3.6);
+        pass_kmh_ = pass_kmh;
+      }
+      const double ratio = std::min(1.0, hgv_kmh / pass_kmh);
+      if (ratio != hgv_ratio_) {
+        hgv_ratio_ = ratio;
+        std::size_t keep = 0;
+        for (int h : zone_hgv_) {
+          const Info& info = info_[static_cast<std::size_t>(h)];
+          if (!info.alive) continue;
+          libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], info.sf0 * ratio);
+          zone_hgv_[keep++] = h;
+        }
+        zone_hgv_.resize(keep);
+      }
+    } catch (const std::exception& e) {
+      return Status::External(fmt::format("SUMO: setting limits {}/{} km/h at t = {} s: {}", pass_kmh, hgv_kmh,
+                                          time_s_, e.what()));
+    }
+    return Status::Ok();
+  }
+
+  [[nodiscard]] Counters counters() const override { return counters_; }
+  [[nodiscard]] std::string VehicleName(int handle) const override {
+    return handle >= 0 && static_cast<std::size_t>(handle) < names_.size() ? names_[static_cast<std::size_t>(handle)]
+                                                                           : std::string();
+  }
+
+ private:
+  struct Info {
+    acoustics::Category category = acoustics::Category::k1;
+    bool mapped = false, hgv = false, alive = true;
+    double sf0 = 1, half_length_m = 0;
+    std::uint64_t last_e1_tick = 0, last_e2_tick = 0;
+  };
+
+  // First sight of a vehicle (on E1, or on E2 without passing E1): cache what never changes.
+  int NewVehicle(const std::string& id) {
+    const int h = static_cast<int>(info_.size());
+    Info info;
+    const std::optional<acoustics::Category> c = category_of_ ? category_of_(libsumo::Vehicle::getTypeID(id)) : std::nullopt;
+    if (c) {
+      info.mapped = true;
+      info.category = *c;
+      info.hgv = groups_[acoustics::Index(*c)] == config::LimitGroup::kHgv;
+    } else {
+      ++counters_.unmapped_classes;
+    }
+    info.sf0 = libsumo::Vehicle::getSpeedFactor(id);
+    info.half_length_m = 0.5 * libsumo::Vehicle::getLength(id);
+    if (info.hgv) {
+      if (hgv_ratio_ != 1.0) libsumo::Vehicle::setSpeedFactor(id, info.sf0 * hgv_ratio_);
+      zone_hgv_.push_back(h);
+    }
+    info_.push_back(info);
+    names_.push_back(id);
+    handle_of_.emplace(id, h);
+    return h;
+  }
+
+  std::string e1_, e2_;
+  std::array<config::LimitGroup, acoustics::kCategories> groups_;
+  std::function<std::optional<acoustics::Category>(std::string_view)> category_of_;
+  double time_s_ = 0;
+  std::uint64_t tick_ = 0, e2_tick_ = 0;
+  double pass_kmh_ = -1, hgv_ratio_ = 1.0;
+  std::unordered_map<std::string, int> handle_of_;  // vehicles from first sight to arrival
+  std::vector<Info> info_;                          // by handle
+  std::vector<std::string> names_;                  // by handle
+  std::vector<int> e1_prev_, e1_now_, zone_hgv_;
+  std::vector<VehicleSample> e1_samples_;
+  std::vector<traffic::Observation> entries_;
+  std::vector<int> exits_;
+  Counters counters_;
+  Status deferred_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& o) {
+  std::vector<std::string> args = {"sumo",
+                                   "-c", o.config_file,
+                                   "--seed", std::to_string(o.seed),
+                                   "--step-length", fmt::format("{}", o.step_length_s),
+                                   "--no-step-log", "true",
+                                   "--no-warnings", "true",
+                                   "--duration-log.disable", "true",
+                                   "--xml-validation", "never"};
+  args.insert(args.end(), o.extra_args.begin(), o.extra_args.end());
+  std::ios saved(nullptr);
+  saved.copyfmt(std::cout);
+  try {
+    libsumo::Simulation::start(args);
+    std::cout.copyfmt(saved);
+    for (const std::string& edge : {o.e1_edge, o.e2_edge}) libsumo::Edge::getLaneNumber(edge);
+  } catch (const std::exception& e) {
+    std::cout.copyfmt(saved);
+    try {
+      libsumo::Simulation::close();
+    } catch (...) {
+    }
+    return Status::External(fmt::format("SUMO failed to start with {}: {}", o.config_file, e.what()));
+  }
+  return std::unique_ptr<Simulator>(std::make_unique<SumoSimulator>(o));
+}
+
+}  // namespace noisevsl::sim
