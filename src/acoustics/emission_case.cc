@@ -197,9 +197,13 @@ Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_v
   } catch (const json::exception& e) {
     return Status::InvalidInput(fmt::format("{}: {}", source_name, e.what()));
   }
-  auto c = ParseRoot(root);
-  if (!c.ok()) return c.status().WithContext(source_name);
-  return c;
+  try {
+    auto c = ParseRoot(root);
+    if (!c.ok()) return c.status().WithContext(source_name);
+    return c;
+  } catch (const json::exception& e) {  // defensive: every access above is type-checked
+    return Status::InvalidInput(fmt::format("{}: {}", source_name, e.what()));
+  }
 }
 
 Result<EmissionResult> EvaluateEmissionCase(const EmissionCase& c) {
