@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/, clang, ASan+UBSan) and runs each for SECONDS
-# (default 60) on a scratch copy of its seed corpus (fuzz/corpus/<t>/ + fuzz/regressions/<t>/);
+# (default 60) on a scratch copy of its seed corpus (fuzz/corpus/<t>/ + fuzz/regressions/<t>/)
+# with the dictionary fuzz/dict/<t>.dict;
 # the committed corpus is never grown. Prints executions and findings per target and exits
 # non-zero if any target crashed, hung, leaked or ran out of memory. docs/fuzzing.md.
 #
@@ -64,8 +65,10 @@ for t in "${TARGETS[@]}"; do
   fi
   seeds=$(find "$work/corpus" -type f | wc -l)
   echo "fuzz.sh: $t: ${SECONDS_PER_TARGET}s, $seeds seed(s), max_len $(max_len "$t")"
+  dict=()
+  [ -f "$ROOT/fuzz/dict/$t.dict" ] && dict=(-dict="$ROOT/fuzz/dict/$t.dict")
   rc=0
-  "$BUILD/fuzz/${t}_fuzz" "$work/corpus" \
+  "$BUILD/fuzz/${t}_fuzz" "$work/corpus" "${dict[@]}" -use_value_profile=1 \
     -max_total_time="$SECONDS_PER_TARGET" -timeout=5 -rss_limit_mb=2048 -max_len="$(max_len "$t")" \
     -artifact_prefix="$work/artifacts/" -print_final_stats=1 >"$work/log.txt" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)

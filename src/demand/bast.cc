@@ -232,7 +232,7 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
       bool fails = false;
       for (int d = 0; d < 2; ++d) {
         const auto& v = row.dir[d];
-        auto n = [&](BastColumn c) { return v[Col(c)].count; };
+        auto n = [&](BastColumn c) { return std::int64_t{v[Col(c)].count}; };  // sums of counts near INT_MAX
         fails |= n(BastColumn::kKfz) !=
                  n(BastColumn::kPlz) + n(BastColumn::kLkw) + n(BastColumn::kPmA) + n(BastColumn::kSon);
         fails |= n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot);
@@ -368,7 +368,7 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
     }
     if (table.present[Col(BastColumn::kKfz)] && table.present[Col(BastColumn::kPlz)] &&
         table.present[Col(BastColumn::kLkw)]) {
-      auto c = [&](BastColumn col) { return v[Col(col)].count; };
+      auto c = [&](BastColumn col) { return std::int64_t{v[Col(col)].count}; };  // no int overflow
       if (c(BastColumn::kKfz) != c(BastColumn::kPlz) + c(BastColumn::kLkw) + c(BastColumn::kPmA) + c(BastColumn::kSon) ||
           c(BastColumn::kPlz) != c(BastColumn::kPkw) + c(BastColumn::kLfw) + c(BastColumn::kMot) ||
           c(BastColumn::kLkw) != c(BastColumn::kBus) + c(BastColumn::kLoA) + c(BastColumn::kLzg)) {
