@@ -1,0 +1,104 @@
+#include "noisevsl/report/figures.h"
+
+#include <gtest/gtest.h>
+
+#include "noisevsl/report/report.h"
+#include "report/synthetic.h"
+
+namespace noisevsl::report {
+namespace {
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Figures, ClockTicsWrapAroundMidnight) {
+  EXPECT_EQ(ClockTics(7, 31, 6), "set xtics (\"07:00\" 7, \"13:00\" 13, \"19:00\" 19, \"01:00\" 25, \"07:00\" 31)");
+  EXPECT_EQ(ClockTics(6.5, 8.2, 1), "set xtics (\"06:00\" 6, \"07:00\" 7, \"08:00\" 8, \"09:00\" 9)");
+}
+
+TEST(Figures, RepresentativeSeedIsClosestToTheMean) {
+  ScenarioResults s;
+  s.leq_dba["24h"] = {64.0, 0.2, 3};
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    RunRecord r;
+    r.seed = seed;
+    r.ok = r.has_run_json = true;
+    r.leq_dba["24h"] = seed == 1 ? 63.7 : (seed == 2 ? 64.1 : 64.25);
+    s.runs.push_back(r);
+  }
+  EXPECT_EQ(RepresentativeSeed(s), 2u);
+  s.runs[1].ok = false;  // failed runs are never representative
+  EXPECT_EQ(RepresentativeSeed(s), 3u);
+}
+
+TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
+  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_figdata";
+  testing::WriteSyntheticExperiment(dir);
+  ReportOptions opt;
+  opt.figures = false;
+  auto out = BuildReport(dir.string(), opt);
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  EXPECT_EQ(out->figures.figures.size(), 6u);
+  // Representative S2 seed: 24 h Leq 63.7 / 64.1 / 64.2 vs mean 64.0 → seed 2.
+  EXPECT_EQ(out->figures.representative_seed, 2u);
+  for (const auto& f : out->figures.figures) {
+    EXPECT_TRUE(f.has_data) << f.id;
+    EXPECT_FALSE(f.rendered) << f.id;
+    EXPECT_GT(std::filesystem::file_size(dir / "figures/data" / (f.id + ".csv")), 100u) << f.id;
+    const std::string gp = Slurp(dir / "figures/data" / (f.id + ".gp"));
+    EXPECT_NE(gp.find("set terminal pngcairo"), std::string::npos) << f.id;
+    EXPECT_NE(gp.find("set terminal svg"), std::string::npos) << f.id;
+  }
+  // Fig. 4 bins: 5 min Leq of seed-offset levels; S3 has 2 seeds.
+  const std::string fig4 = Slurp(dir / "figures/data/fig4_receiver.csv");
+  EXPECT_EQ(fig4.substr(0, fig4.find('\n')),
+            "clock_h,S1_mean_dba,S1_sd_dba,S1_lo_dba,S1_hi_dba,S1_n,S2_mean_dba,S2_sd_dba,S2_lo_dba,S2_hi_dba,S2_n,"
+            "S3_mean_dba,S3_sd_dba,S3_lo_dba,S3_hi_dba,S3_n");
+  EXPECT_NE(fig4.find(",3,"), std::string::npos);
+  // Fig. 3: the synthetic target has transition windows; they are drawn dashed.
+  const std::string fig3 = Slurp(dir / "figures/data/fig3_indicator.csv");
+  EXPECT_NE(fig3.find("NaN"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "figures/data/fig3_indicator.gp").find("set arrow"), std::string::npos);
+}
+
+TEST(Figures, GnuplotProducesPngAndSvgForEveryFigure) {
+  if (!GnuplotAvailable("gnuplot")) GTEST_SKIP() << "gnuplot not installed";
+  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_figures";
+  testing::WriteSyntheticExperiment(dir);
+  auto out = BuildReport(dir.string(), {});
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  EXPECT_TRUE(out->figures_status.ok()) << out->figures_status.ToString();
+  for (const auto& f : out->figures.figures) {
+    EXPECT_TRUE(f.rendered) << f.id << ": " << f.missing_reason;
+    const std::string png = Slurp(dir / "figures" / (f.id + ".png"));
+    ASSERT_GT(png.size(), 5000u) << f.id;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << f.id;
+    const std::string svg = Slurp(dir / "figures" / (f.id + ".svg"));
+    ASSERT_GT(svg.size(), 5000u) << f.id;
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << f.id;
+    EXPECT_FALSE(std::filesystem::exists(dir / "figures" / (".tmp-" + f.id + ".png")));
+  }
+}
+
+TEST(Figures, MissingGnuplotStillWritesTheReport) {
+  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_nognuplot";
+  testing::WriteSyntheticExperiment(dir);
+  ReportOptions opt;
+  opt.gnuplot = "/nonexistent/gnuplot";
+  auto out = BuildReport(dir.string(), opt);
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  EXPECT_EQ(out->figures_status.code(), StatusCode::kExternal);
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
+  const std::string md = Slurp(dir / "report.md");
+  EXPECT_NE(md.find("*Figure missing: gnuplot (\"/nonexistent/gnuplot\") not found"), std::string::npos);
+  opt.require_figures = true;
+  auto strict = BuildReport(dir.string(), opt);
+  ASSERT_FALSE(strict.ok());
+  EXPECT_EQ(strict.status().code(), StatusCode::kExternal);
+  EXPECT_EQ(WriteReport(dir.string(), opt).code(), StatusCode::kExternal);
+}
+
+}  // namespace
+}  // namespace noisevsl::report

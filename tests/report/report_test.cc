@@ -1,0 +1,140 @@
+#include "noisevsl/report/report.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "report/synthetic.h"
+
+namespace noisevsl::report {
+namespace {
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+int Count(const std::string& haystack, const std::string& needle) {
+  int n = 0;
+  for (std::size_t pos = haystack.find(needle); pos != std::string::npos; pos = haystack.find(needle, pos + 1)) ++n;
+  return n;
+}
+
+TEST(Base64, Rfc4648Vectors) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+}
+
+TEST(DemandSource, NamesTheBastStation) {
+  EXPECT_EQ(DemandSourceLabel(""), "BASt permanent counting station 5651 (A 4, 2021)");
+  EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"builtin:zst5651_2021.csv\"\n"),
+            "BASt permanent counting station 5651 (A 4, 2021)");
+  EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"/data/zst7781_2023.csv\"\n"), "BASt file /data/zst7781_2023.csv");
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / "noisevsl_report_doc";
+    testing::WriteSyntheticExperiment(dir_);
+    ReportOptions opt;
+    opt.figures = GnuplotAvailable("gnuplot");
+    auto out = BuildReport(dir_.string(), opt);
+    ASSERT_TRUE(out.ok()) << out.status().ToString();
+    outcome_ = std::move(*out);
+    md_ = Slurp(dir_ / "report.md");
+    html_ = Slurp(dir_ / "report.html");
+  }
+  std::filesystem::path dir_;
+  ReportOutcome outcome_;
+  std::string md_, html_;
+};
+
+TEST_F(ReportTest, TablesAreWrittenAsCsvAndMarkdown) {
+  for (const std::string id :
+       {"table3_overall", "table4_periods", "table5_stages", "stability_e1", "calibration", "against_paper"}) {
+    EXPECT_GT(std::filesystem::file_size(dir_ / "tables" / (id + ".csv")), 50u) << id;
+    EXPECT_GT(std::filesystem::file_size(dir_ / "tables" / (id + ".md")), 50u) << id;
+  }
+}
+
+TEST_F(ReportTest, MarkdownAndHtmlContainEveryTableAndTheVerdicts) {
+  for (const auto& t : outcome_.tables.tables) {
+    EXPECT_NE(md_.find("### " + t.title), std::string::npos) << t.id;
+    EXPECT_NE(md_.find(t.ToMarkdown()), std::string::npos) << t.id;
+    EXPECT_NE(html_.find(t.ToHtml()), std::string::npos) << t.id;
+  }
+  EXPECT_NE(md_.find("## Against the paper"), std::string::npos);
+  EXPECT_NE(md_.find(HeadlinesMarkdown(outcome_.tables.headlines)), std::string::npos);
+  EXPECT_NE(html_.find(HeadlinesHtml(outcome_.tables.headlines)), std::string::npos);
+  EXPECT_NE(md_.find("**12 of 14 headline numbers reproduce.**"), std::string::npos);
+  EXPECT_NE(md_.find("| Mean speed HGV S2 (24 h) | km/h | 74.0 ± 2.6 | 67.2 | 6.8 | ±5.0 | **differs** | Table III |"),
+            std::string::npos);
+  // Demand provenance, seeds, versions, failures, anomalies, configuration.
+  EXPECT_NE(md_.find("BASt permanent counting station 5651 (A 4, 2021) hourly counts, not the paper's BASt permanent "
+                     "counting data, A66 (R1), 2023"),
+            std::string::npos);
+  EXPECT_NE(md_.find("seeds 1, 2, 3"), std::string::npos);
+  EXPECT_NE(md_.find("SUMO 1.15.0"), std::string::npos);
+  EXPECT_NE(md_.find("Failed runs (left out of every mean and sd): S3_seed3."), std::string::npos);
+  EXPECT_NE(md_.find("| S3 | 3 | FAILED |"), std::string::npos);
+  EXPECT_NE(md_.find("SUMO: teleport storm (150 > 100)"), std::string::npos);
+  EXPECT_NE(md_.find("teleports: 7"), std::string::npos);
+  EXPECT_NE(md_.find("```toml\n# synthetic test configuration"), std::string::npos);
+  EXPECT_NE(html_.find("<pre><code># synthetic test configuration"), std::string::npos);
+}
+
+TEST_F(ReportTest, HtmlIsSelfContained) {
+  EXPECT_EQ(html_.find("<link"), std::string::npos);
+  EXPECT_EQ(html_.find("<script"), std::string::npos);
+  EXPECT_EQ(html_.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html_.find("src=\"figures/"), std::string::npos);
+  int rendered = 0;
+  for (const auto& f : outcome_.figures.figures) rendered += f.rendered ? 1 : 0;
+  EXPECT_EQ(Count(html_, "src=\"data:image/png;base64,"), rendered);
+  if (rendered == 0) {
+    EXPECT_NE(html_.find("Figure missing"), std::string::npos);
+  }
+}
+
+TEST_F(ReportTest, RebuildingGivesIdenticalFiles) {
+  ReportOptions opt;
+  opt.figures = GnuplotAvailable("gnuplot");
+  const std::string table3 = Slurp(dir_ / "tables/table3_overall.csv");
+  auto again = BuildReport(dir_.string(), opt);
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_EQ(Slurp(dir_ / "report.md"), md_);
+  EXPECT_EQ(Slurp(dir_ / "report.html"), html_);
+  EXPECT_EQ(Slurp(dir_ / "tables/table3_overall.csv"), table3);
+}
+
+int RunCli(const std::string& args) {
+  const std::string cmd = std::string(NOISEVSL_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(ReportCli, MissingOrMalformedSummaryExitsWith2) {
+  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_cli";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(RunCli("report " + dir.string()), 2);
+  testing::WriteText(dir / "summary.json", "{ not json");
+  EXPECT_EQ(RunCli("report " + dir.string()), 2);
+  const std::string err_file = (dir / "stderr.txt").string();
+  std::system((std::string(NOISEVSL_BINARY) + " report " + dir.string() + " 2>" + err_file).c_str());
+  EXPECT_NE(Slurp(err_file).find((dir / "summary.json").string() + ": not valid JSON"), std::string::npos)
+      << Slurp(err_file);
+  testing::WriteSyntheticExperiment(dir, false);
+  EXPECT_EQ(RunCli("report --no-figures " + dir.string()), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
+  EXPECT_EQ(RunCli("report"), 2);  // DIR is required
+}
+
+}  // namespace
+}  // namespace noisevsl::report
