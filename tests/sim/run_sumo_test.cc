@@ -1,0 +1,195 @@
+// RunOne with SUMO on short, dense horizons. One libsumo simulation per process: every
+// run happens in a forked child (fork before start), the parent compares the files.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+#include <algorithm>
+
+#include <fmt/core.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/experiment/run.h"
+
+namespace noisevsl::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 07:45–09:00 (morning peak), 15 min discarded, demand ×1.5; SX: cars 100, HGVs 60.
+constexpr const char* kToml = R"(
+[control.target]
+calibrate = "config"
+[evaluation]
+start_h = 7.5
+duration_h = 1.5
+discard_h = 0.25
+[demand]
+scale = 1.5
+[[scenarios]]
+name = "S1"
+kind = "static"
+pass_kmh = 100.0
+hgv_kmh = 80.0
+[[scenarios]]
+name = "S3"
+kind = "static"
+pass_kmh = 60.0
+hgv_kmh = 60.0
+[[scenarios]]
+name = "SX"
+kind = "static"
+pass_kmh = 100.0
+hgv_kmh = 60.0
+)";
+
+std::string PidName() { return fmt::format("noisevsl_run_sumo_test_{}", ::getpid()); }
+
+std::string Root() {
+  static const std::string root = [] {
+    const fs::path p = fs::temp_directory_path() / PidName();
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p.string();
+  }();
+  return root;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs (scenario, seed) in a child process into Root()/tag; returns the child's exit code.
+int RunInChild(const std::string& scenario, std::uint32_t seed, const std::string& tag) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    auto sc = config::ParseScenario(kToml, "test.toml", NOISEVSL_SOURCE_DIR);
+    if (!sc.ok()) {
+      std::fprintf(stderr, "%s\n", sc.status().ToString().c_str());
+      ::_exit(90);
+    }
+    RunRequest req;
+    req.scenario = &sc.value();
+    req.scenario_name = scenario;
+    req.seed = seed;
+    req.out_dir = Root() + "/" + tag;
+    const Status st = RunOne(req);
+    if (!st.ok()) std::fprintf(stderr, "%s\n", st.ToString().c_str());
+    std::fflush(nullptr);
+    ::_exit(st.ok() ? 0 : st.ExitCode());
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+nlohmann::json RunJson(const std::string& tag) { return nlohmann::json::parse(Slurp(Root() + "/" + tag + "/run.json")); }
+
+class RunSumoTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ::setenv("SUMO_HOME", "/usr/share/sumo", 0);
+    (void)Root();  // fixed in the parent, before any fork
+    for (const auto& [sc, seed, tag] : std::vector<std::tuple<std::string, std::uint32_t, std::string>>{
+             {"S1", 1, "S1_a"}, {"S1", 1, "S1_b"}, {"S1", 2, "S1_seed2"}, {"S3", 1, "S3"}, {"SX", 1, "SX"}}) {
+      codes_[tag] = RunInChild(sc, seed, tag);
+    }
+  }
+  static void TearDownTestSuite() {
+    if (!::getenv("NOISEVSL_KEEP_TEST_RUNS")) fs::remove_all(Root());
+  }
+  static inline std::map<std::string, int> codes_;
+};
+
+TEST_F(RunSumoTest, AllRunsSucceed) {
+  for (const auto& [tag, code] : codes_) {
+    EXPECT_EQ(code, 0) << tag;
+    EXPECT_TRUE(RunJson(tag).at("ok").get<bool>()) << tag;
+  }
+}
+
+// Speeds on E2 follow the active limits, cars and HGVs separately (lane limit for cars,
+// speed factor for HGVs): cars run below their limit (dense traffic: 0.7–1.0 × limit),
+// HGVs at most at theirs.
+TEST_F(RunSumoTest, E2SpeedsFollowTheLimitsPerClass) {
+  struct Case {
+    std::string tag;
+    double car_limit, hgv_limit;
+  };
+  for (const Case& c : {Case{"S1_a", 100, 80}, Case{"S3", 60, 60}, Case{"SX", 100, 60}}) {
+    const auto j = RunJson(c.tag);
+    const double car = j["speed_kmh"]["car"]["24h"].get<double>();
+    const double hgv = j["speed_kmh"]["hgv"]["24h"].get<double>();
+    EXPECT_GT(car, 0.7 * c.car_limit) << c.tag;
+    EXPECT_LT(car, 1.0 * c.car_limit) << c.tag;
+    EXPECT_LE(hgv, c.hgv_limit * 1.01) << c.tag;
+    EXPECT_GT(hgv, 0.8 * c.hgv_limit) << c.tag;
+  }
+  // The HGV limit alone (SX 100/60): HGVs slow down to their limit, cars stay well above
+  // it (the HGV limit is no lane cap; cars are still slowed by the slower HGVs ahead).
+  const auto s1 = RunJson("S1_a"), sx = RunJson("SX");
+  EXPECT_GT(sx["speed_kmh"]["car"]["24h"].get<double>(), 60.0 + 5.0);
+  EXPECT_LT(sx["speed_kmh"]["hgv"]["24h"].get<double>(), s1["speed_kmh"]["hgv"]["24h"].get<double>() - 10.0);
+}
+
+TEST_F(RunSumoTest, StaticLowIsQuieterAtTheReceiver) {
+  const double s1 = RunJson("S1_a")["leq_dba"]["24h"].get<double>();
+  const double s3 = RunJson("S3")["leq_dba"]["24h"].get<double>();
+  EXPECT_LT(s3, s1 - 1.0);
+  EXPECT_GT(s3, s1 - 10.0);
+}
+
+TEST_F(RunSumoTest, SameSeedGivesIdenticalFilesOtherSeedDiffers) {
+  for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "sumo/demand.rou.xml"}) {
+    const std::string a = Slurp(Root() + "/S1_a/" + f), b = Slurp(Root() + "/S1_b/" + f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, b) << f;
+  }
+  auto ja = RunJson("S1_a"), jb = RunJson("S1_b");
+  ja.erase("wall_time_s");
+  jb.erase("wall_time_s");
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_NE(Slurp(Root() + "/S1_a/receiver_10s.csv"), Slurp(Root() + "/S1_seed2/receiver_10s.csv"));
+  EXPECT_NE(Slurp(Root() + "/S1_a/stability_e1.csv"), Slurp(Root() + "/S1_seed2/stability_e1.csv"));
+}
+
+TEST_F(RunSumoTest, RunFilesHaveTheContractedShape) {
+  const std::string rec = Slurp(Root() + "/S1_a/receiver_10s.csv");
+  // 1.25 h evaluated at 10 s: 450 rows + header.
+  EXPECT_EQ(std::count(rec.begin(), rec.end(), '\n'), 451);
+  const std::string ctl = Slurp(Root() + "/S1_a/control_60s.csv");
+  EXPECT_EQ(std::count(ctl.begin(), ctl.end(), '\n'), 76);
+  const auto j = RunJson("S1_a");
+  EXPECT_GT(j["stability"]["car"]["vehicles"].get<int>(), 100);
+  EXPECT_GT(j["stability"]["hgv"]["vehicles"].get<int>(), 10);
+  EXPECT_EQ(j["anomalies"]["unmapped_classes"].get<int>(), 0);
+}
+
+TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
+  auto sc = config::ParseScenario("", "empty.toml", NOISEVSL_SOURCE_DIR);
+  ASSERT_TRUE(sc.ok()) << sc.status().ToString();
+  RunRequest req;
+  req.scenario = &sc.value();
+  req.scenario_name = "S9";
+  req.out_dir = "/tmp/unused";
+  const Status st = RunOne(req);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(st.message().find("S1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace noisevsl::experiment
