@@ -1,5 +1,7 @@
 #include "noisevsl/report/figures.h"
 
+#include "noisevsl/report/report.h"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -243,10 +245,10 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
   {
     Figure f;
     f.id = "fig2_demand";
-    f.title = "Fig. 2 — Diurnal traffic demand (BASt hourly counts)";
+    f.title = "Fig. 2 — Diurnal traffic demand, " + DemandSourceLabel(results.config_toml);
     std::string csv = "clock_h,total_vph,hgv_share_pct\n";
     const std::string path = results.dir + "/demand_hourly.csv";
-    double dmin = min_h, dmax = max_h;
+    double dmin = min_h, dmax = max_h, max_total = 0, max_share = 0;
     if (env->FileExists(path)) {
       auto text = env->ReadFile(path);
       if (!text.ok()) return text.status();
@@ -256,6 +258,8 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
         csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]), Num(d->hgv_share_pct[i]));
         dmin = std::min(dmin, d->clock_h[i]);
         dmax = std::max(dmax, d->clock_h[i] + 1);
+        if (std::isfinite(d->total_vph[i])) max_total = std::max(max_total, d->total_vph[i]);
+        if (std::isfinite(d->hgv_share_pct[i])) max_share = std::max(max_share, d->hgv_share_pct[i]);
       }
       f.has_data = !d->clock_h.empty();
     } else {
@@ -265,15 +269,26 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     f.caption =
         "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share (line, right "
         "axis), per simulated hour, plotted at the hour's middle. Shading: assessment periods.";
-    std::string body = shade + ClockAxis(dmin, dmax) +
-                       "set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
-                       "set yrange [0:*]\nset y2range [0:*]\nset ytics nomirror\nset y2tics\n"
+    std::string warmup;
+    if (!spans.empty() && spans.front().from_h > dmin + 1e-6) {
+      warmup = fmt::format(
+          "set object 99 rect from {0:.4f}, graph 0 to {1:.4f}, graph 1 behind fc rgb \"#E6E6E6\" fs solid 1.0 "
+          "noborder\nset label 99 \"not evaluated\" at {2:.4f}, graph 0.5 center rotate by 90 font \",9\" tc rgb "
+          "\"#555555\" front\n",
+          dmin, spans.front().from_h, 0.5 * (dmin + spans.front().from_h));
+    }
+    std::string body = shade + warmup + ClockAxis(dmin, dmax) +
+                       fmt::format("set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
+                                   "set yrange [0:{:.0f}]\nset y2range [0:{:.0f}]\n",
+                                   std::max(100.0, std::ceil(max_total * 1.18 / 100) * 100),
+                                   std::max(5.0, std::ceil(max_share * 1.3 / 5) * 5)) +
+                       "set ytics nomirror\nset y2tics\n"
                        "set boxwidth 0.85\nset style fill solid 0.7 noborder\nset grid ytics lc rgb \"#DDDDDD\"\n"
-                       "set key top left opaque box\nset title \"" +
+                       "set key outside bottom center horizontal\nset title \"" +
                        GpText(f.title) +
                        "\"\nplot \"fig2_demand.csv\" using \"clock_h\":\"total_vph\" with boxes lc rgb \"#5A7FA8\" "
-                       "title \"total volume (veh/h)\", \\\n     \"\" using \"clock_h\":\"hgv_share_pct\" axes x1y2 "
-                       "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%)\"\n";
+                       "title \"total volume (veh/h, left axis)\", \\\n     \"\" using \"clock_h\":\"hgv_share_pct\" axes x1y2 "
+                       "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%, right axis)\"\n";
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
     set.figures.push_back(std::move(f));
   }
@@ -522,27 +537,33 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     std::string body = "set multiplot layout 1,3 title \"" + GpText(f.title) + "\"\n" +
                        fmt::format("set boxwidth {:.4f}\n", width * 0.95) +
                        "set style fill solid 0.85 noborder\nset xrange [-0.6:1.6]\nset xtics (\"car\" 0, \"HGV\" 1)\n"
-                       "set yrange [0:*]\nset grid ytics lc rgb \"#DDDDDD\"\nset bars 2\n";
+                       "set yrange [0:*]\nset offsets 0, 0, graph 0.25, 0\nset grid ytics lc rgb \"#DDDDDD\"\nset bars 2\n";
     const std::vector<std::pair<std::string, std::string>> panels = {
         {"speed_sd_mps", "Speed standard deviation (m/s)"},
         {"max_decel_mps2", "Maximum deceleration (m/s^2)"},
         {"reversals", "Acceleration reversals (per vehicle)"}};
     for (std::size_t pi = 0; pi < panels.size(); ++pi) {
       body += fmt::format("set ylabel \"{}\"\n", panels[pi].second);
-      body += pi == 0 ? "set key top left opaque box\n" : "unset key\n";
-      std::string plot = "plot ";
+      body += pi == 0 ? "set key top left opaque box width 1\n" : "unset key\n";
+      std::vector<std::string> boxes, bars, points;
       for (std::size_t si = 0; si < ns; ++si) {
         const auto& s = results.scenarios[si];
         const std::string sel = fmt::format("(strcol(\"scenario\") eq \"{}\" && strcol(\"metric\") eq \"{}\" ? "
                                             "column(\"x\") : NaN)",
                                             s.name, panels[pi].first);
-        plot += fmt::format(
-            "{}\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title \"{}\", \\\n     \"\" using "
-            "{}:\"mean\":\"sd\" with yerrorbars lc rgb \"black\" pt 0 lw 1.2 notitle, \\\n     \"\" using "
-            "{}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}",
-            si == 0 ? "" : ", \\\n     ", sel, ScenarioColour(s.name, si), s.name, sel, sel,
-            si == 0 ? "title \"paper\"" : "notitle");
+        boxes.push_back(fmt::format("\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title \"{}\"",
+                                    sel, ScenarioColour(s.name, si), s.name));
+        bars.push_back(fmt::format("\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
+                                   "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",
+                                   sel, width * 0.3));
+        points.push_back(fmt::format("\"\" using {}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}", sel,
+                                     si + 1 == ns ? "title \"paper\"" : "notitle"));
       }
+      std::vector<std::string> all = boxes;
+      all.insert(all.end(), bars.begin(), bars.end());
+      all.insert(all.end(), points.begin(), points.end());
+      std::string plot = "plot ";
+      for (std::size_t i = 0; i < all.size(); ++i) plot += (i ? ", \\\n     " : "") + all[i];
       body += plot + "\n";
     }
     body += "unset multiplot\n";

@@ -89,7 +89,11 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
   }
   std::vector<std::string> header = {"Scenario", "Seed", "Status", "Wall time (s)", "Vehicles inserted",
                                      "Vehicles arrived"};
-  for (const auto& a : anomaly_names) header.push_back(a);
+  for (const auto& a : anomaly_names) {
+    std::string label = a;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    header.push_back(label);
+  }
   header.push_back("Error");
   std::vector<std::vector<std::string>> rows;
   for (const auto& s : r.scenarios) {
@@ -153,7 +157,7 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
                    results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
                    results.sumo_version.empty() ? "SUMO n/a" : results.sumo_version,
                    results.config_hash.empty() ? "n/a" : results.config_hash, seeds.empty() ? "n/a" : Join(seeds, ", ")));
-  para(fmt::format("Compared with *{}* ({}), {} seeds in the paper. Every paper value is cited by table or section "
+  para(fmt::format("Compared with *{}*, {}; {} seeds in the paper. Every paper value is cited by table or section "
                    "(source: `data/paper/paper_results.json`). All differences are *this run − paper*.",
                    paper.title, paper.venue, paper.seeds));
   doc.push_back({Block::kQuote,
@@ -260,7 +264,7 @@ td.ok{color:#0a6b2d;font-weight:bold}td.bad{color:#b00020;font-weight:bold}td.na
 blockquote{background:#fff7e0;border-left:4px solid #e6a700;margin:12px 0;padding:8px 12px}
 pre{background:#f6f6f6;border:1px solid #ddd;padding:8px;overflow:auto;font-size:12px;max-height:480px}
 code{background:#f2f2f2;padding:0 3px}figure{margin:8px 0}img{max-width:100%;border:1px solid #ddd}
-p.missing{color:#b00020;font-style:italic})";
+p.missing{color:#b00020;font-style:italic}div.wide{overflow-x:auto}td{vertical-align:top})";
 
 }  // namespace
 
@@ -347,7 +351,7 @@ std::string RenderHtml(const ExperimentResults& results, const PaperResults& pap
       case Block::kH3: out += "<h3>" + InlineHtml(b.text) + "</h3>\n"; break;
       case Block::kPara: out += "<p>" + InlineHtml(b.text) + "</p>\n"; break;
       case Block::kQuote: out += "<blockquote>" + InlineHtml(b.text) + "</blockquote>\n"; break;
-      case Block::kTable: out += b.html; break;
+      case Block::kTable: out += "<div class=\"wide\">\n" + b.html + "</div>\n"; break;
       case Block::kFigure: {
         const auto idx = static_cast<std::size_t>(b.figure);
         const Figure& f = figures.figures[idx];
