@@ -20,6 +20,9 @@ using nlohmann::json;
 struct DuplicateKey {
   std::string key;
 };
+struct TooDeep {};
+// Deepest JSON nesting accepted (a case needs 3: root, traffic, entry).
+constexpr int kMaxJsonDepth = 32;
 
 std::string TypeName(const json& j) { return j.type_name(); }
 
@@ -177,7 +180,9 @@ Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_v
   try {
     // Duplicate keys: nlohmann keeps the last silently; reject them instead.
     std::vector<std::set<std::string>> keys;
-    auto cb = [&keys](int /*depth*/, json::parse_event_t ev, json& parsed) {
+    auto cb = [&keys](int depth, json::parse_event_t ev, json& parsed) {
+      // Deeper values would overflow the stack when dumped into a message.
+      if (depth > kMaxJsonDepth) throw TooDeep{};
       if (ev == json::parse_event_t::object_start) keys.emplace_back();
       else if (ev == json::parse_event_t::object_end) keys.pop_back();
       else if (ev == json::parse_event_t::key && !keys.empty()) {
@@ -194,6 +199,9 @@ Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_v
     return Status::InvalidInput(fmt::format("{}:{}:{}: malformed JSON: {}", source_name, line, col, what));
   } catch (const DuplicateKey& d) {
     return Status::InvalidInput(fmt::format("{}: duplicate key \"{}\"", source_name, d.key));
+  } catch (const TooDeep&) {
+    return Status::InvalidInput(
+        fmt::format("{}: JSON nested deeper than {} levels", source_name, kMaxJsonDepth));
   } catch (const json::exception& e) {
     return Status::InvalidInput(fmt::format("{}: {}", source_name, e.what()));
   }

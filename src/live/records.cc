@@ -33,6 +33,12 @@ bool Digits(std::string_view s, std::size_t pos, std::size_t n, int* out) {
 }
 
 std::string Describe(const json& v) {
+  // dump() recurses: a value nested thousands deep (a garbage line) would overflow the stack.
+  if (v.is_structured()) {
+    for (const auto& e : v) {
+      if (e.is_structured()) return v.is_array() ? "a nested array" : "an object with nested values";
+    }
+  }
   std::string s = v.dump();
   if (s.size() > 40) s = s.substr(0, 37) + "...";
   return s;
