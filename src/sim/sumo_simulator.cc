@@ -70,7 +70,9 @@ class SumoSimulator final : public Simulator {
       for (int h : e1_prev_) {
         const Info& info = info_[static_cast<std::size_t>(h)];
         if (info.last_e1_tick == tick_ || !info.alive) continue;
-        if (libsumo::Vehicle::getRoadID(names_[static_cast<std::size_t>(h)]) == e2_) exits_.push_back(h);
+        // On E2, or on the 0.1 m internal junction edge between E1 and E2 (":n2_0").
+        const std::string road = libsumo::Vehicle::getRoadID(names_[static_cast<std::size_t>(h)]);
+        if (road == e2_ || (!road.empty() && road.front() == ':')) exits_.push_back(h);
       }
       std::swap(e1_prev_, e1_now_);
     } catch (const std::exception& e) {
