@@ -295,6 +295,9 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
 
   // Representative S2 seed (Fig. 5; its target profile feeds Fig. 3).
   const ScenarioResults* ctrl = nullptr;
+  // The controller scenario: S2 (the paper's), else the first with stage statistics
+  // (static scenarios may report stages too: 100 % at their fixed stage).
+  if (const ScenarioResults* s2c = results.Find("S2"); s2c != nullptr && s2c->has_stages) ctrl = s2c;
   for (const auto& s : results.scenarios) {
     if (s.has_stages && ctrl == nullptr) ctrl = &s;
   }

@@ -72,6 +72,7 @@ Status ParseMeanSd(const Json& j, const std::string& path, MeanSd* out) {
 Status ParsePeriodStats(const Json& j, const std::string& path, int n, std::map<std::string, MeanSd>* out) {
   if (!j.is_object()) return Status::InvalidInput(fmt::format("{}: expected an object, got {}", path, Quote(j)));
   for (const auto& [key, value] : j.items()) {
+    if (value.is_number()) continue;  // extra scalars next to the statistics (e.g. "samples")
     MeanSd stat;
     NOISEVSL_RETURN_IF_ERROR(ParseMeanSd(value, path + "." + key, &stat));
     stat.n = n;

@@ -296,6 +296,9 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
 
   // ---- Table V: stages of the controller scenario ----
   const ScenarioResults* ctrl = nullptr;
+  // The controller scenario: S2 (the paper's), else the first with stage statistics
+  // (static scenarios may report stages too: 100 % at their fixed stage).
+  if (const ScenarioResults* s2c = results.Find("S2"); s2c != nullptr && s2c->has_stages) ctrl = s2c;
   for (const auto& s : results.scenarios) {
     if (s.has_stages && ctrl == nullptr) ctrl = &s;
   }

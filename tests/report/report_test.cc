@@ -138,3 +138,17 @@ TEST(ReportCli, MissingOrMalformedSummaryExitsWith2) {
 
 }  // namespace
 }  // namespace noisevsl::report
+
+namespace noisevsl::report {
+namespace {
+
+// Golden CSVs of the synthetic folder (values checked cell by cell in tables_test.cc;
+// these pin the file format: header, decimals, quoting, verdict words).
+TEST_F(ReportTest, TableCsvsMatchGoldenFiles) {
+  const std::filesystem::path golden = std::filesystem::path(NOISEVSL_TEST_DATA_DIR) / "golden";
+  EXPECT_EQ(Slurp(dir_ / "tables/table3_overall.csv"), Slurp(golden / "report_table3_overall.csv"));
+  EXPECT_EQ(Slurp(dir_ / "tables/against_paper.csv"), Slurp(golden / "report_against_paper.csv"));
+}
+
+}  // namespace
+}  // namespace noisevsl::report

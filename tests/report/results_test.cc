@@ -49,7 +49,7 @@ TEST(LoadExperiment, ReadsSummaryRunsAndCalibration) {
   EXPECT_EQ(run->stage_share.at("day").size(), 5u);
   EXPECT_DOUBLE_EQ(run->vehicles_inserted, 50002);
   EXPECT_TRUE(r->Find("S2")->has_stages);
-  EXPECT_FALSE(r->Find("S1")->has_stages);
+  EXPECT_TRUE(r->Find("S1")->has_stages);  // static scenarios report their fixed stage
   ASSERT_TRUE(r->calibration.present);
   ASSERT_EQ(r->calibration.periods.size(), 3u);
   EXPECT_DOUBLE_EQ(r->calibration.periods[1].target_dba, 86.5);

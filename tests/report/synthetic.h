@@ -96,11 +96,20 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
       for (const auto& p : periods) {
         sj["speed_kmh"][cls][p] = Stat(kSpeedBase.at(cls).at(s) + kPeriodSpeedDelta.at(p), 10 * kLeqSd.at(s));
       }
+      sj["speed_kmh"][cls]["samples"] = 123456;  // extra scalar keys are ignored
     }
     for (const auto& [cls, metrics] : kStability) {
       for (const auto& [metric, values] : metrics) sj["stability"][cls][metric] = Stat(values.at(s), 0.1);
     }
-    if (s == "S2") {
+    if (s != "S2") {
+      // Static scenarios report their fixed stage (docs/simulation.md), 0 transitions.
+      for (const auto& [p, shares] : kShares) {
+        ordered_json arr = ordered_json::array();
+        for (int k = 0; k < 5; ++k) arr.push_back(Stat((s == "S1" ? k == 0 : k == 4) ? 1.0 : 0.0, 0.0));
+        sj["stages"][p]["share"] = arr;
+        sj["stages"][p]["transitions"] = Stat(0, 0);
+      }
+    } else {
       for (const auto& [p, shares] : kShares) {
         ordered_json arr = ordered_json::array();
         for (double v : shares) arr.push_back(Stat(v, 0.01));
