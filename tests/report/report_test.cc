@@ -37,9 +37,10 @@ TEST(DemandSource, NamesTheBastStation) {
   EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"/data/zst7781_2023.csv\"\n"), "BASt file /data/zst7781_2023.csv");
 }
 
+// Builds the report of the synthetic folder once for all tests of this fixture.
 class ReportTest : public ::testing::Test {
  protected:
-  void SetUp() override {
+  static void SetUpTestSuite() {
     dir_ = std::filesystem::temp_directory_path() / "noisevsl_report_doc";
     testing::WriteSyntheticExperiment(dir_);
     ReportOptions opt;
@@ -50,9 +51,10 @@ class ReportTest : public ::testing::Test {
     md_ = Slurp(dir_ / "report.md");
     html_ = Slurp(dir_ / "report.html");
   }
-  std::filesystem::path dir_;
-  ReportOutcome outcome_;
-  std::string md_, html_;
+  void SetUp() override { ASSERT_FALSE(md_.empty()) << "report was not built"; }
+  static inline std::filesystem::path dir_;
+  static inline ReportOutcome outcome_;
+  static inline std::string md_, html_;
 };
 
 TEST_F(ReportTest, TablesAreWrittenAsCsvAndMarkdown) {
