@@ -149,7 +149,8 @@ inline Status RunEmission(std::string_view input) {
 }
 
 // Live detector stream: every line to live::ParseRecordLine with one ParseContext (as
-// `noisevsl control` does); lines not starting with '{' also to ParseIsoLocalTime.
+// `noisevsl control` does: CR stripped, blank lines skipped); lines not starting with
+// '{' also to ParseIsoLocalTime.
 // Returns the first line's error ("line N: ...") or OK; every line's error is checked.
 inline Status RunLive(std::string_view input) {
   live::ParseContext ctx;
@@ -159,9 +160,11 @@ inline Status RunLive(std::string_view input) {
   while (pos <= input.size()) {
     std::size_t nl = input.find('\n', pos);
     if (nl == std::string_view::npos) nl = input.size();
-    const std::string_view line = input.substr(pos, nl - pos);
+    std::string_view line = input.substr(pos, nl - pos);
     pos = nl + 1;
     ++line_no;
+    while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;  // blank, as in control_cmd.cc
     if (!line.empty() && line.front() != '{') {
       live::ParseContext time_ctx = ctx;
       auto t = live::ParseIsoLocalTime(line, &time_ctx);
