@@ -115,9 +115,9 @@ Action AddExperimentCommand(CLI::App& root) {
   cmd->add_option("--config", args->config, "Configuration TOML (default: the embedded configs/paper.toml)");
   cmd->add_option("--out", args->out, "Experiment folder (default: results)");
   cmd->add_option("--seeds", args->seeds, "Use only the first N seeds of experiment.seeds")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));  // PositiveNumber's message shows a 300-digit bound
   cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: number of cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 4096));
   cmd->add_option("--scenarios", args->scenarios,
                   "Only these scenarios (comma-separated; a controller scenario pulls in the "
                   "calibration scenario)")

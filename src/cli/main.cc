@@ -1,5 +1,10 @@
 // noisevsl: command-line entry point. Parses the subcommand with CLI11 and runs it.
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -35,11 +40,37 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One clear message, exit code 2 for every usage error.
     std::fflush(stdout);
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::none_of(commands.begin(), commands.end(), [&](const auto& c) { return c.first->get_name() == argv[1]; })) {
+      std::string names;
+      for (const auto& c : commands) names += (names.empty() ? "" : ", ") + c.first->get_name();
+      fmt::print(stderr, "noisevsl: unknown subcommand \"{}\" (expected one of: {}; see noisevsl --help)\n", argv[1], names);
+      return 2;
+    }
     fmt::print(stderr, "noisevsl: {}\n", e.what());
     return 2;
   }
   for (auto& [sub, action] : commands) {
-    if (sub->parsed()) return action();
+    if (!sub->parsed()) continue;
+    // stdout on a full disk (or closed): fmt::print throws, or the buffered bytes fail at
+    // the final flush. Either way: one message and exit 3, never a silent exit 0.
+    int rc = 0;
+    try {
+      rc = action();
+    } catch (const std::system_error& e) {  // fmt::print on a failing stdout
+      if (!std::ferror(stdout)) throw;
+      std::clearerr(stdout);
+      fmt::print(stderr, "noisevsl: cannot write to stdout: {}\n", e.code().message());
+      return 3;
+    }
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      const int err = errno;
+      if (rc == 0) {
+        fmt::print(stderr, "noisevsl: cannot write to stdout: {}\n", std::strerror(err));
+        rc = 3;
+      }
+    }
+    return rc;
   }
   return 2;
 }

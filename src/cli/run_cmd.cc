@@ -109,14 +109,16 @@ Action AddRunCommand(CLI::App& root) {
       means_source = o->out + "/calibration.json";
     }
     const double duration_h = scenario->evaluation.duration_h;
+    bool progress_shown = false;  // end the progress line only if one was started
     if (!o->quiet) {
-      req.progress = [duration_h](double h) {
+      req.progress = [duration_h, &progress_shown](double h) {
+        progress_shown = true;
         fmt::print(stderr, "\r  {:5.2f} / {:.2f} h simulated", h, duration_h);
         std::fflush(stderr);
       };
     }
     const Status st = experiment::RunOne(req);
-    if (!o->quiet) fmt::print(stderr, "\n");
+    if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {
       fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
       return st.ExitCode();

@@ -19,6 +19,9 @@ std::string ErrnoText(int err) { return std::strerror(err); }
 class PosixEnv final : public Env {
  public:
   Result<std::string> ReadFile(const std::string& path) override {
+    // An ifstream opens a folder and reads it as empty: refuse it first.
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) return Status::InvalidInput(path + ": is a folder, not a file");
     std::ifstream in(path, std::ios::binary);
     if (!in) {
       if (!std::filesystem::exists(path)) return Status::NotFound(path + ": no such file");

@@ -1,0 +1,74 @@
+// Command-line usage errors (docs/errors.md §5): unknown subcommand or option, missing
+// required option, bad values. Each: exit 2, nothing on stdout, one stderr line naming the
+// subcommand or option, and nothing created on disk.
+#include <string>
+#include <vector>
+
+#include "cli/errors_exec.h"
+
+namespace noisevsl::errors_test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadArgs {
+  const char* name;
+  std::vector<std::string> args;
+  std::string message;
+  bool needs_sumo = false;
+};
+
+class UsageErrors : public ::testing::TestWithParam<BadArgs> {};
+
+TEST_P(UsageErrors, ExitTwoWithOneMessage) {
+  if (GetParam().needs_sumo && !HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
+  const fs::path dir = FreshDir("args");
+  ExecOptions o;
+  o.cwd = dir.string();  // anything a bad command wrote would show up here
+  const Proc r = Exec(GetParam().args, o);
+  ExpectOneMessage(r, 2, GetParam().message);
+  EXPECT_TRUE(fs::is_empty(dir)) << "nothing written for a usage error";
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Errors, UsageErrors,
+    ::testing::Values(
+        BadArgs{"NoSubcommand", {}, "noisevsl: A subcommand is required"},
+        BadArgs{"UnknownSubcommand", {"frobnicate"}, "noisevsl: unknown subcommand \"frobnicate\" (expected one of: emission, control"},
+        BadArgs{"UnknownOption", {"control", "--bogus"}, "The following argument was not expected: --bogus"},
+        BadArgs{"UnknownConfigSubcommand", {"config", "chek", "x.toml"}, "noisevsl: "},
+        BadArgs{"ConfigCheckWithoutFile", {"config", "check"}, "FILE is required"},
+        BadArgs{"ReportWithoutDir", {"report"}, "DIR is required"},
+        BadArgs{"EmissionSpeedWithoutCategory", {"emission", "--speed", "50"}, "--speed requires --category"},
+        BadArgs{"EmissionNothingGiven", {"emission"}, "expected --input FILE, or --category C --speed V"},
+        BadArgs{"EmissionSpeedNotANumber", {"emission", "--category", "1", "--speed", "fast"}, "--speed"},
+        BadArgs{"ControlBadFormat", {"control", "--format", "xml"}, "--format"},
+        BadArgs{"RunMissingScenario", {"run", "--seed", "1", "--out", "o"}, "--scenario is required", true},
+        BadArgs{"RunMissingOut", {"run", "--scenario", "S1", "--seed", "1"}, "--out is required", true},
+        BadArgs{"RunUnknownScenario", {"run", "--scenario", "S9", "--seed", "1", "--out", "o"},
+                "unknown scenario \"S9\" (the configuration has: S1, S2, S3)", true},
+        BadArgs{"RunNegativeSeed", {"run", "--scenario", "S1", "--seed", "-1", "--out", "o"}, "--seed", true},
+        BadArgs{"RunSeedNotANumber", {"run", "--scenario", "S1", "--seed", "abc", "--out", "o"}, "--seed", true},
+        BadArgs{"RunBadPeriodMeans", {"run", "--scenario", "S2", "--seed", "1", "--out", "o", "--period-means", "day=1"},
+                "--period-means: missing period \"evening\"", true},
+        BadArgs{"RunPeriodMeansNotANumber",
+                {"run", "--scenario", "S2", "--seed", "1", "--out", "o", "--period-means", "day=x,evening=1,night=1"},
+                "--period-means: day: expected a number, got \"x\"", true},
+        BadArgs{"ExperimentJobsZero", {"experiment", "--jobs", "0", "--out", "o"}, "--jobs: Value 0 not in range 1 to 4096", true},
+        BadArgs{"ExperimentSeedsNegative", {"experiment", "--seeds", "-1", "--out", "o"}, "--seeds: Value -1 not in range 1 to", true},
+        BadArgs{"ExperimentSeedsNotANumber", {"experiment", "--seeds", "many", "--out", "o"}, "--seeds", true},
+        BadArgs{"ExperimentUnknownScenario", {"experiment", "--scenarios", "S9", "--out", "o"},
+                "--scenarios: unknown scenario \"S9\"", true},
+        BadArgs{"ExperimentTooManySeeds", {"experiment", "--seeds", "9", "--out", "o"}, "--seeds", true}),
+    [](const ::testing::TestParamInfo<BadArgs>& info) { return std::string(info.param.name); });
+
+TEST(UsageErrors, HelpAndVersionExitZero) {
+  EXPECT_EQ(Exec({"--help"}).exit_code, 0);
+  const Proc v = Exec({"--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_THAT(v.out, ::testing::StartsWith("noisevsl "));
+}
+
+}  // namespace
+}  // namespace noisevsl::errors_test

@@ -1,0 +1,141 @@
+// Bad configuration files through the three commands that load one: `config check`,
+// `control --config` and `experiment --config` (docs/errors.md §1). Each must exit 2 with
+// the file, line and key path on stderr, print nothing on stdout and write no output folder.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli/errors_exec.h"
+
+namespace noisevsl::errors_test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct BadConfig {
+  const char* name;
+  std::string toml;
+  std::string message;  // expected on stderr (after the command's prefix)
+};
+
+std::vector<BadConfig> Cases() {
+  return {
+      {"Syntax", "[control]\nwindow_s = = 60\n", "bad.toml:2:12: TOML syntax error"},
+      {"UnterminatedString", "[demand]\nday = \"tue-thu\n", "bad.toml:2:"},
+      {"UnknownKey", "[control]\nwindo_s = 60\n", "bad.toml:2: control.windo_s: unknown key"},
+      {"UnknownSection", "[controll]\nwindow_s = 60\n", "bad.toml:1: controll: unknown key"},
+      {"WrongType", "[control]\nwindow_s = \"x\"\n", "bad.toml:2: control.window_s: expected a number in (0, 86400], got \"x\""},
+      {"IntegerGotFloat", "[corridor]\nlanes = 2.5\n", "bad.toml:2: corridor.lanes: expected an integer"},
+      {"OutOfRange", "[corridor]\nlanes = 9\n", "bad.toml:2: corridor.lanes: expected an integer in [1, 8], got 9"},
+      {"NaN", "[control]\ninterval_s = nan\n", "control.interval_s: expected a number in (0, 86400], got nan"},
+      {"StagesIncreasing",
+       "[[control.stages]]\npass_kmh = 100\nhgv_kmh = 80\n[[control.stages]]\npass_kmh = 110\nhgv_kmh = 80\n"
+       "[[control.stages]]\npass_kmh = 60\nhgv_kmh = 60\n",
+       "bad.toml:4: control.stages[1].pass_kmh: must be <= stages[0].pass_kmh (100), got 110 (limits are non-increasing in k)"},
+      {"PeriodsOutOfOrder",
+       "[[control.target.periods]]\nname = \"night\"\nstart_h = 22\n[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n",
+       "control.target.periods[1].start_h: must be > periods[0].start_h (22), got 6"},
+      {"PeriodsOverlapSameStart",
+       "[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n[[control.target.periods]]\nname = \"night\"\nstart_h = 6\n",
+       "control.target.periods[1].start_h: must be > periods[0].start_h (6), got 6"},
+      {"PeriodBeyond24h", "[[control.target.periods]]\nname = \"day\"\nstart_h = 7\n[[control.target.periods]]\nname = \"night\"\nstart_h = 24\n",
+       "bad.toml:6: control.target.periods[1].start_h: expected a number in [0, 24), got 24"},
+      {"SinglePeriod", "[[control.target.periods]]\nname = \"night\"\nstart_h = 0\n",
+       "control.target.periods: expected at least 2 [[control.target.periods]] tables, got 1"},
+      {"ReceiverInsideRoad", "[evaluation]\nreceiver_offset_m = 5\n",
+       "bad.toml:2: evaluation.receiver_offset_m: receiver inside the road: expected a number > 5.25"},
+      {"MissingBastFile", "[demand]\nbast_file = \"no/such.csv\"\n", "demand.bast_file: cannot read the demand file"},
+      {"BastFileIsAFolder", "[demand]\nbast_file = \".\"\n", "demand.bast_file: cannot read the demand file"},
+  };
+}
+
+class ConfigErrors : public ::testing::TestWithParam<BadConfig> {};
+
+// `noisevsl config check FILE`: every error, one per line; here exactly one.
+TEST_P(ConfigErrors, ConfigCheckExitsTwoNamingLineAndKey) {
+  const fs::path dir = FreshDir("cfg");
+  WriteText(dir / "bad.toml", GetParam().toml);
+  const Proc r = Exec({"config", "check", (dir / "bad.toml").string()});
+  ExpectOneMessage(r, 2, GetParam().message);
+  fs::remove_all(dir);
+}
+
+TEST_P(ConfigErrors, ControlExitsTwoBeforeReadingStdin) {
+  const fs::path dir = FreshDir("cfg");
+  WriteText(dir / "bad.toml", GetParam().toml);
+  ExecOptions o;
+  o.stdin_text = "{\"time\": 100, \"category\": \"1\", \"speed_kmh\": 90}\n";
+  const Proc r = Exec({"control", "--config", (dir / "bad.toml").string()}, o);
+  ExpectOneMessage(r, 2, GetParam().message);
+  fs::remove_all(dir);
+}
+
+TEST_P(ConfigErrors, ExperimentExitsTwoAndCreatesNoOutputFolder) {
+  if (!HasSubcommand("experiment")) GTEST_SKIP() << "built without SUMO";
+  const fs::path dir = FreshDir("cfg");
+  WriteText(dir / "bad.toml", GetParam().toml);
+  const Proc r = Exec({"experiment", "--config", (dir / "bad.toml").string(), "--out", (dir / "out").string()});
+  ExpectOneMessage(r, 2, "noisevsl experiment: ");
+  EXPECT_THAT(r.err, HasSubstr(GetParam().message));
+  EXPECT_FALSE(fs::exists(dir / "out")) << "no output folder for a configuration error";
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Errors, ConfigErrors, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<BadConfig>& info) { return std::string(info.param.name); });
+
+// Several errors: all reported at once, one per line, sorted by line, exit 2.
+TEST(ConfigErrorsAtOnce, EveryErrorOnItsOwnLineSortedByLine) {
+  const fs::path dir = FreshDir("several");
+  WriteText(dir / "bad.toml",
+            "[evaluation]\nreceiver_offset_m = 1\n"
+            "[control]\nwindow_s = -1\ncolour = \"red\"\n"
+            "[corridor]\nlanes = 0\n");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"config", "check", (dir / "bad.toml").string()},
+        std::vector<std::string>{"control", "--config", (dir / "bad.toml").string()}}) {
+    const Proc r = Exec(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(Lines(r.err), 4) << r.err;
+    const auto p0 = r.err.find("bad.toml:2: evaluation.receiver_offset_m: receiver inside the road");
+    const auto p1 = r.err.find("bad.toml:4: control.window_s: expected a number in (0, 86400], got -1");
+    const auto p2 = r.err.find("bad.toml:5: control.colour: unknown key");
+    const auto p3 = r.err.find("bad.toml:7: corridor.lanes: expected an integer in [1, 8], got 0");
+    EXPECT_NE(p1, std::string::npos) << r.err;
+    EXPECT_NE(p2, std::string::npos) << r.err;
+    EXPECT_NE(p3, std::string::npos) << r.err;
+    EXPECT_NE(p0, std::string::npos) << r.err;
+    EXPECT_LT(p0, p1);
+    EXPECT_LT(p1, p2);
+    EXPECT_LT(p2, p3);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ConfigFileErrors, MissingConfigFileExitsTwoNamingIt) {
+  const Proc check = Exec({"config", "check", "/nonexistent/noisevsl.toml"});
+  ExpectOneMessage(check, 2, "/nonexistent/noisevsl.toml");
+  const Proc control = Exec({"control", "--config", "/nonexistent/noisevsl.toml"});
+  ExpectOneMessage(control, 2, "/nonexistent/noisevsl.toml");
+}
+
+TEST(ConfigFileErrors, FolderGivenAsConfigFileIsAnError) {
+  const fs::path dir = FreshDir("folder");
+  const Proc r = Exec({"config", "check", dir.string()});
+  EXPECT_NE(r.exit_code, 0) << "a folder is not an (empty) configuration: " << r.out;
+  EXPECT_EQ(r.out, "");
+  EXPECT_THAT(r.err, HasSubstr(dir.filename().string()));
+  fs::remove_all(dir);
+}
+
+TEST(ConfigFileErrors, GoodConfigStillPasses) {
+  const Proc r = Exec({"config", "check", std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::StartsWith("ok "));
+  EXPECT_EQ(r.err, "");
+}
+
+}  // namespace
+}  // namespace noisevsl::errors_test

@@ -1,0 +1,200 @@
+// Env::WriteFileAtomic of the POSIX Env: atomic replace, errors on an unwritable folder,
+// a file where a folder is expected, a full disk (RLIMIT_FSIZE, and a 64 KiB tmpfs when
+// the test may mount one), and never a temporary file left behind. docs/errors.md.
+#include "noisevsl/common/env.h"  // first: the header compiles alone
+
+#include <sys/mount.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace noisevsl {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("env_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every entry of dir other than the names given: a leftover temporary file shows up here.
+std::vector<std::string> OtherEntries(const fs::path& dir, const std::vector<std::string>& expected) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (std::find(expected.begin(), expected.end(), name) == expected.end()) out.push_back(name);
+  }
+  return out;
+}
+
+TEST(EnvWriteFileAtomic, CreatesAndReplaces) {
+  const fs::path dir = FreshDir("replace");
+  const std::string path = (dir / "a.json").string();
+  Env* env = Env::Default();
+  ASSERT_TRUE(env->WriteFileAtomic(path, "first\n").ok());
+  EXPECT_EQ(Slurp(path), "first\n");
+  ASSERT_TRUE(env->WriteFileAtomic(path, "second, longer\n").ok());
+  EXPECT_EQ(Slurp(path), "second, longer\n");
+  ASSERT_TRUE(env->WriteFileAtomic(path, "").ok());
+  EXPECT_EQ(Slurp(path), "");
+  auto r = env->ReadFile(path);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(*r, "");
+  EXPECT_THAT(OtherEntries(dir, {"a.json"}), ::testing::IsEmpty());
+  fs::remove_all(dir);
+}
+
+// A reader racing the writer only ever sees one complete version, never a prefix or a mix.
+TEST(EnvWriteFileAtomic, ConcurrentReaderSeesOnlyCompleteVersions) {
+  const fs::path dir = FreshDir("race");
+  const std::string path = (dir / "big.csv").string();
+  const std::string a(256 * 1024, 'a'), b(300 * 1024, 'b');
+  ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, a).ok());
+  std::atomic<bool> stop{false};
+  std::atomic<int> bad{0}, reads{0};
+  std::thread reader([&] {
+    while (!stop.load()) {
+      const std::string got = Slurp(path);
+      if (got != a && got != b) bad.fetch_add(1);
+      reads.fetch_add(1);
+    }
+  });
+  for (int i = 0; i < 40; ++i) ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, i % 2 ? a : b).ok());
+  stop = true;
+  reader.join();
+  EXPECT_EQ(bad.load(), 0) << "of " << reads.load() << " reads";
+  EXPECT_THAT(OtherEntries(dir, {"big.csv"}), ::testing::IsEmpty());
+  fs::remove_all(dir);
+}
+
+TEST(EnvWriteFileAtomic, UnwritableFolderIsAnIoErrorNamingThePath) {
+  // As root chmod does not stop writes: /proc refuses new files for everyone.
+  const Status s = Env::Default()->WriteFileAtomic("/proc/nope/summary.json", "x");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_EQ(s.ExitCode(), 3);
+  EXPECT_THAT(s.message(), HasSubstr("/proc/nope/summary.json: cannot create"));
+}
+
+TEST(EnvWriteFileAtomic, FileWhereAFolderIsExpected) {
+  const fs::path dir = FreshDir("notdir");
+  std::ofstream(dir / "plain") << "I am a file\n";
+  const Status s = Env::Default()->WriteFileAtomic((dir / "plain" / "run.json").string(), "x");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_THAT(s.message(), HasSubstr("plain/run.json: cannot create: Not a directory"));
+  EXPECT_EQ(Slurp(dir / "plain"), "I am a file\n");
+  const Status d = Env::Default()->CreateDirs((dir / "plain" / "runs").string());
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.code(), StatusCode::kIoError);
+  fs::remove_all(dir);
+}
+
+// The rename step fails (a folder holds the name): the temporary file is removed and the
+// folder is untouched.
+TEST(EnvWriteFileAtomic, FailedRenameLeavesNoTemporaryFile) {
+  const fs::path dir = FreshDir("rename");
+  fs::create_directories(dir / "target" / "inner");
+  const Status s = Env::Default()->WriteFileAtomic((dir / "target").string(), "contents");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_THAT(s.message(), HasSubstr("rename failed"));
+  EXPECT_TRUE(fs::is_directory(dir / "target" / "inner"));
+  EXPECT_THAT(OtherEntries(dir, {"target"}), ::testing::IsEmpty());
+  fs::remove_all(dir);
+}
+
+// Disk full, portable: a file-size limit makes write() fail (EFBIG) after a short write.
+// The previous file survives intact and no temporary file is left.
+TEST(EnvWriteFileAtomic, WriteFailureKeepsThePreviousFile) {
+  const fs::path dir = FreshDir("fsize");
+  const std::string path = (dir / "summary.json").string();
+  ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, "old complete file\n").ok());
+  rlimit old_limit{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit small = old_limit;
+  small.rlim_cur = 16 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const Status s = Env::Default()->WriteFileAtomic(path, std::string(100 * 1024, 'x'));
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_THAT(s.message(), HasSubstr("summary.json: write failed"));
+  EXPECT_EQ(Slurp(path), "old complete file\n");
+  EXPECT_THAT(OtherEntries(dir, {"summary.json"}), ::testing::IsEmpty());
+  fs::remove_all(dir);
+}
+
+// Disk full for real (ENOSPC) on a 64 KiB tmpfs. Needs CAP_SYS_ADMIN: skipped otherwise.
+TEST(EnvWriteFileAtomic, FullDiskIsAnIoErrorAndLeavesNoTemporaryFile) {
+  const fs::path dir = FreshDir("tmpfs");
+  if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "cannot mount a tmpfs here (not privileged)";
+  }
+  const std::string path = (dir / "receiver_10s.csv").string();
+  Status first = Env::Default()->WriteFileAtomic(path, "old\n");
+  const Status s = Env::Default()->WriteFileAtomic(path, std::string(1024 * 1024, 'x'));
+  std::string left_over;
+  for (const auto& name : OtherEntries(dir, {"receiver_10s.csv"})) left_over += name + " ";
+  const std::string contents = Slurp(path);
+  ::umount(dir.c_str());
+  fs::remove_all(dir);
+  ASSERT_TRUE(first.ok()) << first.ToString();
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_THAT(s.message(), HasSubstr("No space left on device"));
+  EXPECT_EQ(contents, "old\n");
+  EXPECT_EQ(left_over, "");
+}
+
+TEST(EnvReadFile, MissingIsNotFoundUnreadableIsIoError) {
+  auto missing = Env::Default()->ReadFile("/nonexistent/noisevsl/x.toml");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(missing.status().ExitCode(), 2);
+  EXPECT_THAT(missing.status().message(), HasSubstr("/nonexistent/noisevsl/x.toml"));
+  // A folder cannot be read as a file.
+  const fs::path dir = FreshDir("readdir");
+  auto folder = Env::Default()->ReadFile(dir.string());
+  fs::remove_all(dir);
+  ASSERT_FALSE(folder.ok());
+  EXPECT_NE(folder.status().code(), StatusCode::kOk);
+}
+
+TEST(StatusExitCode, FollowsTheConvention) {
+  EXPECT_EQ(Status::Ok().ExitCode(), 0);
+  EXPECT_EQ(Status::InvalidInput("x").ExitCode(), 2);
+  EXPECT_EQ(Status::NotFound("x").ExitCode(), 2);
+  EXPECT_EQ(Status::IoError("x").ExitCode(), 3);
+  EXPECT_EQ(Status::External("x").ExitCode(), 4);
+  EXPECT_EQ(Status::Internal("x").ExitCode(), 70);
+  EXPECT_EQ(Status::Cancelled("x").ExitCode(), 130);
+  EXPECT_EQ(Status::IoError("disk full").WithContext("run.json").message(), "run.json: disk full");
+}
+
+}  // namespace
+}  // namespace noisevsl
