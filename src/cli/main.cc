@@ -40,11 +40,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One clear message, exit code 2 for every usage error.
     std::fflush(stdout);
-    if (argc > 1 && argv[1][0] != '-' &&
-        std::none_of(commands.begin(), commands.end(), [&](const auto& c) { return c.first->get_name() == argv[1]; })) {
+    // CLI11 says only "A subcommand is required" for a misspelt one: name it.
+    CLI::App* cur = &app;
+    for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
+      const auto subs = cur->get_subcommands({});
+      if (subs.empty()) break;
+      const auto it = std::find_if(subs.begin(), subs.end(), [&](CLI::App* s) { return s->get_name() == argv[i]; });
+      if (it != subs.end()) {
+        cur = *it;
+        continue;
+      }
       std::string names;
-      for (const auto& c : commands) names += (names.empty() ? "" : ", ") + c.first->get_name();
-      fmt::print(stderr, "noisevsl: unknown subcommand \"{}\" (expected one of: {}; see noisevsl --help)\n", argv[1], names);
+      for (const CLI::App* sub : subs) names += (names.empty() ? "" : ", ") + sub->get_name();
+      fmt::print(stderr, "noisevsl: unknown subcommand \"{}\" (expected one of: {}; see noisevsl {}--help)\n", argv[i],
+                 names, cur == &app ? "" : cur->get_name() + " ");
       return 2;
     }
     fmt::print(stderr, "noisevsl: {}\n", e.what());
