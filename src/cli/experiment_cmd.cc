@@ -79,6 +79,8 @@ int Run(const ExperimentArgs& a) {
     resume += " --scenarios " + list;
   }
   o.resume_command = resume;
+  const config::Scenario* sc = &scenario.value();
+  o.prepare = [sc](const std::string& dir) { return experiment::WriteExperimentInputs(*sc, dir); };
 
   Result<experiment::ExperimentResult> r =
       experiment::RunExperiment(*scenario, text, o, &experiment::RunOne);

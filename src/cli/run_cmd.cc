@@ -15,6 +15,7 @@
 #include "cli/commands.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 
@@ -58,6 +59,13 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const conf
     return Status::InvalidInput(fmt::format("--period-means: unknown period \"{}\"", given.begin()->first));
   }
   return out;
+}
+
+bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
+  for (const auto& s : sc.scenarios) {
+    if (s.name == name) return s.kind == config::ScenarioKind::kController;
+  }
+  return false;
 }
 
 }  // namespace
@@ -107,6 +115,14 @@ Action AddRunCommand(CLI::App& root) {
       }
       req.period_means_dba = m.value();
       means_source = o->out + "/calibration.json";
+    } else if (target.calibrate == config::TargetCalibration::kBaseline && IsControllerScenario(*scenario, o->scenario)) {
+      // The paper calibrates the S2 targets from the S1 runs: refuse to guess.
+      fmt::print(stderr,
+                 "noisevsl run: scenario {} needs targets: control.target.calibrate = \"baseline\" "
+                 "but {}/calibration.json does not exist; run the calibration scenario first "
+                 "(noisevsl experiment --scenarios {} --out {}), or pass --period-means\n",
+                 o->scenario, o->out, scenario->experiment.calibration_scenario, o->out);
+      return 2;
     }
     const double duration_h = scenario->evaluation.duration_h;
     bool progress_shown = false;  // end the progress line only if one was started
@@ -117,7 +133,9 @@ Action AddRunCommand(CLI::App& root) {
         std::fflush(stderr);
       };
     }
+    experiment::InstallCancelSignalHandlers();
     const Status st = experiment::RunOne(req);
+    experiment::RestoreCancelSignalHandlers();
     if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {
       fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());

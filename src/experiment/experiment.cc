@@ -214,6 +214,7 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(hash_path, scenario.hash + "\n"));
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir + "/runs"));
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir + "/logs"));
+  if (options.prepare) NOISEVSL_RETURN_IF_ERROR(options.prepare(dir));
 
   // The plan, in configuration order; complete runs are skipped, others cleaned.
   std::vector<Planned> plan;

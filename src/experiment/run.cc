@@ -4,6 +4,7 @@
 #include "noisevsl/experiment/run.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include <fmt/core.h>
@@ -97,6 +98,32 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
 }
 
 }  // namespace
+
+Result<std::vector<std::array<double, 5>>> SimulatedHourlyDemand(const config::Scenario& sc) {
+  auto model = acoustics::EmissionModel::Create(sc.acoustics.coefficients, sc.acoustics.road);
+  if (!model.ok()) return model.status();
+  auto demand = BuildDemand(sc, model.value());
+  if (!demand.ok()) return demand.status();
+  return std::move(demand.value().hourly);
+}
+
+Status WriteExperimentInputs(const config::Scenario& sc, const std::string& dir) {
+  auto hourly = SimulatedHourlyDemand(sc);
+  if (!hourly.ok()) return hourly.status();
+  std::string csv = "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_pct\n";
+  for (std::size_t h = 0; h < hourly->size(); ++h) {
+    const auto& f = (*hourly)[h];
+    double total = 0;
+    for (double x : f) total += x;
+    const double hgv = f[acoustics::Index(acoustics::Category::k2)] + f[acoustics::Index(acoustics::Category::k3)];
+    const double clock_h = std::fmod(sc.evaluation.start_h + static_cast<double>(h), 24.0);
+    csv += fmt::format("{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", h, clock_h, f[0], f[1], f[2],
+                       f[3], f[4], total, total > 0 ? 100.0 * hgv / total : 0.0);
+  }
+  NOISEVSL_RETURN_IF_ERROR(Env::Default()->WriteFileAtomic(dir + "/demand_hourly.csv", csv));
+  auto files = sim::WriteSumoFiles(sc, hourly.value(), dir + "/sumo");
+  return files.ok() ? Status::Ok() : files.status();
+}
 
 std::string RunDirName(const std::string& scenario_name, std::uint32_t seed) {
   return fmt::format("{}_seed{}", scenario_name, seed);

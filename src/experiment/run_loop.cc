@@ -8,6 +8,7 @@
 
 #include "noisevsl/acoustics/levels.h"
 #include "noisevsl/control/target.h"
+#include "noisevsl/experiment/cancel.h"
 #include "noisevsl/traffic/estimator.h"
 
 namespace noisevsl::experiment {
@@ -240,7 +241,12 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
             c.teleports, t, sc.experiment.max_teleports));
       }
     }
-    if (spec.progress && n % progress_steps == 0) spec.progress(t / 3600.0);
+    if (n % progress_steps == 0) {
+      if (spec.progress) spec.progress(t / 3600.0);
+      if (CancelRequested()) {
+        return Status::Cancelled(fmt::format("run stopped by a signal at t = {:.0f} s", t));
+      }
+    }
   }
 
   rec.counters = simulator.counters();

@@ -47,6 +47,9 @@ struct ExperimentOptions {
   double cancel_grace_s = 10;
   // Called in the parent after each run ended (tests; e.g. to send a signal).
   std::function<void(const RunRecord&)> on_run_finished;
+  // Called once after the folder is checked (same configuration) and before any run, to
+  // write experiment-level inputs (demand_hourly.csv, sumo/). Empty = nothing.
+  std::function<Status(const std::string& dir)> prepare;
 };
 
 struct ExperimentResult {

@@ -7,6 +7,7 @@
 // whose "config_hash" matches is a complete run (the experiment's resume rule).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -33,6 +34,14 @@ struct RunRequest {
 // Runs one simulation to completion. Errors: kInvalidInput (unknown scenario name, missing
 // targets), kExternal (SUMO failed, netconvert failed, teleport storm), kIoError.
 Status RunOne(const RunRequest& request);
+
+// The simulated demand as RunOne builds it: veh/h per CNOSSOS category (index
+// acoustics::Index) for each simulated hour from evaluation.start_h.
+Result<std::vector<std::array<double, 5>>> SimulatedHourlyDemand(const config::Scenario& scenario);
+
+// Experiment-level inputs: DIR/demand_hourly.csv (docs/outputs.md) and the SUMO files of
+// the corridor and demand in DIR/sumo/ (open DIR/sumo/corridor.sumocfg in sumo-gui).
+Status WriteExperimentInputs(const config::Scenario& scenario, const std::string& dir);
 
 // Name of the folder of one run inside an experiment folder: "S2_seed3".
 std::string RunDirName(const std::string& scenario_name, std::uint32_t seed);
