@@ -1,0 +1,58 @@
+// Micro-benchmarks of the per-sample and per-step work of a run (docs/performance.md):
+// one receiver snapshot over N vehicles on E2 (Eq. 5, every 10 s) and one step of the E1
+// stability tracker over N vehicles (every step).
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/experiment/receiver.h"
+#include "noisevsl/experiment/stability.h"
+
+namespace {
+
+using noisevsl::acoustics::Category;
+namespace ex = noisevsl::experiment;
+
+std::vector<noisevsl::sim::VehicleSample> Vehicles(int n, bool e2) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x(e2 ? 2000 : 1000, e2 ? 3000 : 2000), v(15, 38), a(-2, 2);
+  const Category cats[] = {Category::k1, Category::k1, Category::k1, Category::k2, Category::k3, Category::k4b};
+  std::vector<noisevsl::sim::VehicleSample> out(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    auto& s = out[static_cast<std::size_t>(i)];
+    s.handle = i;
+    s.category = cats[i % 6];
+    s.x_m = x(rng);
+    s.y_m = -1.75 - 3.5 * (i % 3);
+    s.speed_mps = v(rng);
+    s.accel_mps2 = a(rng);
+  }
+  return out;
+}
+
+void BM_ReceiverSample(benchmark::State& state) {
+  const auto model = noisevsl::acoustics::EmissionModel::Create(noisevsl::acoustics::CoefficientSet::k2015, {}).value();
+  const ex::Receiver rec = ex::Receiver::Create(model, {2500, -30.25, 4}, 0.05).value();
+  const auto vehicles = Vehicles(static_cast<int>(state.range(0)), true);
+  for (auto _ : state) benchmark::DoNotOptimize(rec.Sample(vehicles));
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
+}
+BENCHMARK(BM_ReceiverSample)->Arg(100);
+
+void BM_StabilityObserve(benchmark::State& state) {
+  std::array<noisevsl::config::LimitGroup, noisevsl::acoustics::kCategories> groups{};
+  ex::StabilityTracker tracker(groups);
+  auto vehicles = Vehicles(static_cast<int>(state.range(0)), false);
+  double t = 0;
+  for (auto _ : state) {
+    for (auto& v : vehicles) v.accel_mps2 = -v.accel_mps2;
+    tracker.Observe(t += 1, vehicles);
+    benchmark::DoNotOptimize(tracker.DropStale());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
+}
+BENCHMARK(BM_StabilityObserve)->Arg(100);
+
+}  // namespace

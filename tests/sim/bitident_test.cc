@@ -1,0 +1,59 @@
+// Bit-identical results across the performance work (docs/performance.md): runs
+// `noisevsl run` on tests/golden/run_short/config.toml (07:00–08:15, demand ×1.5, S1 and
+// S2, seed 1) and compares the CSV files byte for byte, and run.json without the fields
+// that legitimately vary (wall time, versions, config hash), with the golden copies in
+// tests/golden/run_short/<run>/, which were produced by the code before the optimisation.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <fmt/core.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json DeterministicRunJson(const fs::path& path) {
+  nlohmann::json j = nlohmann::json::parse(Slurp(path));
+  for (const char* k : {"wall_time_s", "sumo_version", "noisevsl_version", "config_hash"}) j.erase(k);
+  return j;
+}
+
+class BitIdentical : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BitIdentical, RunShortMatchesGolden) {
+  const std::string scenario = GetParam();
+  const fs::path golden = fs::path(NOISEVSL_TEST_DATA_DIR) / "golden" / "run_short";
+  const fs::path out = fs::temp_directory_path() / fmt::format("noisevsl_bitident_{}_{}", ::getpid(), scenario);
+  fs::remove_all(out);
+  const std::string cmd = fmt::format(
+      "SUMO_HOME=${{SUMO_HOME:-/usr/share/sumo}} '{}' run --config '{}' --scenario {} --seed 1 --out '{}' --quiet "
+      ">'{}.log' 2>&1",
+      NOISEVSL_BINARY, (golden / "config.toml").string(), scenario, out.string(), out.string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << Slurp(out.string() + ".log");
+  const std::string run = scenario + "_seed1";
+  for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
+    const std::string want = Slurp(golden / run / f);
+    ASSERT_FALSE(want.empty()) << "missing golden file " << (golden / run / f);
+    EXPECT_TRUE(Slurp(out / "runs" / run / f) == want) << f << " differs from the golden copy";
+  }
+  EXPECT_EQ(DeterministicRunJson(out / "runs" / run / "run.json"), DeterministicRunJson(golden / run / "run.json"));
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
+
+INSTANTIATE_TEST_SUITE_P(RunShort, BitIdentical, ::testing::Values("S1", "S2"));
+
+}  // namespace
