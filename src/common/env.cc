@@ -19,9 +19,15 @@ std::string ErrnoText(int err) { return std::strerror(err); }
 class PosixEnv final : public Env {
  public:
   Result<std::string> ReadFile(const std::string& path) override {
-    // An ifstream opens a folder and reads it as empty: refuse it first.
+    // An ifstream opens a folder and reads it as empty, and a device such as /dev/zero
+    // never ends: accept regular files and pipes only.
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) return Status::InvalidInput(path + ": is a folder, not a file");
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (std::filesystem::is_directory(st)) return Status::InvalidInput(path + ": is a folder, not a file");
+    if (std::filesystem::is_character_file(st) || std::filesystem::is_block_file(st) ||
+        std::filesystem::is_socket(st)) {
+      return Status::InvalidInput(path + ": is a device or socket, not a data file");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
       if (!std::filesystem::exists(path)) return Status::NotFound(path + ": no such file");
