@@ -6,7 +6,8 @@
 #  2. then, alternating A B A B ... (`pairs` times, default 3):
 #     A = bare `sumo -c <run>/sumo/corridor.sumocfg` with the options noisevsl passes to libsumo,
 #     B = `noisevsl run` of the same scenario and seed (S2 with fixed --period-means);
-#  3. prints the median wall-time ratio B/A per scenario, the machine and SUMO version.
+#  3. prints the median wall-time ratio B/A per scenario (and the CPU-time ratio, user + sys,
+#     less sensitive to other load on the machine), the machine and SUMO version.
 # Env: NOISEVSL (binary; default build/src/cli/noisevsl or first on PATH), SEED (default 1),
 #      WORK (scratch folder; default a fresh mktemp -d), SCENARIOS (default "S1 S2").
 set -euo pipefail
@@ -24,10 +25,10 @@ work=${WORK:-$(mktemp -d /tmp/noisevsl_overhead.XXXXXX)}
 # The paper's period means (configs/paper.toml): fixed so S2 needs no calibration.
 means=${PERIOD_MEANS:-day=89.54,evening=88.10,night=80.01}
 
-wall() {  # wall time (s) of a command, its output discarded
-  local t0 t1
-  t0=$(date +%s.%N); "$@" >/dev/null 2>&1 || { echo "FAILED: $*" >&2; exit 1; }; t1=$(date +%s.%N)
-  echo "$t1 - $t0" | bc -l
+timed() {  # "wall cpu" seconds of a command (cpu = user + sys), its output discarded
+  local f; f=$(mktemp)
+  /usr/bin/time -o "$f" -f '%e %U %S' "$@" >/dev/null 2>&1 || { echo "FAILED: $*" >&2; cat "$f" >&2; exit 1; }
+  awk '{printf "%s %.2f\n", $1, $2 + $3}' "$f"; rm -f "$f"
 }
 median() { sort -g | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
 
@@ -48,14 +49,17 @@ for s in $scenarios; do
             --no-warnings true --duration-log.disable true --xml-validation never)
   echo "A: ${sumo_cmd[*]}"
   echo "B: ${run_cmd[*]}"
-  : > "$work/$s.ratios"
+  : > "$work/$s.ratios"; : > "$work/$s.cpuratios"
   for ((i = 1; i <= pairs; i++)); do
-    a=$(wall "${sumo_cmd[@]}")
-    b=$(wall "${run_cmd[@]}")
-    r=$(echo "$b / $a" | bc -l)
-    printf '%s pair %d: sumo %.2f s, noisevsl %.2f s, ratio %.3f\n' "$s" "$i" "$a" "$b" "$r"
-    echo "$r" >> "$work/$s.ratios"
+    read -r aw ac < <(timed "${sumo_cmd[@]}")
+    read -r bw bc < <(timed "${run_cmd[@]}")
+    [[ -n ${ac:-} && -n ${bc:-} ]] || exit 1
+    r=$(echo "$bw / $aw" | bc -l); rc=$(echo "$bc / $ac" | bc -l)
+    printf '%s pair %d: sumo %.2f s (cpu %.2f), noisevsl %.2f s (cpu %.2f), wall ratio %.3f, cpu ratio %.3f, load %s\n' \
+      "$s" "$i" "$aw" "$ac" "$bw" "$bc" "$r" "$rc" "$(cut -d' ' -f1 /proc/loadavg)"
+    echo "$r" >> "$work/$s.ratios"; echo "$rc" >> "$work/$s.cpuratios"
   done
-  printf '%s median ratio (noisevsl / sumo): %.3f over %d pairs\n' "$s" "$(median < "$work/$s.ratios")" "$pairs"
+  printf '%s median ratio (noisevsl / sumo): wall %.3f, cpu %.3f over %d pairs\n' "$s" \
+    "$(median < "$work/$s.ratios")" "$(median < "$work/$s.cpuratios")" "$pairs"
 done
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

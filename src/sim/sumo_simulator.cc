@@ -19,6 +19,8 @@ class SumoSimulator final : public Simulator {
       : e1_(o.e1_edge), e2_(o.e2_edge), groups_(o.groups), category_of_(o.category_of) {
     handle_of_.reserve(4096);
     e1_samples_.reserve(512);
+    ids_handles_.reserve(512);
+    prev_ids_handles_.reserve(512);
   }
   ~SumoSimulator() override {
     try {
@@ -48,13 +50,20 @@ class SumoSimulator final : public Simulator {
         }
       }
       // E1: every step (entries, exits, stability samples).
-      const std::vector<std::string> ids = libsumo::Edge::getLastStepVehicleIDs(e1_);
+      std::vector<std::string> ids = libsumo::Edge::getLastStepVehicleIDs(e1_);
       e1_samples_.clear();
       e1_now_.clear();
+      ids_handles_.clear();
+      std::size_t cursor = 0;
       for (const std::string& id : ids) {
-        auto it = handle_of_.find(id);
-        const bool is_new = it == handle_of_.end();
-        const int h = is_new ? NewVehicle(id) : it->second;
+        bool is_new = false;
+        int h = HandleFromPreviousList(id, &cursor);
+        if (h < 0) {
+          auto it = handle_of_.find(id);
+          is_new = it == handle_of_.end();
+          h = is_new ? NewVehicle(id) : it->second;
+        }
+        ids_handles_.push_back(h);
         Info& info = info_[static_cast<std::size_t>(h)];
         info.last_e1_tick = tick_;
         if (!info.mapped) continue;
@@ -75,6 +84,8 @@ class SumoSimulator final : public Simulator {
         if (road == e2_ || (!road.empty() && road.front() == ':')) exits_.push_back(h);
       }
       std::swap(e1_prev_, e1_now_);
+      std::swap(prev_ids_, ids);  // the next step's hint (no copy)
+      std::swap(prev_ids_handles_, ids_handles_);
     } catch (const std::exception& e) {
       return Status::External(fmt::format("SUMO step at t = {} s: {}", time_s_, e.what()));
     }
@@ -175,6 +186,21 @@ class SumoSimulator final : public Simulator {
     std::uint64_t last_e1_tick = 0, last_e2_tick = 0;
   };
 
+  // SUMO lists E1's vehicles lane by lane in the same order from one step to the next,
+  // bar entries, exits and lane changes: try the previous step's list just ahead of
+  // *cursor before the hash map (a short string compare instead of a hash per vehicle).
+  int HandleFromPreviousList(const std::string& id, std::size_t* cursor) const {
+    const std::size_t end = std::min(prev_ids_.size(), *cursor + kHintWindow);
+    for (std::size_t j = *cursor; j < end; ++j) {
+      if (prev_ids_[j] == id) {
+        *cursor = j + 1;
+        return prev_ids_handles_[j];
+      }
+    }
+    return -1;
+  }
+  static constexpr std::size_t kHintWindow = 4;
+
   // First sight of a vehicle (on E1, or on E2 without passing E1): cache what never changes.
   int NewVehicle(const std::string& id) {
     const int h = static_cast<int>(info_.size());
@@ -209,6 +235,8 @@ class SumoSimulator final : public Simulator {
   std::vector<Info> info_;                          // by handle
   std::vector<std::string> names_;                  // by handle
   std::vector<int> e1_prev_, e1_now_, zone_hgv_;
+  std::vector<std::string> prev_ids_;             // E1 list of the previous step
+  std::vector<int> prev_ids_handles_, ids_handles_;  // handles of those ids, in list order
   std::vector<VehicleSample> e1_samples_;
   std::vector<traffic::Observation> entries_;
   std::vector<int> exits_;
