@@ -2,6 +2,7 @@
 #include "noisevsl/sim/sumo_simulator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <iostream>
 #include <unordered_map>
@@ -16,7 +17,11 @@ namespace {
 class SumoSimulator final : public Simulator {
  public:
   explicit SumoSimulator(const SumoStartOptions& o)
-      : e1_(o.e1_edge), e2_(o.e2_edge), groups_(o.groups), category_of_(o.category_of) {
+      : e1_(o.e1_edge),
+        e2_(o.e2_edge),
+        groups_(o.groups),
+        category_of_(o.category_of),
+        ts_(static_cast<double>(std::llround(o.step_length_s * 1000.0)) / 1000.0) {
     handle_of_.reserve(4096);
     e1_samples_.reserve(512);
     ids_handles_.reserve(512);
@@ -71,7 +76,13 @@ class SumoSimulator final : public Simulator {
         s.handle = h;
         s.category = info.category;
         s.speed_mps = libsumo::Vehicle::getSpeed(id);
-        s.accel_mps2 = libsumo::Vehicle::getAcceleration(id);
+        // SUMO's acceleration is SPEED2ACCEL(v(t) − v(t − dt)) = Δv / TS (MSVehicle::updateState):
+        // with the speed read one step earlier it is that quotient, bit for bit; SUMO is asked
+        // only on the first step on E1 (or after a gap).
+        s.accel_mps2 = info.speed_tick != 0 && info.speed_tick + 1 == tick_ ? (s.speed_mps - info.last_speed_mps) / ts_
+                                                    : libsumo::Vehicle::getAcceleration(id);
+        info.last_speed_mps = s.speed_mps;
+        info.speed_tick = tick_;
         if (is_new) entries_.push_back({time_s_, info.category, s.speed_mps * 3.6});
         e1_samples_.push_back(s);
         e1_now_.push_back(h);
@@ -184,6 +195,8 @@ class SumoSimulator final : public Simulator {
     bool mapped = false, hgv = false, alive = true;
     double sf0 = 1, half_length_m = 0;
     std::uint64_t last_e1_tick = 0, last_e2_tick = 0;
+    double last_speed_mps = 0;    // E1 speed read at speed_tick
+    std::uint64_t speed_tick = 0;  // 0: never
   };
 
   // SUMO lists E1's vehicles lane by lane in the same order from one step to the next,
@@ -228,6 +241,7 @@ class SumoSimulator final : public Simulator {
   std::string e1_, e2_;
   std::array<config::LimitGroup, acoustics::kCategories> groups_;
   std::function<std::optional<acoustics::Category>(std::string_view)> category_of_;
+  double ts_;  // SUMO's TS: DELTA_T (integer ms) / 1000
   double time_s_ = 0;
   std::uint64_t tick_ = 0, e2_tick_ = 0;
   double pass_kmh_ = -1, hgv_ratio_ = 1.0;
