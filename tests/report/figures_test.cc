@@ -34,7 +34,7 @@ TEST(Figures, RepresentativeSeedIsClosestToTheMean) {
 }
 
 TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
-  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_figdata";
+  const auto dir = testing::ScratchDir("figdata");
   testing::WriteSyntheticExperiment(dir);
   ReportOptions opt;
   opt.figures = false;
@@ -65,7 +65,7 @@ TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
 
 TEST(Figures, GnuplotProducesPngAndSvgForEveryFigure) {
   if (!GnuplotAvailable("gnuplot")) GTEST_SKIP() << "gnuplot not installed";
-  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_figures";
+  const auto dir = testing::ScratchDir("figures");
   testing::WriteSyntheticExperiment(dir);
   auto out = BuildReport(dir.string(), {});
   ASSERT_TRUE(out.ok()) << out.status().ToString();
@@ -83,7 +83,7 @@ TEST(Figures, GnuplotProducesPngAndSvgForEveryFigure) {
 }
 
 TEST(Figures, MissingGnuplotStillWritesTheReport) {
-  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_nognuplot";
+  const auto dir = testing::ScratchDir("nognuplot");
   testing::WriteSyntheticExperiment(dir);
   ReportOptions opt;
   opt.gnuplot = "/nonexistent/gnuplot";

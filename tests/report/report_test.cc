@@ -41,7 +41,7 @@ TEST(DemandSource, NamesTheBastStation) {
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = std::filesystem::temp_directory_path() / "noisevsl_report_doc";
+    dir_ = testing::ScratchDir("doc");
     testing::WriteSyntheticExperiment(dir_);
     ReportOptions opt;
     opt.figures = GnuplotAvailable("gnuplot");
@@ -122,7 +122,7 @@ int RunCli(const std::string& args) {
 }
 
 TEST(ReportCli, MissingOrMalformedSummaryExitsWith2) {
-  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_report_cli";
+  const auto dir = testing::ScratchDir("cli");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   EXPECT_EQ(RunCli("report " + dir.string()), 2);

@@ -8,7 +8,7 @@ namespace noisevsl::report {
 namespace {
 
 std::filesystem::path TestDir(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("noisevsl_report_results_" + name);
+  return testing::ScratchDir("results_" + name);
 }
 
 TEST(MeanSd, SampleStandardDeviation) {

@@ -15,10 +15,19 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 namespace noisevsl::report::testing {
+
+// A scratch folder name unique to this process: ctest runs every test as its own process,
+// in parallel, so fixed names under /tmp would collide.
+inline std::filesystem::path ScratchDir(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         fmt::format("noisevsl_report_{}_{}", name, static_cast<long>(::getpid()));
+}
 
 inline const std::map<std::string, std::map<std::string, double>> kLeqBase = {
     {"S1", {{"24h", 67.0}, {"day", 68.5}, {"evening", 67.0}, {"night", 60.0}}},

@@ -16,7 +16,7 @@ using testing::kStability;
 class TablesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / "noisevsl_report_tables";
+    dir_ = testing::ScratchDir("tables");
     testing::WriteSyntheticExperiment(dir_, /*with_series=*/false);
     auto r = LoadExperiment(dir_.string(), Env::Default());
     ASSERT_TRUE(r.ok()) << r.status().ToString();
