@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -184,6 +185,75 @@ TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
   EXPECT_EQ(WaitExit(other), 2) << ReadAll(base_ + "/other.log");
   EXPECT_NE(ReadAll(base_ + "/other.log").find("--force"), std::string::npos);
   EXPECT_EQ(ReadAll(dir + "/summary.json"), s_resumed);
+}
+
+// Killed (SIGKILL) several times at pseudo-random points, then allowed to finish: every run
+// completed before a kill is kept untouched and never redone, no complete run has a
+// truncated or foreign file, and the final results equal an uninterrupted experiment's.
+TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) {
+  const std::string dir = base_ + "/multikill";
+  std::mt19937 rng(20261214);  // fixed seed: the same kill schedule on every machine
+  std::uniform_int_distribution<int> delay_ms(300, 9000);
+  std::map<std::string, FileId> kept;  // files of runs complete at some kill
+  int kills = 0;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const std::string log = base_ + "/multikill" + std::to_string(attempt) + ".log";
+    const pid_t pid = Spawn(Args(dir), log);
+    ASSERT_GT(pid, 0);
+    const int wait_ms = delay_ms(rng);
+    bool ended = false;
+    for (int waited = 0; waited < wait_ms && !ended; waited += 50) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      int ws = 0;
+      ended = waitpid(pid, &ws, WNOHANG) == pid;
+      if (ended) {
+        ASSERT_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 0) << ReadAll(log);
+      }
+    }
+    if (ended) break;  // finished before this kill
+    kill(pid, SIGKILL);
+    EXPECT_EQ(WaitExit(pid), 128 + SIGKILL);
+    ++kills;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // children die with the parent
+    EXPECT_FALSE(fs::exists(dir + "/summary.json")) << "a killed experiment left a summary";
+    // Runs complete earlier are untouched; new complete runs are whole.
+    for (const auto& [path, id] : kept) {
+      ASSERT_TRUE(fs::exists(path)) << path << " of a complete run vanished";
+      EXPECT_TRUE(Snapshot(fs::path(path).parent_path().string()).at(path) == id) << path << " changed";
+    }
+    for (const std::string& run : CompleteRuns(dir)) {
+      for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
+        const std::string text = ReadAll(run + "/" + f);
+        ASSERT_FALSE(text.empty()) << run << "/" << f;
+        EXPECT_EQ(text.back(), '\n') << run << "/" << f << " truncated";
+      }
+      const nlohmann::json j = nlohmann::json::parse(ReadAll(run + "/run.json"));
+      EXPECT_EQ(fs::path(run).filename().string(), j["scenario"].get<std::string>() + "_seed" + std::to_string(j["seed"].get<int>()));
+      kept.merge(Snapshot(run));
+    }
+  }
+  EXPECT_GE(kills, 2) << "the schedule should interrupt the experiment more than once";
+  // Finish it.
+  const pid_t last = Spawn(Args(dir), base_ + "/multikill_final.log");
+  ASSERT_EQ(WaitExit(last), 0) << ReadAll(base_ + "/multikill_final.log");
+  const std::string final_log = ReadAll(base_ + "/multikill_final.log");
+  for (const auto& [path, id] : kept) {
+    const std::string name = fs::path(path).parent_path().filename().string();
+    EXPECT_EQ(final_log.find("runs/" + name + " done"), std::string::npos) << name << " was redone";
+    EXPECT_TRUE(Snapshot(fs::path(path).parent_path().string()).at(path) == id) << path << " changed";
+  }
+  const std::string clean = base_ + "/clean";
+  const pid_t ref = Spawn(Args(clean), base_ + "/clean.log");
+  ASSERT_EQ(WaitExit(ref), 0) << ReadAll(base_ + "/clean.log");
+  EXPECT_EQ(ReadAll(dir + "/summary.json"), ReadAll(clean + "/summary.json"));
+  EXPECT_EQ(ReadAll(dir + "/summary_runs.csv"), ReadAll(clean + "/summary_runs.csv"));
+  EXPECT_EQ(ReadAll(dir + "/calibration.json"), ReadAll(clean + "/calibration.json"));
+  for (const std::string& run : CompleteRuns(clean)) {
+    const std::string name = fs::path(run).filename().string();
+    for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
+      EXPECT_EQ(ReadAll(dir + "/runs/" + name + "/" + f), ReadAll(run + "/" + f)) << name << "/" << f;
+    }
+  }
 }
 
 }  // namespace
