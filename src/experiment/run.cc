@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <fmt/core.h>
@@ -49,12 +50,35 @@ Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::Emission
   return d;
 }
 
+// libsumo (linked in) and netconvert (a child process) must be the same SUMO release, and
+// at least 1.15 (the version the adapter is written and measured against).
+Status CheckSumoVersions() {
+  const std::string linked = sim::LinkedSumoVersion();  // "SUMO 1.15.0"
+  const std::string linked_number = linked.substr(linked.find_first_of("0123456789") == std::string::npos
+                                                      ? linked.size()
+                                                      : linked.find_first_of("0123456789"));
+  int major = 0, minor = 0;
+  if (std::sscanf(linked_number.c_str(), "%d.%d", &major, &minor) != 2 || major < 1 || (major == 1 && minor < 15)) {
+    return Status::External(fmt::format("noisevsl needs SUMO 1.15 or newer, but is linked against {}", linked));
+  }
+  auto tool = sim::SumoToolVersion("netconvert");
+  if (!tool.ok()) return tool.status();
+  if (tool.value() != linked_number) {
+    return Status::External(fmt::format(
+        "netconvert on PATH is SUMO {}, but noisevsl is linked against libsumo {}: install one SUMO release "
+        "(Debian: apt-get install sumo) or put the matching netconvert first on PATH",
+        tool.value(), linked_number));
+  }
+  return Status::Ok();
+}
+
 Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, double wall_start) {
   const config::Scenario& sc = *req.scenario;
   auto model = acoustics::EmissionModel::Create(sc.acoustics.coefficients, sc.acoustics.road);
   if (!model.ok()) return model.status();
   auto demand = BuildDemand(sc, model.value());
   if (!demand.ok()) return demand.status();
+  NOISEVSL_RETURN_IF_ERROR(CheckSumoVersions());
   const std::string sumo_dir = req.out_dir + "/sumo";
   auto files = sim::WriteSumoFiles(sc, demand->hourly, sumo_dir);
   if (!files.ok()) return files.status();

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -293,6 +294,20 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
       kConfig, kNet, kVtypes, kRoutes, end_s, ev.step_length_s);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.config_file, cfg));
   return out;
+}
+
+Result<std::string> SumoToolVersion(const std::string& program) {
+  std::string out;
+  auto rc = RunCapture({program, "--version"}, out);
+  if (!rc.ok()) return rc.status();
+  const std::string key = " Version ";
+  const std::size_t at = out.find(key);
+  if (*rc != 0 || at == std::string::npos) {
+    return Status::External(fmt::format("{} --version: no SUMO version in its output (exit {})", program, *rc));
+  }
+  std::size_t end = at + key.size();
+  while (end < out.size() && (std::isdigit(static_cast<unsigned char>(out[end])) != 0 || out[end] == '.')) ++end;
+  return out.substr(at + key.size(), end - at - key.size());
 }
 
 }  // namespace noisevsl::sim

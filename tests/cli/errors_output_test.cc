@@ -103,5 +103,22 @@ TEST_F(RunOutputErrors, NetconvertNotOnPathExitsFour) {
   for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) EXPECT_FALSE(fs::exists(run / f)) << f;
 }
 
+// A netconvert of another SUMO release than the linked libsumo: refused before any
+// simulation, exit 4, with both versions named.
+TEST_F(RunOutputErrors, NetconvertOfAnotherSumoVersionExitsFour) {
+  const fs::path bin = dir_ / "fakebin";
+  fs::create_directories(bin);
+  {
+    std::ofstream f(bin / "netconvert");
+    f << "#!/bin/sh\necho 'Eclipse SUMO netconvert Version 1.99.0'\n";
+  }
+  fs::permissions(bin / "netconvert", fs::perms::owner_all);
+  ExecOptions o;
+  o.env = {"PATH=" + bin.string() + ":/usr/bin:/bin"};
+  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", dir_.string(), "--quiet"}, o);
+  ExpectOneMessage(r, 4, "netconvert on PATH is SUMO 1.99.0, but noisevsl is linked against libsumo 1.15");
+  EXPECT_THAT(Slurp(dir_ / "runs" / "S1_seed1" / "run.json"), HasSubstr("\"ok\": false"));
+}
+
 }  // namespace
 }  // namespace noisevsl::errors_test

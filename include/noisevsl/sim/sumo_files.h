@@ -61,4 +61,8 @@ std::optional<acoustics::Category> CategoryFromTypeId(std::string_view type_id);
 std::string TypeId(acoustics::Category category, std::string_view profile);
 std::string DistributionId(acoustics::Category category);
 
+// The version a SUMO command-line tool reports ("1.15.0" from "Eclipse SUMO netconvert
+// Version 1.15.0"). kExternal if the program cannot run or prints no version.
+Result<std::string> SumoToolVersion(const std::string& program);
+
 }  // namespace noisevsl::sim
