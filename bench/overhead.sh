@@ -21,7 +21,7 @@ if [[ -z "${NOISEVSL:-}" ]]; then
   for c in "$here"/build/src/noisevsl "$here"/build*/src/noisevsl; do [[ -x $c ]] && { NOISEVSL=$c; break; }; done
   NOISEVSL=${NOISEVSL:-$(command -v noisevsl)}
 fi
-work=${WORK:-$(mktemp -d /tmp/noisevsl_overhead.XXXXXX)}
+work=${WORK:-$(mktemp -d /tmp/noisevsl_overhead.XXXXXX)}; mkdir -p "$work"
 # The paper's period means (configs/paper.toml): fixed so S2 needs no calibration.
 means=${PERIOD_MEANS:-day=89.54,evening=88.10,night=80.01}
 

@@ -21,7 +21,7 @@ if [[ -z "${NOISEVSL:-}" ]]; then
   for c in "$here"/build/src/noisevsl "$here"/build*/src/noisevsl; do [[ -x $c ]] && { NOISEVSL=$c; break; }; done
   NOISEVSL=${NOISEVSL:-$(command -v noisevsl)}
 fi
-work=${WORK:-$(mktemp -d /tmp/noisevsl_scaling.XXXXXX)}
+work=${WORK:-$(mktemp -d /tmp/noisevsl_scaling.XXXXXX)}; mkdir -p "$work"
 echo "# noisevsl experiment scaling"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "sumo: $(sumo --version 2>/dev/null | head -1)"
