@@ -126,16 +126,21 @@ Decision Controller::Decide(const traffic::TrafficState& state, double clock_s) 
   return DecideWithIndicators(std::span<const double>(indicator.data(), n), clock_s);
 }
 
-Decision Controller::DecideWithIndicators(std::span<const double> indicator_dba, double clock_s) {
-  const int n = num_stages();
-  assert(static_cast<int>(indicator_dba.size()) == n);
+Decision Controller::StartDecision(double clock_s, bool data_ok) const {
   Decision d;
   d.time_s = clock_s;
-  d.num_stages = n;
+  d.num_stages = num_stages();
   d.previous_stage = active_;
   d.target_dba = target_.TargetDba(clock_s);
   d.core_night = target_.InCoreNight(clock_s);
-  d.data_ok = true;
+  d.data_ok = data_ok;
+  return d;
+}
+
+Decision Controller::DecideWithIndicators(std::span<const double> indicator_dba, double clock_s) {
+  const int n = num_stages();
+  assert(static_cast<int>(indicator_dba.size()) == n);
+  Decision d = StartDecision(clock_s, /*data_ok=*/true);
   for (int k = 0; k < n; ++k) {  // a short span (a caller bug) reads as "no stage meets"
     d.indicator_dba[k] = k < static_cast<int>(indicator_dba.size())
                              ? indicator_dba[k]
@@ -188,13 +193,7 @@ Decision Controller::DecideWithIndicators(std::span<const double> indicator_dba,
 
 Decision Controller::DecideNoData(double clock_s) {
   const int n = num_stages();
-  Decision d;
-  d.time_s = clock_s;
-  d.num_stages = n;
-  d.previous_stage = active_;
-  d.target_dba = target_.TargetDba(clock_s);
-  d.core_night = target_.InCoreNight(clock_s);
-  d.data_ok = false;
+  Decision d = StartDecision(clock_s, /*data_ok=*/false);
   for (int k = 0; k < n; ++k) d.indicator_dba[k] = std::numeric_limits<double>::quiet_NaN();
   ++no_data_intervals_;
   count_ = 0;

@@ -83,6 +83,8 @@ class Controller {
   [[nodiscard]] const TargetProfile& target() const { return target_; }
 
  private:
+  // The fields every decision shares: time, stages, previous stage, target, core night.
+  Decision StartDecision(double clock_s, bool data_ok) const;
   Controller(const acoustics::EmissionModel& model, TargetProfile target)
       : model_(model), target_(std::move(target)) {}
 
