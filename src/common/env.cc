@@ -67,6 +67,13 @@ class PosixEnv final : public Env {
       ::unlink(tmp.c_str());
       return Status::IoError(path + ": rename failed: " + ErrnoText(err));
     }
+    // Make the rename itself durable (a power cut right after must not lose the file).
+    const std::string parent = std::filesystem::path(path).parent_path().string();
+    const int dir_fd = ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dir_fd >= 0) {
+      (void)::fsync(dir_fd);
+      ::close(dir_fd);
+    }
     return Status::Ok();
   }
 
