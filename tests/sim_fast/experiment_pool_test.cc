@@ -66,6 +66,7 @@ TEST(ProcessPool, ReportsProgressResultsAndCrashes) {
     return Status::External("SUMO said no\nsecond line");
   }, dir + "/fail.log");
   auto segv = pool.Start([](const ProcessPool::ProgressFn&) -> Status {
+    std::signal(SIGSEGV, SIG_DFL);  // a plain death by signal 11, also under ASan's handler
     std::raise(SIGSEGV);
     return Status::Ok();
   }, dir + "/segv.log");
@@ -138,7 +139,10 @@ struct Fake {
     const auto b = behaviour.find(name);
     if (b != behaviour.end()) {
       std::ofstream(r.out_dir + "/receiver_10s.csv") << "partial\n";
-      if (b->second == "segv") std::raise(SIGSEGV);
+      if (b->second == "segv") {
+        std::signal(SIGSEGV, SIG_DFL);  // bypass ASan's SEGV handler: die by signal 11
+        std::raise(SIGSEGV);
+      }
       if (b->second == "abort") std::abort();
       if (b->second == "fail") return Status::External("teleport storm: 250 teleports > 100");
       if (b->second == "wait") {  // until cancelled
