@@ -16,10 +16,7 @@
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
-#if __has_include("noisevsl/report/report.h")
 #include "noisevsl/report/report.h"
-#define NOISEVSL_HAVE_REPORT 1
-#endif
 
 namespace noisevsl::cli {
 namespace {
@@ -88,17 +85,11 @@ int Run(const ExperimentArgs& a) {
   if (r->cancelled) return 130;
 
   if (!a.no_report) {
-#ifdef NOISEVSL_HAVE_REPORT
     Status rs = report::WriteReport(a.out);
     if (!rs.ok()) {
       fmt::print(stderr, "noisevsl experiment: report: {}\n", rs.message());
       if (r->failed == 0) return rs.ExitCode();
     }
-#else
-    // TODO(report): report::WriteReport(dir) is not in the tree yet
-    // (include/noisevsl/report/report.h); run `noisevsl report DIR` once it is.
-    fmt::print(stderr, "noisevsl experiment: report not built (noisevsl report is not available yet)\n");
-#endif
   }
   if (r->failed > 0) {
     fmt::print(stderr, "noisevsl experiment: {} run(s) failed (see {}/summary.json)\n", r->failed,
