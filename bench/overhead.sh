@@ -1,19 +1,29 @@
 #!/usr/bin/env bash
 # Overhead of noisevsl over SUMO itself (docs/performance.md).
-#   bench/overhead.sh [pairs] [config]
+#   bench/overhead.sh [rounds] [config]
 # For S1 and S2 of the configuration (default configs/paper.toml: 25 h, full demand):
-#  1. one `noisevsl run` writes the SUMO files into <run>/sumo/;
-#  2. then, alternating A B A B ... (`pairs` times, default 3):
-#     A = bare `sumo -c <run>/sumo/corridor.sumocfg` with the options noisevsl passes to libsumo,
-#     B = `noisevsl run` of the same scenario and seed (S2 with fixed --period-means);
-#  3. prints the median wall-time ratio B/A per scenario (and the CPU-time ratio, user + sys,
-#     less sensitive to other load on the machine), the machine and SUMO version.
-# Env: NOISEVSL (binary; default build/src/cli/noisevsl or first on PATH), SEED (default 1),
-#      WORK (scratch folder; default a fresh mktemp -d), SCENARIOS (default "S1 S2").
+#  1. one `noisevsl run` writes the SUMO files into <run>/sumo/, among them replay.sumocfg,
+#     the run's lane limits as variable speed signs (limits.csv);
+#  2. then `rounds` times (default 3) three timed runs, their order reversed every other
+#     round (A R B, B R A, ...) so a drift of the machine's speed falls on both sides alike:
+#     A = bare `sumo -c corridor.sumocfg`: the same files without any control (the issue's
+#         floor; for S2 it simulates S1's uncontrolled, faster traffic),
+#     R = bare `sumo -c replay.sumocfg`: the same files with the run's limits replayed, i.e.
+#         SUMO's own cost for the traffic noisevsl's controller creates (the fair floor),
+#     B = `noisevsl run` of the same scenario and seed (S2 with fixed --period-means),
+#     each sumo with exactly the options noisevsl passes to libsumo;
+#  3. prints every round and the median (and quartiles) of the wall-time ratios B/A and B/R
+#     per scenario, the CPU-time (user + sys) ratios, the machine and SUMO version;
+#  4. checks the replay: bare sumo on replay.sumocfg with an edgeData output gives E2's mean
+#     speed over the evaluated time, printed next to noisevsl's (run.json speed_kmh.all).
+# Env: NOISEVSL (binary; default build/src/noisevsl), SEED (default 1), WORK (scratch folder;
+#      default a fresh mktemp -d), SCENARIOS (default "S1 S2"), PERIOD_MEANS.
 set -euo pipefail
-pairs=${1:-3}
+rounds=${1:-3}
 here=$(cd "$(dirname "$0")/.." && pwd)
 config=${2:-$here/configs/paper.toml}
+[[ $rounds =~ ^[1-9][0-9]*$ ]] || { echo "overhead.sh: rounds must be a positive integer, got '$rounds'" >&2; exit 2; }
+[[ -f $config ]] || { echo "overhead.sh: no configuration file '$config'" >&2; exit 2; }
 seed=${SEED:-1}
 scenarios=${SCENARIOS:-"S1 S2"}
 export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
@@ -30,36 +40,68 @@ timed() {  # "wall cpu" seconds of a command (cpu = user + sys), its output disc
   /usr/bin/time -o "$f" -f '%e %U %S' "$@" >/dev/null 2>&1 || { echo "FAILED: $*" >&2; cat "$f" >&2; exit 1; }
   awk '{printf "%s %.2f\n", $1, $2 + $3}' "$f"; rm -f "$f"
 }
-median() { sort -g | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
+# "q1 median q3" of numbers on stdin (linear interpolation between order statistics).
+quartiles() {
+  sort -g | awk '{a[NR]=$1}
+    function q(p,  h, l) { h = 1 + (NR - 1) * p; l = int(h); return l >= NR ? a[NR] : a[l] + (h - l) * (a[l+1] - a[l]) }
+    END { printf "%.3f %.3f %.3f\n", q(0.25), q(0.5), q(0.75) }'
+}
 
 echo "# noisevsl overhead vs bare sumo"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "sumo: $(sumo --version 2>/dev/null | head -1)"
-echo "noisevsl: $NOISEVSL"
-echo "config: $config, seed $seed, pairs $pairs, work $work"
+echo "noisevsl: $NOISEVSL ($("$NOISEVSL" --version 2>/dev/null | head -1))"
+echo "config: $config, seed $seed, rounds $rounds, work $work"
 for s in $scenarios; do
   extra=(); [[ $s == S2 ]] && extra=(--period-means "$means")
   run_cmd=("$NOISEVSL" run --config "$config" --scenario "$s" --seed "$seed" --out "$work/$s" --quiet "${extra[@]}")
   "${run_cmd[@]}" >/dev/null 2>&1 || { echo "noisevsl run $s failed" >&2; exit 1; }
   dir="$work/$s/runs/${s}_seed$seed"
-  cp -r "$dir/sumo" "$work/$s.sumo"   # a frozen copy: the runs below rewrite <run>/sumo/
+  rm -rf "$work/$s.sumo"; cp -r "$dir/sumo" "$work/$s.sumo"  # frozen: the runs below rewrite <run>/sumo/
+  cp "$dir/run.json" "$work/$s.run.json"
   step=$(sed -n 's/.*<step-length value="\([^"]*\)".*/\1/p' "$work/$s.sumo/corridor.sumocfg")
-  sumo_cmd=(sumo -c "$work/$s.sumo/corridor.sumocfg" --seed "$seed" --step-length "${step:-1}" --no-step-log true
-            --no-warnings true --duration-log.disable true --xml-validation never)
-  echo "A: ${sumo_cmd[*]}"
+  opts=(--seed "$seed" --step-length "${step:-1}" --no-step-log true --no-warnings true
+        --duration-log.disable true --xml-validation never)
+  a_cmd=(sumo -c "$work/$s.sumo/corridor.sumocfg" "${opts[@]}")
+  r_cmd=(sumo -c "$work/$s.sumo/replay.sumocfg" "${opts[@]}")
+  echo "A: ${a_cmd[*]}"
+  echo "R: ${r_cmd[*]}"
   echo "B: ${run_cmd[*]}"
-  : > "$work/$s.ratios"; : > "$work/$s.cpuratios"
-  for ((i = 1; i <= pairs; i++)); do
-    read -r aw ac < <(timed "${sumo_cmd[@]}")
-    read -r bw bc < <(timed "${run_cmd[@]}")
-    [[ -n ${ac:-} && -n ${bc:-} ]] || exit 1
-    r=$(echo "$bw / $aw" | bc -l); rc=$(echo "$bc / $ac" | bc -l)
-    printf '%s pair %d: sumo %.2f s (cpu %.2f), noisevsl %.2f s (cpu %.2f), wall ratio %.3f, cpu ratio %.3f, load %s\n' \
-      "$s" "$i" "$aw" "$ac" "$bw" "$bc" "$r" "$rc" "$(cut -d' ' -f1 /proc/loadavg)"
-    echo "$r" >> "$work/$s.ratios"; echo "$rc" >> "$work/$s.cpuratios"
+  : > "$work/$s.ba"; : > "$work/$s.br"; : > "$work/$s.bac"; : > "$work/$s.brc"
+  for ((i = 1; i <= rounds; i++)); do
+    if ((i % 2)); then order=(A R B); else order=(B R A); fi
+    for x in "${order[@]}"; do
+      case $x in
+        A) read -r aw ac < <(timed "${a_cmd[@]}") ;;
+        R) read -r rw rc < <(timed "${r_cmd[@]}") ;;
+        B) read -r bw bc < <(timed "${run_cmd[@]}") ;;
+      esac
+    done
+    [[ -n ${ac:-} && -n ${rc:-} && -n ${bc:-} ]] || exit 1
+    ba=$(echo "$bw / $aw" | bc -l); br=$(echo "$bw / $rw" | bc -l)
+    bac=$(echo "$bc / $ac" | bc -l); brc=$(echo "$bc / $rc" | bc -l)
+    printf '%s round %d (%s): A sumo %.2f s (cpu %.2f), R replay %.2f s (cpu %.2f), B noisevsl %.2f s (cpu %.2f); B/A %.3f, B/R %.3f (cpu %.3f, %.3f), load %s\n' \
+      "$s" "$i" "${order[*]}" "$aw" "$ac" "$rw" "$rc" "$bw" "$bc" "$ba" "$br" "$bac" "$brc" "$(cut -d' ' -f1 /proc/loadavg)"
+    echo "$ba" >> "$work/$s.ba"; echo "$br" >> "$work/$s.br"
+    echo "$bac" >> "$work/$s.bac"; echo "$brc" >> "$work/$s.brc"
   done
-  printf '%s median ratio (noisevsl / sumo): wall %.3f, cpu %.3f over %d pairs\n' "$s" \
-    "$(median < "$work/$s.ratios")" "$(median < "$work/$s.cpuratios")" "$pairs"
+  read -r q1 m q3 < <(quartiles < "$work/$s.ba")
+  read -r _ mc _ < <(quartiles < "$work/$s.bac")
+  printf '%s median B/A (noisevsl / bare sumo, no control): wall %.3f (quartiles %.3f-%.3f), cpu %.3f over %d rounds\n' \
+    "$s" "$m" "$q1" "$q3" "$mc" "$rounds"
+  read -r q1 m q3 < <(quartiles < "$work/$s.br")
+  read -r _ mc _ < <(quartiles < "$work/$s.brc")
+  printf '%s median B/R (noisevsl / bare sumo replaying its limits): wall %.3f (quartiles %.3f-%.3f), cpu %.3f over %d rounds\n' \
+    "$s" "$m" "$q1" "$q3" "$mc" "$rounds"
+  # Replay check: E2's space-mean speed over the evaluated time, bare sumo vs noisevsl.
+  begin=$(awk -F, 'NR == 2 {print $1 - 10; exit}' "$dir/receiver_10s.csv")
+  printf '<additional><edgeData id="e2" file="%s" begin="%s" excludeEmpty="true"/></additional>\n' \
+    "$work/$s.edgedata.xml" "${begin:-0}" > "$work/$s.edgedata.add.xml"
+  sumo -c "$work/$s.sumo/replay.sumocfg" "${opts[@]}" \
+    --additional-files "$work/$s.sumo/vtypes.add.xml,$work/$s.sumo/replay_vss.add.xml,$work/$s.edgedata.add.xml" >/dev/null 2>&1
+  replay_v=$(sed -n 's/.*<edge id="E2" [^>]* speed="\([^"]*\)".*/\1/p' "$work/$s.edgedata.xml" | head -1)
+  nvsl_v=$(python3 -c "import json,sys; print(round(json.load(open(sys.argv[1]))['speed_kmh']['all']['24h'] / 3.6, 2))" "$work/$s.run.json")
+  echo "$s replay check: E2 mean speed after warm-up, bare sumo replay ${replay_v:-?} m/s, noisevsl ${nvsl_v} m/s"
 done
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

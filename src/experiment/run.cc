@@ -24,7 +24,7 @@ namespace noisevsl::experiment {
 
 namespace {
 
-constexpr const char* kRunFiles[] = {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"};
+constexpr const char* kRunFiles[] = {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "limits.csv"};
 
 struct Demand {
   std::vector<std::array<double, 5>> hourly;
@@ -105,6 +105,11 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   auto record = RunLoop(*simulator.value(), loop);
   simulator.value().reset();  // closes SUMO before the files are written
   if (!record.ok()) return record.status();
+  std::vector<sim::LaneLimitStep> replay;
+  replay.reserve(record->limit_changes.size());
+  for (const LimitChange& c : record->limit_changes) replay.push_back({c.time_s, c.pass_kmh});
+  auto replay_config = sim::WriteReplayFiles(files.value(), replay);
+  if (!replay_config.ok()) return replay_config.status();
 
   RunMeta meta;
   meta.seed = req.seed;

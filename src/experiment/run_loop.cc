@@ -136,6 +136,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   config::StageSpec limits = is_controller ? controller.stage(controller.active_stage()) : run.limits;
   const int static_stage = is_controller ? -1 : StageOf(control.stages, run.limits);
   NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
+  rec.limit_changes.push_back({0.0, clock0_s, is_controller ? controller.active_stage() : static_stage,
+                               limits.pass_kmh, limits.hgv_kmh});
   int prev_active = is_controller ? controller.active_stage() : static_stage;
 
   for (std::int64_t n = 1; n <= end_steps; ++n) {
@@ -224,6 +226,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       // actuate
       if (is_controller && row.active_stage != prev_active) {
         NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
+        rec.limit_changes.push_back({t, clock, row.active_stage, limits.pass_kmh, limits.hgv_kmh});
       }
       if (evaluated) {
         const std::size_t p = static_cast<std::size_t>(row.period);

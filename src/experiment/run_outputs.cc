@@ -1,5 +1,5 @@
-// Run-folder files (docs/outputs.md): receiver_10s.csv, control_60s.csv, stability_e1.csv
-// and run.json, built in memory and written atomically, run.json last.
+// Run-folder files (docs/outputs.md): receiver_10s.csv, control_60s.csv, stability_e1.csv,
+// limits.csv and run.json, built in memory and written atomically, run.json last.
 #include <cmath>
 #include <iterator>
 #include <string>
@@ -98,6 +98,17 @@ std::string StabilityCsv(const RunResult& r) {
   return out;
 }
 
+std::string LimitsCsv(const RunResult& r) {
+  std::string out = "time_s,clock_s,stage,pass_kmh,hgv_kmh\n";
+  auto it = std::back_inserter(out);
+  for (const LimitChange& c : r.limit_changes) {
+    fmt::format_to(it, "{:.1f},{:.1f},", c.time_s, c.clock_s);
+    if (c.stage >= 0) fmt::format_to(it, "{}", c.stage);
+    fmt::format_to(it, ",{:.1f},{:.1f}\n", c.pass_kmh, c.hgv_kmh);
+  }
+  return out;
+}
+
 std::string RunJson(const RunResult& r, const RunMeta& meta) {
   const std::size_t P = r.period_names.size();
   Json j;
@@ -172,6 +183,7 @@ Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/receiver_10s.csv", ReceiverCsv(record)));
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/control_60s.csv", ControlCsv(record)));
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/stability_e1.csv", StabilityCsv(record)));
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/limits.csv", LimitsCsv(record)));
   return env->WriteFileAtomic(dir + "/run.json", RunJson(record, meta));
 }
 

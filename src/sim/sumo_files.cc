@@ -26,10 +26,32 @@ constexpr const char* kNet = "corridor.net.xml";
 constexpr const char* kRoutes = "demand.rou.xml";
 constexpr const char* kVtypes = "vtypes.add.xml";
 constexpr const char* kConfig = "corridor.sumocfg";
+constexpr const char* kReplayVss = "replay_vss.add.xml";
+constexpr const char* kReplayConfig = "replay.sumocfg";
 
 std::string Join(const std::string& dir, const char* name) {
   if (dir.empty()) return name;
   return dir.back() == '/' ? dir + name : dir + "/" + name;
+}
+
+// corridor.sumocfg and replay.sumocfg: file names relative to the folder.
+std::string ConfigXml(const char* name, const std::string& additional_files, double end_s, double step_length_s) {
+  return fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<!-- noisevsl corridor; view with: sumo-gui -c {} (SUMO_HOME=/usr/share/sumo) -->\n"
+      "<configuration>\n"
+      "    <input>\n"
+      "        <net-file value=\"{}\"/>\n"
+      "        <additional-files value=\"{}\"/>\n"
+      "        <route-files value=\"{}\"/>\n"
+      "    </input>\n"
+      "    <time>\n"
+      "        <begin value=\"0\"/>\n"
+      "        <end value=\"{}\"/>\n"
+      "        <step-length value=\"{}\"/>\n"
+      "    </time>\n"
+      "</configuration>\n",
+      name, kNet, additional_files, kRoutes, end_s, step_length_s);
 }
 
 bool ValidId(std::string_view s) {
@@ -276,24 +298,37 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   rou += "</routes>\n";
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.route_file, rou));
 
-  const std::string cfg = fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<!-- noisevsl corridor; view with: sumo-gui -c {} (SUMO_HOME=/usr/share/sumo) -->\n"
-      "<configuration>\n"
-      "    <input>\n"
-      "        <net-file value=\"{}\"/>\n"
-      "        <additional-files value=\"{}\"/>\n"
-      "        <route-files value=\"{}\"/>\n"
-      "    </input>\n"
-      "    <time>\n"
-      "        <begin value=\"0\"/>\n"
-      "        <end value=\"{}\"/>\n"
-      "        <step-length value=\"{}\"/>\n"
-      "    </time>\n"
-      "</configuration>\n",
-      kConfig, kNet, kVtypes, kRoutes, end_s, ev.step_length_s);
+  out.step_length_s = ev.step_length_s;
+  const std::string cfg = ConfigXml(kConfig, kVtypes, end_s, ev.step_length_s);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.config_file, cfg));
   return out;
+}
+
+Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<LaneLimitStep>& steps) {
+  Env* env = Env::Default();
+  if (steps.empty()) return Status::InvalidInput("WriteReplayFiles: no limit steps (t = 0 at least)");
+  std::string lanes;
+  for (const std::string* edge : {&files.ids.e1_edge, &files.ids.e2_edge}) {
+    for (int i = 0; i < files.lanes; ++i) lanes += fmt::format("{}{}_{}", lanes.empty() ? "" : " ", *edge, i);
+  }
+  std::string add = fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<!-- noisevsl replay: the lane limit of E1 and E2 as the run set it (limits.csv), as variable speed "
+      "signs. Not replayed: an HGV limit below the lane limit (noisevsl lowers those HGVs' speed factor "
+      "instead; docs/simulation.md). -->\n"
+      "<additional>\n    <variableSpeedSign id=\"noisevsl_limits\" lanes=\"{}\">\n",
+      lanes);
+  for (const LaneLimitStep& st : steps) {
+    // {} prints the shortest string that parses back to the same double: SUMO gets exactly
+    // the m/s value noisevsl passes to Edge::setMaxSpeed.
+    add += fmt::format("        <step time=\"{:.1f}\" speed=\"{}\"/>\n", st.time_s, st.speed_kmh / 3.6);
+  }
+  add += "    </variableSpeedSign>\n</additional>\n";
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(files.dir, kReplayVss), add));
+  const std::string config = Join(files.dir, kReplayConfig);
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
+      config, ConfigXml(kReplayConfig, fmt::format("{},{}", kVtypes, kReplayVss), files.end_s, files.step_length_s)));
+  return config;
 }
 
 Result<std::string> SumoToolVersion(const std::string& program) {

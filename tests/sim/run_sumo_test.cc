@@ -179,6 +179,38 @@ TEST_F(RunSumoTest, RunFilesHaveTheContractedShape) {
   EXPECT_EQ(j["anomalies"]["unmapped_classes"].get<int>(), 0);
 }
 
+// limits.csv lists the actuations; sumo/replay.sumocfg re-drives the lane limits in bare
+// `sumo` (variable speed signs), which must give the traffic noisevsl had: E2's mean speed
+// after the warm-up (edgeData, every step) matches run.json's (10 s snapshots) within 1 %,
+// while the uncontrolled corridor.sumocfg runs clearly faster. The 60/60 scenario has no
+// HGV limit below the lane limit, so the replay is complete (docs/simulation.md).
+TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
+  EXPECT_EQ(Slurp(Root() + "/S1_a/limits.csv"), "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,0,100.0,80.0\n");
+  EXPECT_EQ(Slurp(Root() + "/S3/limits.csv"), "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,4,60.0,60.0\n");
+  const std::string dir = Root() + "/S3/sumo";
+  auto e2_speed = [&](const std::string& cfg, const std::string& additional) {
+    const std::string out = fmt::format("{}/{}.edgedata.xml", dir, cfg);
+    const std::string add = fmt::format("{}/{}.edgedata.add.xml", dir, cfg);
+    std::ofstream(add) << fmt::format(
+        "<additional><edgeData id=\"e2\" file=\"{}\" begin=\"900\" excludeEmpty=\"true\"/></additional>\n", out);
+    const std::string cmd = fmt::format(
+        "cd '{}' && sumo -c {} --seed 1 --no-step-log true --no-warnings true --xml-validation never "
+        "--additional-files {},{} > {}.log 2>&1",
+        dir, cfg, additional, add, cfg);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir + "/" + cfg + ".log");
+    const std::string xml = Slurp(out);
+    const std::size_t e2 = xml.find("<edge id=\"E2\"");
+    const std::size_t at = xml.find(" speed=\"", e2);
+    EXPECT_NE(e2, std::string::npos) << xml;
+    return e2 == std::string::npos || at == std::string::npos ? 0.0 : std::stod(xml.substr(at + 8)) * 3.6;
+  };
+  const double noisevsl_kmh = RunJson("S3")["speed_kmh"]["all"]["24h"].get<double>();
+  const double replay_kmh = e2_speed("replay.sumocfg", "vtypes.add.xml,replay_vss.add.xml");
+  const double bare_kmh = e2_speed("corridor.sumocfg", "vtypes.add.xml");
+  EXPECT_NEAR(replay_kmh, noisevsl_kmh, 0.01 * noisevsl_kmh);
+  EXPECT_GT(bare_kmh, noisevsl_kmh + 10.0);
+}
+
 TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
   auto sc = config::ParseScenario("", "empty.toml", NOISEVSL_SOURCE_DIR);
   ASSERT_TRUE(sc.ok()) << sc.status().ToString();

@@ -92,6 +92,36 @@ TEST(RunLoopTest, ControllerDecisionsReachSetLimits) {
   EXPECT_TRUE(std::isfinite(rows[10].indicator_obs_dba));
 }
 
+// limits.csv lists every actuation the simulator received, the warm-up included (the
+// control rows start after discard_h): it is what replay.sumocfg re-drives in bare SUMO.
+TEST(RunLoopTest, LimitChangesRecordEveryActuationWarmUpIncluded) {
+  Fixture f;
+  f.scenario.evaluation.discard_h = 0.25;
+  sim::ScriptedSimulator sim(f.geo, f.Traffic(), f.scenario.control.groups, 1.0);
+  auto r = f.Run("S2", &sim, {0, 0, 0});
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const auto& calls = sim.limit_calls();
+  ASSERT_EQ(r->limit_changes.size(), calls.size());
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_DOUBLE_EQ(r->limit_changes[i].time_s, calls[i].time_s) << i;
+    EXPECT_DOUBLE_EQ(r->limit_changes[i].clock_s, 6 * 3600 + calls[i].time_s) << i;
+    EXPECT_DOUBLE_EQ(r->limit_changes[i].pass_kmh, calls[i].pass_kmh) << i;
+    EXPECT_DOUBLE_EQ(r->limit_changes[i].hgv_kmh, calls[i].hgv_kmh) << i;
+    EXPECT_EQ(r->limit_changes[i].stage, static_cast<int>(i)) << i;  // one stage down each time
+  }
+  // Stage 0 at t = 0, then down by one every 5 intervals: the first changes fall in the
+  // discarded quarter hour, before the first control row.
+  ASSERT_GE(calls.size(), 3u);
+  EXPECT_LT(r->limit_changes[1].time_s, r->control.front().time_s);
+  const std::string csv = LimitsCsv(*r);
+  std::size_t three_lines = 0;
+  for (int k = 0; k < 3; ++k) three_lines = csv.find('\n', three_lines) + 1;
+  EXPECT_EQ(csv.substr(0, three_lines),
+            "time_s,clock_s,stage,pass_kmh,hgv_kmh\n"
+            "0.0,21600.0,0,100.0,80.0\n"
+            "300.0,21900.0,1,90.0,80.0\n");
+}
+
 TEST(RunLoopTest, HighTargetHoldsStageZero) {
   Fixture f;
   sim::ScriptedSimulator sim(f.geo, f.Traffic(), f.scenario.control.groups, 1.0);

@@ -61,6 +61,14 @@ struct ControlRow {
   std::array<double, 3> speed_e2_kmh;  // car, hgv, all; NaN: no vehicle sample
 };
 
+// One actuation: the limits set at time_s (t = 0: the initial limits), warm-up included.
+// SUMO applies them from the step that starts at time_s (docs/outputs.md, limits.csv).
+struct LimitChange {
+  double time_s, clock_s;
+  int stage;  // -1: no matching stage (static limits off the stage table)
+  double pass_kmh, hgv_kmh;
+};
+
 // Mean of samples, count.
 struct MeanAcc {
   double sum = 0;
@@ -77,6 +85,7 @@ struct RunResult {
   std::optional<std::vector<double>> period_means_dba;  // as used (resolved)
   std::vector<ReceiverRow> receiver;
   std::vector<ControlRow> control;
+  std::vector<LimitChange> limit_changes;  // every actuation from t = 0, warm-up included
   std::vector<VehicleStability> stability;   // evaluated vehicles
   std::vector<std::string> stability_names;  // vehicle names, parallel to `stability`
   // Per period p (0..P-1) and, at index P, the 24 h evaluated.
@@ -108,12 +117,13 @@ struct RunMeta {
 std::string ReceiverCsv(const RunResult& record);
 std::string ControlCsv(const RunResult& record);
 std::string StabilityCsv(const RunResult& record);
+std::string LimitsCsv(const RunResult& record);
 std::string RunJson(const RunResult& record, const RunMeta& meta);
 // run.json of a failed run: {"ok": false, "error": ...}.
 std::string FailedRunJson(const std::string& scenario, std::uint32_t seed,
                           const std::string& config_hash, const Status& error);
 
-// Writes the three CSV files, then run.json last, each atomically.
+// Writes the four CSV files, then run.json last, each atomically.
 Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::string& dir,
                        Env* env);
 

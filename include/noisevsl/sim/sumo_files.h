@@ -38,6 +38,7 @@ struct SumoFiles {
   double centreline_y_m = 0;
   int lanes = 0;
   double end_s = 0;              // simulation end (duration_h · 3600)
+  double step_length_s = 1;      // SUMO step length (evaluation.step_length_s)
   std::vector<int> vehicles_per_category;  // inserted vehicles per category (index acoustics::Index), total
 };
 
@@ -53,6 +54,20 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                                  const std::vector<std::array<double, 5>>& hourly_flows_vph,
                                  const std::string& dir,
                                  const std::string& netconvert_program = "netconvert");
+
+// One lane limit of a replay: from time_s (simulation seconds) on, speed_kmh on every
+// lane of E1 and E2.
+struct LaneLimitStep {
+  double time_s, speed_kmh;
+};
+
+// Writes replay_vss.add.xml (a variableSpeedSign on every lane of E1 and E2 with these
+// steps, SUMO's §"Variable Speed Signs") and replay.sumocfg (corridor.sumocfg plus that
+// file) into files.dir, so bare `sumo`/`sumo-gui -c replay.sumocfg` re-drives a run's lane
+// limits without noisevsl. Returns the path of replay.sumocfg. HGV limits below the lane
+// limit are not replayed (no per-class speed sign in SUMO 1.15). kInvalidInput for no steps,
+// kIoError for files.
+Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<LaneLimitStep>& steps);
 
 // "c1_normal" → Category::k1, "c4b_aggressive" → k4b, also "c3" (a distribution id) and
 // "c2_normal@veh12" (a type renamed by SUMO). nullopt for anything else. No allocation.
