@@ -4,19 +4,22 @@
 # For S1 and S2 of the configuration (default configs/paper.toml: 25 h, full demand):
 #  1. one `noisevsl run` writes the SUMO files into <run>/sumo/, among them replay.sumocfg,
 #     the run's lane limits as variable speed signs (limits.csv);
-#  2. then `rounds` times (default 3) three timed runs, their order reversed every other
-#     round (A R B, B R A, ...) so a drift of the machine's speed falls on both sides alike:
+#  2. then `rounds` times (default 3) four timed runs, their order reversed every other
+#     round (A R L B, B L R A, ...) so a drift of the machine's speed falls on both sides alike:
 #     A = bare `sumo -c corridor.sumocfg`: the same files without any control (the issue's
 #         floor; for S2 it simulates S1's uncontrolled, faster traffic),
 #     R = bare `sumo -c replay.sumocfg`: the same files with the run's limits replayed, i.e.
 #         SUMO's own cost for the traffic noisevsl's controller creates (the fair floor),
+#     L = build/bench/noisevsl_libsumo_floor on replay.sumocfg: libsumo stepping the same
+#         simulation in-process and nothing else (L/R is libsumo's own price),
 #     B = `noisevsl run` of the same scenario and seed (S2 with fixed --period-means),
-#     each sumo with exactly the options noisevsl passes to libsumo;
-#  3. prints every round and the median (and quartiles) of the wall-time ratios B/A and B/R
-#     per scenario, the CPU-time (user + sys) ratios, the machine and SUMO version;
+#     each with exactly the options noisevsl passes to libsumo;
+#  3. prints every round and the median (and quartiles) of the wall-time ratios B/A, B/R,
+#     B/L and L/R per scenario, CPU-time (user + sys) medians, the machine and SUMO version;
 #  4. checks the replay: bare sumo on replay.sumocfg with an edgeData output gives E2's mean
 #     speed over the evaluated time, printed next to noisevsl's (run.json speed_kmh.all).
-# Env: NOISEVSL (binary; default build/src/noisevsl), SEED (default 1), WORK (scratch folder;
+# Env: NOISEVSL (binary; default build/src/noisevsl), FLOOR (default: noisevsl_libsumo_floor
+#      next to it in <build>/bench/, built with -DNOISEVSL_BUILD_BENCH=ON), SEED (default 1), WORK (scratch folder;
 #      default a fresh mktemp -d), SCENARIOS (default "S1 S2"), PERIOD_MEANS.
 set -euo pipefail
 rounds=${1:-3}
@@ -31,6 +34,8 @@ if [[ -z "${NOISEVSL:-}" ]]; then
   for c in "$here"/build/src/noisevsl "$here"/build*/src/noisevsl; do [[ -x $c ]] && { NOISEVSL=$c; break; }; done
   NOISEVSL=${NOISEVSL:-$(command -v noisevsl)}
 fi
+floor=${FLOOR:-$(dirname "$(dirname "$NOISEVSL")")/bench/noisevsl_libsumo_floor}  # <build>/src/noisevsl → <build>/bench/
+[[ -x $floor ]] || { echo "overhead.sh: no libsumo floor binary '$floor' (configure with -DNOISEVSL_BUILD_BENCH=ON and build target noisevsl_libsumo_floor, or set FLOOR)" >&2; exit 2; }
 work=${WORK:-$(mktemp -d /tmp/noisevsl_overhead.XXXXXX)}; mkdir -p "$work"
 # The paper's period means (configs/paper.toml): fixed so S2 needs no calibration.
 means=${PERIOD_MEANS:-day=89.54,evening=88.10,night=80.01}
@@ -51,7 +56,7 @@ echo "# noisevsl overhead vs bare sumo"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "sumo: $(sumo --version 2>/dev/null | head -1)"
-echo "noisevsl: $NOISEVSL ($("$NOISEVSL" --version 2>/dev/null | head -1))"
+echo "noisevsl: $NOISEVSL ($("$NOISEVSL" --version 2>/dev/null | head -1)); libsumo floor: $floor"
 echo "config: $config, seed $seed, rounds $rounds, work $work"
 for s in $scenarios; do
   extra=(); [[ $s == S2 ]] && extra=(--period-means "$means")
@@ -65,35 +70,38 @@ for s in $scenarios; do
         --duration-log.disable true --xml-validation never)
   a_cmd=(sumo -c "$work/$s.sumo/corridor.sumocfg" "${opts[@]}")
   r_cmd=(sumo -c "$work/$s.sumo/replay.sumocfg" "${opts[@]}")
+  l_cmd=("$floor" "$work/$s.sumo/replay.sumocfg" "$seed" "${step:-1}")
   echo "A: ${a_cmd[*]}"
   echo "R: ${r_cmd[*]}"
+  echo "L: ${l_cmd[*]}"
   echo "B: ${run_cmd[*]}"
-  : > "$work/$s.ba"; : > "$work/$s.br"; : > "$work/$s.bac"; : > "$work/$s.brc"
+  for q in ba br bl lr bac brc blc lrc; do : > "$work/$s.$q"; done
   for ((i = 1; i <= rounds; i++)); do
-    if ((i % 2)); then order=(A R B); else order=(B R A); fi
+    if ((i % 2)); then order=(A R L B); else order=(B L R A); fi
     for x in "${order[@]}"; do
       case $x in
         A) read -r aw ac < <(timed "${a_cmd[@]}") ;;
         R) read -r rw rc < <(timed "${r_cmd[@]}") ;;
+        L) read -r lw lc < <(timed "${l_cmd[@]}") ;;
         B) read -r bw bc < <(timed "${run_cmd[@]}") ;;
       esac
     done
-    [[ -n ${ac:-} && -n ${rc:-} && -n ${bc:-} ]] || exit 1
-    ba=$(echo "$bw / $aw" | bc -l); br=$(echo "$bw / $rw" | bc -l)
-    bac=$(echo "$bc / $ac" | bc -l); brc=$(echo "$bc / $rc" | bc -l)
-    printf '%s round %d (%s): A sumo %.2f s (cpu %.2f), R replay %.2f s (cpu %.2f), B noisevsl %.2f s (cpu %.2f); B/A %.3f, B/R %.3f (cpu %.3f, %.3f), load %s\n' \
-      "$s" "$i" "${order[*]}" "$aw" "$ac" "$rw" "$rc" "$bw" "$bc" "$ba" "$br" "$bac" "$brc" "$(cut -d' ' -f1 /proc/loadavg)"
-    echo "$ba" >> "$work/$s.ba"; echo "$br" >> "$work/$s.br"
-    echo "$bac" >> "$work/$s.bac"; echo "$brc" >> "$work/$s.brc"
+    [[ -n ${ac:-} && -n ${rc:-} && -n ${lc:-} && -n ${bc:-} ]] || exit 1
+    div() { echo "$1 / $2" | bc -l; }
+    ba=$(div "$bw" "$aw"); br=$(div "$bw" "$rw"); bl=$(div "$bw" "$lw"); lr=$(div "$lw" "$rw")
+    printf '%s round %d (%s): A sumo %.2f s, R replay %.2f s, L libsumo %.2f s, B noisevsl %.2f s; B/A %.3f, B/R %.3f, B/L %.3f, L/R %.3f, load %s\n' \
+      "$s" "$i" "${order[*]}" "$aw" "$rw" "$lw" "$bw" "$ba" "$br" "$bl" "$lr" "$(cut -d' ' -f1 /proc/loadavg)"
+    echo "$ba" >> "$work/$s.ba"; echo "$br" >> "$work/$s.br"; echo "$bl" >> "$work/$s.bl"; echo "$lr" >> "$work/$s.lr"
+    div "$bc" "$ac" >> "$work/$s.bac"; div "$bc" "$rc" >> "$work/$s.brc"
+    div "$bc" "$lc" >> "$work/$s.blc"; div "$lc" "$rc" >> "$work/$s.lrc"
   done
-  read -r q1 m q3 < <(quartiles < "$work/$s.ba")
-  read -r _ mc _ < <(quartiles < "$work/$s.bac")
-  printf '%s median B/A (noisevsl / bare sumo, no control): wall %.3f (quartiles %.3f-%.3f), cpu %.3f over %d rounds\n' \
-    "$s" "$m" "$q1" "$q3" "$mc" "$rounds"
-  read -r q1 m q3 < <(quartiles < "$work/$s.br")
-  read -r _ mc _ < <(quartiles < "$work/$s.brc")
-  printf '%s median B/R (noisevsl / bare sumo replaying its limits): wall %.3f (quartiles %.3f-%.3f), cpu %.3f over %d rounds\n' \
-    "$s" "$m" "$q1" "$q3" "$mc" "$rounds"
+  for q in "ba:B/A (noisevsl / bare sumo, no control)" "br:B/R (noisevsl / bare sumo replaying its limits)" \
+           "bl:B/L (noisevsl / libsumo stepping alone)" "lr:L/R (libsumo stepping alone / bare sumo)"; do
+    read -r q1 m q3 < <(quartiles < "$work/$s.${q%%:*}")
+    read -r _ mc _ < <(quartiles < "$work/$s.${q%%:*}c")
+    printf '%s median %s: wall %.3f (quartiles %.3f-%.3f), cpu %.3f over %d rounds\n' \
+      "$s" "${q#*:}" "$m" "$q1" "$q3" "$mc" "$rounds"
+  done
   # Replay check: E2's space-mean speed over the evaluated time, bare sumo vs noisevsl.
   begin=$(awk -F, 'NR == 2 {print $1 - 10; exit}' "$dir/receiver_10s.csv")
   printf '<additional><edgeData id="e2" file="%s" begin="%s" excludeEmpty="true"/></additional>\n' \

@@ -1,5 +1,5 @@
 // Fuzz entry functions: one per parser of user input (configuration TOML, BASt CSV,
-// emission-case JSON, live detector JSONL), shared by the libFuzzer targets in fuzz/ and
+// emission-case JSON, live detector JSONL and CSV), shared by the libFuzzer targets in fuzz/ and
 // by tests/common/fuzz_regression_test.cc, which replays fuzz/corpus/ and fuzz/regressions/.
 // Header-only and SUMO-free: it needs nothing but noisevsl_core. docs/fuzzing.md.
 //
@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -26,6 +27,7 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/demand/bast.h"
+#include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/records.h"
 
 namespace noisevsl::fuzz {
@@ -148,6 +150,34 @@ inline Status RunEmission(std::string_view input) {
   return Status::Ok();
 }
 
+// The invariants of records.h for any parsed record (JSON or CSV).
+inline Status CheckRecord(const live::Record& rec) {
+  if (!(rec.time_s >= 0 && rec.time_s <= live::kMaxRecordTimeS)) {
+    return Invariant("Record: time_s outside [0, kMaxRecordTimeS]");
+  }
+  if (!(rec.OrderTime() >= rec.time_s && rec.OrderTime() <= live::kMaxRecordTimeS)) {
+    return Invariant("Record: OrderTime outside [time_s, kMaxRecordTimeS]");
+  }
+  if (rec.kind == live::RecordKind::kPassage) {
+    if (rec.passage.time_s != rec.time_s) return Invariant("Record: passage.time_s != time_s");
+    if (!(rec.passage.speed_kmh >= 0 && rec.passage.speed_kmh <= live::kMaxSpeedKmh)) {
+      return Invariant("Record: passage speed outside [0, 400]");
+    }
+  } else if (rec.kind == live::RecordKind::kAggregate) {
+    if (rec.aggregate.start_s != rec.time_s) return Invariant("Record: aggregate.start_s != time_s");
+    if (!(rec.aggregate.length_s > 0 && rec.aggregate.length_s <= live::kMaxAggregateLengthS)) {
+      return Invariant("Record: aggregate length outside (0, 86400]");
+    }
+    for (int i = 0; i < acoustics::kCategories; ++i) {
+      const int n = rec.aggregate.count[static_cast<std::size_t>(i)];
+      if (n < 0 || n > live::kMaxAggregateCount) return Invariant("Record: count outside [0, 10^6]");
+      const double v = rec.aggregate.mean_speed_kmh[static_cast<std::size_t>(i)];
+      if (!(v >= 0 && v <= live::kMaxSpeedKmh)) return Invariant("Record: aggregate speed outside [0, 400]");
+    }
+  }
+  return Status::Ok();
+}
+
 // Live detector stream: every line to live::ParseRecordLine with one ParseContext (as
 // `noisevsl control` does: CR stripped, blank lines skipped); lines not starting with
 // '{' also to ParseIsoLocalTime.
@@ -179,26 +209,46 @@ inline Status RunLive(std::string_view input) {
       if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
       continue;
     }
-    const live::Record& rec = *r;
-    if (!(rec.time_s >= 0 && rec.time_s <= live::kMaxRecordTimeS)) {
-      return Invariant("Record: time_s outside [0, kMaxRecordTimeS]");
+    NOISEVSL_RETURN_IF_ERROR(CheckRecord(*r));
+  }
+  return first_error;
+}
+
+// Live detector stream as CSV (`noisevsl control --input csv`): the first non-blank line
+// to live::CsvRecordParser::Create, every later one to Parse with one ParseContext (CR
+// stripped, blank lines skipped). A parsed record's kind must match the header's layout.
+// Returns the header's error, or the first line's error ("line N: ..."), or OK.
+inline Status RunLiveCsv(std::string_view input) {
+  live::ParseContext ctx;
+  std::optional<live::CsvRecordParser> parser;
+  Status first_error;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos <= input.size()) {
+    std::size_t nl = input.find('\n', pos);
+    if (nl == std::string_view::npos) nl = input.size();
+    std::string_view line = input.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
+    if (!parser) {
+      auto p = live::CsvRecordParser::Create(line);
+      if (!p.ok()) return p.status();
+      parser = std::move(p).value();
+      continue;
     }
-    if (!(rec.OrderTime() >= rec.time_s && rec.OrderTime() <= live::kMaxRecordTimeS)) {
-      return Invariant("Record: OrderTime outside [time_s, kMaxRecordTimeS]");
+    auto r = parser->Parse(line, &ctx);
+    if (!r.ok()) {
+      if (!Acceptable(r.status())) return r.status();
+      if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
+      continue;
     }
-    if (rec.kind == live::RecordKind::kPassage) {
-      if (rec.passage.time_s != rec.time_s) return Invariant("Record: passage.time_s != time_s");
-      if (!(rec.passage.speed_kmh >= 0 && rec.passage.speed_kmh <= 400)) {
-        return Invariant("Record: passage speed outside [0, 400]");
-      }
-    } else if (rec.kind == live::RecordKind::kAggregate) {
-      if (rec.aggregate.start_s != rec.time_s) return Invariant("Record: aggregate.start_s != time_s");
-      for (int i = 0; i < acoustics::kCategories; ++i) {
-        if (rec.aggregate.count[static_cast<std::size_t>(i)] < 0) return Invariant("Record: negative count");
-        const double v = rec.aggregate.mean_speed_kmh[static_cast<std::size_t>(i)];
-        if (!(v >= 0 && v <= 400)) return Invariant("Record: aggregate speed outside [0, 400]");
-      }
+    const bool aggregate = r->kind == live::RecordKind::kAggregate;
+    if (aggregate != (parser->layout() == live::RecordKind::kAggregate)) {
+      return Invariant("CsvRecordParser: record kind does not match the header's layout");
     }
+    NOISEVSL_RETURN_IF_ERROR(CheckRecord(*r));
   }
   return first_error;
 }
@@ -226,6 +276,9 @@ inline int FuzzEmission(const std::uint8_t* data, std::size_t size) {
 inline int FuzzLive(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("live", RunLive(AsText(data, size)));
 }
+inline int FuzzLiveCsv(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("live_csv", RunLiveCsv(AsText(data, size)));
+}
 
 // The targets by name (the folder names under fuzz/corpus/ and fuzz/regressions/).
 struct Target {
@@ -233,6 +286,7 @@ struct Target {
   Status (*run)(std::string_view);
 };
 inline constexpr Target kTargets[] = {
-    {"config", &RunConfig}, {"bast", &RunBast}, {"emission", &RunEmission}, {"live", &RunLive}};
+    {"config", &RunConfig}, {"bast", &RunBast}, {"emission", &RunEmission}, {"live", &RunLive},
+    {"live_csv", &RunLiveCsv}};
 
 }  // namespace noisevsl::fuzz

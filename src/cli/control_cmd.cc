@@ -1,18 +1,20 @@
-// noisevsl control --config FILE [--strict] [--format jsonl|csv]
-// Reads detector records (JSON lines) from stdin, writes one decision per control
-// interval to stdout, flushed per line. docs/live.md.
+// noisevsl control --config FILE [--strict] [--input jsonl|csv] [--format jsonl|csv]
+// Reads detector records (JSON lines, or CSV with a header line) from stdin, writes one
+// decision per control interval to stdout, flushed per line. docs/live.md.
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/core.h>
 
 #include "cli/commands.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/live_controller.h"
 #include "noisevsl/live/records.h"
 
@@ -22,6 +24,7 @@ namespace {
 struct Options {
   std::string config;
   bool strict = false;
+  std::string input = "jsonl";
   std::string format = "jsonl";
 };
 
@@ -59,6 +62,8 @@ int Run(const Options& opt) {
   if (csv) write_state = WriteLine(live::IntervalCsvHeader(spec));
 
   live::ParseContext ctx;
+  const bool csv_input = opt.input == "csv";
+  std::optional<live::CsvRecordParser> csv_parser;  // from the first non-blank line
   char* buf = nullptr;
   std::size_t cap = 0;
   std::int64_t line_no = 0;
@@ -70,8 +75,18 @@ int Run(const Options& opt) {
     std::string_view line(buf, static_cast<std::size_t>(n));
     while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
     if (line.find_first_not_of(" \t") == std::string_view::npos) continue;  // blank line
+    if (csv_input && !csv_parser) {
+      auto p = live::CsvRecordParser::Create(line);
+      if (!p.ok()) {  // nothing can be read: one message, no summary
+        std::free(buf);
+        fmt::print(stderr, "noisevsl control: stdin:{}: {}\n", line_no, p.status().message());
+        return 2;
+      }
+      csv_parser = std::move(p).value();
+      continue;
+    }
     lc->CountLine();
-    auto rec = live::ParseRecordLine(line, &ctx);
+    auto rec = csv_input ? csv_parser->Parse(line, &ctx) : live::ParseRecordLine(line, &ctx);
     Status st = rec.ok() ? lc->Add(*rec) : rec.status();
     if (!rec.ok()) lc->CountMalformed();
     if (!st.ok()) {
@@ -110,9 +125,11 @@ int Run(const Options& opt) {
 Action AddControlCommand(CLI::App& root) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = root.add_subcommand(
-      "control", "Live controller: detector records (JSON lines) on stdin, one decision per interval on stdout");
+      "control", "Live controller: detector records (JSON lines or CSV) on stdin, one decision per interval on stdout");
   cmd->add_option("--config", opt->config, "configuration file (default: the embedded paper.toml)");
   cmd->add_flag("--strict", opt->strict, "stop with exit code 2 at the first rejected record");
+  cmd->add_option("--input", opt->input, "input format: JSON lines, or CSV with a header line (docs/live.md)")
+      ->check(CLI::IsMember({"jsonl", "csv"}));
   cmd->add_option("--format", opt->format, "output format")->check(CLI::IsMember({"jsonl", "csv"}));
   return [opt] { return Run(*opt); };
 }

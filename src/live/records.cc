@@ -146,7 +146,7 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
     auto len = j.find("length_s");
     if (len == j.end()) return Status::InvalidInput("length_s: missing key");
     if (!len->is_number() || !std::isfinite(len->get<double>()) || len->get<double>() <= 0 ||
-        len->get<double>() > 86400) {
+        len->get<double>() > kMaxAggregateLengthS) {
       return Bad("length_s", "a number in (0, 86400]", *len);
     }
     a.length_s = len->get<double>();
@@ -154,7 +154,7 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
     for (const auto& [key, value] : counts->items()) {
       auto cat = acoustics::ParseCategory(key);
       if (!cat) return Status::InvalidInput(fmt::format("counts: unknown category \"{}\" (expected 1, 2, 3, 4a, 4b)", key));
-      if (!value.is_number_integer() || value.get<std::int64_t>() < 0 || value.get<std::int64_t>() > 1000000) {
+      if (!value.is_number_integer() || value.get<std::int64_t>() < 0 || value.get<std::int64_t>() > kMaxAggregateCount) {
         return Bad(fmt::format("counts.{}", key), "an integer in [0, 1000000]", value);
       }
       a.count[acoustics::Index(*cat)] = static_cast<int>(value.get<std::int64_t>());
@@ -169,7 +169,7 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
               fmt::format("mean_speed_kmh: unknown category \"{}\" (expected 1, 2, 3, 4a, 4b)", key));
         }
         if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
-            value.get<double>() > 400) {
+            value.get<double>() > kMaxSpeedKmh) {
           return Bad(fmt::format("mean_speed_kmh.{}", key), "a number in [0, 400]", value);
         }
         a.mean_speed_kmh[acoustics::Index(*cat)] = value.get<double>();
@@ -194,7 +194,7 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
     if (!cat.ok()) return cat.status();
     auto sp = j.find("speed_kmh");
     if (sp == j.end()) return Status::InvalidInput("speed_kmh: missing key");
-    if (!sp->is_number() || !std::isfinite(sp->get<double>()) || sp->get<double>() < 0 || sp->get<double>() > 400) {
+    if (!sp->is_number() || !std::isfinite(sp->get<double>()) || sp->get<double>() < 0 || sp->get<double>() > kMaxSpeedKmh) {
       return Bad("speed_kmh", "a number in [0, 400]", *sp);
     }
     rec.passage = {rec.time_s, *cat, sp->get<double>()};

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -402,6 +403,58 @@ TEST(Replay, ProgramDecisionsEqualTheLibrarysLineByLine) {
   EXPECT_GT(stage_changes, 2);
   EXPECT_GT(failsafe, 0);
   std::filesystem::remove(in);
+}
+
+// The same recorded day as CSV (--input csv; columns in another order, an extra column,
+// empty counts for zero) gives byte for byte the decisions of the JSON lines.
+TEST(Program, CsvInputDecidesExactlyAsJsonLines) {
+  const auto day = DiurnalDay();
+  const std::string jsonl = TempPath("same.jsonl"), csv = TempPath("same.csv");
+  {
+    std::ofstream j(jsonl), c(csv);
+    c << "station,count_1,count_2,count_3,count_4a,count_4b,time,length_s,mean_speed_kmh_1,mean_speed_kmh_2,"
+         "mean_speed_kmh_3,mean_speed_kmh_4a,mean_speed_kmh_4b\n";
+    for (const auto& a : day) {
+      j << AggregateLine(a) << '\n';
+      c << "\"A4, km 12\"";
+      for (int m = 0; m < acoustics::kCategories; ++m) {
+        c << ',';
+        if (a.count[m] > 0) c << a.count[m];
+      }
+      c << ',' << a.start_s << ',' << a.length_s;
+      for (int m = 0; m < acoustics::kCategories; ++m) {
+        c << ',';
+        if (a.count[m] > 0) c << a.mean_speed_kmh[m];
+      }
+      c << '\n';
+    }
+  }
+  const std::string bin = NOISEVSL_BINARY;
+  const ProcResult from_json = RunShell(bin + " control < " + jsonl + " 2>/dev/null");
+  const ProcResult from_csv = RunShell(bin + " control --input csv < " + csv + " 2>/dev/null");
+  ASSERT_EQ(from_json.exit_code, 0);
+  ASSERT_EQ(from_csv.exit_code, 0);
+  EXPECT_EQ(std::count(from_csv.out.begin(), from_csv.out.end(), '\n'), 24 * 60);
+  EXPECT_EQ(from_csv.out, from_json.out);
+  std::filesystem::remove(jsonl);
+  std::filesystem::remove(csv);
+}
+
+TEST(Program, CsvBadHeaderOneMessageExitTwo) {
+  const std::string in = TempPath("bad_header.csv");
+  { std::ofstream(in) << "\ntime;speed\n1;90\n"; }
+  const ProcResult r = RunShell(std::string(NOISEVSL_BINARY) + " control --input csv < " + in + " 2>&1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("noisevsl control: stdin:2: header: expected passage columns"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const std::string rows = TempPath("bad_row.csv");
+  { std::ofstream(rows) << "time,category,speed_kmh\n100,1,90\n200,1,fast\n300,1,90\n"; }
+  const ProcResult lax = RunShell(std::string(NOISEVSL_BINARY) + " control --input csv < " + rows + " 2>&1 >/dev/null");
+  EXPECT_EQ(lax.exit_code, 0);
+  EXPECT_THAT(lax.out, HasSubstr("stdin:3: speed_kmh: expected a number in [0, 400], got \"fast\" (record skipped)"));
+  EXPECT_THAT(lax.out, HasSubstr("3 records (2 passages, 0 aggregates, 0 heartbeats), 1 rejected (1 malformed"));
+  std::filesystem::remove(in);
+  std::filesystem::remove(rows);
 }
 
 TEST(Program, StrictExitsTwoOnMalformedLine) {

@@ -40,6 +40,11 @@ struct ParseContext {
 
 // Largest accepted time (s since midnight of day 1): 366 days.
 inline constexpr double kMaxRecordTimeS = 366.0 * 86400.0;
+// Accepted ranges of the other values (JSON and CSV alike): speeds [0, 400] km/h,
+// aggregate lengths (0, 86400] s, counts [0, 10^6].
+inline constexpr double kMaxSpeedKmh = 400.0;
+inline constexpr double kMaxAggregateLengthS = 86400.0;
+inline constexpr std::int64_t kMaxAggregateCount = 1000000;
 
 // Parses one line. Errors (InvalidInput) name the field and what was expected, e.g.
 // `speed_kmh: expected a number >= 0, got -3`; the caller adds the line number.
