@@ -15,7 +15,8 @@
 #     B = `noisevsl run` of the same scenario and seed (S2 with fixed --period-means),
 #     each with exactly the options noisevsl passes to libsumo;
 #  3. prints every round and the median (and quartiles) of the wall-time ratios B/A, B/R,
-#     B/L and L/R per scenario, CPU-time (user + sys) medians, the machine and SUMO version;
+#     B/L and L/R per scenario, CPU-time (user + sys) medians, the ratios of each command's
+#     fastest run (best of the rounds), the machine and SUMO version;
 #  4. checks the replay: bare sumo on replay.sumocfg with an edgeData output gives E2's mean
 #     speed over the evaluated time, printed next to noisevsl's (run.json speed_kmh.all).
 # Env: NOISEVSL (binary; default build/src/noisevsl), FLOOR (default: noisevsl_libsumo_floor
@@ -45,6 +46,7 @@ timed() {  # "wall cpu" seconds of a command (cpu = user + sys), its output disc
   /usr/bin/time -o "$f" -f '%e %U %S' "$@" >/dev/null 2>&1 || { echo "FAILED: $*" >&2; cat "$f" >&2; exit 1; }
   awk '{printf "%s %.2f\n", $1, $2 + $3}' "$f"; rm -f "$f"
 }
+div() { echo "$1 / $2" | bc -l; }
 # "q1 median q3" of numbers on stdin (linear interpolation between order statistics).
 quartiles() {
   sort -g | awk '{a[NR]=$1}
@@ -75,7 +77,7 @@ for s in $scenarios; do
   echo "R: ${r_cmd[*]}"
   echo "L: ${l_cmd[*]}"
   echo "B: ${run_cmd[*]}"
-  for q in ba br bl lr bac brc blc lrc; do : > "$work/$s.$q"; done
+  for q in ba br bl lr bac brc blc lrc aw rw lw bw; do : > "$work/$s.$q"; done
   for ((i = 1; i <= rounds; i++)); do
     if ((i % 2)); then order=(A R L B); else order=(B L R A); fi
     for x in "${order[@]}"; do
@@ -87,11 +89,11 @@ for s in $scenarios; do
       esac
     done
     [[ -n ${ac:-} && -n ${rc:-} && -n ${lc:-} && -n ${bc:-} ]] || exit 1
-    div() { echo "$1 / $2" | bc -l; }
     ba=$(div "$bw" "$aw"); br=$(div "$bw" "$rw"); bl=$(div "$bw" "$lw"); lr=$(div "$lw" "$rw")
     printf '%s round %d (%s): A sumo %.2f s, R replay %.2f s, L libsumo %.2f s, B noisevsl %.2f s; B/A %.3f, B/R %.3f, B/L %.3f, L/R %.3f, load %s\n' \
       "$s" "$i" "${order[*]}" "$aw" "$rw" "$lw" "$bw" "$ba" "$br" "$bl" "$lr" "$(cut -d' ' -f1 /proc/loadavg)"
     echo "$ba" >> "$work/$s.ba"; echo "$br" >> "$work/$s.br"; echo "$bl" >> "$work/$s.bl"; echo "$lr" >> "$work/$s.lr"
+    echo "$aw" >> "$work/$s.aw"; echo "$rw" >> "$work/$s.rw"; echo "$lw" >> "$work/$s.lw"; echo "$bw" >> "$work/$s.bw"
     div "$bc" "$ac" >> "$work/$s.bac"; div "$bc" "$rc" >> "$work/$s.brc"
     div "$bc" "$lc" >> "$work/$s.blc"; div "$lc" "$rc" >> "$work/$s.lrc"
   done
@@ -102,6 +104,12 @@ for s in $scenarios; do
     printf '%s median %s: wall %.3f (quartiles %.3f-%.3f), cpu %.3f over %d rounds\n' \
       "$s" "${q#*:}" "$m" "$q1" "$q3" "$mc" "$rounds"
   done
+  # Best of the rounds: machine noise only ever adds time, so each command's fastest run is
+  # its least disturbed one.
+  best() { sort -g "$work/$s.$1" | head -1; }
+  ab=$(best aw); rb=$(best rw); lb=$(best lw); bb=$(best bw)
+  printf '%s best of %d: A %.2f s, R %.2f s, L %.2f s, B %.2f s; B/A %.3f, B/R %.3f, B/L %.3f, L/R %.3f\n' "$s" "$rounds" \
+    "$ab" "$rb" "$lb" "$bb" "$(div "$bb" "$ab")" "$(div "$bb" "$rb")" "$(div "$bb" "$lb")" "$(div "$lb" "$rb")"
   # Replay check: E2's space-mean speed over the evaluated time, bare sumo vs noisevsl.
   begin=$(awk -F, 'NR == 2 {print $1 - 10; exit}' "$dir/receiver_10s.csv")
   printf '<additional><edgeData id="e2" file="%s" begin="%s" excludeEmpty="true"/></additional>\n' \

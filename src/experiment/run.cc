@@ -51,8 +51,9 @@ Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::Emission
 }
 
 // libsumo (linked in) and netconvert (a child process) must be the same SUMO release, and
-// at least 1.15 (the version the adapter is written and measured against).
-Status CheckSumoVersions() {
+// at least 1.15 (the version the adapter is written and measured against). `netconvert`:
+// the version the network file names (asked with `netconvert --version` if empty).
+Status CheckSumoVersions(const std::string& netconvert) {
   const std::string linked = sim::LinkedSumoVersion();  // "SUMO 1.15.0"
   const std::string linked_number = linked.substr(linked.find_first_of("0123456789") == std::string::npos
                                                       ? linked.size()
@@ -61,7 +62,7 @@ Status CheckSumoVersions() {
   if (std::sscanf(linked_number.c_str(), "%d.%d", &major, &minor) != 2 || major < 1 || (major == 1 && minor < 15)) {
     return Status::External(fmt::format("noisevsl needs SUMO 1.15 or newer, but is linked against {}", linked));
   }
-  auto tool = sim::SumoToolVersion("netconvert");
+  auto tool = netconvert.empty() ? sim::SumoToolVersion("netconvert") : Result<std::string>(netconvert);
   if (!tool.ok()) return tool.status();
   if (tool.value() != linked_number) {
     return Status::External(fmt::format(
@@ -78,10 +79,10 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   if (!model.ok()) return model.status();
   auto demand = BuildDemand(sc, model.value());
   if (!demand.ok()) return demand.status();
-  NOISEVSL_RETURN_IF_ERROR(CheckSumoVersions());
   const std::string sumo_dir = req.out_dir + "/sumo";
   auto files = sim::WriteSumoFiles(sc, demand->hourly, sumo_dir);
   if (!files.ok()) return files.status();
+  NOISEVSL_RETURN_IF_ERROR(CheckSumoVersions(files->netconvert_version));
 
   sim::SumoStartOptions opts;
   opts.config_file = files->config_file;

@@ -25,8 +25,17 @@ Status Bad(std::string_view column, std::string_view expected, std::string_view 
   return Status::InvalidInput(fmt::format("{}: expected {}, got {}", column, expected, Shown(got)));
 }
 
-// The whole field as a finite double, or nullopt.
-std::optional<double> Number(std::string_view s) {
+// The whole field as a finite double, or nullopt. With `decimal_comma` (';'-delimited
+// files) "95,1" reads as 95.1.
+std::optional<double> Number(std::string_view s, bool decimal_comma) {
+  std::string buf;
+  if (decimal_comma && s.find(',') != std::string_view::npos) {
+    buf.assign(s);
+    for (char& c : buf) {
+      if (c == ',') c = '.';
+    }
+    s = buf;
+  }
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
@@ -40,9 +49,9 @@ std::optional<std::int64_t> Integer(std::string_view s) {
   return v;
 }
 
-Result<double> Time(std::string_view s, ParseContext* ctx) {
+Result<double> Time(std::string_view s, bool decimal_comma, ParseContext* ctx) {
   if (s.empty()) return Status::InvalidInput("time: missing value");
-  if (const auto t = Number(s)) {
+  if (const auto t = Number(s, decimal_comma)) {
     if (*t < 0 || *t > kMaxRecordTimeS) return Bad("time", "seconds since local midnight of day 1 in [0, 31622400]", s);
     return *t;
   }
@@ -51,8 +60,8 @@ Result<double> Time(std::string_view s, ParseContext* ctx) {
   return r;
 }
 
-Result<double> Speed(std::string_view column, std::string_view s) {
-  const auto v = Number(s);
+Result<double> Speed(std::string_view column, std::string_view s, bool decimal_comma) {
+  const auto v = Number(s, decimal_comma);
   if (!v || *v < 0 || *v > kMaxSpeedKmh) return Bad(column, "a number in [0, 400]", s);
   return *v;
 }
@@ -112,6 +121,7 @@ Result<std::vector<std::string>> SplitCsvLine(std::string_view line, char delimi
 
 Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
   CsvRecordParser p;
+  if (header.substr(0, 3) == "\xEF\xBB\xBF") header.remove_prefix(3);  // UTF-8 byte order mark (spreadsheet exports)
   const bool has_comma = header.find(',') != std::string_view::npos;
   p.delimiter_ = !has_comma && header.find(';') != std::string_view::npos ? ';' : ',';
   auto names = SplitCsvLine(header, p.delimiter_);
@@ -178,7 +188,8 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
   }
   auto at = [&](int col) -> std::string_view { return col == kNone ? std::string_view() : std::string_view(f[col]); };
   ParseContext local = *ctx;  // a rejected line must not define day 1
-  auto t = Time(at(time_), &local);
+  const bool comma = delimiter_ == ';';
+  auto t = Time(at(time_), comma, &local);
   if (!t.ok()) return t.status();
   Record rec;
   rec.time_s = *t;
@@ -202,7 +213,7 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
       const auto cat = acoustics::ParseCategory(cat_text);
       if (!cat) return Bad("category", "a CNOSSOS category 1, 2, 3, 4a or 4b", cat_text);
       if (at(speed_).empty()) return Status::InvalidInput("speed_kmh: missing value");
-      auto v = Speed("speed_kmh", at(speed_));
+      auto v = Speed("speed_kmh", at(speed_), comma);
       if (!v.ok()) return v.status();
       rec.kind = RecordKind::kPassage;
       rec.passage = {rec.time_s, *cat, *v};
@@ -211,7 +222,7 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
     rec.kind = RecordKind::kAggregate;
     traffic::Aggregate& a = rec.aggregate;
     a.start_s = rec.time_s;
-    const auto len = Number(at(length_));
+    const auto len = Number(at(length_), comma);
     if (!len || *len <= 0 || *len > kMaxAggregateLengthS) return Bad("length_s", "a number in (0, 86400]", at(length_));
     a.length_s = *len;
     for (acoustics::Category c : acoustics::kAllCategories) {
@@ -226,7 +237,7 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
       }
       const std::string_view speed_text = at(mean_speed_[i]);
       if (!speed_text.empty()) {
-        auto v = Speed("mean_speed_kmh_" + name, speed_text);
+        auto v = Speed("mean_speed_kmh_" + name, speed_text, comma);
         if (!v.ok()) return v.status();
         a.mean_speed_kmh[i] = *v;
       } else if (a.count[i] > 0) {

@@ -115,6 +115,16 @@ Result<int> RunCapture(const std::vector<std::string>& args, std::string& output
 }
 
 // Removes netconvert's "<!-- generated on <date> ... -->" header (date and paths).
+// "1.15.0" from "... Eclipse SUMO netconvert Version 1.15.0 ..."; empty if absent.
+std::string VersionIn(std::string_view text) {
+  const std::string_view key = " Version ";
+  const std::size_t at = text.find(key);
+  if (at == std::string_view::npos) return {};
+  std::size_t end = at + key.size();
+  while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) != 0 || text[end] == '.')) ++end;
+  return std::string(text.substr(at + key.size(), end - at - key.size()));
+}
+
 std::string StripGeneratedComment(std::string net) {
   const auto start = net.find("<!-- generated on");
   if (start == std::string::npos) return net;
@@ -244,6 +254,10 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   auto net = env->ReadFile(tmp_net);
   if (!net.ok()) return net.status();
   (void)env->RemoveFile(tmp_net);
+  {  // The header comment names the netconvert release: no extra `netconvert --version` spawn.
+    const std::size_t c = net->find("<!-- generated on");
+    if (c != std::string::npos) out.netconvert_version = VersionIn(std::string_view(*net).substr(c, 200));
+  }
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.net_file, StripGeneratedComment(std::move(*net))));
 
   // Vehicle types: one distribution per category of the fleet, one vType per profile.
@@ -335,14 +349,11 @@ Result<std::string> SumoToolVersion(const std::string& program) {
   std::string out;
   auto rc = RunCapture({program, "--version"}, out);
   if (!rc.ok()) return rc.status();
-  const std::string key = " Version ";
-  const std::size_t at = out.find(key);
-  if (*rc != 0 || at == std::string::npos) {
+  std::string version = VersionIn(out);
+  if (*rc != 0 || version.empty()) {
     return Status::External(fmt::format("{} --version: no SUMO version in its output (exit {})", program, *rc));
   }
-  std::size_t end = at + key.size();
-  while (end < out.size() && (std::isdigit(static_cast<unsigned char>(out[end])) != 0 || out[end] == '.')) ++end;
-  return out.substr(at + key.size(), end - at - key.size());
+  return version;
 }
 
 }  // namespace noisevsl::sim

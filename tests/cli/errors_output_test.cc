@@ -104,13 +104,21 @@ TEST_F(RunOutputErrors, NetconvertNotOnPathExitsFour) {
 }
 
 // A netconvert of another SUMO release than the linked libsumo: refused before any
-// simulation, exit 4, with both versions named.
+// simulation, exit 4, with both versions named. The release is read from the header
+// comment of the network it writes (as netconvert writes it), or from --version.
 TEST_F(RunOutputErrors, NetconvertOfAnotherSumoVersionExitsFour) {
   const fs::path bin = dir_ / "fakebin";
   fs::create_directories(bin);
   {
     std::ofstream f(bin / "netconvert");
-    f << "#!/bin/sh\necho 'Eclipse SUMO netconvert Version 1.99.0'\n";
+    f << "#!/bin/sh\n"
+         "out=\"\"\n"
+         "while [ $# -gt 0 ]; do [ \"$1\" = --output-file ] && out=$2; shift; done\n"
+         "if [ -n \"$out\" ]; then\n"
+         "  printf '<?xml version=\"1.0\"?>\\n\\n<!-- generated on 2026-01-01 by Eclipse SUMO netconvert Version 1.99.0\\n-->\\n<net/>\\n' > \"$out\"\n"
+         "else\n"
+         "  echo 'Eclipse SUMO netconvert Version 1.99.0'\n"
+         "fi\n";
   }
   fs::permissions(bin / "netconvert", fs::perms::owner_all);
   ExecOptions o;

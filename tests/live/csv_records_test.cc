@@ -85,6 +85,21 @@ TEST(CsvRecords, AggregatesAnyCategorySubsetSemicolonsQuotes) {
   EXPECT_EQ(quiet->aggregate.count[0], 0);
 }
 
+// Spreadsheet exports: a byte order mark, ';' with decimal commas (the comma cannot be a
+// delimiter there); ',' files keep the decimal point only.
+TEST(CsvRecords, ByteOrderMarkAndDecimalCommaWithSemicolons) {
+  const auto p = Header("\xEF\xBB\xBFtime;category;speed_kmh");
+  ParseContext ctx;
+  auto r = p.Parse("25230,5;1;97,2", &ctx);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->time_s, 25230.5);
+  EXPECT_EQ(r->passage.speed_kmh, 97.2);
+  const auto a = Header("time;length_s;count_1;mean_speed_kmh_1");
+  EXPECT_THAT(RowErr(a, "1;60;1,0;90"), HasSubstr("count_1: expected an integer"));
+  const auto c = Header("time,category,speed_kmh");
+  EXPECT_THAT(RowErr(c, "1,1,\"97,2\""), HasSubstr("speed_kmh: expected a number in [0, 400], got \"97,2\""));
+}
+
 TEST(CsvRecords, HeaderErrorsSayWhatIsMissing) {
   EXPECT_THAT(HeaderErr("category,speed_kmh"), HasSubstr("header: no \"time\" column"));
   EXPECT_THAT(HeaderErr("time,speed"), HasSubstr("expected passage columns \"time,category,speed_kmh\""));

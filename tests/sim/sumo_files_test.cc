@@ -96,6 +96,11 @@ TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
   const auto s = TestScenario();
   auto files = WriteSumoFiles(s, RealFlows(s), TempDir("net"));
   ASSERT_TRUE(files.ok()) << files.status().ToString();
+  // The release named in netconvert's header comment is the one it reports itself.
+  auto tool = SumoToolVersion("netconvert");
+  ASSERT_TRUE(tool.ok()) << tool.status().ToString();
+  EXPECT_EQ(files->netconvert_version, *tool);
+  EXPECT_EQ(files->netconvert_version.rfind("1.", 0), 0u) << files->netconvert_version;
   for (const auto& f : {files->net_file, files->route_file, files->vtype_file, files->config_file}) {
     EXPECT_TRUE(fs::exists(f)) << f;
   }

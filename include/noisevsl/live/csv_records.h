@@ -5,7 +5,8 @@
 //   - aggregates: time, length_s, count_<c>... [, mean_speed_kmh_<c>...], c in 1 2 3 4a 4b
 // Other columns are ignored; column order is free. The delimiter is ',' or ';' (the one the
 // header uses); fields may be double-quoted (RFC 4180, "" for a quote, no line breaks
-// inside). Decimal point '.'. Times, units and ranges as in records.h: time is ISO-8601
+// inside). Decimal point '.', or ',' in ';'-delimited files. A UTF-8 byte order mark
+// before the header is skipped. Times, units and ranges as in records.h: time is ISO-8601
 // local or seconds since local midnight of day 1, speeds km/h, lengths s.
 #pragma once
 

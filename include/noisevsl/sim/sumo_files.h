@@ -40,6 +40,7 @@ struct SumoFiles {
   double end_s = 0;              // simulation end (duration_h · 3600)
   double step_length_s = 1;      // SUMO step length (evaluation.step_length_s)
   std::vector<int> vehicles_per_category;  // inserted vehicles per category (index acoustics::Index), total
+  std::string netconvert_version;  // "1.15.0", from the header comment netconvert wrote; empty if none
 };
 
 // Writes plain XML (nodes/edges), runs `netconvert` (searched on PATH, or `netconvert_program`)
