@@ -9,7 +9,8 @@
 # two at a time (instruction counts do not depend on load). Prints each total, SUMO's own
 # step (MSNet::simulationStep, inclusive) inside the noisevsl runs, noisevsl's own per-step
 # work and the ratios. Needs valgrind; builds the libhwy timer stub valgrind 3.19 needs
-# (docs/performance.md §Profiling) into WORK. Env: NOISEVSL, WORK.
+# (docs/performance.md §Profiling) into WORK. Env: NOISEVSL, WORK, REPORT_ONLY=1 (only
+# print the figures of the callgrind files already in WORK).
 set -euo pipefail
 hours=${1:-2}
 start_h=${2:-7.0}
@@ -51,9 +52,10 @@ cg() {  # name, command...: callgrind into $work/cg.<name>.out
 }
 sumo_opts=(--seed 1 --step-length 1 --no-step-log true --no-warnings true --duration-log.disable true
            --xml-validation never)
+if [[ -z ${REPORT_ONLY:-} ]]; then
 # The S2 run first (uninstrumented) writes the SUMO files and the replay.
 "$NOISEVSL" run --config "$work/prof.toml" --scenario S2 --seed 1 --out "$work/files" --quiet
-cp -r "$work/files/runs/S2_seed1/sumo" "$work/sumo"
+rm -rf "$work/sumo"; cp -r "$work/files/runs/S2_seed1/sumo" "$work/sumo"
 cg nvsl_S1 "$NOISEVSL" run --config "$work/prof.toml" --scenario S1 --seed 1 --out "$work/p1" --quiet &
 cg nvsl_S2 "$NOISEVSL" run --config "$work/prof.toml" --scenario S2 --seed 1 --out "$work/p2" --quiet &
 wait
@@ -62,11 +64,12 @@ cg sumo_R_S2 sumo -c "$work/sumo/replay.sumocfg" "${sumo_opts[@]}" &
 wait
 cmp -s "$work/p2/runs/S2_seed1/limits.csv" "$work/files/runs/S2_seed1/limits.csv" ||
   { echo "profile.sh: the S2 run under valgrind set other limits than the replay holds" >&2; exit 1; }
+fi
 
 total() { sed -n 's/^summary: \([0-9]*\).*/\1/p' "$work/cg.$1.out"; }
 # Inclusive Ir of a function (first match of the symbol in callgrind_annotate's inclusive list).
 incl() { callgrind_annotate --inclusive=yes --threshold=100 "$work/cg.$1.out" 2>/dev/null |
-         awk -v f="$2" 'index($0, f) { gsub(",", "", $1); print $1; exit }'; }
+         awk -v f="$2" '!done && index($0, f) { gsub(",", "", $1); print $1; done = 1 }'; }  # no early exit: pipefail
 g() { awk -v x="$1" 'BEGIN { printf "%.3f", x / 1e9 }'; }
 r() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a / b }'; }
 A=$(total sumo_A); R=$(total sumo_R_S2)
