@@ -23,42 +23,13 @@
 #      next to it in <build>/bench/, built with -DNOISEVSL_BUILD_BENCH=ON), SEED (default 1), WORK (scratch folder;
 #      default a fresh mktemp -d), SCENARIOS (default "S1 S2"), PERIOD_MEANS.
 set -euo pipefail
-rounds=${1:-3}
-here=$(cd "$(dirname "$0")/.." && pwd)
-config=${2:-$here/configs/paper.toml}
-[[ $rounds =~ ^[1-9][0-9]*$ ]] || { echo "overhead.sh: rounds must be a positive integer, got '$rounds'" >&2; exit 2; }
-[[ -f $config ]] || { echo "overhead.sh: no configuration file '$config'" >&2; exit 2; }
-seed=${SEED:-1}
+source "$(dirname "$0")/lib.sh"
+bench_setup overhead.sh 3 "$@"
 scenarios=${SCENARIOS:-"S1 S2"}
-export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
-if [[ -z "${NOISEVSL:-}" ]]; then
-  for c in "$here"/build/src/noisevsl "$here"/build*/src/noisevsl; do [[ -x $c ]] && { NOISEVSL=$c; break; }; done
-  NOISEVSL=${NOISEVSL:-$(command -v noisevsl)}
-fi
-floor=${FLOOR:-$(dirname "$(dirname "$NOISEVSL")")/bench/noisevsl_libsumo_floor}  # <build>/src/noisevsl → <build>/bench/
-[[ -x $floor ]] || { echo "overhead.sh: no libsumo floor binary '$floor' (configure with -DNOISEVSL_BUILD_BENCH=ON and build target noisevsl_libsumo_floor, or set FLOOR)" >&2; exit 2; }
 work=${WORK:-$(mktemp -d /tmp/noisevsl_overhead.XXXXXX)}; mkdir -p "$work"
-# The paper's period means (configs/paper.toml): fixed so S2 needs no calibration.
-means=${PERIOD_MEANS:-day=89.54,evening=88.10,night=80.01}
-
-timed() {  # "wall cpu" seconds of a command (cpu = user + sys), its output discarded
-  local f; f=$(mktemp)
-  /usr/bin/time -o "$f" -f '%e %U %S' "$@" >/dev/null 2>&1 || { echo "FAILED: $*" >&2; cat "$f" >&2; exit 1; }
-  awk '{printf "%s %.2f\n", $1, $2 + $3}' "$f"; rm -f "$f"
-}
-div() { echo "$1 / $2" | bc -l; }
-# "q1 median q3" of numbers on stdin (linear interpolation between order statistics).
-quartiles() {
-  sort -g | awk '{a[NR]=$1}
-    function q(p,  h, l) { h = 1 + (NR - 1) * p; l = int(h); return l >= NR ? a[NR] : a[l] + (h - l) * (a[l+1] - a[l]) }
-    END { printf "%.3f %.3f %.3f\n", q(0.25), q(0.5), q(0.75) }'
-}
 
 echo "# noisevsl overhead vs bare sumo"
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
-echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "sumo: $(sumo --version 2>/dev/null | head -1)"
-echo "noisevsl: $NOISEVSL ($("$NOISEVSL" --version 2>/dev/null | head -1)); libsumo floor: $floor"
+bench_machine
 echo "config: $config, seed $seed, rounds $rounds, work $work"
 for s in $scenarios; do
   extra=(); [[ $s == S2 ]] && extra=(--period-means "$means")

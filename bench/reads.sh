@@ -12,33 +12,13 @@
 # prints each round, the medians (quartiles) of M/L, B/M and B/L, and the ratios of each
 # command's fastest run. Env: NOISEVSL, FLOOR, SEED, WORK, SCENARIOS, PERIOD_MEANS.
 set -euo pipefail
-rounds=${1:-5}
-here=$(cd "$(dirname "$0")/.." && pwd)
-config=${2:-$here/configs/paper.toml}
-[[ $rounds =~ ^[1-9][0-9]*$ ]] || { echo "reads.sh: rounds must be a positive integer, got '$rounds'" >&2; exit 2; }
-[[ -f $config ]] || { echo "reads.sh: no configuration file '$config'" >&2; exit 2; }
-seed=${SEED:-1}
+source "$(dirname "$0")/lib.sh"
+bench_setup reads.sh 5 "$@"
 scenarios=${SCENARIOS:-S2}
-export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
-NOISEVSL=${NOISEVSL:-$here/build/src/noisevsl}
-floor=${FLOOR:-$(dirname "$(dirname "$NOISEVSL")")/bench/noisevsl_libsumo_floor}
-[[ -x $NOISEVSL && -x $floor ]] || { echo "reads.sh: need '$NOISEVSL' and '$floor' (build with -DNOISEVSL_BUILD_BENCH=ON)" >&2; exit 2; }
 work=${WORK:-$(mktemp -d /tmp/noisevsl_reads.XXXXXX)}; mkdir -p "$work"
-means=${PERIOD_MEANS:-day=89.54,evening=88.10,night=80.01}
-timed() {
-  local f; f=$(mktemp)
-  /usr/bin/time -o "$f" -f '%e' "$@" >/dev/null 2>&1 || { echo "FAILED: $*" >&2; exit 1; }
-  cat "$f"; rm -f "$f"
-}
-div() { echo "$1 / $2" | bc -l; }
-quartiles() {
-  sort -g | awk '{a[NR]=$1}
-    function q(p,  h, l) { h = 1 + (NR - 1) * p; l = int(h); return l >= NR ? a[NR] : a[l] + (h - l) * (a[l+1] - a[l]) }
-    END { printf "%.3f %.3f %.3f\n", q(0.25), q(0.5), q(0.75) }'
-}
 echo "# noisevsl: reading SUMO vs its own work"
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "sumo: $(sumo --version 2>/dev/null | head -1); noisevsl: $NOISEVSL; floor: $floor; rounds $rounds"
+bench_machine
+echo "config: $config, seed $seed, rounds $rounds, work $work"
 for s in $scenarios; do
   extra=(); [[ $s == S2 ]] && extra=(--period-means "$means")
   b_cmd=("$NOISEVSL" run --config "$config" --scenario "$s" --seed "$seed" --out "$work/$s" --quiet "${extra[@]}")
@@ -53,9 +33,9 @@ for s in $scenarios; do
     if ((i % 2)); then order=(L M B); else order=(B M L); fi
     for x in "${order[@]}"; do
       case $x in
-        L) lw=$(timed "${l_cmd[@]}") ;;
-        M) mw=$(timed "${m_cmd[@]}") ;;
-        B) bw=$(timed "${b_cmd[@]}") ;;
+        L) read -r lw _ < <(timed "${l_cmd[@]}") ;;
+        M) read -r mw _ < <(timed "${m_cmd[@]}") ;;
+        B) read -r bw _ < <(timed "${b_cmd[@]}") ;;
       esac
     done
     printf '%s round %d (%s): L %.2f s, M %.2f s, B %.2f s; M/L %.3f, B/M %.3f, B/L %.3f\n' "$s" "$i" "${order[*]}" \

@@ -178,13 +178,10 @@ inline Status CheckRecord(const live::Record& rec) {
   return Status::Ok();
 }
 
-// Live detector stream: every line to live::ParseRecordLine with one ParseContext (as
-// `noisevsl control` does: CR stripped, blank lines skipped); lines not starting with
-// '{' also to ParseIsoLocalTime.
-// Returns the first line's error ("line N: ...") or OK; every line's error is checked.
-inline Status RunLive(std::string_view input) {
-  live::ParseContext ctx;
-  Status first_error;
+// Calls fn(line, line_no) for every non-blank line of a stream, CR stripped, as
+// `noisevsl control` reads stdin; stops at and returns the first non-OK Status of fn.
+template <typename Fn>
+Status ForEachStreamLine(std::string_view input, Fn fn) {
   std::size_t pos = 0;
   int line_no = 0;
   while (pos <= input.size()) {
@@ -195,7 +192,20 @@ inline Status RunLive(std::string_view input) {
     ++line_no;
     while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.find_first_not_of(" \t") == std::string_view::npos) continue;  // blank, as in control_cmd.cc
-    if (!line.empty() && line.front() != '{') {
+    NOISEVSL_RETURN_IF_ERROR(fn(line, line_no));
+  }
+  return Status::Ok();
+}
+
+// Live detector stream: every line to live::ParseRecordLine with one ParseContext (as
+// `noisevsl control` does: CR stripped, blank lines skipped); lines not starting with
+// '{' also to ParseIsoLocalTime.
+// Returns the first line's error ("line N: ...") or OK; every line's error is checked.
+inline Status RunLive(std::string_view input) {
+  live::ParseContext ctx;
+  Status first_error;
+  NOISEVSL_RETURN_IF_ERROR(ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
+    if (line.front() != '{') {
       live::ParseContext time_ctx = ctx;
       auto t = live::ParseIsoLocalTime(line, &time_ctx);
       if (!t.ok() && !Acceptable(t.status())) return t.status();
@@ -207,10 +217,10 @@ inline Status RunLive(std::string_view input) {
     if (!r.ok()) {
       if (!Acceptable(r.status())) return r.status();
       if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
-      continue;
+      return Status::Ok();
     }
-    NOISEVSL_RETURN_IF_ERROR(CheckRecord(*r));
-  }
+    return CheckRecord(*r);
+  }));
   return first_error;
 }
 
@@ -222,34 +232,25 @@ inline Status RunLiveCsv(std::string_view input) {
   live::ParseContext ctx;
   std::optional<live::CsvRecordParser> parser;
   Status first_error;
-  std::size_t pos = 0;
-  int line_no = 0;
-  while (pos <= input.size()) {
-    std::size_t nl = input.find('\n', pos);
-    if (nl == std::string_view::npos) nl = input.size();
-    std::string_view line = input.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++line_no;
-    while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
+  NOISEVSL_RETURN_IF_ERROR(ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
     if (!parser) {
       auto p = live::CsvRecordParser::Create(line);
       if (!p.ok()) return p.status();
       parser = std::move(p).value();
-      continue;
+      return Status::Ok();
     }
     auto r = parser->Parse(line, &ctx);
     if (!r.ok()) {
       if (!Acceptable(r.status())) return r.status();
       if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
-      continue;
+      return Status::Ok();
     }
     const bool aggregate = r->kind == live::RecordKind::kAggregate;
     if (aggregate != (parser->layout() == live::RecordKind::kAggregate)) {
       return Invariant("CsvRecordParser: record kind does not match the header's layout");
     }
-    NOISEVSL_RETURN_IF_ERROR(CheckRecord(*r));
-  }
+    return CheckRecord(*r);
+  }));
   return first_error;
 }
 
