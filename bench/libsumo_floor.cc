@@ -7,14 +7,14 @@
 // binary is libsumo's own price; L+reads over L is the price of reading SUMO's vehicles
 // through the libsumo API; `noisevsl run` over L+reads is noisevsl's own work.
 //   noisevsl_libsumo_floor CONFIG.sumocfg SEED STEP_LENGTH_S [reads]
+#include <libsumo/libsumo.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
-
-#include <libsumo/libsumo.h>
 
 int main(int argc, char** argv) {
   const bool reads = argc == 5 && std::strcmp(argv[4], "reads") == 0;
@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    libsumo::Simulation::start({"sumo", "-c", argv[1], "--seed", argv[2], "--step-length", argv[3], "--no-step-log",
-                                "true", "--no-warnings", "true", "--duration-log.disable", "true",
-                                "--xml-validation", "never"});
+    libsumo::Simulation::start({"sumo", "-c", argv[1], "--seed", argv[2], "--step-length", argv[3],
+                                "--no-step-log", "true", "--no-warnings", "true",
+                                "--duration-log.disable", "true", "--xml-validation", "never"});
     const double end_s = libsumo::Simulation::getEndTime();
     long steps = 0;
     double checksum = 0;  // keeps the reads from being optimised away

@@ -1,11 +1,11 @@
 #include "noisevsl/live/csv_records.h"
 
+#include <fmt/core.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <optional>
-
-#include <fmt/core.h>
 
 namespace noisevsl::live {
 namespace {
@@ -18,7 +18,8 @@ std::string_view Trim(std::string_view s) {
 
 // A field as quoted in messages: at most 40 characters.
 std::string Shown(std::string_view s) {
-  return fmt::format("\"{}\"", s.size() > 40 ? std::string(s.substr(0, 37)) + "..." : std::string(s));
+  return fmt::format("\"{}\"",
+                     s.size() > 40 ? std::string(s.substr(0, 37)) + "..." : std::string(s));
 }
 
 Status Bad(std::string_view column, std::string_view expected, std::string_view got) {
@@ -52,7 +53,8 @@ std::optional<std::int64_t> Integer(std::string_view s) {
 Result<double> Time(std::string_view s, bool decimal_comma, ParseContext* ctx) {
   if (s.empty()) return Status::InvalidInput("time: missing value");
   if (const auto t = Number(s, decimal_comma)) {
-    if (*t < 0 || *t > kMaxRecordTimeS) return Bad("time", "seconds since local midnight of day 1 in [0, 31622400]", s);
+    if (*t < 0 || *t > kMaxRecordTimeS)
+      return Bad("time", "seconds since local midnight of day 1 in [0, 31622400]", s);
     return *t;
   }
   auto r = ParseIsoLocalTime(s, ctx);
@@ -94,13 +96,13 @@ Result<std::vector<std::string>> SplitCsvLine(std::string_view line, char delimi
         field += line[j++];
       }
       if (!closed) {
-        return Status::InvalidInput(fmt::format("field {}: the quote at column {} does not close", fields.size() + 1,
-                                                open + 1));
+        return Status::InvalidInput(fmt::format("field {}: the quote at column {} does not close",
+                                                fields.size() + 1, open + 1));
       }
       while (j < line.size() && (line[j] == ' ' || line[j] == '\t')) ++j;
       if (j < line.size() && line[j] != delimiter) {
-        return Status::InvalidInput(fmt::format("field {}: text after the closing quote at column {}",
-                                                fields.size() + 1, j + 1));
+        return Status::InvalidInput(fmt::format(
+            "field {}: text after the closing quote at column {}", fields.size() + 1, j + 1));
       }
       i = j;
     } else {
@@ -110,7 +112,7 @@ Result<std::vector<std::string>> SplitCsvLine(std::string_view line, char delimi
     }
     fields.push_back(std::move(field));
     if (i >= line.size()) break;
-    ++i;  // the delimiter
+    ++i;                     // the delimiter
     if (i == line.size()) {  // a trailing delimiter: one more, empty field
       fields.emplace_back();
       break;
@@ -121,7 +123,8 @@ Result<std::vector<std::string>> SplitCsvLine(std::string_view line, char delimi
 
 Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
   CsvRecordParser p;
-  if (header.substr(0, 3) == "\xEF\xBB\xBF") header.remove_prefix(3);  // UTF-8 byte order mark (spreadsheet exports)
+  if (header.substr(0, 3) == "\xEF\xBB\xBF")
+    header.remove_prefix(3);  // UTF-8 byte order mark (spreadsheet exports)
   const bool has_comma = header.find(',') != std::string_view::npos;
   p.delimiter_ = !has_comma && header.find(';') != std::string_view::npos ? ';' : ',';
   auto names = SplitCsvLine(header, p.delimiter_);
@@ -135,11 +138,16 @@ Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
     const std::string& n = p.names_[k];
     const int col = static_cast<int>(k);
     int* slot = nullptr;
-    if (n == "time") slot = &p.time_;
-    else if (n == "category") slot = &p.category_;
-    else if (n == "speed_kmh") slot = &p.speed_;
-    else if (n == "heartbeat") slot = &p.heartbeat_;
-    else if (n == "length_s") slot = &p.length_;
+    if (n == "time")
+      slot = &p.time_;
+    else if (n == "category")
+      slot = &p.category_;
+    else if (n == "speed_kmh")
+      slot = &p.speed_;
+    else if (n == "heartbeat")
+      slot = &p.heartbeat_;
+    else if (n == "length_s")
+      slot = &p.length_;
     for (acoustics::Category c : acoustics::kAllCategories) {
       const std::string name(acoustics::CategoryName(c));
       if (n == "count_" + name) slot = &p.count_[acoustics::Index(c)];
@@ -147,8 +155,8 @@ Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
     }
     if (slot == nullptr) continue;  // other columns are ignored
     if (*slot != kNone) {
-      return Status::InvalidInput(fmt::format("header: column \"{}\" appears twice (columns {} and {})", n,
-                                              *slot + 1, col + 1));
+      return Status::InvalidInput(fmt::format(
+          "header: column \"{}\" appears twice (columns {} and {})", n, *slot + 1, col + 1));
     }
     *slot = col;
     if (n.rfind("count_", 0) == 0) any_count = true;
@@ -156,21 +164,26 @@ Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
   if (p.time_ == kNone) return Status::InvalidInput("header: no \"time\" column");
   if (any_count && p.category_ != kNone) {
     return Status::InvalidInput(
-        "header: both \"category\" (passages) and \"count_<c>\" (aggregates) columns; a stream is one or the other");
+        "header: both \"category\" (passages) and \"count_<c>\" (aggregates) columns; a stream is "
+        "one or the other");
   }
   if (any_count) {
     p.layout_ = RecordKind::kAggregate;
-    if (p.length_ == kNone) return Status::InvalidInput("header: aggregates (\"count_<c>\" columns) need a \"length_s\" column");
+    if (p.length_ == kNone)
+      return Status::InvalidInput(
+          "header: aggregates (\"count_<c>\" columns) need a \"length_s\" column");
     for (acoustics::Category c : acoustics::kAllCategories) {
       const int i = acoustics::Index(c);
       if (p.mean_speed_[i] != kNone && p.count_[i] == kNone) {
-        return Status::InvalidInput(fmt::format("header: \"mean_speed_kmh_{0}\" without \"count_{0}\"",
-                                                acoustics::CategoryName(c)));
+        return Status::InvalidInput(fmt::format(
+            "header: \"mean_speed_kmh_{0}\" without \"count_{0}\"", acoustics::CategoryName(c)));
       }
     }
   } else if (p.category_ != kNone) {
     p.layout_ = RecordKind::kPassage;
-    if (p.speed_ == kNone) return Status::InvalidInput("header: passages (\"category\" column) need a \"speed_kmh\" column");
+    if (p.speed_ == kNone)
+      return Status::InvalidInput(
+          "header: passages (\"category\" column) need a \"speed_kmh\" column");
   } else {
     return Status::InvalidInput(
         "header: expected passage columns \"time,category,speed_kmh\" or aggregate columns "
@@ -184,9 +197,12 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
   if (!split.ok()) return split.status();
   const std::vector<std::string>& f = *split;
   if (f.size() != columns_) {
-    return Status::InvalidInput(fmt::format("expected {} fields as in the header, got {}", columns_, f.size()));
+    return Status::InvalidInput(
+        fmt::format("expected {} fields as in the header, got {}", columns_, f.size()));
   }
-  auto at = [&](int col) -> std::string_view { return col == kNone ? std::string_view() : std::string_view(f[col]); };
+  auto at = [&](int col) -> std::string_view {
+    return col == kNone ? std::string_view() : std::string_view(f[col]);
+  };
   ParseContext local = *ctx;  // a rejected line must not define day 1
   const bool comma = delimiter_ == ';';
   auto t = Time(at(time_), comma, &local);
@@ -204,7 +220,8 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
     }
     if (heartbeat) {
       if (!at(category_).empty() || !at(speed_).empty()) {
-        return Status::InvalidInput("heartbeat: a heartbeat row has an empty category and speed_kmh");
+        return Status::InvalidInput(
+            "heartbeat: a heartbeat row has an empty category and speed_kmh");
       }
       rec.kind = RecordKind::kHeartbeat;
     } else {
@@ -223,7 +240,8 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
     traffic::Aggregate& a = rec.aggregate;
     a.start_s = rec.time_s;
     const auto len = Number(at(length_), comma);
-    if (!len || *len <= 0 || *len > kMaxAggregateLengthS) return Bad("length_s", "a number in (0, 86400]", at(length_));
+    if (!len || *len <= 0 || *len > kMaxAggregateLengthS)
+      return Bad("length_s", "a number in (0, 86400]", at(length_));
     a.length_s = *len;
     for (acoustics::Category c : acoustics::kAllCategories) {
       const int i = acoustics::Index(c);
@@ -232,7 +250,8 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
       const std::string_view count_text = at(count_[i]);
       if (!count_text.empty()) {
         const auto n = Integer(count_text);
-        if (!n || *n < 0 || *n > kMaxAggregateCount) return Bad("count_" + name, "an integer in [0, 1000000]", count_text);
+        if (!n || *n < 0 || *n > kMaxAggregateCount)
+          return Bad("count_" + name, "an integer in [0, 1000000]", count_text);
         a.count[i] = static_cast<int>(*n);
       }
       const std::string_view speed_text = at(mean_speed_[i]);
@@ -241,9 +260,9 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
         if (!v.ok()) return v.status();
         a.mean_speed_kmh[i] = *v;
       } else if (a.count[i] > 0) {
-        return Status::InvalidInput(fmt::format("mean_speed_kmh_{}: {} (count_{} = {} > 0)", name,
-                                                mean_speed_[i] == kNone ? "no such column" : "missing value", name,
-                                                a.count[i]));
+        return Status::InvalidInput(fmt::format(
+            "mean_speed_kmh_{}: {} (count_{} = {} > 0)", name,
+            mean_speed_[i] == kNone ? "no such column" : "missing value", name, a.count[i]));
       }
     }
     NOISEVSL_RETURN_IF_ERROR(traffic::ValidateAggregate(a));

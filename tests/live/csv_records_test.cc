@@ -1,10 +1,10 @@
 #include "noisevsl/live/csv_records.h"  // first: the header compiles alone
 
-#include <string>
-#include <vector>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
 
 namespace noisevsl::live {
 namespace {
@@ -38,8 +38,10 @@ TEST(SplitCsvLine, QuotesBlanksAndEmptyFields) {
   auto semi = SplitCsvLine("1;2;\"3;4\"", ';');
   ASSERT_TRUE(semi.ok());
   EXPECT_THAT(*semi, ElementsAre("1", "2", "3;4"));
-  EXPECT_THAT(SplitCsvLine("a,\"b", ',').status().message(), HasSubstr("field 2: the quote at column 3 does not close"));
-  EXPECT_THAT(SplitCsvLine("\"a\"x,b", ',').status().message(), HasSubstr("field 1: text after the closing quote"));
+  EXPECT_THAT(SplitCsvLine("a,\"b", ',').status().message(),
+              HasSubstr("field 2: the quote at column 3 does not close"));
+  EXPECT_THAT(SplitCsvLine("\"a\"x,b", ',').status().message(),
+              HasSubstr("field 1: text after the closing quote"));
 }
 
 TEST(CsvRecords, PassagesIsoAndNumericTimesHeartbeatsExtraColumns) {
@@ -64,7 +66,8 @@ TEST(CsvRecords, PassagesIsoAndNumericTimesHeartbeatsExtraColumns) {
 }
 
 TEST(CsvRecords, AggregatesAnyCategorySubsetSemicolonsQuotes) {
-  const auto p = Header("\"mean_speed_kmh_1\";\"time\";length_s;count_1;count_3;mean_speed_kmh_3;station");
+  const auto p =
+      Header("\"mean_speed_kmh_1\";\"time\";length_s;count_1;count_3;mean_speed_kmh_3;station");
   EXPECT_EQ(p.layout(), RecordKind::kAggregate);
   EXPECT_EQ(p.delimiter(), ';');
   ParseContext ctx;
@@ -97,17 +100,22 @@ TEST(CsvRecords, ByteOrderMarkAndDecimalCommaWithSemicolons) {
   const auto a = Header("time;length_s;count_1;mean_speed_kmh_1");
   EXPECT_THAT(RowErr(a, "1;60;1,0;90"), HasSubstr("count_1: expected an integer"));
   const auto c = Header("time,category,speed_kmh");
-  EXPECT_THAT(RowErr(c, "1,1,\"97,2\""), HasSubstr("speed_kmh: expected a number in [0, 400], got \"97,2\""));
+  EXPECT_THAT(RowErr(c, "1,1,\"97,2\""),
+              HasSubstr("speed_kmh: expected a number in [0, 400], got \"97,2\""));
 }
 
 TEST(CsvRecords, HeaderErrorsSayWhatIsMissing) {
   EXPECT_THAT(HeaderErr("category,speed_kmh"), HasSubstr("header: no \"time\" column"));
-  EXPECT_THAT(HeaderErr("time,speed"), HasSubstr("expected passage columns \"time,category,speed_kmh\""));
+  EXPECT_THAT(HeaderErr("time,speed"),
+              HasSubstr("expected passage columns \"time,category,speed_kmh\""));
   EXPECT_THAT(HeaderErr("time,category"), HasSubstr("need a \"speed_kmh\" column"));
   EXPECT_THAT(HeaderErr("time,count_1,mean_speed_kmh_1"), HasSubstr("need a \"length_s\" column"));
-  EXPECT_THAT(HeaderErr("time,category,speed_kmh,count_1,length_s"), HasSubstr("a stream is one or the other"));
-  EXPECT_THAT(HeaderErr("time,time,category,speed_kmh"), HasSubstr("column \"time\" appears twice (columns 1 and 2)"));
-  EXPECT_THAT(HeaderErr("time,length_s,count_1,mean_speed_kmh_2"), HasSubstr("\"mean_speed_kmh_2\" without \"count_2\""));
+  EXPECT_THAT(HeaderErr("time,category,speed_kmh,count_1,length_s"),
+              HasSubstr("a stream is one or the other"));
+  EXPECT_THAT(HeaderErr("time,time,category,speed_kmh"),
+              HasSubstr("column \"time\" appears twice (columns 1 and 2)"));
+  EXPECT_THAT(HeaderErr("time,length_s,count_1,mean_speed_kmh_2"),
+              HasSubstr("\"mean_speed_kmh_2\" without \"count_2\""));
   EXPECT_THAT(HeaderErr("time,\"category"), HasSubstr("header: field 2: the quote"));
 }
 
@@ -117,21 +125,31 @@ TEST(CsvRecords, RowErrorsNameTheColumn) {
   EXPECT_THAT(RowErr(p, ",1,90,"), HasSubstr("time: missing value"));
   EXPECT_THAT(RowErr(p, "-1,1,90,"), HasSubstr("time: expected seconds since local midnight"));
   EXPECT_THAT(RowErr(p, "07:00,1,90,"), HasSubstr("time: expected an ISO-8601 local time"));
-  EXPECT_THAT(RowErr(p, "1,5,90,"), HasSubstr("category: expected a CNOSSOS category 1, 2, 3, 4a or 4b, got \"5\""));
+  EXPECT_THAT(RowErr(p, "1,5,90,"),
+              HasSubstr("category: expected a CNOSSOS category 1, 2, 3, 4a or 4b, got \"5\""));
   EXPECT_THAT(RowErr(p, "1,,90,"), HasSubstr("category: missing value"));
   EXPECT_THAT(RowErr(p, "1,1,,"), HasSubstr("speed_kmh: missing value"));
-  EXPECT_THAT(RowErr(p, "1,1,-3,"), HasSubstr("speed_kmh: expected a number in [0, 400], got \"-3\""));
-  EXPECT_THAT(RowErr(p, "1,1,nan,"), HasSubstr("speed_kmh: expected a number in [0, 400], got \"nan\""));
+  EXPECT_THAT(RowErr(p, "1,1,-3,"),
+              HasSubstr("speed_kmh: expected a number in [0, 400], got \"-3\""));
+  EXPECT_THAT(RowErr(p, "1,1,nan,"),
+              HasSubstr("speed_kmh: expected a number in [0, 400], got \"nan\""));
   EXPECT_THAT(RowErr(p, "1,1,90 km/h,"), HasSubstr("got \"90 km/h\""));
   EXPECT_THAT(RowErr(p, "1,1,90,yes"), HasSubstr("heartbeat: expected 1, true, 0, false or empty"));
-  EXPECT_THAT(RowErr(p, "1,1,90,1"), HasSubstr("a heartbeat row has an empty category and speed_kmh"));
+  EXPECT_THAT(RowErr(p, "1,1,90,1"),
+              HasSubstr("a heartbeat row has an empty category and speed_kmh"));
   const auto a = Header("time,length_s,count_1,mean_speed_kmh_1,count_2");
-  EXPECT_THAT(RowErr(a, "1,0,1,90,"), HasSubstr("length_s: expected a number in (0, 86400], got \"0\""));
-  EXPECT_THAT(RowErr(a, "1,60,2.5,90,"), HasSubstr("count_1: expected an integer in [0, 1000000], got \"2.5\""));
-  EXPECT_THAT(RowErr(a, "1,60,3,,"), HasSubstr("mean_speed_kmh_1: missing value (count_1 = 3 > 0)"));
-  EXPECT_THAT(RowErr(a, "1,60,0,,4"), HasSubstr("mean_speed_kmh_2: no such column (count_2 = 4 > 0)"));
-  EXPECT_THAT(RowErr(a, "1,60,3,401,"), HasSubstr("mean_speed_kmh_1: expected a number in [0, 400]"));
-  EXPECT_THAT(RowErr(a, "31622399,60,0,,"), HasSubstr("aggregate ends more than 366 days after day 1"));
+  EXPECT_THAT(RowErr(a, "1,0,1,90,"),
+              HasSubstr("length_s: expected a number in (0, 86400], got \"0\""));
+  EXPECT_THAT(RowErr(a, "1,60,2.5,90,"),
+              HasSubstr("count_1: expected an integer in [0, 1000000], got \"2.5\""));
+  EXPECT_THAT(RowErr(a, "1,60,3,,"),
+              HasSubstr("mean_speed_kmh_1: missing value (count_1 = 3 > 0)"));
+  EXPECT_THAT(RowErr(a, "1,60,0,,4"),
+              HasSubstr("mean_speed_kmh_2: no such column (count_2 = 4 > 0)"));
+  EXPECT_THAT(RowErr(a, "1,60,3,401,"),
+              HasSubstr("mean_speed_kmh_1: expected a number in [0, 400]"));
+  EXPECT_THAT(RowErr(a, "31622399,60,0,,"),
+              HasSubstr("aggregate ends more than 366 days after day 1"));
 }
 
 TEST(CsvRecords, RejectedRowDoesNotDefineDayOne) {
