@@ -38,3 +38,17 @@ bench_machine() {
   echo "sumo: $(sumo --version 2>/dev/null | head -1)"
   echo "noisevsl: $NOISEVSL ($("$NOISEVSL" --version 2>/dev/null | head -1)); libsumo floor: $floor"
 }
+
+# bench_first_run S: sets run_cmd (noisevsl run of scenario S into $work/S; S2 with the fixed
+# means), runs it once, freezes its SUMO files in $work/S.sumo (later runs rewrite
+# <run>/sumo/) and sets dir (the run folder) and step (SUMO's step length).
+bench_first_run() {
+  local s=$1 extra=()
+  [[ $s == S2 ]] && extra=(--period-means "$means")
+  run_cmd=("$NOISEVSL" run --config "$config" --scenario "$s" --seed "$seed" --out "$work/$s" --quiet "${extra[@]}")
+  "${run_cmd[@]}" >/dev/null 2>&1 || { echo "noisevsl run $s failed" >&2; exit 1; }
+  dir="$work/$s/runs/${s}_seed$seed"
+  rm -rf "$work/$s.sumo"; cp -r "$dir/sumo" "$work/$s.sumo"
+  step=$(sed -n 's/.*<step-length value="\([^"]*\)".*/\1/p' "$work/$s.sumo/corridor.sumocfg")
+  step=${step:-1}
+}

@@ -32,18 +32,13 @@ echo "# noisevsl overhead vs bare sumo"
 bench_machine
 echo "config: $config, seed $seed, rounds $rounds, work $work"
 for s in $scenarios; do
-  extra=(); [[ $s == S2 ]] && extra=(--period-means "$means")
-  run_cmd=("$NOISEVSL" run --config "$config" --scenario "$s" --seed "$seed" --out "$work/$s" --quiet "${extra[@]}")
-  "${run_cmd[@]}" >/dev/null 2>&1 || { echo "noisevsl run $s failed" >&2; exit 1; }
-  dir="$work/$s/runs/${s}_seed$seed"
-  rm -rf "$work/$s.sumo"; cp -r "$dir/sumo" "$work/$s.sumo"  # frozen: the runs below rewrite <run>/sumo/
+  bench_first_run "$s"
   cp "$dir/run.json" "$work/$s.run.json"
-  step=$(sed -n 's/.*<step-length value="\([^"]*\)".*/\1/p' "$work/$s.sumo/corridor.sumocfg")
-  opts=(--seed "$seed" --step-length "${step:-1}" --no-step-log true --no-warnings true
+  opts=(--seed "$seed" --step-length "$step" --no-step-log true --no-warnings true
         --duration-log.disable true --xml-validation never)
   a_cmd=(sumo -c "$work/$s.sumo/corridor.sumocfg" "${opts[@]}")
   r_cmd=(sumo -c "$work/$s.sumo/replay.sumocfg" "${opts[@]}")
-  l_cmd=("$floor" "$work/$s.sumo/replay.sumocfg" "$seed" "${step:-1}")
+  l_cmd=("$floor" "$work/$s.sumo/replay.sumocfg" "$seed" "$step")
   echo "A: ${a_cmd[*]}"
   echo "R: ${r_cmd[*]}"
   echo "L: ${l_cmd[*]}"

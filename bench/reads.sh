@@ -20,12 +20,9 @@ echo "# noisevsl: reading SUMO vs its own work"
 bench_machine
 echo "config: $config, seed $seed, rounds $rounds, work $work"
 for s in $scenarios; do
-  extra=(); [[ $s == S2 ]] && extra=(--period-means "$means")
-  b_cmd=("$NOISEVSL" run --config "$config" --scenario "$s" --seed "$seed" --out "$work/$s" --quiet "${extra[@]}")
-  "${b_cmd[@]}" >/dev/null 2>&1 || { echo "noisevsl run $s failed" >&2; exit 1; }
-  rm -rf "$work/$s.sumo"; cp -r "$work/$s/runs/${s}_seed$seed/sumo" "$work/$s.sumo"
-  step=$(sed -n 's/.*<step-length value="\([^"]*\)".*/\1/p' "$work/$s.sumo/corridor.sumocfg")
-  l_cmd=("$floor" "$work/$s.sumo/replay.sumocfg" "$seed" "${step:-1}")
+  bench_first_run "$s"
+  b_cmd=("${run_cmd[@]}")
+  l_cmd=("$floor" "$work/$s.sumo/replay.sumocfg" "$seed" "$step")
   m_cmd=("${l_cmd[@]}" reads)
   echo "L: ${l_cmd[*]}"; echo "M: ${m_cmd[*]}"; echo "B: ${b_cmd[*]}"
   for q in ml bm bl lw mw bw; do : > "$work/$s.$q"; done
