@@ -129,13 +129,13 @@ Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
   p.delimiter_ = !has_comma && header.find(';') != std::string_view::npos ? ';' : ',';
   auto names = SplitCsvLine(header, p.delimiter_);
   if (!names.ok()) return names.status().WithContext("header");
-  p.names_ = std::move(names).value();
-  p.columns_ = p.names_.size();
+  const std::vector<std::string>& header_names = *names;
+  p.columns_ = header_names.size();
   p.count_.fill(kNone);
   p.mean_speed_.fill(kNone);
   bool any_count = false;
-  for (std::size_t k = 0; k < p.names_.size(); ++k) {
-    const std::string& n = p.names_[k];
+  for (std::size_t k = 0; k < header_names.size(); ++k) {
+    const std::string& n = header_names[k];
     const int col = static_cast<int>(k);
     int* slot = nullptr;
     if (n == "time")

@@ -47,7 +47,6 @@ class CsvRecordParser {
   std::size_t columns_ = 0;
   int time_ = kNone, category_ = kNone, speed_ = kNone, heartbeat_ = kNone, length_ = kNone;
   std::array<int, acoustics::kCategories> count_{}, mean_speed_{};
-  std::vector<std::string> names_;  // header names, for messages
 };
 
 // Splits one CSV line into fields (quotes removed, "" → ", unquoted fields trimmed of
