@@ -3,6 +3,9 @@
 // One (scenario, seed) into DIR/runs/<scenario>_seed<seed>/, so a cluster scheduler can
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
+#include <fmt/core.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -10,12 +13,14 @@
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-
 #include "cli/commands.h"
+#include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/paths.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/cancel.h"
+#include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 
@@ -24,7 +29,8 @@ namespace noisevsl::cli {
 namespace {
 
 // "day=86.2,evening=85,night=77" → one value per period, in the order of the periods.
-Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const config::TargetSpec& target) {
+Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
+                                             const config::TargetSpec& target) {
   std::map<std::string, double> given;
   std::size_t pos = 0;
   while (pos <= text.size()) {
@@ -32,7 +38,8 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const conf
     const std::string item = text.substr(pos, comma - pos);
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos) {
-      return Status::InvalidInput(fmt::format("--period-means: expected NAME=dBA, got \"{}\"", item));
+      return Status::InvalidInput(
+          fmt::format("--period-means: expected NAME=dBA, got \"{}\"", item));
     }
     const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
     std::size_t used = 0;
@@ -43,7 +50,8 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const conf
       used = 0;
     }
     if (used == 0 || used != value.size() || !std::isfinite(v)) {
-      return Status::InvalidInput(fmt::format("--period-means: {}: expected a number, got \"{}\"", name, value));
+      return Status::InvalidInput(
+          fmt::format("--period-means: {}: expected a number, got \"{}\"", name, value));
     }
     given[name] = v;
     pos = comma + 1;
@@ -51,12 +59,14 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const conf
   std::vector<double> out;
   for (const auto& p : target.periods) {
     auto it = given.find(p.name);
-    if (it == given.end()) return Status::InvalidInput(fmt::format("--period-means: missing period \"{}\"", p.name));
+    if (it == given.end())
+      return Status::InvalidInput(fmt::format("--period-means: missing period \"{}\"", p.name));
     out.push_back(it->second);
     given.erase(it);
   }
   if (!given.empty()) {
-    return Status::InvalidInput(fmt::format("--period-means: unknown period \"{}\"", given.begin()->first));
+    return Status::InvalidInput(
+        fmt::format("--period-means: unknown period \"{}\"", given.begin()->first));
   }
   return out;
 }
@@ -71,26 +81,40 @@ bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
 }  // namespace
 
 Action AddRunCommand(CLI::App& root) {
-  CLI::App* cmd = root.add_subcommand("run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
+  CLI::App* cmd = root.add_subcommand(
+      "run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
   struct Options {
     std::string scenario, out, config, period_means;
     std::uint32_t seed = 1;
     bool quiet = false;
+    bool force = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)")->required();
   cmd->add_option("--seed", o->seed, "SUMO random seed")->required();
   cmd->add_option("--out", o->out, "experiment folder DIR")->required();
-  cmd->add_option("--config", o->config, "configuration TOML (default: the embedded configs/paper.toml)");
-  cmd->add_option("--period-means", o->period_means,
-                  "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
+  cmd->add_option("--config", o->config,
+                  "configuration TOML (default: the embedded configs/paper.toml)");
+  cmd->add_option(
+      "--period-means", o->period_means,
+      "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
   cmd->add_flag("--quiet", o->quiet, "no progress output");
+  cmd->add_flag("--force", o->force,
+                "DIR holds another configuration's results: delete them and start anew");
 
   return [o]() -> int {
     auto scenario = config::LoadScenario(o->config);
     if (!scenario.ok()) {
       fmt::print(stderr, "noisevsl run: {}\n", scenario.status().message());
       return scenario.status().ExitCode();
+    }
+    if (std::none_of(scenario->scenarios.begin(), scenario->scenarios.end(),
+                     [&](const config::ScenarioSpec& s) { return s.name == o->scenario; })) {
+      std::string names;
+      for (const auto& s : scenario->scenarios) names += (names.empty() ? "" : ", ") + s.name;
+      fmt::print(stderr, "noisevsl run: unknown scenario {} (the configuration has: {})\n",
+                 QuoteInput(o->scenario), names);
+      return 2;
     }
     experiment::RunRequest req;
     req.scenario = &scenario.value();
@@ -115,7 +139,8 @@ Action AddRunCommand(CLI::App& root) {
       }
       req.period_means_dba = m.value();
       means_source = o->out + "/calibration.json";
-    } else if (target.calibrate == config::TargetCalibration::kBaseline && IsControllerScenario(*scenario, o->scenario)) {
+    } else if (target.calibrate == config::TargetCalibration::kBaseline &&
+               IsControllerScenario(*scenario, o->scenario)) {
       // The paper calibrates the S2 targets from the S1 runs: refuse to guess.
       fmt::print(stderr,
                  "noisevsl run: scenario {} needs targets: control.target.calibrate = \"baseline\" "
@@ -123,6 +148,18 @@ Action AddRunCommand(CLI::App& root) {
                  "(noisevsl experiment --scenarios {} --out {}), or pass --period-means\n",
                  o->scenario, o->out, scenario->experiment.calibration_scenario, o->out);
       return 2;
+    }
+    {  // The folder's configuration guard, as for `experiment` (config_hash.txt, the runs).
+      Result<std::string> text = o->config.empty()
+                                     ? Result<std::string>(std::string(embedded::PaperConfigToml()))
+                                     : Env::Default()->ReadFile(o->config);
+      Status claim =
+          text.ok() ? experiment::ClaimFolder(o->out, *scenario, *text, o->force) : text.status();
+      if (claim.ok()) claim = CreateDirsInside(o->out, "runs");
+      if (!claim.ok()) {
+        fmt::print(stderr, "noisevsl run: {}\n", claim.message());
+        return claim.ExitCode();
+      }
     }
     const double duration_h = scenario->evaluation.duration_h;
     bool progress_shown = false;  // end the progress line only if one was started

@@ -1,5 +1,6 @@
 #include "noisevsl/experiment/experiment.h"
 
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,10 +9,12 @@
 #include <filesystem>
 #include <optional>
 #include <thread>
-
-#include <fmt/core.h>
+#include <tuple>
+#include <utility>
 
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/paths.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/pool.h"
 
@@ -27,7 +30,7 @@ struct Planned {
   State state = State::kPending;
   bool needs_calibration = false;  // controller scenario under "baseline"
   bool is_calibration_source = false;
-  double hours = 0;                // simulated hours reported so far
+  double hours = 0;  // simulated hours reported so far
   double started_s = 0;
   int pool_id = -1;
 };
@@ -37,20 +40,16 @@ std::string Hms(double seconds) {
   return fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60);
 }
 
-Status RemoveAll(const std::string& path) {
-  std::error_code ec;
-  fs::remove_all(path, ec);
-  if (ec) return Status::IoError(path + ": cannot remove: " + ec.message());
-  return Status::Ok();
-}
-
 // Progress display on a stream: one '\r'-refreshed line on a terminal, else a line every
 // interval_s. Event lines (a run ended) are always printed in full.
 class ProgressDisplay {
  public:
   ProgressDisplay(std::FILE* out, double interval_s, double start_s)
-      : out_(out), tty_(out != nullptr && ::isatty(::fileno(out)) == 1),
-        interval_s_(tty_ ? 1.0 : interval_s), start_s_(start_s), last_s_(start_s) {}
+      : out_(out),
+        tty_(out != nullptr && ::isatty(::fileno(out)) == 1),
+        interval_s_(tty_ ? 1.0 : interval_s),
+        start_s_(start_s),
+        last_s_(start_s) {}
 
   void Event(const std::string& line) {
     if (out_ == nullptr) return;
@@ -69,11 +68,22 @@ class ProgressDisplay {
     int n_done = 0, n_failed = 0, n_running = 0, n_waiting = 0, n_skipped = 0;
     for (const Planned& p : plan) {
       switch (p.state) {
-        case State::kSkipped: ++n_skipped; continue;
-        case State::kDone: ++n_done; break;
-        case State::kFailed: case State::kCancelled: ++n_failed; break;
-        case State::kRunning: ++n_running; break;
-        case State::kPending: ++n_waiting; break;
+        case State::kSkipped:
+          ++n_skipped;
+          continue;
+        case State::kDone:
+          ++n_done;
+          break;
+        case State::kFailed:
+        case State::kCancelled:
+          ++n_failed;
+          break;
+        case State::kRunning:
+          ++n_running;
+          break;
+        case State::kPending:
+          ++n_waiting;
+          break;
       }
       total += run_hours_;
       done += p.state == State::kDone || p.state == State::kFailed ? run_hours_ : p.hours;
@@ -130,6 +140,70 @@ Planned* NextRun(std::vector<Planned>& plan, bool calibration_ready) {
 
 }  // namespace
 
+namespace {
+
+std::string Trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+// The configuration hash of the runs in DIR/runs (the first run.json naming one that is
+// not `ours`, else `ours` if any names it, else ""), and where it was read.
+std::pair<std::string, std::string> RunsHash(const std::string& dir, const std::string& ours) {
+  std::error_code ec;
+  std::pair<std::string, std::string> found;
+  std::vector<fs::path> runs;
+  for (fs::directory_iterator it(dir + "/runs", ec), end; !ec && it != end; it.increment(ec))
+    runs.push_back(it->path());
+  std::sort(runs.begin(), runs.end());
+  for (const fs::path& run : runs) {
+    Result<std::string> text = Env::Default()->ReadFile((run / "run.json").string());
+    if (!text.ok()) continue;
+    const std::string key = "\"config_hash\": \"";
+    const std::size_t at = text->find(key);
+    if (at == std::string::npos) continue;
+    const std::size_t end = text->find('"', at + key.size());
+    if (end == std::string::npos) continue;
+    std::string hash = text->substr(at + key.size(), end - at - key.size());
+    const std::string where = (run / "run.json").string();
+    if (hash != ours) return {hash, where};
+    if (found.first.empty()) found = {hash, where};
+  }
+  return found;
+}
+
+}  // namespace
+
+Status ClaimFolder(const std::string& dir, const config::Scenario& scenario,
+                   std::string_view config_text, bool force) {
+  Env* env = Env::Default();
+  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
+  const std::string hash_path = dir + "/config_hash.txt";
+  std::string old_hash, where;
+  if (env->FileExists(hash_path)) {
+    Result<std::string> old = env->ReadFile(hash_path);
+    if (!old.ok()) return old.status();
+    old_hash = Trimmed(*old);
+    where = hash_path;
+  } else {
+    std::tie(old_hash, where) = RunsHash(dir, scenario.hash);
+  }
+  if (!old_hash.empty() && old_hash != scenario.hash) {
+    if (!force) {
+      return Status::InvalidInput(fmt::format(
+          "{}: this folder holds the results of another configuration (hash {}), but {} has "
+          "hash {}; use another --out folder, or --force to delete its runs and start anew",
+          where, EscapeInput(old_hash, 40), scenario.source_name, scenario.hash));
+    }
+    for (const char* name :
+         {"runs", "logs", "calibration.json", "summary.json", "summary_runs.csv"}) {
+      NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(dir, name));
+    }
+  }
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/config.toml", config_text));
+  return env->WriteFileAtomic(hash_path, scenario.hash + "\n");
+}
+
 Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
                                        std::string_view config_text,
                                        const ExperimentOptions& options, const RunFn& run_fn) {
@@ -140,9 +214,9 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   // Seeds and scenarios.
   const std::vector<std::uint32_t>& all_seeds = scenario.experiment.seeds;
   if (options.seeds < 0 || static_cast<size_t>(options.seeds) > all_seeds.size()) {
-    return Status::InvalidInput(fmt::format(
-        "--seeds {}: expected 1..{} (the number of experiment.seeds of {})", options.seeds,
-        all_seeds.size(), scenario.source_name));
+    return Status::InvalidInput(
+        fmt::format("--seeds {}: expected 1..{} (the number of experiment.seeds of {})",
+                    options.seeds, all_seeds.size(), scenario.source_name));
   }
   const std::vector<std::uint32_t> seeds(
       all_seeds.begin(), options.seeds == 0 ? all_seeds.end() : all_seeds.begin() + options.seeds);
@@ -154,15 +228,23 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
     if (std::find(known.begin(), known.end(), name) == known.end()) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      return Status::InvalidInput(fmt::format("--scenarios: unknown scenario \"{}\" (the configuration has {})",
-                                              name, list));
+      return Status::InvalidInput(fmt::format(
+          "--scenarios: unknown scenario \"{}\" (the configuration has {})", name, list));
+    }
+  }
+  // Names become folder names: a name outside the safe pattern never reaches a path.
+  for (const config::ScenarioSpec& s : scenario.scenarios) {
+    if (!IsSafeName(s.name)) {
+      return Status::InvalidInput(
+          fmt::format("{}: scenario name: {}", scenario.source_name, SafeNameProblem(s.name)));
     }
   }
   const bool baseline = scenario.control.target.calibrate == config::TargetCalibration::kBaseline;
   const std::string& cal_name = scenario.experiment.calibration_scenario;
   auto selected = [&](const config::ScenarioSpec& s) {
     if (options.scenarios.empty()) return true;
-    if (std::find(options.scenarios.begin(), options.scenarios.end(), s.name) != options.scenarios.end()) {
+    if (std::find(options.scenarios.begin(), options.scenarios.end(), s.name) !=
+        options.scenarios.end()) {
       return true;
     }
     return false;
@@ -177,9 +259,9 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
     auto it = std::find_if(scenario.scenarios.begin(), scenario.scenarios.end(),
                            [&](const config::ScenarioSpec& s) { return s.name == cal_name; });
     if (it == scenario.scenarios.end()) {
-      return Status::InvalidInput(fmt::format(
-          "experiment.calibration_scenario: \"{}\" is not a scenario of {}", cal_name,
-          scenario.source_name));
+      return Status::InvalidInput(
+          fmt::format("experiment.calibration_scenario: \"{}\" is not a scenario of {}", cal_name,
+                      scenario.source_name));
     }
     if (it->kind != config::ScenarioKind::kStatic) {
       return Status::InvalidInput(fmt::format(
@@ -188,39 +270,19 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   }
 
   // The folder: refuse another configuration's results.
-  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
-  const std::string hash_path = dir + "/config_hash.txt";
-  if (env->FileExists(hash_path)) {
-    Result<std::string> old = env->ReadFile(hash_path);
-    if (!old.ok()) return old.status();
-    std::string old_hash = *old;
-    while (!old_hash.empty() && (old_hash.back() == '\n' || old_hash.back() == '\r' || old_hash.back() == ' ')) {
-      old_hash.pop_back();
-    }
-    if (old_hash != scenario.hash) {
-      if (!options.force) {
-        return Status::InvalidInput(fmt::format(
-            "{}: this folder holds the results of another configuration (hash {}), but {} has "
-            "hash {}; use another --out folder, or --force to delete its runs and start anew",
-            hash_path, old_hash, scenario.source_name, scenario.hash));
-      }
-      for (const char* name : {"runs", "logs"}) NOISEVSL_RETURN_IF_ERROR(RemoveAll(dir + "/" + name));
-      for (const char* name : {"calibration.json", "summary.json", "summary_runs.csv"}) {
-        NOISEVSL_RETURN_IF_ERROR(RemoveAll(dir + "/" + name));
-      }
-    }
-  }
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/config.toml", config_text));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(hash_path, scenario.hash + "\n"));
-  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir + "/runs"));
-  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir + "/logs"));
+  NOISEVSL_RETURN_IF_ERROR(ClaimFolder(dir, scenario, config_text, options.force));
+  NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(dir, "runs"));
+  NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(dir, "logs"));
   if (options.prepare) NOISEVSL_RETURN_IF_ERROR(options.prepare(dir));
 
   // The plan, in configuration order; complete runs are skipped, others cleaned.
   std::vector<Planned> plan;
   for (const config::ScenarioSpec& s : scenario.scenarios) {
     const bool needed_source = baseline && any_needs_cal && s.name == cal_name;
-    if (!selected(s) && !needed_source) continue;
+    // Scenarios not selected are not run, but their complete runs are collected, so that
+    // summary.json keeps describing every scenario of the folder (`--scenarios S3` after
+    // a full experiment must not drop S1 and S2 from it).
+    const bool run_it = selected(s) || needed_source;
     for (std::uint32_t seed : seeds) {
       Planned p;
       p.record.scenario = s.name;
@@ -232,8 +294,10 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
       if (IsCompleteRun(run_dir, scenario.hash, s.name, seed)) {
         p.state = State::kSkipped;
         p.record.ok = true;
+      } else if (!run_it) {
+        continue;  // not selected and not complete: left as it is
       } else {
-        NOISEVSL_RETURN_IF_ERROR(RemoveAll(run_dir));
+        NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(dir, p.record.dir));
       }
       plan.push_back(std::move(p));
     }
@@ -247,7 +311,8 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
     bool any_controller = false;
     for (const Planned& p : plan) {
       for (const config::ScenarioSpec& s : scenario.scenarios) {
-        if (s.name == p.record.scenario && s.kind == config::ScenarioKind::kController) any_controller = true;
+        if (s.name == p.record.scenario && s.kind == config::ScenarioKind::kController)
+          any_controller = true;
       }
     }
     Result<Calibration> cal = CalibrationFromConfig(scenario.control.target);
@@ -269,7 +334,8 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
     std::string failed_sources;
     for (const Planned& p : plan) {
       if (!p.is_calibration_source) continue;
-      if (p.state == State::kFailed) failed_sources += (failed_sources.empty() ? "" : ", ") + p.record.dir;
+      if (p.state == State::kFailed)
+        failed_sources += (failed_sources.empty() ? "" : ", ") + p.record.dir;
       if (p.state == State::kPending || p.state == State::kRunning) return Status::Ok();
       sources.push_back(p.record.dir);
     }
@@ -309,7 +375,8 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   };
   NOISEVSL_RETURN_IF_ERROR(update_calibration());
 
-  int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  int jobs =
+      options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency());
   jobs = std::max(1, jobs);
 
   ProcessPool pool;
@@ -345,8 +412,10 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
         request.scenario_name = next->record.scenario;
         request.seed = next->record.seed;
         request.out_dir = dir + "/" + next->record.dir;
-        if (next->needs_calibration && calibration) request.period_means_dba = calibration->mean_level_dba;
-        const std::string log = dir + "/logs/" + RunDirName(request.scenario_name, request.seed) + ".log";
+        if (next->needs_calibration && calibration)
+          request.period_means_dba = calibration->mean_level_dba;
+        const std::string log =
+            dir + "/logs/" + RunDirName(request.scenario_name, request.seed) + ".log";
         Result<int> id = pool.Start(
             [&run_fn, request](const ProcessPool::ProgressFn& progress) {
               RunRequest r = request;
@@ -420,13 +489,13 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
     if (p.state == State::kSkipped) ++result.skipped;
     if (p.state == State::kDone) ++result.completed;
     if (p.state == State::kFailed) ++result.failed;
-    if (cancelled && (p.state == State::kCancelled || p.state == State::kFailed ||
-                      p.state == State::kPending)) {
+    if (cancelled &&
+        (p.state == State::kCancelled || p.state == State::kFailed || p.state == State::kPending)) {
       // An interrupted run is redone on resume: leave no partial folder behind.
       const std::string run_dir = dir + "/" + p.record.dir;
       if (p.state != State::kPending &&
           !IsCompleteRun(run_dir, scenario.hash, p.record.scenario, p.record.seed)) {
-        NOISEVSL_RETURN_IF_ERROR(RemoveAll(run_dir));
+        NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(dir, p.record.dir));
       }
     }
     result.runs.push_back(p.record);
@@ -457,7 +526,8 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   input.config_hash = scenario.hash;
   input.seeds = seeds;
   for (const config::ScenarioSpec& s : scenario.scenarios) {
-    if (std::any_of(plan.begin(), plan.end(), [&](const Planned& p) { return p.record.scenario == s.name; })) {
+    if (std::any_of(plan.begin(), plan.end(),
+                    [&](const Planned& p) { return p.record.scenario == s.name; })) {
       input.scenarios.push_back(s.name);
     }
   }
@@ -465,9 +535,10 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   input.calibration = calibration;
   NOISEVSL_RETURN_IF_ERROR(WriteSummary(dir, input));
   if (options.progress != nullptr) {
-    fmt::print(options.progress,
-               "experiment: {} runs: {} done now, {} already complete, {} failed; {}/summary.json\n",
-               plan.size(), result.completed, result.skipped, result.failed, dir);
+    fmt::print(
+        options.progress,
+        "experiment: {} runs: {} done now, {} already complete, {} failed; {}/summary.json\n",
+        plan.size(), result.completed, result.skipped, result.failed, dir);
     std::fflush(options.progress);
   }
   return result;

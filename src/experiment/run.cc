@@ -3,15 +3,17 @@
 // run.json with "ok": false is written, so nothing looks complete.
 #include "noisevsl/experiment/run.h"
 
+#include <fmt/core.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
-#include <fmt/core.h>
-
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/paths.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast.h"
 #include "noisevsl/experiment/receiver.h"
 #include "noisevsl/experiment/run_loop.h"
@@ -24,7 +26,8 @@ namespace noisevsl::experiment {
 
 namespace {
 
-constexpr const char* kRunFiles[] = {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "limits.csv"};
+constexpr const char* kRunFiles[] = {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv",
+                                     "limits.csv"};
 
 struct Demand {
   std::vector<std::array<double, 5>> hourly;
@@ -55,20 +58,24 @@ Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::Emission
 // the version the network file names (asked with `netconvert --version` if empty).
 Status CheckSumoVersions(const std::string& netconvert) {
   const std::string linked = sim::LinkedSumoVersion();  // "SUMO 1.15.0"
-  const std::string linked_number = linked.substr(linked.find_first_of("0123456789") == std::string::npos
-                                                      ? linked.size()
-                                                      : linked.find_first_of("0123456789"));
+  const std::string linked_number = linked.substr(
+      linked.find_first_of("0123456789") == std::string::npos ? linked.size()
+                                                              : linked.find_first_of("0123456789"));
   int major = 0, minor = 0;
-  if (std::sscanf(linked_number.c_str(), "%d.%d", &major, &minor) != 2 || major < 1 || (major == 1 && minor < 15)) {
-    return Status::External(fmt::format("noisevsl needs SUMO 1.15 or newer, but is linked against {}", linked));
+  if (std::sscanf(linked_number.c_str(), "%d.%d", &major, &minor) != 2 || major < 1 ||
+      (major == 1 && minor < 15)) {
+    return Status::External(
+        fmt::format("noisevsl needs SUMO 1.15 or newer, but is linked against {}", linked));
   }
-  auto tool = netconvert.empty() ? sim::SumoToolVersion("netconvert") : Result<std::string>(netconvert);
+  auto tool =
+      netconvert.empty() ? sim::SumoToolVersion("netconvert") : Result<std::string>(netconvert);
   if (!tool.ok()) return tool.status();
   if (tool.value() != linked_number) {
-    return Status::External(fmt::format(
-        "netconvert on PATH is SUMO {}, but noisevsl is linked against libsumo {}: install one SUMO release "
-        "(Debian: apt-get install sumo) or put the matching netconvert first on PATH",
-        tool.value(), linked_number));
+    return Status::External(
+        fmt::format("netconvert on PATH is SUMO {}, but noisevsl is linked against libsumo {}: "
+                    "install one SUMO release "
+                    "(Debian: apt-get install sumo) or put the matching netconvert first on PATH",
+                    tool.value(), linked_number));
   }
   return Status::Ok();
 }
@@ -100,8 +107,10 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   loop.run = &spec;
   loop.model = &model.value();
   loop.period_means_dba = req.period_means_dba;
-  const sim::CorridorGeometry geo{files->e1_start_m, files->e2_start_m, files->e2_end_m, files->centreline_y_m};
-  loop.receiver = ReceiverAtE2Midpoint(geo, sc.evaluation.receiver_offset_m, sc.evaluation.receiver_height_m);
+  const sim::CorridorGeometry geo{files->e1_start_m, files->e2_start_m, files->e2_end_m,
+                                  files->centreline_y_m};
+  loop.receiver =
+      ReceiverAtE2Midpoint(geo, sc.evaluation.receiver_offset_m, sc.evaluation.receiver_height_m);
   loop.progress = req.progress;
   auto record = RunLoop(*simulator.value(), loop);
   simulator.value().reset();  // closes SUMO before the files are written
@@ -140,15 +149,18 @@ Result<std::vector<std::array<double, 5>>> SimulatedHourlyDemand(const config::S
 Status WriteExperimentInputs(const config::Scenario& sc, const std::string& dir) {
   auto hourly = SimulatedHourlyDemand(sc);
   if (!hourly.ok()) return hourly.status();
-  std::string csv = "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_pct\n";
+  std::string csv =
+      "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_"
+      "pct\n";
   for (std::size_t h = 0; h < hourly->size(); ++h) {
     const auto& f = (*hourly)[h];
     double total = 0;
     for (double x : f) total += x;
-    const double hgv = f[acoustics::Index(acoustics::Category::k2)] + f[acoustics::Index(acoustics::Category::k3)];
+    const double hgv =
+        f[acoustics::Index(acoustics::Category::k2)] + f[acoustics::Index(acoustics::Category::k3)];
     const double clock_h = std::fmod(sc.evaluation.start_h + static_cast<double>(h), 24.0);
-    csv += fmt::format("{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", h, clock_h, f[0], f[1], f[2],
-                       f[3], f[4], total, total > 0 ? 100.0 * hgv / total : 0.0);
+    csv += fmt::format("{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", h, clock_h,
+                       f[0], f[1], f[2], f[3], f[4], total, total > 0 ? 100.0 * hgv / total : 0.0);
   }
   NOISEVSL_RETURN_IF_ERROR(Env::Default()->WriteFileAtomic(dir + "/demand_hourly.csv", csv));
   auto files = sim::WriteSumoFiles(sc, hourly.value(), dir + "/sumo");
@@ -172,11 +184,18 @@ Status RunOne(const RunRequest& req) {
                                             req.scenario_name, names));
   }
   if (req.out_dir.empty()) return Status::InvalidInput("RunOne: empty output folder");
+  if (!IsSafeName(req.scenario_name))
+    return Status::InvalidInput("scenario name: " + SafeNameProblem(req.scenario_name));
   Env* env = Env::Default();
   const double wall_start = env->NowSeconds();
-  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(req.out_dir));
+  {  // The run folder itself must be a real folder, not a link planted in a shared folder.
+    const std::filesystem::path run_path(req.out_dir);
+    NOISEVSL_RETURN_IF_ERROR(
+        CreateDirsInside(run_path.parent_path().string(), run_path.filename().string()));
+  }
   // A stale run.json must not survive a new attempt.
-  if (env->FileExists(req.out_dir + "/run.json")) NOISEVSL_RETURN_IF_ERROR(env->RemoveFile(req.out_dir + "/run.json"));
+  if (env->FileExists(req.out_dir + "/run.json"))
+    NOISEVSL_RETURN_IF_ERROR(env->RemoveFile(req.out_dir + "/run.json"));
   Status st = Run(req, *spec, env, wall_start);
   if (!st.ok()) {
     for (const char* f : kRunFiles) {

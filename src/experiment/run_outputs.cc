@@ -1,13 +1,14 @@
 // Run-folder files (docs/outputs.md): receiver_10s.csv, control_60s.csv, stability_e1.csv,
 // limits.csv and run.json, built in memory and written atomically, run.json last.
+#include <fmt/core.h>
+
 #include <cmath>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
-
 #include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/report/results.h"
 
 namespace noisevsl::experiment {
 
@@ -22,7 +23,9 @@ void AppendLevel(std::string* out, double v, int decimals = 4) {
 
 Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-std::string_view GroupName(config::LimitGroup g) { return g == config::LimitGroup::kHgv ? "hgv" : "car"; }
+std::string_view GroupName(config::LimitGroup g) {
+  return g == config::LimitGroup::kHgv ? "hgv" : "car";
+}
 
 Json StabilityJson(const ClassStability& s) {
   Json j;
@@ -51,10 +54,13 @@ std::string ReceiverCsv(const RunResult& r) {
 
 std::string ControlCsv(const RunResult& r) {
   std::string out =
-      "time_s,clock_s,period,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,indicator_obs_dba";
-  for (int k = 0; k < r.num_stages; ++k) fmt::format_to(std::back_inserter(out), ",indicator_stage{}_dba", k);
-  out += ",target_dba,desired_stage,active_stage,persistence_count,reason,pass_kmh,hgv_kmh,"
-         "speed_car_e2_kmh,speed_hgv_e2_kmh,speed_all_e2_kmh\n";
+      "time_s,clock_s,period,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,indicator_"
+      "obs_dba";
+  for (int k = 0; k < r.num_stages; ++k)
+    fmt::format_to(std::back_inserter(out), ",indicator_stage{}_dba", k);
+  out +=
+      ",target_dba,desired_stage,active_stage,persistence_count,reason,pass_kmh,hgv_kmh,"
+      "speed_car_e2_kmh,speed_hgv_e2_kmh,speed_all_e2_kmh\n";
   auto it = std::back_inserter(out);
   auto stage = [&](int s) {
     if (s >= 0) fmt::format_to(it, "{}", s);
@@ -75,7 +81,8 @@ std::string ControlCsv(const RunResult& r) {
     stage(row.desired_stage);
     out += ',';
     stage(row.active_stage);
-    fmt::format_to(it, ",{},{},{:.1f},{:.1f}", row.persistence_count, row.reason, row.pass_kmh, row.hgv_kmh);
+    fmt::format_to(it, ",{},{},{:.1f},{:.1f}", row.persistence_count, row.reason, row.pass_kmh,
+                   row.hgv_kmh);
     for (double v : row.speed_e2_kmh) {
       out += ',';
       AppendLevel(&out, v, 3);
@@ -92,8 +99,8 @@ std::string StabilityCsv(const RunResult& r) {
   for (std::size_t i = 0; i < r.stability.size(); ++i) {
     const VehicleStability& v = r.stability[i];
     fmt::format_to(it, "{},{},{},{:.1f},{:.4f},{:.4f},{}\n", r.stability_names[i],
-                   acoustics::CategoryName(v.category), GroupName(v.group), v.entry_time_s, v.speed_sd_mps,
-                   v.max_decel_mps2, v.reversals);
+                   acoustics::CategoryName(v.category), GroupName(v.group), v.entry_time_s,
+                   v.speed_sd_mps, v.max_decel_mps2, v.reversals);
   }
   return out;
 }
@@ -129,7 +136,8 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   for (int g = 0; g < 3; ++g) {
     Json c;
     c["24h"] = NumberOrNull(r.speed_kmh[P][static_cast<std::size_t>(g)].Mean());
-    for (std::size_t p = 0; p < P; ++p) c[r.period_names[p]] = NumberOrNull(r.speed_kmh[p][static_cast<std::size_t>(g)].Mean());
+    for (std::size_t p = 0; p < P; ++p)
+      c[r.period_names[p]] = NumberOrNull(r.speed_kmh[p][static_cast<std::size_t>(g)].Mean());
     c["samples"] = r.speed_kmh[P][static_cast<std::size_t>(g)].n;
     speed[kClass[g]] = c;
   }
@@ -142,10 +150,12 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
     for (std::int64_t c : r.stage_intervals[p]) {
       share.push_back(total > 0 ? static_cast<double>(c) / static_cast<double>(total) : 0.0);
     }
-    stages[r.period_names[p]] = {{"share", share}, {"transitions", r.transitions[p]}, {"intervals", total}};
+    stages[r.period_names[p]] = {
+        {"share", share}, {"transitions", r.transitions[p]}, {"intervals", total}};
   }
   j["stages"] = stages;
-  j["stability"] = {{"car", StabilityJson(r.stability_car)}, {"hgv", StabilityJson(r.stability_hgv)}};
+  j["stability"] = {{"car", StabilityJson(r.stability_car)},
+                    {"hgv", StabilityJson(r.stability_hgv)}};
   if (r.period_means_dba) {
     Json m;
     for (std::size_t p = 0; p < P; ++p) m[r.period_names[p]] = (*r.period_means_dba)[p];
@@ -166,8 +176,8 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   return j.dump(2) + "\n";
 }
 
-std::string FailedRunJson(const std::string& scenario, std::uint32_t seed, const std::string& config_hash,
-                          const Status& error) {
+std::string FailedRunJson(const std::string& scenario, std::uint32_t seed,
+                          const std::string& config_hash, const Status& error) {
   Json j;
   j["ok"] = false;
   j["scenario"] = scenario;
@@ -178,13 +188,20 @@ std::string FailedRunJson(const std::string& scenario, std::uint32_t seed, const
   return j.dump(2) + "\n";
 }
 
-Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::string& dir, Env* env) {
+Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::string& dir,
+                       Env* env) {
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/receiver_10s.csv", ReceiverCsv(record)));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/control_60s.csv", ControlCsv(record)));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/stability_e1.csv", StabilityCsv(record)));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/limits.csv", LimitsCsv(record)));
-  return env->WriteFileAtomic(dir + "/run.json", RunJson(record, meta));
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"receiver_10s.csv", ReceiverCsv(record)},
+      {"control_60s.csv", ControlCsv(record)},
+      {"stability_e1.csv", StabilityCsv(record)},
+      {"limits.csv", LimitsCsv(record)}};
+  for (const auto& [name, text] : files)
+    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/" + name, text));
+  // run.json last, sealed with the files' sizes and digests (report/results.h).
+  auto sealed = report::SealRunJson(RunJson(record, meta), files);
+  if (!sealed.ok()) return sealed.status();
+  return env->WriteFileAtomic(dir + "/run.json", *sealed);
 }
 
 }  // namespace noisevsl::experiment

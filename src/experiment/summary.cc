@@ -1,16 +1,17 @@
 #include "noisevsl/experiment/summary.h"
 
+#include <fmt/core.h>
+
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
-#include <string_view>
-
-#include <fmt/core.h>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "noisevsl/common/env.h"
 #include "noisevsl/control/target.h"
+#include "noisevsl/report/results.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -138,7 +139,8 @@ std::vector<std::string_view> SplitCsv(std::string_view line) {
   size_t start = 0;
   for (;;) {
     const size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start));
+    fields.push_back(
+        line.substr(start, comma == std::string_view::npos ? line.npos : comma - start));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -169,16 +171,32 @@ std::optional<double> PaperMeanLevelDba(const std::string& period_name) {
 
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed) {
-  Result<Json> run = ReadJson(run_dir + "/run.json");
-  if (!run.ok() || !run->is_object()) return false;
-  const Json& j = *run;
+  return IncompleteRunReason(run_dir, config_hash, scenario, seed).empty();
+}
+
+std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
+                                const std::string& scenario, std::uint32_t seed) {
+  Env* env = Env::Default();
+  Result<std::string> text = env->ReadFile(run_dir + "/run.json");
+  if (!text.ok()) return text.status().message();
+  Json j;
+  try {
+    j = Json::parse(*text);
+  } catch (const std::exception&) {
+    return run_dir + "/run.json: not valid JSON";
+  }
+  if (!j.is_object()) return run_dir + "/run.json: not a JSON object";
   auto str_is = [&](const char* key, const std::string& want) {
     return j.contains(key) && j[key].is_string() && j[key].get<std::string>() == want;
   };
-  return j.contains("ok") && j["ok"].is_boolean() && j["ok"].get<bool>() &&
-         str_is("config_hash", config_hash) && str_is("scenario", scenario) &&
-         j.contains("seed") && j["seed"].is_number_unsigned() &&
-         j["seed"].get<std::uint64_t>() == seed;
+  if (!(j.contains("ok") && j["ok"].is_boolean() && j["ok"].get<bool>()))
+    return run_dir + "/run.json: not ok";
+  if (!str_is("config_hash", config_hash)) return run_dir + "/run.json: of another configuration";
+  if (!str_is("scenario", scenario) || !j.contains("seed") || !j["seed"].is_number_unsigned() ||
+      j["seed"].get<std::uint64_t>() != seed) {
+    return run_dir + "/run.json: of another scenario or seed";
+  }
+  return report::RunSealProblem(run_dir, *text, env);
 }
 
 Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* clock_s,
@@ -216,8 +234,9 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
     }
     double c = 0, v = 0;
     if (!ParseDouble(fields[static_cast<size_t>(clock_col)], &c) || !std::isfinite(c)) {
-      return Status::InvalidInput(fmt::format("{}:{}: column clock_s: expected a number, got \"{}\"",
-                                              path, line_no, fields[static_cast<size_t>(clock_col)]));
+      return Status::InvalidInput(
+          fmt::format("{}:{}: column clock_s: expected a number, got \"{}\"", path, line_no,
+                      fields[static_cast<size_t>(clock_col)]));
     }
     if (!ParseDouble(fields[static_cast<size_t>(ind_col)], &v)) {
       return Status::InvalidInput(
@@ -333,15 +352,15 @@ std::string CalibrationJson(const Calibration& cal, const std::string& config_ha
   return j.dump(2) + "\n";
 }
 
-Result<std::vector<double>> LoadCalibration(const std::string& dir,
-                                            const config::TargetSpec& spec,
+Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
                                             const std::string& config_hash) {
   const std::string path = dir + "/calibration.json";
   Result<Json> j = ReadJson(path);
   if (!j.ok()) return j.status();
   try {
     if (j->at("config_hash").get<std::string>() != config_hash) {
-      return Status::InvalidInput(path + ": config_hash " + j->at("config_hash").get<std::string>() +
+      return Status::InvalidInput(path + ": config_hash " +
+                                  j->at("config_hash").get<std::string>() +
                                   " is not this configuration's (" + config_hash + ")");
     }
     const Json& periods = j->at("periods");
@@ -420,7 +439,12 @@ Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& inpu
       for (const Json* d : ok_docs) {
         if (d->contains(key)) sub.push_back(&(*d)[key]);
       }
-      if (!sub.empty() || std::string_view(key) != "stages") sc[key] = Aggregate(sub);
+      // No successful run: an empty object (the scenario failed; docs/outputs.md).
+      if (!sub.empty()) {
+        sc[key] = Aggregate(sub);
+      } else if (std::string_view(key) != "stages") {
+        sc[key] = Json::object();
+      }
     }
     sc["runs"] = std::move(runs);
     scenarios[name] = std::move(sc);
@@ -473,13 +497,12 @@ Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& i
     if (run.contains("anomalies") && run["anomalies"].contains("teleports")) {
       teleports = run["anomalies"]["teleports"].dump();
     }
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scenario, r.seed,
-                       r.ok ? "true" : "false", Fixed3(run, {"leq_dba", "24h"}),
-                       Fixed3(run, {"leq_dba", "day"}), Fixed3(run, {"leq_dba", "evening"}),
-                       Fixed3(run, {"leq_dba", "night"}), Fixed3(run, {"speed_kmh", "car", "24h"}),
-                       Fixed3(run, {"speed_kmh", "hgv", "24h"}),
-                       Fixed3(run, {"speed_kmh", "all", "24h"}), teleports, r.dir,
-                       CsvField(r.error));
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scenario, r.seed, r.ok ? "true" : "false",
+        Fixed3(run, {"leq_dba", "24h"}), Fixed3(run, {"leq_dba", "day"}),
+        Fixed3(run, {"leq_dba", "evening"}), Fixed3(run, {"leq_dba", "night"}),
+        Fixed3(run, {"speed_kmh", "car", "24h"}), Fixed3(run, {"speed_kmh", "hgv", "24h"}),
+        Fixed3(run, {"speed_kmh", "all", "24h"}), teleports, r.dir, CsvField(r.error));
   }
   return out;
 }

@@ -1,8 +1,7 @@
 #include "noisevsl/report/figures.h"
 
-#include "noisevsl/report/report.h"
-
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,7 +14,8 @@
 #include <string>
 #include <utility>
 
-#include <fmt/core.h>
+#include "noisevsl/common/text.h"
+#include "noisevsl/report/report.h"
 
 extern char** environ;
 
@@ -46,12 +46,41 @@ std::string Num(double v) {
   return fmt::format("{:.4f}", v);
 }
 
-// Text inside a double-quoted gnuplot string.
-std::string GpText(const std::string& s) {
+}  // namespace
+
+std::string GpStr(std::string_view s) { return GnuplotLiteral(s, false); }
+std::string GpLabel(std::string_view s) { return GnuplotLiteral(s, true); }
+
+std::string GnuplotLiteral(std::string_view text, bool enhanced) {
+  // Control characters become spaces, invalid UTF-8 U+FFFD: the value stays printable text.
+  std::string s = ToValidUtf8(text);
+  for (char& c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) c = ' ';
+  }
+  std::string out = "\"";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       std::string_view(" ,.:;()%+=/-").find(c) != std::string_view::npos;
+    if (enhanced && std::string_view("^_@&~{}\\").find(c) != std::string_view::npos) out += "\\\\";
+    if (plain) {
+      out += c;
+    } else {
+      out += fmt::format("\\{:03o}", u);
+    }
+  }
+  return out + "\"";
+}
+
+namespace {
+
+// A comment line: only printable ASCII other than backquote, '@' and backslash; the rest '?'.
+std::string GpComment(std::string_view s) {
   std::string out;
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const auto u = static_cast<unsigned char>(c);
+    out += (u >= 0x20 && u < 0x7F && c != '`' && c != '@' && c != '\\') ? c : '?';
   }
   return out;
 }
@@ -89,11 +118,14 @@ std::string ShadePeriods(const std::vector<PeriodSpan>& spans, bool labels) {
   std::string s;
   int obj = 1;
   for (const auto& p : spans) {
-    s += fmt::format("set object {} rect from {:.4f}, graph 0 to {:.4f}, graph 1 behind fc rgb \"{}\" fs solid 1.0 noborder\n",
-                     obj, p.from_h, p.to_h, PeriodColour(p.name));
+    s += fmt::format(
+        "set object {} rect from {:.4f}, graph 0 to {:.4f}, graph 1 behind fc rgb \"{}\" fs solid "
+        "1.0 noborder\n",
+        obj, p.from_h, p.to_h, PeriodColour(p.name));
     if (labels && p.to_h - p.from_h > 1.5) {
-      s += fmt::format("set label {} \"{}\" at {:.4f}, graph 0.96 center font \",10\" tc rgb \"#555555\" front\n", obj,
-                       GpText(p.name), 0.5 * (p.from_h + p.to_h));
+      s += fmt::format(
+          "set label {} {} at {:.4f}, graph 0.96 center font \",10\" tc rgb \"#555555\" front\n",
+          obj, GpLabel(p.name), 0.5 * (p.from_h + p.to_h));
     }
     ++obj;
   }
@@ -103,16 +135,18 @@ std::string ShadePeriods(const std::vector<PeriodSpan>& spans, bool labels) {
 std::string Preamble(const std::string& id, const std::string& title) {
   return fmt::format(
       "# {}\n"
-      "# Written by `noisevsl report` with the data files in this folder. Re-make with\n"
-      "#   gnuplot {}.gp        (writes ../{}.png and ../{}.svg; -e \"out='dir/'\" writes elsewhere)\n"
+      "# Written by noisevsl report with the data files in this folder. Re-make with\n"
+      "#   gnuplot {}.gp        (writes ../{}.png and ../{}.svg; -e \"out='dir/'\" writes "
+      "elsewhere)\n"
       "if (!exists(\"out\")) out = \"../\"\n"
       "set encoding utf8\n"
       "set datafile separator \",\"\n"
       "set datafile columnheaders\n",
-      title, id, id, id);
+      GpComment(title), id, id, id);
 }
 
-std::string Script(const std::string& id, const std::string& title, const std::string& body, int height = kHeight) {
+std::string Script(const std::string& id, const std::string& title, const std::string& body,
+                   int height = kHeight) {
   std::string s = Preamble(id, title);
   s += fmt::format(
       "set terminal pngcairo size {},{} enhanced font \"DejaVu Sans,11\" background rgb \"white\"\n"
@@ -120,7 +154,8 @@ std::string Script(const std::string& id, const std::string& title, const std::s
       kWidth, height, id);
   s += body + "unset output\n";
   s += fmt::format(
-      "set terminal svg size {},{} dynamic enhanced font \"DejaVu Sans,11\" background rgb \"white\"\n"
+      "set terminal svg size {},{} dynamic enhanced font \"DejaVu Sans,11\" background rgb "
+      "\"white\"\n"
       "set output out.\"{}.svg\"\n",
       kWidth, height, id);
   s += body + "unset output\n";
@@ -128,13 +163,14 @@ std::string Script(const std::string& id, const std::string& title, const std::s
 }
 
 std::string ClockAxis(double min_h, double max_h) {
-  return fmt::format("set xrange [{:.0f}:{:.0f}]\n{}\nset xlabel \"Local time (hh:mm)\"\n", std::floor(min_h),
-                     std::ceil(max_h), ClockTics(min_h, max_h, 2));
+  return fmt::format("set xrange [{:.0f}:{:.0f}]\n{}\nset xlabel \"Local time (hh:mm)\"\n",
+                     std::floor(min_h), std::ceil(max_h), ClockTics(min_h, max_h, 2));
 }
 
 std::string StageLabel(int k, const ControlSeries& c) {
   for (std::size_t i = 0; i < c.active_stage.size(); ++i) {
-    if (std::llround(c.active_stage[i]) == k && std::isfinite(c.pass_kmh[i]) && std::isfinite(c.hgv_kmh[i])) {
+    if (std::llround(c.active_stage[i]) == k && std::isfinite(c.pass_kmh[i]) &&
+        std::isfinite(c.hgv_kmh[i])) {
       return fmt::format("{} ({:.0f}/{:.0f})", k, c.pass_kmh[i], c.hgv_kmh[i]);
     }
   }
@@ -179,7 +215,8 @@ std::uint32_t RepresentativeSeed(const ScenarioResults& scenario) {
 }
 
 Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperResults& paper,
-                                  const ReportTables& tables, const std::string& figures_dir, Env* env) {
+                                  const ReportTables& tables, const std::string& figures_dir,
+                                  Env* env) {
   FigureSet set;
   const std::string data_dir = figures_dir + "/data";
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(data_dir));
@@ -236,7 +273,8 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     }
   }
   std::string periods_csv = "period,from_h,to_h\n";
-  for (const auto& p : spans) periods_csv += fmt::format("{},{},{}\n", p.name, Num(p.from_h), Num(p.to_h));
+  for (const auto& p : spans)
+    periods_csv += fmt::format("{},{},{}\n", p.name, Num(p.from_h), Num(p.to_h));
   NOISEVSL_RETURN_IF_ERROR(write("periods.csv", periods_csv));
   const std::string shade = ShadePeriods(spans, true);
   const std::string clock = ClockAxis(min_h, max_h);
@@ -255,11 +293,13 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       auto d = ParseDemandCsv(*text, path);
       if (!d.ok()) return d.status();
       for (std::size_t i = 0; i < d->clock_h.size(); ++i) {
-        csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]), Num(d->hgv_share_pct[i]));
+        csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]),
+                           Num(d->hgv_share_pct[i]));
         dmin = std::min(dmin, d->clock_h[i]);
         dmax = std::max(dmax, d->clock_h[i] + 1);
         if (std::isfinite(d->total_vph[i])) max_total = std::max(max_total, d->total_vph[i]);
-        if (std::isfinite(d->hgv_share_pct[i])) max_share = std::max(max_share, d->hgv_share_pct[i]);
+        if (std::isfinite(d->hgv_share_pct[i]))
+          max_share = std::max(max_share, d->hgv_share_pct[i]);
       }
       f.has_data = !d->clock_h.empty();
     } else {
@@ -267,28 +307,35 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     }
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
     f.caption =
-        "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share (line, right "
+        "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share "
+        "(line, right "
         "axis), per simulated hour, plotted at the hour's middle. Shading: assessment periods.";
     std::string warmup;
     if (!spans.empty() && spans.front().from_h > dmin + 1e-6) {
       warmup = fmt::format(
-          "set object 99 rect from {0:.4f}, graph 0 to {1:.4f}, graph 1 behind fc rgb \"#E6E6E6\" fs solid 1.0 "
-          "noborder\nset label 99 \"not evaluated\" at {2:.4f}, graph 0.5 center rotate by 90 font \",9\" tc rgb "
+          "set object 99 rect from {0:.4f}, graph 0 to {1:.4f}, graph 1 behind fc rgb \"#E6E6E6\" "
+          "fs solid 1.0 "
+          "noborder\nset label 99 \"not evaluated\" at {2:.4f}, graph 0.5 center rotate by 90 font "
+          "\",9\" tc rgb "
           "\"#555555\" front\n",
           dmin, spans.front().from_h, 0.5 * (dmin + spans.front().from_h));
     }
-    std::string body = shade + warmup + ClockAxis(dmin, dmax) +
-                       fmt::format("set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
-                                   "set yrange [0:{:.0f}]\nset y2range [0:{:.0f}]\n",
-                                   std::max(100.0, std::ceil(max_total * 1.18 / 100) * 100),
-                                   std::max(5.0, std::ceil(max_share * 1.3 / 5) * 5)) +
-                       "set ytics nomirror\nset y2tics\n"
-                       "set boxwidth 0.85\nset style fill solid 0.7 noborder\nset grid ytics lc rgb \"#DDDDDD\"\n"
-                       "set key outside bottom center horizontal\nset title \"" +
-                       GpText(f.title) +
-                       "\"\nplot \"fig2_demand.csv\" using \"clock_h\":\"total_vph\" with boxes lc rgb \"#5A7FA8\" "
-                       "title \"total volume (veh/h, left axis)\", \\\n     \"\" using \"clock_h\":\"hgv_share_pct\" axes x1y2 "
-                       "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%, right axis)\"\n";
+    std::string body =
+        shade + warmup + ClockAxis(dmin, dmax) +
+        fmt::format(
+            "set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
+            "set yrange [0:{:.0f}]\nset y2range [0:{:.0f}]\n",
+            std::max(100.0, std::ceil(max_total * 1.18 / 100) * 100),
+            std::max(5.0, std::ceil(max_share * 1.3 / 5) * 5)) +
+        "set ytics nomirror\nset y2tics\n"
+        "set boxwidth 0.85\nset style fill solid 0.7 noborder\nset grid ytics lc rgb \"#DDDDDD\"\n"
+        "set key outside bottom center horizontal\nset title " +
+        GpLabel(f.title) +
+        "\nplot \"fig2_demand.csv\" using \"clock_h\":\"total_vph\" with boxes lc rgb \"#5A7FA8\" "
+        "title \"total volume (veh/h, left axis)\", \\\n     \"\" using "
+        "\"clock_h\":\"hgv_share_pct\" axes x1y2 "
+        "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%, right "
+        "axis)\"\n";
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
     set.figures.push_back(std::move(f));
   }
@@ -297,7 +344,8 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
   const ScenarioResults* ctrl = nullptr;
   // The controller scenario: S2 (the paper's), else the first with stage statistics
   // (static scenarios may report stages too: 100 % at their fixed stage).
-  if (const ScenarioResults* s2c = results.Find("S2"); s2c != nullptr && s2c->has_stages) ctrl = s2c;
+  if (const ScenarioResults* s2c = results.Find("S2"); s2c != nullptr && s2c->has_stages)
+    ctrl = s2c;
   for (const auto& s : results.scenarios) {
     if (s.has_stages && ctrl == nullptr) ctrl = &s;
   }
@@ -341,7 +389,9 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     }
     std::map<std::string, long long> plateau;
     for (const auto& [p, c] : counts) {
-      plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+      plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
+                     return a.second < b.second;
+                   })->first;
     }
     std::vector<long long> keys;
     for (const auto& [k, v] : ind) keys.push_back(k);
@@ -356,8 +406,10 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       auto pl = plateau.find(period_at[keys[i]]);
       in_transition[i] = pl != plateau.end() && std::llround(t->second * 1e4) != pl->second;
     }
-    std::string csv = "clock_h,indicator_mean_dba,indicator_sd_dba,indicator_lo_dba,indicator_hi_dba,n,target_dba,"
-                      "target_plateau_dba,target_transition_dba\n";
+    std::string csv =
+        "clock_h,indicator_mean_dba,indicator_sd_dba,indicator_lo_dba,indicator_hi_dba,n,target_"
+        "dba,"
+        "target_plateau_dba,target_transition_dba\n";
     std::string windows;
     double win_start = kNaN;
     for (std::size_t i = 0; i < keys.size(); ++i) {
@@ -365,37 +417,51 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       if (auto it = ind.find(keys[i]); it != ind.end()) s = Stat(it->second);
       const double t = target.count(keys[i]) ? target[keys[i]] : kNaN;
       const bool tr = in_transition[i];
-      const bool near = tr || (i > 0 && in_transition[i - 1]) || (i + 1 < keys.size() && in_transition[i + 1]);
-      csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", Num(keys[i] / 3600.0), Num(s.mean), Num(s.sd), Lo(s), Hi(s),
-                         s.n, Num(t), tr ? "NaN" : Num(t), near ? Num(t) : "NaN");
+      const bool near =
+          tr || (i > 0 && in_transition[i - 1]) || (i + 1 < keys.size() && in_transition[i + 1]);
+      csv +=
+          fmt::format("{},{},{},{},{},{},{},{},{}\n", Num(keys[i] / 3600.0), Num(s.mean), Num(s.sd),
+                      Lo(s), Hi(s), s.n, Num(t), tr ? "NaN" : Num(t), near ? Num(t) : "NaN");
       f.has_data = f.has_data || std::isfinite(s.mean);
       if (tr && !std::isfinite(win_start)) win_start = keys[i] / 3600.0;
       if (!tr && std::isfinite(win_start)) {
-        windows += fmt::format("set arrow from {0:.4f}, graph 0 to {0:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n"
-                               "set arrow from {1:.4f}, graph 0 to {1:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n",
-                               win_start, keys[i - 1] / 3600.0);
+        windows += fmt::format(
+            "set arrow from {0:.4f}, graph 0 to {0:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n"
+            "set arrow from {1:.4f}, graph 0 to {1:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n",
+            win_start, keys[i - 1] / 3600.0);
         win_start = kNaN;
       }
     }
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
     f.caption = fmt::format(
-        "Emission indicator of S1 (Eq. 2–3 with observed flows and speeds, control_60s.csv indicator_obs_dba) per "
-        "control interval: mean (line) ± 1σ (band) over {} seed(s). Black: the control target L_target(t) of the "
-        "S2 run with seed {} (control_60s.csv target_dba); dashed where it is interpolated between periods, the "
+        "Emission indicator of S1 (Eq. 2–3 with observed flows and speeds, control_60s.csv "
+        "indicator_obs_dba) per "
+        "control interval: mean (line) ± 1σ (band) over {} seed(s). Black: the control target "
+        "L_target(t) of the "
+        "S2 run with seed {} (control_60s.csv target_dba); dashed where it is interpolated between "
+        "periods, the "
         "transition windows are marked by dotted vertical lines. Shading: assessment periods.",
-        nseeds, set.representative_seed == 0 ? std::string("n/a") : std::to_string(set.representative_seed));
-    if (rep == nullptr) set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
-    std::string body = shade + windows + clock +
-                       "set ylabel \"Emission indicator L_{W,eq,line} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
-                       "set key bottom left opaque box\nset title \"" +
-                       GpText(f.title) +
-                       "\"\nplot \"fig3_indicator.csv\" using \"clock_h\":\"indicator_lo_dba\":\"indicator_hi_dba\" "
-                       "with filledcurves fc rgb \"#0072B2\" fs transparent solid 0.25 noborder title \"S1 ±1σ over "
-                       "seeds\", \\\n     \"\" using \"clock_h\":\"indicator_mean_dba\" with lines lc rgb \"#0072B2\" "
-                       "lw 1.5 title \"S1 indicator (mean)\", \\\n     \"\" using \"clock_h\":\"target_plateau_dba\" "
-                       "with lines lc rgb \"black\" lw 2.5 title \"L_{target}\", \\\n     \"\" using "
-                       "\"clock_h\":\"target_transition_dba\" with lines lc rgb \"black\" lw 2.5 dt 2 title "
-                       "\"L_{target} (transition)\"\n";
+        nseeds,
+        set.representative_seed == 0 ? std::string("n/a")
+                                     : std::to_string(set.representative_seed));
+    if (rep == nullptr)
+      set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
+    std::string body =
+        shade + windows + clock +
+        "set ylabel \"Emission indicator L_{W,eq,line} (dB(A))\"\nset grid ytics lc rgb "
+        "\"#DDDDDD\"\n"
+        "set key bottom left opaque box\nset title " +
+        GpLabel(f.title) +
+        "\nplot \"fig3_indicator.csv\" using \"clock_h\":\"indicator_lo_dba\":\"indicator_hi_dba\" "
+        "with filledcurves fc rgb \"#0072B2\" fs transparent solid 0.25 noborder title \"S1 ±1σ "
+        "over "
+        "seeds\", \\\n     \"\" using \"clock_h\":\"indicator_mean_dba\" with lines lc rgb "
+        "\"#0072B2\" "
+        "lw 1.5 title \"S1 indicator (mean)\", \\\n     \"\" using "
+        "\"clock_h\":\"target_plateau_dba\" "
+        "with lines lc rgb \"black\" lw 2.5 title \"L_{target}\", \\\n     \"\" using "
+        "\"clock_h\":\"target_transition_dba\" with lines lc rgb \"black\" lw 2.5 dt 2 title "
+        "\"L_{target} (transition)\"\n";
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
     set.figures.push_back(std::move(f));
   }
@@ -405,7 +471,8 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     Figure f;
     f.id = "fig4_receiver";
     f.title = "Fig. 4 — Receiver sound pressure level (5 min Leq)";
-    std::map<long long, std::map<std::string, std::vector<double>>> bins;  // bin → scenario → per seed
+    std::map<long long, std::map<std::string, std::vector<double>>>
+        bins;  // bin → scenario → per seed
     std::map<std::string, int> nseeds;
     for (const auto& s : results.scenarios) {
       for (const auto& r : series[s.name]) {
@@ -414,9 +481,11 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
         std::map<long long, std::pair<double, int>> acc;  // bin → (energy sum, samples)
         for (std::size_t i = 0; i < r.receiver.clock_s.size(); ++i) {
           // A sample at clock_s covers (clock_s − Δt, clock_s]; bin by its start.
-          const long long b = static_cast<long long>(std::floor((r.receiver.clock_s[i] - 1e-6) / kBinS));
+          const long long b =
+              static_cast<long long>(std::floor((r.receiver.clock_s[i] - 1e-6) / kBinS));
           auto& a = acc[b];
-          if (std::isfinite(r.receiver.lp_dba[i])) a.first += std::pow(10.0, r.receiver.lp_dba[i] / 10);
+          if (std::isfinite(r.receiver.lp_dba[i]))
+            a.first += std::pow(10.0, r.receiver.lp_dba[i] / 10);
           a.second += 1;
         }
         for (const auto& [b, a] : acc) {
@@ -445,9 +514,12 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       seeds_text += fmt::format("{}{}: {}", seeds_text.empty() ? "" : ", ", s.name, nseeds[s.name]);
     }
     f.caption = fmt::format(
-        "Receiver level (receiver_10s.csv lp_dba, the energetic sum over vehicles on E2) smoothed for readability "
-        "to a 5 min Leq per seed (energy mean of the 10 s samples; samples without a vehicle count as silence), "
-        "then mean (line) ± 1σ (band) over seeds ({} seeds). The paper plots the 60 s Leq. Shading: assessment "
+        "Receiver level (receiver_10s.csv lp_dba, the energetic sum over vehicles on E2) smoothed "
+        "for readability "
+        "to a 5 min Leq per seed (energy mean of the 10 s samples; samples without a vehicle count "
+        "as silence), "
+        "then mean (line) ± 1σ (band) over seeds ({} seeds). The paper plots the 60 s Leq. "
+        "Shading: assessment "
         "periods.",
         seeds_text);
     std::string plot = "plot ";
@@ -455,15 +527,18 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     for (const auto& s : results.scenarios) {
       const std::string c = ScenarioColour(s.name, idx++);
       plot += fmt::format(
-          "{}\"fig4_receiver.csv\" using \"clock_h\":\"{}_lo_dba\":\"{}_hi_dba\" with filledcurves fc rgb \"{}\" fs "
-          "transparent solid 0.2 noborder notitle, \\\n     \"\" using \"clock_h\":\"{}_mean_dba\" with lines lc rgb "
-          "\"{}\" lw 1.5 title \"{} (mean ± 1σ)\"",
-          idx == 1 ? "" : ", \\\n     ", s.name, s.name, c, s.name, c, s.name);
+          "{}\"fig4_receiver.csv\" using \"clock_h\":{}:{} with filledcurves fc rgb \"{}\" fs "
+          "transparent solid 0.2 noborder notitle, \\\n     \"\" using \"clock_h\":{} with lines "
+          "lc rgb "
+          "\"{}\" lw 1.5 title {}",
+          idx == 1 ? "" : ", \\\n     ", GpStr(s.name + "_lo_dba"), GpStr(s.name + "_hi_dba"), c,
+          GpStr(s.name + "_mean_dba"), c, GpLabel(s.name + " (mean ± 1σ)"));
     }
-    std::string body = shade + clock +
-                       "set ylabel \"Receiver level L_{eq,5min} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
-                       "set key bottom left opaque box\nset title \"" +
-                       GpText(f.title) + "\"\n" + plot + "\n";
+    std::string body =
+        shade + clock +
+        "set ylabel \"Receiver level L_{eq,5min} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+        "set key bottom left opaque box\nset title " +
+        GpLabel(f.title) + "\n" + plot + "\n";
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
     set.figures.push_back(std::move(f));
   }
@@ -473,36 +548,45 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     Figure f;
     f.id = "fig5_stages";
     f.title = "Fig. 5 — VSL stage evolution" +
-              (ctrl != nullptr ? fmt::format(" of {}, seed {}", ctrl->name, set.representative_seed) : std::string());
+              (ctrl != nullptr ? fmt::format(" of {}, seed {}", ctrl->name, set.representative_seed)
+                               : std::string());
     std::string csv = "clock_h,active_stage,desired_stage\n";
     int max_stage = 4;
     if (rep != nullptr) {
       for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
-        csv += fmt::format("{},{},{}\n", Num(rep->control.clock_s[i] / 3600), Num(rep->control.active_stage[i]),
-                           Num(rep->control.desired_stage[i]));
-        max_stage = std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
+        csv += fmt::format("{},{},{}\n", Num(rep->control.clock_s[i] / 3600),
+                           Num(rep->control.active_stage[i]), Num(rep->control.desired_stage[i]));
+        max_stage =
+            std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
       }
       f.has_data = !rep->control.clock_s.empty();
     }
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
     f.caption = fmt::format(
-        "Active stage (solid) and the controller's desired stage (dotted) per control interval of the "
-        "representative seed {}: the {} run whose 24 h Leq is closest to the {} mean over seeds. Tick labels: "
+        "Active stage (solid) and the controller's desired stage (dotted) per control interval of "
+        "the "
+        "representative seed {}: the {} run whose 24 h Leq is closest to the {} mean over seeds. "
+        "Tick labels: "
         "stage (car/HGV limit, km/h). Shading: assessment periods.",
-        set.representative_seed, ctrl != nullptr ? ctrl->name : "controller", ctrl != nullptr ? ctrl->name : "");
+        set.representative_seed, ctrl != nullptr ? ctrl->name : "controller",
+        ctrl != nullptr ? ctrl->name : "");
     std::string ytics = "set ytics (";
     for (int k = 0; k <= max_stage; ++k) {
-      ytics += fmt::format("{}\"{}\" {}", k ? ", " : "", rep != nullptr ? StageLabel(k, rep->control) : std::to_string(k), k);
+      ytics +=
+          fmt::format("{}{} {}", k ? ", " : "",
+                      GpLabel(rep != nullptr ? StageLabel(k, rep->control) : std::to_string(k)), k);
     }
     ytics += ")\n";
-    std::string body = shade + clock + ytics +
-                       fmt::format("set yrange [-0.5:{}.5]\n", max_stage) +
-                       "set ylabel \"Active stage (car/HGV km/h)\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
-                       "set key bottom right opaque box\nset title \"" +
-                       GpText(f.title) +
-                       "\"\nplot \"fig5_stages.csv\" using \"clock_h\":\"desired_stage\" with steps lc rgb \"#777777\" "
-                       "lw 1 dt 3 title \"desired stage\", \\\n     \"\" using \"clock_h\":\"active_stage\" with steps lc "
-                       "rgb \"#D55E00\" lw 2.5 title \"active stage\"\n";
+    std::string body =
+        shade + clock + ytics + fmt::format("set yrange [-0.5:{}.5]\n", max_stage) +
+        "set ylabel \"Active stage (car/HGV km/h)\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+        "set key bottom right opaque box\nset title " +
+        GpLabel(f.title) +
+        "\nplot \"fig5_stages.csv\" using \"clock_h\":\"desired_stage\" with steps lc rgb "
+        "\"#777777\" "
+        "lw 1 dt 3 title \"desired stage\", \\\n     \"\" using \"clock_h\":\"active_stage\" with "
+        "steps lc "
+        "rgb \"#D55E00\" lw 2.5 title \"active stage\"\n";
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
     set.figures.push_back(std::move(f));
   }
@@ -514,18 +598,22 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     f.title = "Fig. 6 — Traffic stability at E1";
     const Table* ts = tables.Find("stability_e1");
     std::string csv = "class,metric,scenario,x,mean,sd,paper\n";
-    const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"}, {"HGV", "hgv"}};
-    const std::vector<std::pair<std::string, std::string>> metrics = {{"speed sd", "speed_sd_mps"},
-                                                                      {"max deceleration", "max_decel_mps2"},
-                                                                      {"reversals", "reversals"}};
+    const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"},
+                                                                      {"HGV", "hgv"}};
+    const std::vector<std::pair<std::string, std::string>> metrics = {
+        {"speed sd", "speed_sd_mps"},
+        {"max deceleration", "max_decel_mps2"},
+        {"reversals", "reversals"}};
     const std::size_t ns = results.scenarios.size();
     const double width = 0.8 / static_cast<double>(std::max<std::size_t>(ns, 1));
     for (std::size_t ci = 0; ci < classes.size(); ++ci) {
       for (const auto& [label, metric] : metrics) {
         for (std::size_t si = 0; si < ns; ++si) {
           const auto& s = results.scenarios[si];
-          const TableRow* r = ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
-          const double x = static_cast<double>(ci) + (static_cast<double>(si) - (static_cast<double>(ns) - 1) / 2) * width;
+          const TableRow* r =
+              ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
+          const double x = static_cast<double>(ci) +
+                           (static_cast<double>(si) - (static_cast<double>(ns) - 1) / 2) * width;
           csv += fmt::format("{},{},{},{},{},{},{}\n", classes[ci].second, metric, s.name, Num(x),
                              Num(r ? r->ours.mean : kNaN), Num(r ? r->ours.sd : kNaN),
                              Num(r && r->paper ? *r->paper : kNaN));
@@ -535,32 +623,40 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     }
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
     f.caption =
-        "Stability indicators at E1 (stability_e1.csv via run.json): mean over seeds (bars) with ±1 sd error bars, "
-        "per vehicle class and scenario; black diamonds: the paper's values (§IV-C; it gives no reversal counts).";
-    std::string body = "set multiplot layout 1,3 title \"" + GpText(f.title) + "\"\n" +
+        "Stability indicators at E1 (stability_e1.csv via run.json): mean over seeds (bars) with "
+        "±1 sd error bars, "
+        "per vehicle class and scenario; black diamonds: the paper's values (§IV-C; it gives no "
+        "reversal counts).";
+    std::string body = "set multiplot layout 1,3 title " + GpLabel(f.title) + "\n" +
                        fmt::format("set boxwidth {:.4f}\n", width * 0.95) +
-                       "set style fill solid 0.85 noborder\nset xrange [-0.6:1.6]\nset xtics (\"car\" 0, \"HGV\" 1)\n"
-                       "set yrange [0:*]\nset offsets 0, 0, graph 0.25, 0\nset grid ytics lc rgb \"#DDDDDD\"\nset bars 2\n";
+                       "set style fill solid 0.85 noborder\nset xrange [-0.6:1.6]\nset xtics "
+                       "(\"car\" 0, \"HGV\" 1)\n"
+                       "set yrange [0:*]\nset offsets 0, 0, graph 0.25, 0\nset grid ytics lc rgb "
+                       "\"#DDDDDD\"\nset bars 2\n";
     const std::vector<std::pair<std::string, std::string>> panels = {
         {"speed_sd_mps", "Speed standard deviation (m/s)"},
         {"max_decel_mps2", "Maximum deceleration (m/s^2)"},
         {"reversals", "Acceleration reversals (per vehicle)"}};
     for (std::size_t pi = 0; pi < panels.size(); ++pi) {
-      body += fmt::format("set ylabel \"{}\"\n", panels[pi].second);
+      body += fmt::format("set ylabel \"{}\"\n", panels[pi].second);  // a constant of this file
       body += pi == 0 ? "set key top left opaque box width 1\n" : "unset key\n";
       std::vector<std::string> boxes, bars, points;
       for (std::size_t si = 0; si < ns; ++si) {
         const auto& s = results.scenarios[si];
-        const std::string sel = fmt::format("(strcol(\"scenario\") eq \"{}\" && strcol(\"metric\") eq \"{}\" ? "
-                                            "column(\"x\") : NaN)",
-                                            s.name, panels[pi].first);
-        boxes.push_back(fmt::format("\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title \"{}\"",
-                                    sel, ScenarioColour(s.name, si), s.name));
-        bars.push_back(fmt::format("\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
-                                   "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",
-                                   sel, width * 0.3));
-        points.push_back(fmt::format("\"\" using {}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}", sel,
-                                     si + 1 == ns ? "title \"paper\"" : "notitle"));
+        const std::string sel = fmt::format(
+            "(strcol(\"scenario\") eq {} && strcol(\"metric\") eq {} ? "
+            "column(\"x\") : NaN)",
+            GpStr(s.name), GpStr(panels[pi].first));
+        boxes.push_back(fmt::format(
+            "\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title {}", sel,
+            ScenarioColour(s.name, si), GpLabel(s.name)));
+        bars.push_back(fmt::format(
+            "\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
+            "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",
+            sel, width * 0.3));
+        points.push_back(
+            fmt::format("\"\" using {}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}", sel,
+                        si + 1 == ns ? "title \"paper\"" : "notitle"));
       }
       std::vector<std::string> all = boxes;
       all.insert(all.end(), bars.begin(), bars.end());
@@ -581,7 +677,9 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     f.title = "Mobility–noise trade-off: ΔLeq vs S1 against mean speed";
     const Table* t3 = tables.Find("table3_overall");
     const Table* t4 = tables.Find("table4_periods");
-    std::string csv = "scenario,period,speed_mean_kmh,speed_sd_kmh,dleq_mean_db,dleq_sd_db,paper_speed_kmh,paper_dleq_db\n";
+    std::string csv =
+        "scenario,period,speed_mean_kmh,speed_sd_kmh,dleq_mean_db,dleq_sd_db,paper_speed_kmh,paper_"
+        "dleq_db\n";
     std::vector<std::string> periods = {"24h"};
     for (const auto& p : results.periods) periods.push_back(p);
     for (const auto& s : results.scenarios) {
@@ -599,17 +697,22 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
         const double dm = is_base ? 0.0 : (dl ? dl->ours.mean : kNaN);
         const double ds = is_base ? 0.0 : (dl ? dl->ours.sd : kNaN);
         const double pd = is_base ? 0.0 : (dl && dl->paper ? *dl->paper : kNaN);
-        csv += fmt::format("{},{},{},{},{},{},{},{}\n", s.name, p, Num(sp ? sp->ours.mean : kNaN),
-                           Num(sp ? sp->ours.sd : kNaN), Num(dm), Num(ds), Num(sp && sp->paper ? *sp->paper : kNaN),
-                           Num(sp && sp->paper ? pd : kNaN));
-        f.has_data = f.has_data || (sp != nullptr && std::isfinite(sp->ours.mean) && std::isfinite(dm));
+        csv +=
+            fmt::format("{},{},{},{},{},{},{},{}\n", s.name, p, Num(sp ? sp->ours.mean : kNaN),
+                        Num(sp ? sp->ours.sd : kNaN), Num(dm), Num(ds),
+                        Num(sp && sp->paper ? *sp->paper : kNaN), Num(sp && sp->paper ? pd : kNaN));
+        f.has_data =
+            f.has_data || (sp != nullptr && std::isfinite(sp->ours.mean) && std::isfinite(dm));
       }
     }
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
     f.caption =
-        "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of all vehicles "
-        "(x) and ΔLeq vs S1 (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: sd of paired "
-        "per-seed differences), open symbols: the paper's Tables III/IV. Up-right is better mobility, down is "
+        "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of "
+        "all vehicles "
+        "(x) and ΔLeq vs S1 (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: "
+        "sd of paired "
+        "per-seed differences), open symbols: the paper's Tables III/IV. Up-right is better "
+        "mobility, down is "
         "quieter.";
     const std::vector<std::pair<std::string, std::pair<int, int>>> shapes = {
         {"24h", {7, 6}}, {"day", {9, 8}}, {"evening", {5, 4}}, {"night", {13, 12}}};
@@ -619,24 +722,29 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       const auto& s = results.scenarios[si];
       const std::string c = ScenarioColour(s.name, si);
       for (const auto& [p, pts] : shapes) {
-        const std::string sel = fmt::format("(strcol(\"scenario\") eq \"{}\" && strcol(\"period\") eq \"{}\" ? ", s.name, p);
+        const std::string sel = fmt::format(
+            "(strcol(\"scenario\") eq {} && strcol(\"period\") eq {} ? ", GpStr(s.name), GpStr(p));
         plot += fmt::format(
-            "{}\"fig7_tradeoff.csv\" using {}column(\"speed_mean_kmh\") : NaN):\"dleq_mean_db\":\"speed_sd_kmh\":"
+            "{}\"fig7_tradeoff.csv\" using {}column(\"speed_mean_kmh\") : "
+            "NaN):\"dleq_mean_db\":\"speed_sd_kmh\":"
             "\"dleq_sd_db\" with xyerrorbars pt {} ps 1.5 lc rgb \"{}\" {}, \\\n     \"\" using "
-            "{}column(\"paper_speed_kmh\") : NaN):\"paper_dleq_db\" with points pt {} ps 1.8 lw 1.5 lc rgb \"{}\" notitle",
-            first ? "" : ", \\\n     ", sel, pts.first, c, p == "24h" ? "title \"" + s.name + "\"" : "notitle", sel,
-            pts.second, c);
+            "{}column(\"paper_speed_kmh\") : NaN):\"paper_dleq_db\" with points pt {} ps 1.8 lw "
+            "1.5 lc rgb \"{}\" notitle",
+            first ? "" : ", \\\n     ", sel, pts.first, c,
+            p == "24h" ? "title " + GpLabel(s.name) : "notitle", sel, pts.second, c);
         first = false;
       }
     }
     for (const auto& [p, pts] : shapes) {
-      plot += fmt::format(", \\\n     NaN with points pt {} ps 1.5 lc rgb \"#444444\" title \"{}\"", pts.first,
-                          p == "24h" ? "24 h" : p);
+      plot += fmt::format(", \\\n     NaN with points pt {} ps 1.5 lc rgb \"#444444\" title \"{}\"",
+                          pts.first, p == "24h" ? "24 h" : p);
     }
     plot += ", \\\n     NaN with points pt 6 ps 1.5 lc rgb \"#444444\" title \"paper (open)\"";
-    std::string body = "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs S1 (dB)\"\n"
-                       "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title \"" +
-                       GpText(f.title) + "\"\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot + "\n";
+    std::string body =
+        "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs S1 (dB)\"\n"
+        "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title " +
+        GpLabel(f.title) + "\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot +
+        "\n";
     NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
     set.figures.push_back(std::move(f));
   }
@@ -654,8 +762,8 @@ struct SpawnResult {
   int exit_code = -1;
 };
 
-SpawnResult Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& cwd,
-                  const std::string& stderr_path) {
+SpawnResult Spawn(const std::string& program, const std::vector<std::string>& args,
+                  const std::string& cwd, const std::string& stderr_path) {
   SpawnResult out;
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -701,11 +809,13 @@ bool GnuplotAvailable(const std::string& gnuplot) {
   return r.spawn_errno == 0 && r.exit_code == 0;
 }
 
-Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::string& gnuplot, Env* env) {
+Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::string& gnuplot,
+                     Env* env) {
   Status first_error;
   const std::string data_dir = figures_dir + "/data";
   if (!GnuplotAvailable(gnuplot)) {
-    const std::string why = fmt::format("gnuplot (\"{}\") not found or not runnable; install gnuplot-nox", gnuplot);
+    const std::string why =
+        fmt::format("gnuplot (\"{}\") not found or not runnable; install gnuplot-nox", gnuplot);
     for (auto& f : set->figures) {
       if (f.has_data) f.missing_reason = why;
     }
@@ -720,17 +830,20 @@ Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::
     (void)env->RemoveFile(log);
     Status st;
     if (r.spawn_errno != 0) {
-      st = Status::External(fmt::format("{}: cannot run gnuplot: {}", f.id, std::strerror(r.spawn_errno)));
+      st = Status::External(
+          fmt::format("{}: cannot run gnuplot: {}", f.id, std::strerror(r.spawn_errno)));
     } else if (r.exit_code != 0) {
       if (log_text.size() > 600) log_text = log_text.substr(0, 600) + "...";
-      st = Status::External(fmt::format("{}/{}.gp: gnuplot exited with {}: {}", data_dir, f.id, r.exit_code, log_text));
+      st = Status::External(fmt::format("{}/{}.gp: gnuplot exited with {}: {}", data_dir, f.id,
+                                        r.exit_code, log_text));
     }
     for (const char* ext : {"png", "svg"}) {
       const std::string tmp = figures_dir + "/.tmp-" + f.id + "." + ext;
       if (st.ok()) {
         auto bytes = env->ReadFile(tmp);
         if (!bytes.ok() || bytes->empty()) {
-          st = Status::External(fmt::format("{}/{}.gp: gnuplot wrote no {} file", data_dir, f.id, ext));
+          st = Status::External(
+              fmt::format("{}/{}.gp: gnuplot wrote no {} file", data_dir, f.id, ext));
         } else {
           st = env->WriteFileAtomic(figures_dir + "/" + f.id + "." + ext, *bytes);
         }

@@ -1,5 +1,7 @@
 #include "noisevsl/report/report.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -7,8 +9,7 @@
 #include <string>
 #include <utility>
 
-#include <fmt/core.h>
-
+#include "noisevsl/common/text.h"
 #include "noisevsl/report/paper.h"
 #include "noisevsl/report/results.h"
 
@@ -68,8 +69,10 @@ std::string Join(const std::vector<std::string>& v, const std::string& sep) {
 std::string Slug(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    else if (!out.empty() && out.back() != '-') out += '-';
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
   }
   return out;
 }
@@ -87,8 +90,8 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
       }
     }
   }
-  std::vector<std::string> header = {"Scenario", "Seed", "Status", "Wall time (s)", "Vehicles inserted",
-                                     "Vehicles arrived"};
+  std::vector<std::string> header = {
+      "Scenario", "Seed", "Status", "Wall time (s)", "Vehicles inserted", "Vehicles arrived"};
   for (const auto& a : anomaly_names) {
     std::string label = a;
     std::replace(label.begin(), label.end(), '_', ' ');
@@ -98,10 +101,13 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& s : r.scenarios) {
     for (const auto& run : s.runs) {
-      std::vector<std::string> row = {s.name, std::to_string(run.seed),
-                                      run.ok ? (run.has_run_json ? "ok" : "ok (run.json missing)") : "FAILED",
-                                      FormatNumber(run.wall_time_s, 0), FormatNumber(run.vehicles_inserted, 0),
-                                      FormatNumber(run.vehicles_arrived, 0)};
+      std::vector<std::string> row = {
+          s.name,
+          std::to_string(run.seed),
+          run.ok ? (run.has_run_json ? "ok" : "ok (run.json missing)") : "FAILED",
+          FormatNumber(run.wall_time_s, 0),
+          FormatNumber(run.vehicles_inserted, 0),
+          FormatNumber(run.vehicles_arrived, 0)};
       for (const auto& a : anomaly_names) {
         double v = kNaN;
         for (const auto& [name, count] : run.anomalies) {
@@ -113,7 +119,7 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
       rows.push_back(std::move(row));
     }
   }
-  std::string md = "| " + Join(header, " | ") + " |\n|" + std::string() ;
+  std::string md = "| " + Join(header, " | ") + " |\n|" + std::string();
   for (std::size_t i = 0; i < header.size(); ++i) md += "---|";
   md += "\n";
   std::string html = "<table>\n<thead><tr>";
@@ -136,13 +142,15 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
 }
 
 std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperResults& paper,
-                                 const ReportTables& tables, const FigureSet& figures, const Tolerances& tol,
-                                 const std::vector<std::string>& warnings) {
+                                 const ReportTables& tables, const FigureSet& figures,
+                                 const Tolerances& tol, const std::vector<std::string>& warnings) {
   std::vector<Block> doc;
   auto para = [&](std::string t) { doc.push_back({Block::kPara, std::move(t), "", "", {}, -1}); };
   auto h2 = [&](std::string t) { doc.push_back({Block::kH2, std::move(t), "", "", {}, -1}); };
   auto h3 = [&](std::string t) { doc.push_back({Block::kH3, std::move(t), "", "", {}, -1}); };
-  auto list = [&](std::vector<std::string> items) { doc.push_back({Block::kList, "", "", "", std::move(items), -1}); };
+  auto list = [&](std::vector<std::string> items) {
+    doc.push_back({Block::kList, "", "", "", std::move(items), -1});
+  };
 
   const std::string demand = DemandSourceLabel(results.config_toml);
   std::vector<std::string> seeds;
@@ -150,22 +158,57 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
 
   doc.push_back({Block::kH1, "noisevsl results report", "", "", {}, -1});
   std::filesystem::path folder = std::filesystem::path(results.dir).lexically_normal();
-  if (folder.filename().empty() || folder.filename() == ".") folder = std::filesystem::absolute(folder).lexically_normal();
+  if (folder.filename().empty() || folder.filename() == ".")
+    folder = std::filesystem::absolute(folder).lexically_normal();
   std::string folder_name = folder.filename().string();
   if (folder_name.empty()) folder_name = folder.parent_path().filename().string();
-  para(fmt::format("Experiment folder `{}` · noisevsl {} · {} · configuration hash `{}` · seeds {}.", folder_name,
-                   results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
-                   results.sumo_version.empty() ? "SUMO n/a" : results.sumo_version,
-                   results.config_hash.empty() ? "n/a" : results.config_hash, seeds.empty() ? "n/a" : Join(seeds, ", ")));
-  para(fmt::format("Compared with *{}*, {}; {} seeds in the paper. Every paper value is cited by table or section "
-                   "(source: `data/paper/paper_results.json`). All differences are *this run − paper*.",
-                   paper.title, paper.venue, paper.seeds));
-  doc.push_back({Block::kQuote,
-                 fmt::format("**Demand:** this experiment uses {} hourly counts, not the paper's {}. Absolute levels "
-                             "and speeds depend on the demand and the fleet; the differences between scenarios are "
-                             "the more comparable numbers.",
-                             demand, paper.demand),
-                 "", "", {}, -1});
+  para(
+      fmt::format("Experiment folder `{}` · noisevsl {} · {} · configuration hash `{}` · seeds {}.",
+                  folder_name, results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
+                  results.sumo_version.empty() ? "SUMO n/a" : results.sumo_version,
+                  results.config_hash.empty() ? "n/a" : results.config_hash,
+                  seeds.empty() ? "n/a" : Join(seeds, ", ")));
+  para(fmt::format(
+      "Compared with *{}*, {}; {} seeds in the paper. Every paper value is cited by table or "
+      "section "
+      "(source: `data/paper/paper_results.json`). All differences are *this run − paper*.",
+      paper.title, paper.venue, paper.seeds));
+  doc.push_back(
+      {Block::kQuote,
+       fmt::format(
+           "**Demand:** this experiment uses {} hourly counts, not the paper's {}. Absolute levels "
+           "and speeds depend on the demand and the fleet; the differences between scenarios are "
+           "the more comparable numbers.",
+           demand, paper.demand),
+       "",
+       "",
+       {},
+       -1});
+
+  std::vector<std::string> failed_scenarios;
+  for (const auto& s : results.scenarios) {
+    if (!s.failed) continue;
+    std::string why;
+    for (const auto& r : s.runs) {
+      if (!r.error.empty()) {
+        why = r.error;
+        break;
+      }
+    }
+    failed_scenarios.push_back(
+        fmt::format("{} (all {} runs failed{})", s.name, s.runs.size(),
+                    why.empty() ? "" : "; first error: " + EscapeInput(why, 200)));
+  }
+  if (!failed_scenarios.empty()) {
+    doc.push_back(
+        {Block::kQuote,
+         "**FAILED scenarios:** " + Join(failed_scenarios, ", ") +
+             ". They have no statistics: their rows show n/a and they enter no comparison.",
+         "",
+         "",
+         {},
+         -1});
+  }
 
   // ---- against the paper ----
   h2("Against the paper");
@@ -174,27 +217,40 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
     if (h.verdict != Verdict::kNotAvailable) ++available;
     if (h.verdict == Verdict::kReproduces) ++reproduced;
   }
-  para(fmt::format("A headline number *reproduces* when |this run − paper| ≤ the tolerance: {:.1f} dB for ΔLeq, "
-                   "{:.1f} km/h for mean speeds and the S2 − S3 speed difference, {:.1f} percentage points for "
-                   "every stage share of a period (the table shows the largest |Δ| over the stages). The seed sd "
-                   "is shown for judgement but does not enter the verdict. **{} of {} headline numbers reproduce.**",
-                   tol.level_db, tol.speed_kmh, tol.share_pp, reproduced, available));
-  doc.push_back({Block::kTable, "", HeadlinesMarkdown(tables.headlines), HeadlinesHtml(tables.headlines), {}, -1});
+  para(fmt::format(
+      "A headline number *reproduces* when |this run − paper| ≤ the tolerance: {:.1f} dB for ΔLeq, "
+      "{:.1f} km/h for mean speeds and the S2 − S3 speed difference, {:.1f} percentage points for "
+      "every stage share of a period (the table shows the largest |Δ| over the stages). The seed "
+      "sd "
+      "is shown for judgement but does not enter the verdict. **{} of {} headline numbers "
+      "reproduce.**",
+      tol.level_db, tol.speed_kmh, tol.share_pp, reproduced, available));
+  doc.push_back({Block::kTable,
+                 "",
+                 HeadlinesMarkdown(tables.headlines),
+                 HeadlinesHtml(tables.headlines),
+                 {},
+                 -1});
 
   // ---- runs ----
   h2("Runs, anomalies and failures");
   auto [runs_md, runs_html] = RunsTable(results);
   doc.push_back({Block::kTable, "", runs_md, runs_html, {}, -1});
   para(results.failed_runs.empty() ? "Failed runs: none."
-                                   : "Failed runs (left out of every mean and sd): " + Join(results.failed_runs, ", ") + ".");
+                                   : "Failed runs (left out of every mean and sd): " +
+                                         Join(results.failed_runs, ", ") + ".");
   std::vector<std::string> anomalies;
-  for (const auto& [name, count] : results.anomalies) anomalies.push_back(fmt::format("{}: {:.0f}", name, count));
-  para("Anomaly counts over all runs (summary.json): " + (anomalies.empty() ? std::string("none reported") : Join(anomalies, ", ")) + ".");
+  for (const auto& [name, count] : results.anomalies)
+    anomalies.push_back(fmt::format("{}: {:.0f}", name, count));
+  para("Anomaly counts over all runs (summary.json): " +
+       (anomalies.empty() ? std::string("none reported") : Join(anomalies, ", ")) + ".");
 
   // ---- tables ----
   h2("Tables");
-  para("Each table is also written as CSV and Markdown in `tables/`. Mean ± sample sd (n − 1) over the successful "
-       "seeds; n = number of seeds (for differences: seed pairs).");
+  para(
+      "Each table is also written as CSV and Markdown in `tables/`. Mean ± sample sd (n − 1) over "
+      "the successful "
+      "seeds; n = number of seeds (for differences: seed pairs).");
   for (const auto& t : tables.tables) {
     h3(t.title);
     if (t.rows.empty()) {
@@ -207,14 +263,18 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
 
   // ---- figures ----
   h2("Figures");
-  para("Made with gnuplot from the data files in `figures/data/` (each figure's `.gp` script is next to its data; "
-       "re-make a figure with `cd figures/data && gnuplot <name>.gp`). Colours: S1 blue, S2 orange, S3 green.");
+  para(
+      "Made with gnuplot from the data files in `figures/data/` (each figure's `.gp` script is "
+      "next to its data; "
+      "re-make a figure with `cd figures/data && gnuplot <name>.gp`). Colours: S1 blue, S2 orange, "
+      "S3 green.");
   for (std::size_t i = 0; i < figures.figures.size(); ++i) {
     const auto& f = figures.figures[i];
     h3(f.title);
     doc.push_back({Block::kFigure, "", "", "", {}, static_cast<int>(i)});
     std::string caption = f.caption;
-    if (f.id == "fig2_demand") caption += fmt::format(" Source: {} (the paper used {}).", demand, paper.demand);
+    if (f.id == "fig2_demand")
+      caption += fmt::format(" Source: {} (the paper used {}).", demand, paper.demand);
     para(caption);
   }
 
@@ -234,12 +294,15 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
       if (!r.sumo_version.empty()) sv.insert(r.sumo_version);
     }
   }
-  list({fmt::format("noisevsl: {} (summary.json); in run.json: {}", results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
+  list({fmt::format("noisevsl: {} (summary.json); in run.json: {}",
+                    results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
                     nv.empty() ? "n/a" : Join({nv.begin(), nv.end()}, ", ")),
-        fmt::format("SUMO: {} (summary.json); in run.json: {}", results.sumo_version.empty() ? "n/a" : results.sumo_version,
+        fmt::format("SUMO: {} (summary.json); in run.json: {}",
+                    results.sumo_version.empty() ? "n/a" : results.sumo_version,
                     sv.empty() ? "n/a" : Join({sv.begin(), sv.end()}, ", ")),
         fmt::format("Report written by noisevsl {}", NOISEVSL_VERSION)});
-  if (nv.size() > 1 || sv.size() > 1) para("**Warning:** the runs were made with different software versions.");
+  if (nv.size() > 1 || sv.size() > 1)
+    para("**Warning:** the runs were made with different software versions.");
 
   h2("Notes from building this report");
   if (warnings.empty()) {
@@ -251,12 +314,16 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
 }
 
 std::string FigureMarkdown(const Figure& f) {
-  if (!f.rendered) return fmt::format("*Figure missing: {}.*\n", f.missing_reason.empty() ? "not rendered" : f.missing_reason);
-  return fmt::format("![{}](figures/{}.png)\n\n[SVG](figures/{}.svg) · data: `figures/data/{}.csv`\n", f.title, f.id,
-                     f.id, f.id);
+  if (!f.rendered)
+    return fmt::format("*Figure missing: {}.*\n",
+                       f.missing_reason.empty() ? "not rendered" : f.missing_reason);
+  return fmt::format(
+      "![{}](figures/{}.png)\n\n[SVG](figures/{}.svg) · data: `figures/data/{}.csv`\n", f.title,
+      f.id, f.id, f.id);
 }
 
-constexpr const char* kCss = R"(body{font-family:"DejaVu Sans",Arial,sans-serif;max-width:1160px;margin:24px auto;padding:0 16px;color:#222;line-height:1.45}
+constexpr const char* kCss =
+    R"(body{font-family:"DejaVu Sans",Arial,sans-serif;max-width:1160px;margin:24px auto;padding:0 16px;color:#222;line-height:1.45}
 h1{border-bottom:2px solid #0072B2;padding-bottom:4px}h2{margin-top:2em;border-bottom:1px solid #ccc}h3{margin-top:1.4em}
 table{border-collapse:collapse;margin:8px 0 4px 0;font-size:13px}th,td{border:1px solid #ccc;padding:3px 7px;text-align:left}
 th{background:#f0f3f7}td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
@@ -274,7 +341,8 @@ std::string Base64(std::string_view bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
                        static_cast<unsigned char>(bytes[i + 2]);
     out += kAlphabet[(v >> 18) & 63];
     out += kAlphabet[(v >> 12) & 63];
@@ -297,8 +365,8 @@ std::string DemandSourceLabel(const std::string& config_toml) {
   std::string file;
   std::size_t pos = 0;
   while ((pos = config_toml.find("bast_file", pos)) != std::string::npos) {
-    const bool line_start = pos == 0 || config_toml[pos - 1] == '\n' || config_toml[pos - 1] == ' ' ||
-                            config_toml[pos - 1] == '.';
+    const bool line_start = pos == 0 || config_toml[pos - 1] == '\n' ||
+                            config_toml[pos - 1] == ' ' || config_toml[pos - 1] == '.';
     const std::size_t q1 = config_toml.find('"', pos);
     const std::size_t eol = config_toml.find('\n', pos);
     if (line_start && q1 != std::string::npos && (eol == std::string::npos || q1 < eol)) {
@@ -314,19 +382,36 @@ std::string DemandSourceLabel(const std::string& config_toml) {
   return "BASt file " + file;
 }
 
-std::string RenderMarkdown(const ExperimentResults& results, const PaperResults& paper, const ReportTables& tables,
-                           const FigureSet& figures, const Tolerances& tol, const std::vector<std::string>& warnings) {
+std::string RenderMarkdown(const ExperimentResults& results, const PaperResults& paper,
+                           const ReportTables& tables, const FigureSet& figures,
+                           const Tolerances& tol, const std::vector<std::string>& warnings) {
   std::string out;
   for (const auto& b : BuildDocument(results, paper, tables, figures, tol, warnings)) {
     switch (b.kind) {
-      case Block::kH1: out += "# " + b.text + "\n\n"; break;
-      case Block::kH2: out += "## " + b.text + "\n\n"; break;
-      case Block::kH3: out += "### " + b.text + "\n\n"; break;
-      case Block::kPara: out += b.text + "\n\n"; break;
-      case Block::kQuote: out += "> " + b.text + "\n\n"; break;
-      case Block::kTable: out += b.md + "\n"; break;
-      case Block::kFigure: out += FigureMarkdown(figures.figures[static_cast<std::size_t>(b.figure)]) + "\n"; break;
-      case Block::kCode: out += "```toml\n" + b.text + (b.text.ends_with('\n') ? "" : "\n") + "```\n\n"; break;
+      case Block::kH1:
+        out += "# " + b.text + "\n\n";
+        break;
+      case Block::kH2:
+        out += "## " + b.text + "\n\n";
+        break;
+      case Block::kH3:
+        out += "### " + b.text + "\n\n";
+        break;
+      case Block::kPara:
+        out += b.text + "\n\n";
+        break;
+      case Block::kQuote:
+        out += "> " + b.text + "\n\n";
+        break;
+      case Block::kTable:
+        out += b.md + "\n";
+        break;
+      case Block::kFigure:
+        out += FigureMarkdown(figures.figures[static_cast<std::size_t>(b.figure)]) + "\n";
+        break;
+      case Block::kCode:
+        out += "```toml\n" + b.text + (b.text.ends_with('\n') ? "" : "\n") + "```\n\n";
+        break;
       case Block::kList:
         for (const auto& item : b.items) out += "- " + item + "\n";
         out += "\n";
@@ -336,22 +421,36 @@ std::string RenderMarkdown(const ExperimentResults& results, const PaperResults&
   return out;
 }
 
-std::string RenderHtml(const ExperimentResults& results, const PaperResults& paper, const ReportTables& tables,
-                       const FigureSet& figures, const std::vector<std::string>& png_bytes, const Tolerances& tol,
+std::string RenderHtml(const ExperimentResults& results, const PaperResults& paper,
+                       const ReportTables& tables, const FigureSet& figures,
+                       const std::vector<std::string>& png_bytes, const Tolerances& tol,
                        const std::vector<std::string>& warnings) {
   std::string out =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>noisevsl results report</title>\n"
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>noisevsl "
+      "results report</title>\n"
       "<style>\n";
   out += kCss;
   out += "\n</style>\n</head>\n<body>\n";
   for (const auto& b : BuildDocument(results, paper, tables, figures, tol, warnings)) {
     switch (b.kind) {
-      case Block::kH1: out += "<h1>" + InlineHtml(b.text) + "</h1>\n"; break;
-      case Block::kH2: out += "<h2 id=\"" + Slug(b.text) + "\">" + InlineHtml(b.text) + "</h2>\n"; break;
-      case Block::kH3: out += "<h3>" + InlineHtml(b.text) + "</h3>\n"; break;
-      case Block::kPara: out += "<p>" + InlineHtml(b.text) + "</p>\n"; break;
-      case Block::kQuote: out += "<blockquote>" + InlineHtml(b.text) + "</blockquote>\n"; break;
-      case Block::kTable: out += "<div class=\"wide\">\n" + b.html + "</div>\n"; break;
+      case Block::kH1:
+        out += "<h1>" + InlineHtml(b.text) + "</h1>\n";
+        break;
+      case Block::kH2:
+        out += "<h2 id=\"" + Slug(b.text) + "\">" + InlineHtml(b.text) + "</h2>\n";
+        break;
+      case Block::kH3:
+        out += "<h3>" + InlineHtml(b.text) + "</h3>\n";
+        break;
+      case Block::kPara:
+        out += "<p>" + InlineHtml(b.text) + "</p>\n";
+        break;
+      case Block::kQuote:
+        out += "<blockquote>" + InlineHtml(b.text) + "</blockquote>\n";
+        break;
+      case Block::kTable:
+        out += "<div class=\"wide\">\n" + b.html + "</div>\n";
+        break;
       case Block::kFigure: {
         const auto idx = static_cast<std::size_t>(b.figure);
         const Figure& f = figures.figures[idx];
@@ -360,11 +459,14 @@ std::string RenderHtml(const ExperimentResults& results, const PaperResults& pap
                  Base64(png_bytes[idx]) + "\"></figure>\n";
         } else {
           out += "<p class=\"missing\">Figure missing: " +
-                 HtmlEscape(f.missing_reason.empty() ? "not rendered" : f.missing_reason) + ".</p>\n";
+                 HtmlEscape(f.missing_reason.empty() ? "not rendered" : f.missing_reason) +
+                 ".</p>\n";
         }
         break;
       }
-      case Block::kCode: out += "<pre><code>" + HtmlEscape(b.text) + "</code></pre>\n"; break;
+      case Block::kCode:
+        out += "<pre><code>" + HtmlEscape(b.text) + "</code></pre>\n";
+        break;
       case Block::kList:
         out += "<ul>\n";
         for (const auto& item : b.items) out += "<li>" + InlineHtml(item) + "</li>\n";
@@ -396,10 +498,14 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
   };
   for (const auto& t : out.tables.tables) {
     NOISEVSL_RETURN_IF_ERROR(write("tables/" + t.id + ".csv", t.ToCsv()));
-    NOISEVSL_RETURN_IF_ERROR(write("tables/" + t.id + ".md", "### " + t.title + "\n\n" + t.ToMarkdown() + "\n" + t.note + "\n"));
+    NOISEVSL_RETURN_IF_ERROR(
+        write("tables/" + t.id + ".md",
+              "### " + t.title + "\n\n" + t.ToMarkdown() + "\n" + t.note + "\n"));
   }
   NOISEVSL_RETURN_IF_ERROR(write("tables/against_paper.csv", HeadlinesCsv(out.tables.headlines)));
-  NOISEVSL_RETURN_IF_ERROR(write("tables/against_paper.md", "### Against the paper\n\n" + HeadlinesMarkdown(out.tables.headlines)));
+  NOISEVSL_RETURN_IF_ERROR(
+      write("tables/against_paper.md",
+            "### Against the paper\n\n" + HeadlinesMarkdown(out.tables.headlines)));
 
   const std::string figures_dir = dir + "/figures";
   auto figs = WriteFigureData(results, *paper, out.tables, figures_dir, env);
@@ -411,7 +517,9 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
   } else {
     out.figures_status = Status::External("figures not rendered (--no-figures)");
     for (auto& f : out.figures.figures) {
-      if (f.has_data) f.missing_reason = "not rendered (figures switched off); the data and scripts are in figures/data/";
+      if (f.has_data)
+        f.missing_reason =
+            "not rendered (figures switched off); the data and scripts are in figures/data/";
     }
   }
   if (!out.figures_status.ok()) out.warnings.push_back("Figures: " + out.figures_status.message());
@@ -427,10 +535,11 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
     }
     png.push_back(std::move(bytes));
   }
-  NOISEVSL_RETURN_IF_ERROR(
-      write("report.md", RenderMarkdown(results, *paper, out.tables, out.figures, options.tolerances, out.warnings)));
-  NOISEVSL_RETURN_IF_ERROR(
-      write("report.html", RenderHtml(results, *paper, out.tables, out.figures, png, options.tolerances, out.warnings)));
+  NOISEVSL_RETURN_IF_ERROR(write(
+      "report.md",
+      RenderMarkdown(results, *paper, out.tables, out.figures, options.tolerances, out.warnings)));
+  NOISEVSL_RETURN_IF_ERROR(write("report.html", RenderHtml(results, *paper, out.tables, out.figures,
+                                                           png, options.tolerances, out.warnings)));
   if (options.require_figures && !out.figures_status.ok()) return out.figures_status;
   return out;
 }

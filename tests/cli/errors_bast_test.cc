@@ -61,9 +61,12 @@ struct BastDay {
     ADD_FAILURE() << "no column " << name;
     return 0;
   }
-  void Set(std::size_t row, const std::string& col, const std::string& v) { rows.at(row).at(Col(col)) = v; }
+  void Set(std::size_t row, const std::string& col, const std::string& v) {
+    rows.at(row).at(Col(col)) = v;
+  }
   void FlagAllClasses(std::size_t row, const std::string& flag) {
-    for (const char* c : {"Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son"}) Set(row, std::string("K_") + c + "_R1", flag);
+    for (const char* c : {"Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son"})
+      Set(row, std::string("K_") + c + "_R1", flag);
   }
   std::string Text() const {
     std::string s = Join(header) + "\r\n";
@@ -84,21 +87,28 @@ class BastErrors : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
   // Writes b.csv and a configuration naming it (relative: resolved against the config's folder).
-  Proc Run(const std::string& bast_text, const std::string& demand_keys = "day = \"2021-06-15\"\n") {
+  int runs_ = 0;
+  Proc Run(const std::string& bast_text,
+           const std::string& demand_keys = "day = \"2021-06-15\"\n") {
     WriteText(dir_ / "b.csv", bast_text);
     WriteText(dir_ / "b.toml", "[demand]\nbast_file = \"b.csv\"\n" + demand_keys);
     ExecOptions o;
     o.env = {"PATH=/nonexistent-noisevsl-path", "SUMO_HOME=/usr/share/sumo"};
-    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(), "--config",
+    // A fresh folder per call: each damaged file is another configuration (hash), and a
+    // folder of another configuration is refused (docs/errors.md, configuration guard).
+    const std::string out = (dir_ / ("out" + std::to_string(++runs_))).string();
+    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", out, "--config",
                  (dir_ / "b.toml").string(), "--quiet"},
                 o);
   }
   // A failed run leaves run.json with "ok": false and no result CSV.
   void ExpectFailedRunFolder() {
-    const fs::path run = dir_ / "out" / "runs" / "S1_seed1";
+    const fs::path run =
+        dir_ / ("out" + std::to_string(runs_)) / "runs" / "S1_seed1";  // of the last Run()
     const std::string json = Slurp(run / "run.json");
     EXPECT_THAT(json, HasSubstr("\"ok\": false"));
-    for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) EXPECT_FALSE(fs::exists(run / f)) << f;
+    for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"})
+      EXPECT_FALSE(fs::exists(run / f)) << f;
   }
   fs::path dir_;
   BastDay day_;
@@ -115,7 +125,8 @@ TEST_F(BastErrors, WrongSeparator) {
   std::string text = day_.Text();
   for (char& c : text) c = c == ';' ? ',' : c;
   const Proc r = Run(text);
-  ExpectOneMessage(r, 2, "b.csv:1: expected a ';'-separated BASt header (found ',': wrong separator?)");
+  ExpectOneMessage(r, 2,
+                   "b.csv:1: expected a ';'-separated BASt header (found ',': wrong separator?)");
   ExpectFailedRunFolder();
 }
 
@@ -157,7 +168,8 @@ TEST_F(BastErrors, ShortRow) {
 
 TEST_F(BastErrors, NonNumericAndNegativeCounts) {
   day_.Set(9, "Lzg_R1", "x1");
-  ExpectOneMessage(Run(day_.Text()), 2, "b.csv:11: column Lzg_R1: expected an integer count, got \"x1\"");
+  ExpectOneMessage(Run(day_.Text()), 2,
+                   "b.csv:11: column Lzg_R1: expected an integer count, got \"x1\"");
   day_.Set(9, "Lzg_R1", "-4");
   ExpectOneMessage(Run(day_.Text()), 2, "b.csv:11: column Lzg_R1:");
 }
@@ -189,14 +201,16 @@ TEST_F(BastErrors, AllFlaggedDay) {
 }
 
 TEST_F(BastErrors, DaySelectionMatchingNothing) {
-  ExpectOneMessage(Run(day_.Text(), "day = \"2021-06-20\"\n"), 2, "demand.day: no day in b.csv matches date 2021-06-20");
-  ExpectOneMessage(Run(day_.Text(), "day = \"saturday\"\n"), 2, "demand.day: no day in b.csv matches Saturdays");
+  ExpectOneMessage(Run(day_.Text(), "day = \"2021-06-20\"\n"), 2,
+                   "demand.day: no day in b.csv matches date 2021-06-20");
+  ExpectOneMessage(Run(day_.Text(), "day = \"saturday\"\n"), 2,
+                   "demand.day: no day in b.csv matches Saturdays");
 }
 
 TEST_F(BastErrors, MissingFileIsAConfigurationError) {
   WriteText(dir_ / "b.toml", "[demand]\nbast_file = \"gone.csv\"\n");
-  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(), "--config",
-                       (dir_ / "b.toml").string(), "--quiet"});
+  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(),
+                       "--config", (dir_ / "b.toml").string(), "--quiet"});
   ExpectOneMessage(r, 2, "b.toml:2: demand.bast_file: cannot read the demand file");
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }

@@ -26,7 +26,8 @@ TEST(OutputErrors, FullDiskOnStdoutExitsThree) {
       {{"emission", "--input", "-"}, kCase},
       {{"emission", "--category", "1", "--speed", "80"}, ""},
       {{"config", "show"}, ""},  // large: fails inside the print
-      {{"config", "check", std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml"}, ""},  // small: fails at the flush
+      {{"config", "check", std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml"},
+       ""},  // small: fails at the flush
       {{"config", "canonical"}, ""},
   };
   for (const Cmd& c : cmds) {
@@ -64,21 +65,24 @@ class RunOutputErrors : public ::testing::Test {
 
 TEST_F(RunOutputErrors, RunIntoProcExitsThree) {
   const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", "/proc/nope", "--quiet"});
-  ExpectOneMessage(r, 3, "noisevsl run S1 seed 1: I/O error: /proc/nope/runs/S1_seed1: cannot create directory");
+  ExpectOneMessage(r, 3, "noisevsl run: /proc/nope: cannot create directory");
 }
 
 TEST_F(RunOutputErrors, RunIntoAFileExitsThree) {
   WriteText(dir_ / "plain", "not a folder\n");
-  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "plain").string(), "--quiet"});
-  ExpectOneMessage(r, 3, "plain/runs/S1_seed1: cannot create directory: Not a directory");
+  const Proc r = Exec(
+      {"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "plain").string(), "--quiet"});
+  ExpectOneMessage(r, 3, "plain: cannot create directory: Not a directory");
   EXPECT_EQ(Slurp(dir_ / "plain"), "not a folder\n");
 }
 
 TEST_F(RunOutputErrors, ExperimentIntoProcOrAFileExitsThree) {
-  ExpectOneMessage(Exec({"experiment", "--out", "/proc/nope", "--seeds", "1", "--scenarios", "S1", "--no-report"}), 3,
-                   "noisevsl experiment: /proc/nope: cannot create directory");
+  ExpectOneMessage(Exec({"experiment", "--out", "/proc/nope", "--seeds", "1", "--scenarios", "S1",
+                         "--no-report"}),
+                   3, "noisevsl experiment: /proc/nope: cannot create directory");
   WriteText(dir_ / "plain", "x");
-  ExpectOneMessage(Exec({"experiment", "--out", (dir_ / "plain").string(), "--seeds", "1", "--scenarios", "S1", "--no-report"}),
+  ExpectOneMessage(Exec({"experiment", "--out", (dir_ / "plain").string(), "--seeds", "1",
+                         "--scenarios", "S1", "--no-report"}),
                    3, "plain: cannot create directory: Not a directory");
 }
 
@@ -94,13 +98,15 @@ TEST_F(RunOutputErrors, ReportOfAMissingFolderIsAClearError) {
 TEST_F(RunOutputErrors, NetconvertNotOnPathExitsFour) {
   ExecOptions o;
   o.env = {"PATH=/nonexistent-noisevsl-path"};
-  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", dir_.string(), "--quiet"}, o);
+  const Proc r =
+      Exec({"run", "--scenario", "S1", "--seed", "1", "--out", dir_.string(), "--quiet"}, o);
   ExpectOneMessage(r, 4, "noisevsl run S1 seed 1: external tool failed: cannot run netconvert");
   EXPECT_THAT(r.err, HasSubstr("(is SUMO installed and on PATH?)"));
   const fs::path run = dir_ / "runs" / "S1_seed1";
   EXPECT_THAT(Slurp(run / "run.json"), HasSubstr("\"ok\": false"));
   EXPECT_THAT(Slurp(run / "run.json"), HasSubstr("\"exit_code\": 4"));
-  for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) EXPECT_FALSE(fs::exists(run / f)) << f;
+  for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"})
+    EXPECT_FALSE(fs::exists(run / f)) << f;
 }
 
 // A netconvert of another SUMO release than the linked libsumo: refused before any
@@ -115,7 +121,8 @@ TEST_F(RunOutputErrors, NetconvertOfAnotherSumoVersionExitsFour) {
          "out=\"\"\n"
          "while [ $# -gt 0 ]; do [ \"$1\" = --output-file ] && out=$2; shift; done\n"
          "if [ -n \"$out\" ]; then\n"
-         "  printf '<?xml version=\"1.0\"?>\\n\\n<!-- generated on 2026-01-01 by Eclipse SUMO netconvert Version 1.99.0\\n-->\\n<net/>\\n' > \"$out\"\n"
+         "  printf '<?xml version=\"1.0\"?>\\n\\n<!-- generated on 2026-01-01 by Eclipse SUMO "
+         "netconvert Version 1.99.0\\n-->\\n<net/>\\n' > \"$out\"\n"
          "else\n"
          "  echo 'Eclipse SUMO netconvert Version 1.99.0'\n"
          "fi\n";
@@ -123,8 +130,10 @@ TEST_F(RunOutputErrors, NetconvertOfAnotherSumoVersionExitsFour) {
   fs::permissions(bin / "netconvert", fs::perms::owner_all);
   ExecOptions o;
   o.env = {"PATH=" + bin.string() + ":/usr/bin:/bin"};
-  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", dir_.string(), "--quiet"}, o);
-  ExpectOneMessage(r, 4, "netconvert on PATH is SUMO 1.99.0, but noisevsl is linked against libsumo 1.15");
+  const Proc r =
+      Exec({"run", "--scenario", "S1", "--seed", "1", "--out", dir_.string(), "--quiet"}, o);
+  ExpectOneMessage(
+      r, 4, "netconvert on PATH is SUMO 1.99.0, but noisevsl is linked against libsumo 1.15");
   EXPECT_THAT(Slurp(dir_ / "runs" / "S1_seed1" / "run.json"), HasSubstr("\"ok\": false"));
 }
 

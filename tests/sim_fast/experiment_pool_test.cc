@@ -1,8 +1,8 @@
 // The process pool and the experiment scheduler with a fake run function (no SUMO):
 // every fake run is a real forked child that writes synthetic results.
-#include "noisevsl/experiment/experiment.h"
-
 #include <fcntl.h>
+#include <fmt/core.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,16 +12,16 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "noisevsl/experiment/cancel.h"
+#include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/pool.h"
+#include "noisevsl/report/results.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -30,7 +30,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string FreshDir(const std::string& name) {
-  const std::string dir = testing::TempDir() + "/noisevsl_pool_" + name + "_" + std::to_string(::getpid());
+  const std::string dir =
+      testing::TempDir() + "/noisevsl_pool_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -56,20 +57,24 @@ std::vector<ProcessPool::Event> DrainAll(ProcessPool& pool) {
 TEST(ProcessPool, ReportsProgressResultsAndCrashes) {
   const std::string dir = FreshDir("pool");
   ProcessPool pool;
-  auto ok = pool.Start([](const ProcessPool::ProgressFn& p) {
-    p(1.5);
-    p(2.5);
-    std::printf("to the log\n");
-    return Status::Ok();
-  }, dir + "/ok.log");
-  auto fail = pool.Start([](const ProcessPool::ProgressFn&) {
-    return Status::External("SUMO said no\nsecond line");
-  }, dir + "/fail.log");
-  auto segv = pool.Start([](const ProcessPool::ProgressFn&) -> Status {
-    std::signal(SIGSEGV, SIG_DFL);  // a plain death by signal 11, also under ASan's handler
-    std::raise(SIGSEGV);
-    return Status::Ok();
-  }, dir + "/segv.log");
+  auto ok = pool.Start(
+      [](const ProcessPool::ProgressFn& p) {
+        p(1.5);
+        p(2.5);
+        std::printf("to the log\n");
+        return Status::Ok();
+      },
+      dir + "/ok.log");
+  auto fail = pool.Start(
+      [](const ProcessPool::ProgressFn&) { return Status::External("SUMO said no\nsecond line"); },
+      dir + "/fail.log");
+  auto segv = pool.Start(
+      [](const ProcessPool::ProgressFn&) -> Status {
+        std::signal(SIGSEGV, SIG_DFL);  // a plain death by signal 11, also under ASan's handler
+        std::raise(SIGSEGV);
+        return Status::Ok();
+      },
+      dir + "/segv.log");
   auto quit = pool.Start([](const ProcessPool::ProgressFn&) -> Status { std::_Exit(9); }, "");
   ASSERT_TRUE(ok.ok() && fail.ok() && segv.ok() && quit.ok());
   EXPECT_EQ(pool.running(), 4);
@@ -97,8 +102,8 @@ config::Scenario TestScenario(const std::string& hash) {
   s.source_name = "test.toml";
   s.hash = hash;
   s.evaluation.duration_h = 2;
-  s.control.target.periods = {{"day", 7, std::nullopt}, {"evening", 19, std::nullopt},
-                              {"night", 23, std::nullopt}};
+  s.control.target.periods = {
+      {"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   s.control.target.smooth_half_width_s = 0;
   s.control.target.calibrate = config::TargetCalibration::kBaseline;
   config::ScenarioSpec s1{"S1", "baseline", config::ScenarioKind::kStatic, {100, 80}};
@@ -150,15 +155,22 @@ struct Fake {
         return Status::Cancelled("run cancelled");
       }
     }
-    const double level = 60.0 + r.seed + (r.scenario_name == "S3" ? -4 : r.scenario_name == "S2" ? -2 : 0);
+    const double level = 60.0 + r.seed +
+                         (r.scenario_name == "S3"   ? -4
+                          : r.scenario_name == "S2" ? -2
+                                                    : 0);
+    std::vector<std::pair<std::string, std::string>> files;
     if (r.scenario_name == "S1") {
-      std::ofstream csv(r.out_dir + "/control_60s.csv");
-      csv << "time_s,clock_s,indicator_obs_dba\n";
-      for (int h = 0; h < 24; ++h) csv << h * 3600 << "," << (7 + h) * 3600 << "," << 80 + r.seed << "\n";
+      std::string csv = "time_s,clock_s,indicator_obs_dba\n";
+      for (int h = 0; h < 24; ++h)
+        csv += fmt::format("{},{},{}\n", h * 3600, (7 + h) * 3600, 80 + r.seed);
+      std::ofstream(r.out_dir + "/control_60s.csv") << csv;
+      files.emplace_back("control_60s.csv", csv);
     }
     if (r.scenario_name == "S2") {
       const fs::path dir = fs::path(r.out_dir).parent_path().parent_path();
-      if (!fs::exists(dir / "calibration.json")) return Status::Internal("S2 started before calibration.json");
+      if (!fs::exists(dir / "calibration.json"))
+        return Status::Internal("S2 started before calibration.json");
       if (r.period_means_dba.size() != 3) return Status::Internal("S2 got no period means");
       for (double m : r.period_means_dba) {
         if (std::abs(m - 82.0) > 1e-9) return Status::Internal("S2 got wrong period means");
@@ -174,7 +186,8 @@ struct Fake {
     j["leq_dba"] = {{"24h", level}};
     j["speed_kmh"] = {{"car", {{"24h", 90.0}}}};
     j["anomalies"] = {{"teleports", 1}};
-    std::ofstream(r.out_dir + "/run.json") << j.dump();
+    std::ofstream(r.out_dir + "/run.json")
+        << *report::SealRunJson(j.dump(), files);  // as RunOne does
     return Status::Ok();
   }
 };
@@ -225,7 +238,9 @@ TEST(Experiment, RunsEverythingCalibratesS2FromS1AndSummarises) {
   std::string out;
   for (int c; (c = std::fgetc(progress)) != EOF;) out += static_cast<char>(c);
   std::fclose(progress);
-  EXPECT_NE(out.find("experiment: 18.0/18.0 sim-h (100%) | runs 9 done, 0 failed, 0 running"), std::string::npos) << out;
+  EXPECT_NE(out.find("experiment: 18.0/18.0 sim-h (100%) | runs 9 done, 0 failed, 0 running"),
+            std::string::npos)
+      << out;
   EXPECT_NE(out.find("runs/S2_seed3 done"), std::string::npos);
   EXPECT_NE(out.find("calibration from 3 S1 runs"), std::string::npos);
 }

@@ -1,18 +1,19 @@
 // Aggregation over seeds, calibration from S1 series, the resume rule: SUMO-free, from
 // synthetic run folders.
-#include "noisevsl/experiment/summary.h"
-
+#include <fmt/core.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "noisevsl/common/env.h"
+#include "noisevsl/config/scenario.h"
+#include "noisevsl/experiment/summary.h"
+#include "noisevsl/report/results.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -21,7 +22,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string FreshDir(const std::string& name) {
-  const std::string dir = testing::TempDir() + "/noisevsl_summary_" + name + "_" + std::to_string(::getpid());
+  const std::string dir =
+      testing::TempDir() + "/noisevsl_summary_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -45,9 +47,15 @@ json RunJson(const std::string& scenario, int seed, double leq24, double car_spe
   j["speed_kmh"] = {{"car", {{"24h", car_speed}, {"day", car_speed}}},
                     {"hgv", {{"24h", 80.0}}},
                     {"all", {{"24h", car_speed - 1}}}};
-  j["stability"] = {{"car", {{"speed_sd_mps", 0.5 * seed}, {"max_decel_mps2", 1.0}, {"reversals", 2}, {"vehicles", 10}}}};
+  j["stability"] = {{"car",
+                     {{"speed_sd_mps", 0.5 * seed},
+                      {"max_decel_mps2", 1.0},
+                      {"reversals", 2},
+                      {"vehicles", 10}}}};
   if (scenario == "S2") {
-    j["stages"] = {{"day", {{"share", {0.0, 0.1 * seed, 0.5, 0.4 - 0.1 * seed, 0.0}}, {"transitions", 4 * seed}}}};
+    j["stages"] = {
+        {"day",
+         {{"share", {0.0, 0.1 * seed, 0.5, 0.4 - 0.1 * seed, 0.0}}, {"transitions", 4 * seed}}}};
   }
   j["anomalies"] = {{"teleports", teleports}, {"collisions", 0}};
   return j;
@@ -63,13 +71,15 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   for (int seed = 1; seed <= 3; ++seed) {
     Write(dir + "/runs/S1_seed" + std::to_string(seed) + "/run.json",
           RunJson("S1", seed, leq[seed - 1], 90 + seed, seed).dump());
-    in.runs.push_back({"S1", static_cast<std::uint32_t>(seed), true, "runs/S1_seed" + std::to_string(seed), ""});
+    in.runs.push_back(
+        {"S1", static_cast<std::uint32_t>(seed), true, "runs/S1_seed" + std::to_string(seed), ""});
   }
   // S2: seeds 1 and 2 ok, seed 3 failed (its folder holds junk that must not be read).
   for (int seed = 1; seed <= 2; ++seed) {
     Write(dir + "/runs/S2_seed" + std::to_string(seed) + "/run.json",
           RunJson("S2", seed, 58 + seed, 70, 0).dump());
-    in.runs.push_back({"S2", static_cast<std::uint32_t>(seed), true, "runs/S2_seed" + std::to_string(seed), ""});
+    in.runs.push_back(
+        {"S2", static_cast<std::uint32_t>(seed), true, "runs/S2_seed" + std::to_string(seed), ""});
   }
   Write(dir + "/runs/S2_seed3/run.json", "{not json");
   in.runs.push_back({"S2", 3, false, "runs/S2_seed3", "external tool: SUMO failed"});
@@ -116,10 +126,12 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   // The per-run CSV.
   Result<std::string> csv = SummaryRunsCsv(dir, in);
   ASSERT_TRUE(csv.ok());
-  EXPECT_NE(csv->find("S1,2,true,62.000,63.000,62.000,57.000,92.000,80.000,91.000,2,runs/S1_seed2,\n"),
-            std::string::npos)
+  EXPECT_NE(
+      csv->find("S1,2,true,62.000,63.000,62.000,57.000,92.000,80.000,91.000,2,runs/S1_seed2,\n"),
+      std::string::npos)
       << *csv;
-  EXPECT_NE(csv->find("S2,3,false,,,,,,,,,runs/S2_seed3,external tool: SUMO failed\n"), std::string::npos)
+  EXPECT_NE(csv->find("S2,3,false,,,,,,,,,runs/S2_seed3,external tool: SUMO failed\n"),
+            std::string::npos)
       << *csv;
 }
 
@@ -142,7 +154,11 @@ TEST(ExperimentSummary, CompleteRunRule) {
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no run.json
   json j = RunJson("S1", 2, 60, 90, 0);
   Write(run + "/run.json", j.dump());
-  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2));
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // not sealed (no "files", no "digest")
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 2).find("digest"), std::string::npos);
+  const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", "time_s\n"}};
+  Write(run + "/run.json", *report::SealRunJson(j.dump(), files));
+  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2)) << IncompleteRunReason(run, "h1", "S1", 2);
   EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2));  // other configuration
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3));  // other seed
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2));  // other scenario
@@ -153,9 +169,51 @@ TEST(ExperimentSummary, CompleteRunRule) {
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
 }
 
+// A sealed run folder is complete only while every file it lists is as written.
+TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson) {
+  const std::string dir = FreshDir("seal");
+  const std::string run = dir + "/runs/S1_seed1";
+  const std::string csv = "time_s,lp_dba\n10,60.0\n20,61.0\n";
+  const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", csv}};
+  const std::string sealed = *report::SealRunJson(RunJson("S1", 1, 60, 90, 0).dump(), files);
+  auto reset = [&] {
+    Write(run + "/receiver_10s.csv", csv);
+    Write(run + "/run.json", sealed);
+    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1)) << IncompleteRunReason(run, "h1", "S1", 1);
+  };
+  reset();
+  fs::remove(run + "/receiver_10s.csv");  // deleted
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("receiver_10s.csv: missing"),
+            std::string::npos);
+  reset();
+  Write(run + "/receiver_10s.csv", csv.substr(0, 20));  // truncated
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("truncated"), std::string::npos);
+  reset();
+  std::string same_size = csv;
+  same_size[same_size.size() - 3] = '9';  // replaced, same size
+  Write(run + "/receiver_10s.csv", same_size);
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("contents differ"), std::string::npos);
+  reset();
+  json edited = json::parse(sealed);
+  edited["leq_dba"]["24h"] = 50.0;  // a hand edit of a value
+  Write(run + "/run.json", edited.dump(2));
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("edited"), std::string::npos);
+  reset();
+  // A listed name outside the folder is refused before it is read, digest or not.
+  nlohmann::ordered_json traversal = nlohmann::ordered_json::parse(sealed);
+  traversal.erase("digest");
+  traversal["files"]["../../etc/passwd"] = {{"bytes", 1}, {"fnv1a64", "0"}};
+  traversal["digest"] = fmt::format("{:016x}", config::Fnv1a64(traversal.dump()));
+  Write(run + "/run.json", traversal.dump(2));
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("files: expected a name of letters"),
+            std::string::npos)
+      << IncompleteRunReason(run, "h1", "S1", 1);
+}
+
 config::TargetSpec ThreePeriods() {
   config::TargetSpec t;
-  t.periods = {{"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
+  t.periods = {
+      {"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   t.delta_l_db = 1.5;
   t.smooth_half_width_s = 0;
   return t;
@@ -180,7 +238,8 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
   const std::string dir = FreshDir("cal");
   Write(dir + "/runs/S1_seed1/control_60s.csv", ControlCsv(80));
   Write(dir + "/runs/S1_seed2/control_60s.csv", ControlCsv(81));
-  Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"});
+  Result<Calibration> cal =
+      CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"});
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
   ASSERT_EQ(cal->mean_level_dba.size(), 3u);
   EXPECT_NEAR(cal->mean_level_dba[0], 90.5, 1e-9);
@@ -208,10 +267,12 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
 
 TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
   const std::string dir = FreshDir("calbad");
-  Write(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
+  Write(dir + "/runs/S1_seed1/control_60s.csv",
+        "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
   Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());
-  EXPECT_NE(cal.status().message().find("control_60s.csv:3: column indicator_obs_dba"), std::string::npos)
+  EXPECT_NE(cal.status().message().find("control_60s.csv:3: column indicator_obs_dba"),
+            std::string::npos)
       << cal.status().message();
   Write(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s\n0,1\n");
   cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
@@ -226,7 +287,8 @@ TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMea
   config::TargetSpec t = ThreePeriods();
   Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());  // no configured mean to fall back on
-  EXPECT_NE(cal.status().message().find("no indicator sample in period \"evening\""), std::string::npos)
+  EXPECT_NE(cal.status().message().find("no indicator sample in period \"evening\""),
+            std::string::npos)
       << cal.status().message();
   t.periods[1].mean_level_dba = 88.10;
   t.periods[2].mean_level_dba = 80.01;
@@ -251,7 +313,8 @@ TEST(ExperimentCalibration, FromConfigNeedsEveryMean) {
 }
 
 TEST(ExperimentCalibration, PaperValuesMatchThePaperResultsFile) {
-  Result<std::string> text = Env::Default()->ReadFile(std::string(NOISEVSL_SOURCE_DIR) + "/data/paper/paper_results.json");
+  Result<std::string> text =
+      Env::Default()->ReadFile(std::string(NOISEVSL_SOURCE_DIR) + "/data/paper/paper_results.json");
   ASSERT_TRUE(text.ok());
   const json paper = json::parse(*text)["calibration"]["mean_level_dba"];
   for (const auto& [name, value] : paper.items()) {

@@ -32,6 +32,9 @@ std::string QuoteInput(std::string_view s, std::size_t max_chars = kMaxQuotedCha
 // kMaxMessageLineBytes; at most `max_lines` lines, then "… (N more lines)".
 std::string TerminalSafe(std::string_view message, std::size_t max_lines = 200);
 
+// `s` with every byte that is not part of valid UTF-8 replaced by U+FFFD.
+std::string ToValidUtf8(std::string_view s);
+
 // True if `name` matches the safe name pattern above.
 bool IsSafeName(std::string_view name);
 // "" if safe, else what is wrong, e.g. "expected letters, digits, '_', '-' or '.' (not

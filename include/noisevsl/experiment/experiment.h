@@ -41,7 +41,7 @@ struct ExperimentOptions {
   // line every progress_interval_s. nullptr = silent.
   std::FILE* progress = stderr;
   double progress_interval_s = 30;
-  std::string resume_command;          // printed after an interrupt
+  std::string resume_command;  // printed after an interrupt
   // After an interrupt, children still running this long after the signal are killed
   // (SIGKILL); their partial folders are deleted either way.
   double cancel_grace_s = 10;
@@ -57,8 +57,19 @@ struct ExperimentResult {
   int skipped = 0;              // complete before this invocation
   int completed = 0;            // completed now
   int failed = 0;
-  bool cancelled = false;       // interrupted; summary not written
+  bool cancelled = false;  // interrupted; summary not written
 };
+
+// The configuration guard of an experiment folder, used by `experiment` and `run` alike.
+// The folder belongs to the configuration whose hash is in DIR/config_hash.txt; when that
+// file is missing (a folder filled by `run` on a cluster, or by an older noisevsl), to the
+// configuration of its runs (the "config_hash" of every runs/*/run.json). A folder of
+// another configuration is refused (kInvalidInput naming the file and both hashes) unless
+// `force`, which deletes its runs, logs, calibration and summary. An empty or new folder,
+// or one of the same configuration, is claimed: config.toml and config_hash.txt are
+// (re)written.
+Status ClaimFolder(const std::string& dir, const config::Scenario& scenario,
+                   std::string_view config_text, bool force);
 
 // Runs the experiment into options.out_dir, writing config.toml (= config_text),
 // config_hash.txt, calibration.json, runs/*, logs/<run>.log (each child's stdout/stderr),

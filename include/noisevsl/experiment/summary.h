@@ -24,9 +24,14 @@ namespace noisevsl::experiment {
 std::optional<double> PaperMeanLevelDba(const std::string& period_name);
 
 // The resume rule: run_dir/run.json exists, parses, has "ok": true and the given
-// config_hash, scenario and seed.
+// config_hash, scenario and seed, and its seal verifies (every result file present with
+// the size and digest run.json records; report::SealRunJson).
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed);
+// "" when IsCompleteRun holds, else why not (names the file): not ok, another
+// configuration, a seal that does not verify (report::RunSealProblem).
+std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
+                                const std::string& scenario, std::uint32_t seed);
 
 // The period means L̄_p the controller scenarios use, and where they came from.
 struct Calibration {
@@ -37,7 +42,7 @@ struct Calibration {
   // "baseline" only: [period][run] the per-run period means, and their sample sd.
   std::vector<std::vector<double>> per_run_dba;
   std::vector<double> sd_over_runs_dba;
-  std::vector<std::string> source_runs;   // "runs/S1_seed1", ...
+  std::vector<std::string> source_runs;  // "runs/S1_seed1", ...
   // Per period: "baseline", or "config" for a period the simulated window never reaches
   // (short studies), which keeps its configured mean_level_dba.
   std::vector<std::string> period_source;
@@ -64,8 +69,7 @@ std::string CalibrationJson(const Calibration& calibration, const std::string& c
 // Reads DIR/calibration.json: L̄_p in the order of spec.periods. Errors: missing file
 // (kNotFound), other config hash or period names (kInvalidInput). For `noisevsl run` of a
 // controller scenario in a cluster workflow.
-Result<std::vector<double>> LoadCalibration(const std::string& dir,
-                                            const config::TargetSpec& spec,
+Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
                                             const std::string& config_hash);
 
 // One planned run of the experiment and its outcome.

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "noisevsl/common/env.h"
@@ -18,24 +19,25 @@
 namespace noisevsl::report {
 
 struct Figure {
-  std::string id;       // file stem: "fig3_indicator" → figures/fig3_indicator.png|svg
-  std::string title;    // "Fig. 3 — S1 baseline emission indicator and control target"
-  std::string caption;  // what is shown and how it was computed (Markdown)
-  bool has_data = false;     // the data file has at least one plotted value
-  bool rendered = false;     // PNG and SVG exist
+  std::string id;              // file stem: "fig3_indicator" → figures/fig3_indicator.png|svg
+  std::string title;           // "Fig. 3 — S1 baseline emission indicator and control target"
+  std::string caption;         // what is shown and how it was computed (Markdown)
+  bool has_data = false;       // the data file has at least one plotted value
+  bool rendered = false;       // PNG and SVG exist
   std::string missing_reason;  // why not rendered
 };
 
 struct FigureSet {
   std::vector<Figure> figures;
-  std::vector<std::string> warnings;  // missing/short time series etc.
+  std::vector<std::string> warnings;      // missing/short time series etc.
   std::uint32_t representative_seed = 0;  // Fig. 5 (0 = none)
 };
 
 // Reads the runs' time series and writes figures/data/*.csv and *.gp. Missing time series
 // are warnings; a malformed one is an error naming file and line.
 Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperResults& paper,
-                                  const ReportTables& tables, const std::string& figures_dir, Env* env);
+                                  const ReportTables& tables, const std::string& figures_dir,
+                                  Env* env);
 
 // True when `gnuplot` (a program name on PATH or a path) runs (`gnuplot --version`).
 bool GnuplotAvailable(const std::string& gnuplot);
@@ -43,11 +45,26 @@ bool GnuplotAvailable(const std::string& gnuplot);
 // Runs gnuplot for every figure with data. Figures that fail keep rendered = false with a
 // reason; the returned Status is kExternal naming the first failure (gnuplot missing or a
 // script error), OK when every figure with data was rendered.
-Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::string& gnuplot, Env* env);
+Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::string& gnuplot,
+                     Env* env);
 
 // The representative seed of a scenario: the successful run whose 24 h Leq (run.json) is
 // closest to the scenario mean (summary.json); ties go to the smaller seed; 0 if none.
 std::uint32_t RepresentativeSeed(const ScenarioResults& scenario);
+
+// A gnuplot double-quoted string literal (quotes included) whose value is `text`, with
+// control characters as spaces and invalid UTF-8 as U+FFFD. Every byte outside
+// [A-Za-z0-9 ,.:;()%+=/-] is an octal escape \ooo, so the script holds no backquote
+// (gnuplot's command substitution), '@' (macro), quote, backslash or line break of the
+// input: any text becomes an inert literal (gnuplot 5.4 manual, "quote marks",
+// "substitution"). With `enhanced`, enhanced-text markup (^ _ @ & ~ { } \) is escaped
+// too, so a label prints as written. Every text in a generated script that comes from a
+// configuration, a result file or a data file goes through this function.
+std::string GnuplotLiteral(std::string_view text, bool enhanced);
+// GnuplotLiteral(text, false): exact values (column names, comparisons, file names).
+std::string GpStr(std::string_view text);
+// GnuplotLiteral(text, true): drawn text (titles, key entries, labels).
+std::string GpLabel(std::string_view text);
 
 // Clock-time tic labels for an x axis in hours since midnight of day 1: every `step_h`
 // hours from floor(min_h), labelled "HH:00" modulo 24 (e.g. 31 → "07:00").

@@ -53,7 +53,8 @@ struct RunRecord {
 
 // summary.json's statistics of one scenario.
 struct ScenarioResults {
-  std::string name;  // "S1"
+  std::string name;     // "S1"
+  bool failed = false;  // no run of the scenario succeeded: no statistics, shown as failed
   std::map<std::string, MeanSd> leq_dba;                           // period ("24h", ...) → stat
   std::map<std::string, std::map<std::string, MeanSd>> speed_kmh;  // class → period → stat
   std::map<std::string, std::map<std::string, MeanSd>> stability;  // class → metric → stat
@@ -85,13 +86,13 @@ struct ExperimentResults {
   std::string dir;
   std::string config_hash, noisevsl_version, sumo_version;
   std::vector<std::uint32_t> seeds;
-  std::vector<ScenarioResults> scenarios;       // summary.json order
-  std::vector<std::string> periods;             // assessment periods, e.g. day, evening, night
-  std::map<std::string, double> summary_calibration;  // summary.json "calibration"
+  std::vector<ScenarioResults> scenarios;  // summary.json order
+  std::vector<std::string> periods;        // assessment periods, e.g. day, evening, night
+  std::map<std::string, double> summary_calibration;      // summary.json "calibration"
   std::vector<std::pair<std::string, double>> anomalies;  // totals, summary.json order
   std::vector<std::string> failed_runs;
   Calibration calibration;
-  std::string config_toml;  // DIR/config.toml verbatim, empty if absent
+  std::string config_toml;            // DIR/config.toml verbatim, empty if absent
   std::vector<std::string> warnings;  // inconsistencies found while loading (not fatal)
 
   [[nodiscard]] const ScenarioResults* Find(std::string_view scenario) const;
@@ -109,8 +110,8 @@ Status ParseCalibrationJson(std::string_view text, const std::string& name, Cali
 
 // One row per control interval of control_60s.csv (the columns the report uses).
 struct ControlSeries {
-  std::vector<double> clock_s, indicator_obs_dba, target_dba, active_stage, desired_stage,
-      pass_kmh, hgv_kmh;
+  std::vector<double> clock_s, indicator_obs_dba, target_dba, active_stage, desired_stage, pass_kmh,
+      hgv_kmh;
   std::vector<std::string> period;
 };
 // One row per receiver sample of receiver_10s.csv; lp_dba NaN = no vehicle (silence).
@@ -121,6 +122,21 @@ struct ReceiverSeries {
 struct DemandSeries {
   std::vector<double> clock_h, total_vph, hgv_share_pct;
 };
+
+// The seal of a run folder (docs/outputs.md, "run.json"): run.json lists every result
+// file of the run with its size and FNV-1a 64 digest under "files", and ends with
+// "digest", the FNV-1a 64 of its own compact JSON text without that key. A folder is
+// taken as complete only if its seal verifies, so a deleted, truncated or replaced CSV,
+// or a hand-edited run.json, makes the run incomplete (redone on resume, refused by the
+// report). The digests guard against accidents, not against someone who can rewrite
+// every file of the folder.
+//
+// `run_json` with "files" (of `files`: name → contents) and "digest" added.
+Result<std::string> SealRunJson(std::string_view run_json,
+                                const std::vector<std::pair<std::string, std::string>>& files);
+// "" if DIR/run.json (`run_json`, its text) carries a seal that verifies against the
+// files in `run_dir`, else what does not hold, naming the file.
+std::string RunSealProblem(const std::string& run_dir, std::string_view run_json, Env* env);
 
 Result<ControlSeries> ParseControlCsv(std::string_view text, const std::string& name);
 Result<ReceiverSeries> ParseReceiverCsv(std::string_view text, const std::string& name);
