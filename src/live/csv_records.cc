@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "noisevsl/common/text.h"
+
 namespace noisevsl::live {
 namespace {
 
@@ -16,11 +18,9 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
-// A field as quoted in messages: at most 40 characters.
-std::string Shown(std::string_view s) {
-  return fmt::format("\"{}\"",
-                     s.size() > 40 ? std::string(s.substr(0, 37)) + "..." : std::string(s));
-}
+// A field as quoted in messages: escaped (control bytes, invalid UTF-8), at most 40
+// characters.
+std::string Shown(std::string_view s) { return QuoteInput(s, 40); }
 
 Status Bad(std::string_view column, std::string_view expected, std::string_view got) {
   return Status::InvalidInput(fmt::format("{}: expected {}, got {}", column, expected, Shown(got)));
@@ -155,8 +155,8 @@ Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {
     }
     if (slot == nullptr) continue;  // other columns are ignored
     if (*slot != kNone) {
-      return Status::InvalidInput(fmt::format(
-          "header: column \"{}\" appears twice (columns {} and {})", n, *slot + 1, col + 1));
+      return Status::InvalidInput(fmt::format("header: column {} appears twice (columns {} and {})",
+                                              Shown(n), *slot + 1, col + 1));
     }
     *slot = col;
     if (n.rfind("count_", 0) == 0) any_count = true;
@@ -240,8 +240,8 @@ Result<Record> CsvRecordParser::Parse(std::string_view line, ParseContext* ctx) 
     traffic::Aggregate& a = rec.aggregate;
     a.start_s = rec.time_s;
     const auto len = Number(at(length_), comma);
-    if (!len || *len <= 0 || *len > kMaxAggregateLengthS)
-      return Bad("length_s", "a number in (0, 86400]", at(length_));
+    if (!len || *len < kMinAggregateLengthS || *len > kMaxAggregateLengthS)
+      return Bad("length_s", "a number in [1, 86400]", at(length_));
     a.length_s = *len;
     for (acoustics::Category c : acoustics::kAllCategories) {
       const int i = acoustics::Index(c);

@@ -139,7 +139,7 @@ TEST(CsvRecords, RowErrorsNameTheColumn) {
               HasSubstr("a heartbeat row has an empty category and speed_kmh"));
   const auto a = Header("time,length_s,count_1,mean_speed_kmh_1,count_2");
   EXPECT_THAT(RowErr(a, "1,0,1,90,"),
-              HasSubstr("length_s: expected a number in (0, 86400], got \"0\""));
+              HasSubstr("length_s: expected a number in [1, 86400], got \"0\""));
   EXPECT_THAT(RowErr(a, "1,60,2.5,90,"),
               HasSubstr("count_1: expected an integer in [0, 1000000], got \"2.5\""));
   EXPECT_THAT(RowErr(a, "1,60,3,,"),

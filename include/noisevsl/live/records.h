@@ -7,6 +7,7 @@
 // beyond the JSON value itself.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -41,14 +42,24 @@ struct ParseContext {
 // Largest accepted time (s since midnight of day 1): 366 days.
 inline constexpr double kMaxRecordTimeS = 366.0 * 86400.0;
 // Accepted ranges of the other values (JSON and CSV alike): speeds [0, 400] km/h,
-// aggregate lengths (0, 86400] s, counts [0, 10^6].
+// aggregate lengths [1, 86400] s (so a flow count * 3600 / length_s stays finite and
+// below 3.6e9 veh/h), counts [0, 10^6].
 inline constexpr double kMaxSpeedKmh = 400.0;
+inline constexpr double kMinAggregateLengthS = 1.0;
 inline constexpr double kMaxAggregateLengthS = 86400.0;
 inline constexpr std::int64_t kMaxAggregateCount = 1000000;
+// Longest input line (JSON or CSV, without its line end): 64 KiB. A longer line is
+// rejected without being buffered (docs/live.md §5).
+inline constexpr std::size_t kMaxLineBytes = 64 * 1024;
+// Deepest JSON nesting accepted in a record line (a record needs 2 levels).
+inline constexpr int kMaxRecordJsonDepth = 16;
 
 // Parses one line. Errors (InvalidInput) name the field and what was expected, e.g.
 // `speed_kmh: expected a number >= 0, got -3`; the caller adds the line number.
-// An ISO time earlier than day 1 is an error ("before day 1").
+// An ISO time earlier than day 1 is an error ("before day 1"); so are a key given twice
+// in one object (`{"time": 1, "time": 2}`) and nesting deeper than kMaxRecordJsonDepth.
+// Input fragments in messages are quoted and escaped (noisevsl::QuoteInput): printable,
+// one line, at most 60 characters.
 Result<Record> ParseRecordLine(std::string_view line, ParseContext* context);
 
 // Parses a time value text: "2021-06-15T07:00:30" (optionally ".5" fractions; no zone)
