@@ -72,8 +72,10 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "noisevsl: cannot write to stdout: {}\n", e.code().message());
       return 3;
     }
+    errno = 0;
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      const int err = errno;
+      // An earlier failed write leaves only the error flag: errno is 0 then ("Success").
+      const int err = errno != 0 ? errno : EIO;
       if (rc == 0) {
         fmt::print(stderr, "noisevsl: cannot write to stdout: {}\n", std::strerror(err));
         rc = 3;
