@@ -1,8 +1,8 @@
 #include "noisevsl/common/text.h"
 
-#include <cstdint>
-
 #include <fmt/core.h>
+
+#include <cstdint>
 
 namespace noisevsl {
 namespace {
@@ -35,7 +35,8 @@ std::size_t Utf8Length(std::string_view s, std::size_t i, std::uint32_t* cp) {
     if ((b(i + k) & 0xC0) != 0x80) return 0;
     v = (v << 6) | (b(i + k) & 0x3F);
   }
-  if ((n == 3 && v < 0x800) || (n == 4 && (v < 0x10000 || v > 0x10FFFF)) || (v >= 0xD800 && v <= 0xDFFF)) {
+  if ((n == 3 && v < 0x800) || (n == 4 && (v < 0x10000 || v > 0x10FFFF)) ||
+      (v >= 0xD800 && v <= 0xDFFF)) {
     return 0;
   }
   *cp = v;
@@ -60,10 +61,18 @@ std::string Escape(std::string_view s, std::size_t max_chars, bool quote) {
       i += 1;
     } else if (n == 1) {
       switch (c) {
-        case '\n': out += "\\n"; break;
-        case '\r': out += "\\r"; break;
-        case '\t': out += "\\t"; break;
-        case '\\': out += "\\\\"; break;
+        case '\n':
+          out += "\\n";
+          break;
+        case '\r':
+          out += "\\r";
+          break;
+        case '\t':
+          out += "\\t";
+          break;
+        case '\\':
+          out += "\\\\";
+          break;
         case '"':
           if (quote) out += '\\';
           out += '"';
@@ -90,13 +99,14 @@ std::string Escape(std::string_view s, std::size_t max_chars, bool quote) {
 
 }  // namespace
 
-std::string EscapeInput(std::string_view s, std::size_t max_chars) { return Escape(s, max_chars, false); }
+std::string EscapeInput(std::string_view s, std::size_t max_chars) {
+  return Escape(s, max_chars, false);
+}
 
 std::string QuoteInput(std::string_view s, std::size_t max_chars) {
-  // Appended rather than "\"" + ...: GCC 12 reports a false -Wrestrict on operator+.
-  std::string out = "\"";
-  out += Escape(s, max_chars, true);
-  out += '"';
+  std::string out(1, '"');
+  out.append(Escape(s, max_chars, true));
+  out.push_back('"');
   return out;
 }
 
@@ -145,12 +155,29 @@ std::string TerminalSafe(std::string_view message, std::size_t max_lines) {
   return out;
 }
 
+std::string ToValidUtf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    std::uint32_t cp = 0;
+    const std::size_t n = Utf8Length(s, i, &cp);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      i += 1;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
 bool IsSafeName(std::string_view name) {
   if (name.empty() || name.size() > kMaxNameLength) return false;
   if (name.front() == '.' || name.front() == '-') return false;
   for (char c : name) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || c == '.';
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
     if (!ok) return false;
   }
   return true;
@@ -159,7 +186,8 @@ bool IsSafeName(std::string_view name) {
 std::string SafeNameProblem(std::string_view name) {
   if (IsSafeName(name)) return {};
   return fmt::format(
-      "expected a name of letters, digits, '_', '-' or '.' (not leading '.' or '-'), 1 to {} characters, got {}",
+      "expected a name of letters, digits, '_', '-' or '.' (not leading '.' or '-'), 1 to {} "
+      "characters, got {}",
       kMaxNameLength, QuoteInput(name));
 }
 
