@@ -472,6 +472,15 @@ Result<ExperimentResults> LoadExperiment(const std::string& dir, Env* env) {
         continue;
       }
       NOISEVSL_RETURN_IF_ERROR(ParseRunJson(*text, path, &r));
+      // The files the report reads are the files the run wrote: refuse a changed folder
+      // before anything is written (docs/errors.md, resume and report verification).
+      const std::string problem = RunSealProblem(dir + "/" + r.dir, *text, env);
+      if (!problem.empty()) {
+        return Status::InvalidInput(
+            problem +
+            "; the run folder changed after the run: run noisevsl experiment "
+            "on this folder to redo the run, then the report");
+      }
     }
   }
   const std::string cal_path = dir + "/calibration.json";
