@@ -97,23 +97,37 @@ Result<EmissionModel> EmissionModel::Create(CoefficientSet set, const RoadCondit
   if (!coef.ok()) return coef.status();
   const SurfaceCoefficients* surface = coef->FindSurface(set, road.surface);
   if (surface == nullptr || !surface->in_directive) {
-    const std::string why = surface != nullptr ? " is not a surface of the Directive (French Cerema 2016 surface)" : " is unknown";
-    return Status::InvalidInput(fmt::format("surface: \"{}\"{}; expected one of {}", road.surface, why, SurfaceList()));
+    const std::string why = surface != nullptr
+                                ? " is not a surface of the Directive (French Cerema 2016 surface)"
+                                : " is unknown";
+    return Status::InvalidInput(
+        fmt::format("surface: \"{}\"{}; expected one of {}", road.surface, why, SurfaceList()));
   }
-  if (!(road.temperature_c >= -30.0 && road.temperature_c <= 60.0)) {
-    return Status::InvalidInput(fmt::format("temperature_c: expected a number in [-30, 60] °C, got {}", road.temperature_c));
+  if (!(road.temperature_c >= kMinTemperatureC && road.temperature_c <= kMaxTemperatureC)) {
+    return Status::InvalidInput(
+        fmt::format("temperature_c: expected a number in [{}, {}] °C, got {}", kMinTemperatureC,
+                    kMaxTemperatureC, road.temperature_c));
   }
-  if (!std::isfinite(road.slope_percent)) {
-    return Status::InvalidInput("slope_percent: expected a finite number (percent, positive uphill)");
+  if (!(road.slope_percent >= kMinSlopePercent && road.slope_percent <= kMaxSlopePercent)) {
+    return Status::InvalidInput(fmt::format(
+        "slope_percent: expected a number in [{}, {}] (percent, positive uphill), got {}",
+        kMinSlopePercent, kMaxSlopePercent, road.slope_percent));
   }
-  if (!(road.studded_months >= 0.0 && road.studded_months <= 12.0)) {
-    return Status::InvalidInput(fmt::format("studded_tyres.months: expected a number in [0, 12], got {}", road.studded_months));
+  if (!(road.studded_months >= 0.0 && road.studded_months <= kMaxStuddedMonths)) {
+    return Status::InvalidInput(
+        fmt::format("studded_tyres.months: expected a number in [0, {}], got {}", kMaxStuddedMonths,
+                    road.studded_months));
   }
-  if (!(road.studded_fraction >= 0.0 && road.studded_fraction <= 1.0)) {
-    return Status::InvalidInput(fmt::format("studded_tyres.fraction: expected a number in [0, 1], got {}", road.studded_fraction));
+  if (!(road.studded_fraction >= 0.0 && road.studded_fraction <= kMaxStuddedFraction)) {
+    return Status::InvalidInput(
+        fmt::format("studded_tyres.fraction: expected a number in [0, {}], got {}",
+                    kMaxStuddedFraction, road.studded_fraction));
   }
-  if (road.junction != JunctionType::kNone && !(road.junction_distance_m >= 0.0 && std::isfinite(road.junction_distance_m))) {
-    return Status::InvalidInput(fmt::format("junction.distance_m: expected a number >= 0, got {}", road.junction_distance_m));
+  if (road.junction != JunctionType::kNone &&
+      !(road.junction_distance_m >= 0.0 && road.junction_distance_m <= kMaxJunctionDistanceM)) {
+    return Status::InvalidInput(
+        fmt::format("junction.distance_m: expected a number in [0, {}], got {}",
+                    kMaxJunctionDistanceM, road.junction_distance_m));
   }
 
   EmissionModel m;

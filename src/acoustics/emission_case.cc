@@ -1,16 +1,17 @@
 // Parsing, evaluation and JSON output of one emission case (noisevsl emission --input).
 #include "noisevsl/acoustics/emission_case.h"
 
+#include <fmt/core.h>
+
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
-#include <fmt/core.h>
-
-#include <nlohmann/json.hpp>
-
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/common/text.h"
 
 namespace noisevsl::acoustics {
 namespace {
@@ -23,19 +24,41 @@ struct DuplicateKey {
 struct TooDeep {};
 // Deepest JSON nesting accepted (a case needs 3: root, traffic, entry).
 constexpr int kMaxJsonDepth = 32;
+// Most characters of a file name shown in a message.
+constexpr std::size_t kMaxPathChars = 256;
 
 std::string TypeName(const json& j) { return j.type_name(); }
 
+// A key of the input as it appears in a key path: as is when it is a plain identifier,
+// else quoted and escaped (so '\n', ESC or a 10 MB key cannot forge or flood a message).
+std::string KeyText(std::string_view key) {
+  const bool bare = !key.empty() && key.size() <= kMaxQuotedChars &&
+                    std::all_of(key.begin(), key.end(), [](char c) {
+                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                             (c >= '0' && c <= '9') || c == '_' || c == '-';
+                    });
+  return bare ? std::string(key) : QuoteInput(key);
+}
+
+// A value of the input as it appears in a message: strings quoted and escaped, numbers,
+// booleans and null as JSON, arrays and objects by their type (never dumped whole).
+std::string Shown(const json& j) {
+  if (j.is_string()) return QuoteInput(j.get_ref<const std::string&>());
+  if (j.is_array() || j.is_object()) return fmt::format("an {}", TypeName(j));
+  return EscapeInput(j.dump());
+}
+
 // Rejects keys of `obj` not in `allowed`; path is the object's key path ("" for the root).
-Status CheckKeys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed) {
+Status CheckKeys(const json& obj, const std::string& path,
+                 std::initializer_list<std::string_view> allowed) {
   for (const auto& [key, value] : obj.items()) {
     bool ok = false;
     for (std::string_view a : allowed) ok = ok || a == key;
     if (!ok) {
       std::string list;
       for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      return Status::InvalidInput(
-          fmt::format("{}{}: unknown key; expected one of {}", path.empty() ? "" : path + ".", key, list));
+      return Status::InvalidInput(fmt::format("{}{}: unknown key; expected one of {}",
+                                              path.empty() ? "" : path + ".", KeyText(key), list));
     }
   }
   return Status::Ok();
@@ -46,21 +69,25 @@ std::string Join(const std::string& path, std::string_view key) {
 }
 
 // Reads an optional finite number; `lo`/`hi` bound it (inclusive unless lo_open).
-Status OptNumber(const json& obj, const std::string& path, std::string_view key, double& out, double lo, double hi,
-                 bool lo_open, bool required) {
+Status OptNumber(const json& obj, const std::string& path, std::string_view key, double& out,
+                 double lo, double hi, bool lo_open, bool required) {
   auto it = obj.find(key);
   const std::string kp = Join(path, key);
   const std::string range = fmt::format("{}{}, {}]", lo_open ? "(" : "[", lo, hi);
+  // Numbers are shown as the input wrote them (dump), bounded.
   if (it == obj.end()) {
-    if (required) return Status::InvalidInput(fmt::format("{}: missing; expected a number in {}", kp, range));
+    if (required)
+      return Status::InvalidInput(fmt::format("{}: missing; expected a number in {}", kp, range));
     return Status::Ok();
   }
   if (!it->is_number()) {
-    return Status::InvalidInput(fmt::format("{}: expected a number in {}, got {} {}", kp, range, TypeName(*it), it->dump()));
+    return Status::InvalidInput(fmt::format("{}: expected a number in {}, got {} {}", kp, range,
+                                            TypeName(*it), Shown(*it)));
   }
   const double v = it->get<double>();
   if (!std::isfinite(v) || (lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-    return Status::InvalidInput(fmt::format("{}: expected a number in {}, got {}", kp, range, it->dump()));
+    return Status::InvalidInput(
+        fmt::format("{}: expected a number in {}, got {}", kp, range, Shown(*it)));
   }
   out = v;
   return Status::Ok();
@@ -69,31 +96,49 @@ Status OptNumber(const json& obj, const std::string& path, std::string_view key,
 Result<const json*> OptObject(const json& obj, std::string_view key) {
   auto it = obj.find(key);
   if (it == obj.end()) return static_cast<const json*>(nullptr);
-  if (!it->is_object()) return Status::InvalidInput(fmt::format("{}: expected an object, got {}", key, TypeName(*it)));
+  if (!it->is_object())
+    return Status::InvalidInput(fmt::format("{}: expected an object, got {}", key, TypeName(*it)));
   return &*it;
 }
 
 Result<EmissionCase> ParseRoot(const json& root) {
-  if (!root.is_object()) return Status::InvalidInput(fmt::format("expected a JSON object, got {}", TypeName(root)));
-  NOISEVSL_RETURN_IF_ERROR(CheckKeys(root, "", {"coefficients", "surface", "temperature_c", "slope_percent", "two_way",
-                                                "junction", "studded_tyres", "traffic"}));
+  if (!root.is_object())
+    return Status::InvalidInput(fmt::format("expected a JSON object, got {}", TypeName(root)));
+  NOISEVSL_RETURN_IF_ERROR(CheckKeys(root, "",
+                                     {"coefficients", "surface", "temperature_c", "slope_percent",
+                                      "two_way", "junction", "studded_tyres", "traffic"}));
   EmissionCase c;
   if (auto it = root.find("coefficients"); it != root.end()) {
     std::string name;
-    if (it->is_string()) name = it->get<std::string>();
-    else if (it->is_number_integer()) name = std::to_string(it->get<long long>());
+    if (it->is_string())
+      name = it->get<std::string>();
+    else if (it->is_number_integer())
+      name = std::to_string(it->get<long long>());
     auto set = ParseCoefficientSet(name);
-    if (!set) return Status::InvalidInput(fmt::format("coefficients: expected \"2015\" or \"2021\", got {}", it->dump()));
+    if (!set)
+      return Status::InvalidInput(
+          fmt::format("coefficients: expected \"2015\" or \"2021\", got {}", Shown(*it)));
     c.coefficients = *set;
   }
   if (auto it = root.find("surface"); it != root.end()) {
-    if (!it->is_string()) return Status::InvalidInput(fmt::format("surface: expected a string, got {}", TypeName(*it)));
+    if (!it->is_string())
+      return Status::InvalidInput(fmt::format("surface: expected a string, got {}", TypeName(*it)));
     c.road.surface = it->get<std::string>();
+    // Every surface name is a safe name; anything else is refused here, quoted, before the
+    // model's own message (which repeats the name) could carry raw input bytes.
+    if (!IsSafeName(c.road.surface)) {
+      return Status::InvalidInput(fmt::format(
+          "surface: expected \"DEF\" or \"NL01\"..\"NL14\", got {}", QuoteInput(c.road.surface)));
+    }
   }
-  NOISEVSL_RETURN_IF_ERROR(OptNumber(root, "", "temperature_c", c.road.temperature_c, -30, 60, false, false));
-  NOISEVSL_RETURN_IF_ERROR(OptNumber(root, "", "slope_percent", c.road.slope_percent, -100, 100, false, false));
+  NOISEVSL_RETURN_IF_ERROR(OptNumber(root, "", "temperature_c", c.road.temperature_c,
+                                     kMinTemperatureC, kMaxTemperatureC, false, false));
+  NOISEVSL_RETURN_IF_ERROR(OptNumber(root, "", "slope_percent", c.road.slope_percent,
+                                     kMinSlopePercent, kMaxSlopePercent, false, false));
   if (auto it = root.find("two_way"); it != root.end()) {
-    if (!it->is_boolean()) return Status::InvalidInput(fmt::format("two_way: expected true or false, got {}", it->dump()));
+    if (!it->is_boolean())
+      return Status::InvalidInput(
+          fmt::format("two_way: expected true or false, got {}", Shown(*it)));
     c.road.slope_direction = it->get<bool>() ? SlopeDirection::kTwoWay : SlopeDirection::kOneWay;
   }
   auto junction = OptObject(root, "junction");
@@ -102,44 +147,60 @@ Result<EmissionCase> ParseRoot(const json& root) {
     const json& j = **junction;
     NOISEVSL_RETURN_IF_ERROR(CheckKeys(j, "junction", {"type", "distance_m"}));
     auto t = j.find("type");
-    if (t == j.end() || !t->is_string() || (*t != "crossing" && *t != "roundabout")) {
-      return Status::InvalidInput(fmt::format("junction.type: expected \"crossing\" or \"roundabout\", got {}",
-                                              t == j.end() ? std::string("nothing") : t->dump()));
+    // "none" as in the configuration's acoustics.junction (then distance_m is optional).
+    if (t == j.end() || !t->is_string() ||
+        (*t != "none" && *t != "crossing" && *t != "roundabout")) {
+      return Status::InvalidInput(
+          fmt::format("junction.type: expected \"none\", \"crossing\" or \"roundabout\", got {}",
+                      t == j.end() ? std::string("nothing") : Shown(*t)));
     }
-    c.road.junction = *t == "crossing" ? JunctionType::kCrossing : JunctionType::kRoundabout;
-    NOISEVSL_RETURN_IF_ERROR(OptNumber(j, "junction", "distance_m", c.road.junction_distance_m, 0, 1e6, false, true));
+    c.road.junction = *t == "none"       ? JunctionType::kNone
+                      : *t == "crossing" ? JunctionType::kCrossing
+                                         : JunctionType::kRoundabout;
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(j, "junction", "distance_m", c.road.junction_distance_m, 0,
+                                       kMaxJunctionDistanceM, false,
+                                       c.road.junction != JunctionType::kNone));
   }
   auto studded = OptObject(root, "studded_tyres");
   if (!studded.ok()) return studded.status();
   if (*studded != nullptr) {
     const json& s = **studded;
     NOISEVSL_RETURN_IF_ERROR(CheckKeys(s, "studded_tyres", {"months", "fraction"}));
-    NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "months", c.road.studded_months, 0, 12, false, true));
-    NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "fraction", c.road.studded_fraction, 0, 1, false, true));
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "months", c.road.studded_months, 0,
+                                       kMaxStuddedMonths, false, true));
+    NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "fraction", c.road.studded_fraction, 0,
+                                       kMaxStuddedFraction, false, true));
   }
   auto traffic = root.find("traffic");
-  if (traffic == root.end()) return Status::InvalidInput("traffic: missing; expected an array of {category, flow_vph, speed_kmh}");
+  if (traffic == root.end())
+    return Status::InvalidInput(
+        "traffic: missing; expected an array of {category, flow_vph, speed_kmh}");
   if (!traffic->is_array() || traffic->empty()) {
-    return Status::InvalidInput(fmt::format("traffic: expected a non-empty array, got {}", traffic->dump()));
+    return Status::InvalidInput(
+        fmt::format("traffic: expected a non-empty array, got {}",
+                    traffic->is_array() ? std::string("an empty array") : Shown(*traffic)));
   }
   std::array<int, kCategories> seen;
   seen.fill(-1);
   for (std::size_t n = 0; n < traffic->size(); ++n) {
     const json& t = (*traffic)[n];
     const std::string path = fmt::format("traffic[{}]", n);
-    if (!t.is_object()) return Status::InvalidInput(fmt::format("{}: expected an object, got {}", path, TypeName(t)));
+    if (!t.is_object())
+      return Status::InvalidInput(fmt::format("{}: expected an object, got {}", path, TypeName(t)));
     NOISEVSL_RETURN_IF_ERROR(CheckKeys(t, path, {"category", "flow_vph", "speed_kmh"}));
     auto cat_it = t.find("category");
     std::optional<Category> cat;
     if (cat_it != t.end() && cat_it->is_string()) cat = ParseCategory(cat_it->get<std::string>());
     if (!cat) {
-      return Status::InvalidInput(fmt::format("{}.category: expected one of \"1\", \"2\", \"3\", \"4a\", \"4b\", got {}", path,
-                                              cat_it == t.end() ? std::string("nothing") : cat_it->dump()));
+      return Status::InvalidInput(
+          fmt::format("{}.category: expected one of \"1\", \"2\", \"3\", \"4a\", \"4b\", got {}",
+                      path, cat_it == t.end() ? std::string("nothing") : Shown(*cat_it)));
     }
     if (seen[Index(*cat)] >= 0) {
-      return Status::InvalidInput(fmt::format("{}.category: duplicate category \"{}\" (also traffic[{}]); give one entry per "
-                                              "category with its total flow and mean speed",
-                                              path, CategoryName(*cat), seen[Index(*cat)]));
+      return Status::InvalidInput(fmt::format(
+          "{}.category: duplicate category \"{}\" (also traffic[{}]); give one entry per "
+          "category with its total flow and mean speed",
+          path, CategoryName(*cat), seen[Index(*cat)]));
     }
     seen[Index(*cat)] = static_cast<int>(n);
     CategoryFlow f{*cat, 0, 0};
@@ -176,6 +237,7 @@ json Level(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
 Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_view source_name) {
+  const std::string src = EscapeInput(source_name, kMaxPathChars);
   json root;
   try {
     // Duplicate keys: nlohmann keeps the last silently; reject them instead.
@@ -183,8 +245,10 @@ Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_v
     auto cb = [&keys](int depth, json::parse_event_t ev, json& parsed) {
       // Deeper values would overflow the stack when dumped into a message.
       if (depth > kMaxJsonDepth) throw TooDeep{};
-      if (ev == json::parse_event_t::object_start) keys.emplace_back();
-      else if (ev == json::parse_event_t::object_end) keys.pop_back();
+      if (ev == json::parse_event_t::object_start)
+        keys.emplace_back();
+      else if (ev == json::parse_event_t::object_end)
+        keys.pop_back();
       else if (ev == json::parse_event_t::key && !keys.empty()) {
         std::string k = parsed.get<std::string>();
         if (!keys.back().insert(k).second) throw DuplicateKey{std::move(k)};
@@ -196,21 +260,23 @@ Result<EmissionCase> ParseEmissionCase(std::string_view json_text, std::string_v
     const auto [line, col] = LineColumn(json_text, e.byte);
     std::string what = e.what();
     if (auto p = what.find(": "); p != std::string::npos) what = what.substr(p + 2);
-    return Status::InvalidInput(fmt::format("{}:{}:{}: malformed JSON: {}", source_name, line, col, what));
+    // nlohmann's text quotes the input it read ("last read: '...'"): escape and bound it.
+    return Status::InvalidInput(
+        fmt::format("{}:{}:{}: malformed JSON: {}", src, line, col, EscapeInput(what, 200)));
   } catch (const DuplicateKey& d) {
-    return Status::InvalidInput(fmt::format("{}: duplicate key \"{}\"", source_name, d.key));
+    return Status::InvalidInput(fmt::format("{}: duplicate key {}", src, QuoteInput(d.key)));
   } catch (const TooDeep&) {
     return Status::InvalidInput(
-        fmt::format("{}: JSON nested deeper than {} levels", source_name, kMaxJsonDepth));
+        fmt::format("{}: JSON nested deeper than {} levels", src, kMaxJsonDepth));
   } catch (const json::exception& e) {
-    return Status::InvalidInput(fmt::format("{}: {}", source_name, e.what()));
+    return Status::InvalidInput(fmt::format("{}: {}", src, EscapeInput(e.what(), 200)));
   }
   try {
     auto c = ParseRoot(root);
-    if (!c.ok()) return c.status().WithContext(source_name);
+    if (!c.ok()) return c.status().WithContext(src);
     return c;
   } catch (const json::exception& e) {  // defensive: every access above is type-checked
-    return Status::InvalidInput(fmt::format("{}: {}", source_name, e.what()));
+    return Status::InvalidInput(fmt::format("{}: {}", src, EscapeInput(e.what(), 200)));
   }
 }
 

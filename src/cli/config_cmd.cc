@@ -1,12 +1,13 @@
 // noisevsl config check FILE | config show [FILE] | config canonical [FILE]
+#include <fmt/core.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include <fmt/core.h>
-
 #include "cli/commands.h"
 #include "noisevsl/common/embedded.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 
 namespace noisevsl::cli {
@@ -15,15 +16,18 @@ Action AddConfigCommand(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("config", "Validate or print a TOML configuration");
   cmd->require_subcommand(1);
   auto file = std::make_shared<std::string>();
-  CLI::App* check = cmd->add_subcommand("check", "Validate FILE: prints \"ok <hash>\" or every error (exit 2)");
+  CLI::App* check =
+      cmd->add_subcommand("check", "Validate FILE: prints \"ok <hash>\" or every error (exit 2)");
   check->add_option("FILE", *file, "configuration file")->required();
   auto show_file = std::make_shared<std::string>();
   CLI::App* show = cmd->add_subcommand(
-      "show", "Print the embedded default configuration (configs/paper.toml), or FILE's normalised values");
+      "show",
+      "Print the embedded default configuration (configs/paper.toml), or FILE's normalised values");
   show->add_option("FILE", *show_file, "configuration file (default: the embedded paper.toml)");
   auto canon_file = std::make_shared<std::string>();
   CLI::App* canon = cmd->add_subcommand(
-      "canonical", "Print the canonical key=value text the hash is computed from (default: embedded)");
+      "canonical",
+      "Print the canonical key=value text the hash is computed from (default: embedded)");
   canon->add_option("FILE", *canon_file, "configuration file");
 
   return [=]() -> int {
@@ -31,7 +35,7 @@ Action AddConfigCommand(CLI::App& root) {
       auto s = config::LoadScenario(*file);
       if (!s.ok()) {
         std::fflush(stdout);
-        fmt::print(stderr, "{}\n", s.status().message());
+        fmt::print(stderr, "{}\n", TerminalSafe(s.status().message()));
         return s.status().ExitCode();
       }
       fmt::print("ok {}\n", s->hash);
@@ -44,7 +48,7 @@ Action AddConfigCommand(CLI::App& root) {
     const std::string& path = show->parsed() ? *show_file : *canon_file;
     auto s = config::LoadScenario(path);
     if (!s.ok()) {
-      fmt::print(stderr, "{}\n", s.status().message());
+      fmt::print(stderr, "{}\n", TerminalSafe(s.status().message()));
       return s.status().ExitCode();
     }
     fmt::print("# {} hash {}\n{}", s->source_name, s->hash, config::CanonicalText(*s));

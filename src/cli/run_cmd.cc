@@ -3,6 +3,8 @@
 // One (scenario, seed) into DIR/runs/<scenario>_seed<seed>/, so a cluster scheduler can
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
+#include <fmt/core.h>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -10,10 +12,9 @@
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-
 #include "cli/commands.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/run.h"
@@ -23,8 +24,15 @@ namespace noisevsl::cli {
 
 namespace {
 
+// Largest seed: SUMO's --seed is a C int; the same range as experiment.seeds
+// (docs/configuration.md, docs/running.md).
+constexpr std::uint32_t kMaxSeed = 2147483647;
+
 // "day=86.2,evening=85,night=77" → one value per period, in the order of the periods.
-Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const config::TargetSpec& target) {
+// Each value a level in [0, 200] dB(A) (as control.target.periods[].mean_level_dba), each
+// period given once.
+Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
+                                             const config::TargetSpec& target) {
   std::map<std::string, double> given;
   std::size_t pos = 0;
   while (pos <= text.size()) {
@@ -32,7 +40,8 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const conf
     const std::string item = text.substr(pos, comma - pos);
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos) {
-      return Status::InvalidInput(fmt::format("--period-means: expected NAME=dBA, got \"{}\"", item));
+      return Status::InvalidInput(
+          fmt::format("--period-means: expected NAME=dBA, got {}", QuoteInput(item)));
     }
     const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
     std::size_t used = 0;
@@ -43,22 +52,40 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text, const conf
       used = 0;
     }
     if (used == 0 || used != value.size() || !std::isfinite(v)) {
-      return Status::InvalidInput(fmt::format("--period-means: {}: expected a number, got \"{}\"", name, value));
+      return Status::InvalidInput(fmt::format("--period-means: {}: expected a number, got {}",
+                                              EscapeInput(name), QuoteInput(value)));
     }
-    given[name] = v;
+    if (!(v >= 0 && v <= 200)) {
+      return Status::InvalidInput(
+          fmt::format("--period-means: {}: expected a level in [0, 200] dB(A), got {}",
+                      EscapeInput(name), QuoteInput(value)));
+    }
+    if (!given.emplace(name, v).second) {
+      return Status::InvalidInput(
+          fmt::format("--period-means: period {} given twice", QuoteInput(name)));
+    }
     pos = comma + 1;
   }
   std::vector<double> out;
   for (const auto& p : target.periods) {
     auto it = given.find(p.name);
-    if (it == given.end()) return Status::InvalidInput(fmt::format("--period-means: missing period \"{}\"", p.name));
+    if (it == given.end())
+      return Status::InvalidInput(fmt::format("--period-means: missing period \"{}\"", p.name));
     out.push_back(it->second);
     given.erase(it);
   }
   if (!given.empty()) {
-    return Status::InvalidInput(fmt::format("--period-means: unknown period \"{}\"", given.begin()->first));
+    return Status::InvalidInput(
+        fmt::format("--period-means: unknown period {}", QuoteInput(given.begin()->first)));
   }
   return out;
+}
+
+bool HasScenario(const config::Scenario& sc, const std::string& name) {
+  for (const auto& s : sc.scenarios) {
+    if (s.name == name) return true;
+  }
+  return false;
 }
 
 bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
@@ -71,7 +98,8 @@ bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
 }  // namespace
 
 Action AddRunCommand(CLI::App& root) {
-  CLI::App* cmd = root.add_subcommand("run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
+  CLI::App* cmd = root.add_subcommand(
+      "run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
   struct Options {
     std::string scenario, out, config, period_means;
     std::uint32_t seed = 1;
@@ -79,18 +107,32 @@ Action AddRunCommand(CLI::App& root) {
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)")->required();
-  cmd->add_option("--seed", o->seed, "SUMO random seed")->required();
+  cmd->add_option("--seed", o->seed, "SUMO random seed, 0 to 2147483647")
+      ->required()
+      ->check(CLI::Range(std::uint32_t{0}, kMaxSeed));
   cmd->add_option("--out", o->out, "experiment folder DIR")->required();
-  cmd->add_option("--config", o->config, "configuration TOML (default: the embedded configs/paper.toml)");
-  cmd->add_option("--period-means", o->period_means,
-                  "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
+  cmd->add_option("--config", o->config,
+                  "configuration TOML (default: the embedded configs/paper.toml)");
+  cmd->add_option(
+      "--period-means", o->period_means,
+      "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
   cmd->add_flag("--quiet", o->quiet, "no progress output");
 
   return [o]() -> int {
     auto scenario = config::LoadScenario(o->config);
     if (!scenario.ok()) {
-      fmt::print(stderr, "noisevsl run: {}\n", scenario.status().message());
+      fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(scenario.status().message()));
       return scenario.status().ExitCode();
+    }
+    // The scenario name becomes a folder name: only a scenario of the configuration (whose
+    // names are safe names, checked at load) gets that far.
+    if (!HasScenario(*scenario, o->scenario)) {
+      std::string names;
+      for (const auto& s : scenario->scenarios) names += (names.empty() ? "" : ", ") + s.name;
+      fmt::print(stderr,
+                 "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
+                 QuoteInput(o->scenario), names);
+      return 2;
     }
     experiment::RunRequest req;
     req.scenario = &scenario.value();
@@ -115,7 +157,8 @@ Action AddRunCommand(CLI::App& root) {
       }
       req.period_means_dba = m.value();
       means_source = o->out + "/calibration.json";
-    } else if (target.calibrate == config::TargetCalibration::kBaseline && IsControllerScenario(*scenario, o->scenario)) {
+    } else if (target.calibrate == config::TargetCalibration::kBaseline &&
+               IsControllerScenario(*scenario, o->scenario)) {
       // The paper calibrates the S2 targets from the S1 runs: refuse to guess.
       fmt::print(stderr,
                  "noisevsl run: scenario {} needs targets: control.target.calibrate = \"baseline\" "

@@ -1,6 +1,9 @@
 // ParseScenario / LoadScenario: TOML → validated Scenario (docs/configuration.md).
 #include "noisevsl/config/scenario.h"
 
+#include <fmt/core.h>
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,29 +11,56 @@
 #include <filesystem>
 #include <set>
 
-#include <fmt/core.h>
-#include <toml++/toml.h>
-
 #include "config/toml_reader.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/text.h"
+#include "noisevsl/demand/bast_header.h"
 
 namespace noisevsl::config {
 namespace {
 
 using internal::ErrorList;
+using internal::KeyText;
 using internal::Range;
 using internal::TableReader;
 
+// Ranges (docs/configuration.md gives each with its reason). Rule: every value accepted
+// here runs (SUMO, the run loop, the live controller, the emission model), or it is
+// rejected here naming the key and the range.
 constexpr double kMaxSpeedKmh = 200;
-const Range kSpeedRange = Range::OpenClosed(0, kMaxSpeedKmh);
+// Below 5 km/h a motorway limit is a standstill: every vehicle waits, then teleports.
+constexpr double kMinSpeedKmh = 5;
+const Range kSpeedRange = Range::Closed(kMinSpeedKmh, kMaxSpeedKmh);
+// SUMO's smallest step is 1 ms and its clock counts whole milliseconds
+// (sim/sumo_simulator.cc rounds the step to 1 ms): steps are multiples of 1 ms up to 1 s.
+constexpr double kStepQuantumS = 0.001;
+const Range kStepRange = Range::Closed(kStepQuantumS, 1);
+// Control and estimator windows: at least 1 s (a live stream that jumps 7 days ahead
+// decides every interval in between: ≤ 604800 decisions), at most a day.
+const Range kControlSecondsRange = Range::Closed(1, 86400);
+// The receiver: Eq. 5 levels are meaningful up to 10 km (beyond, double energies of a
+// whole road underflow and every level is null).
+constexpr double kMaxReceiverOffsetM = 10000;
+const Range kReceiverHeightRange = Range::Closed(0, 1000);
+const Range kSourceHeightRange = Range::Closed(0, 10);
+// Samples at most one hour apart; the sliding Leq window at most one day.
+const Range kSampleIntervalRange = Range::OpenClosed(0, 3600);
+const Range kLeqWindowRange = Range::OpenClosed(0, 86400);
+// Corridor sections longer than the longest vehicle (30 m), at most 100 km each.
+const Range kSectionRange = Range::Closed(50, 100000);
+// Period names that would collide with fixed keys next to them in run.json ("24h" is the
+// whole-day column, "samples" the sample count).
+constexpr std::array<std::string_view, 2> kReservedPeriodNames = {"24h", "samples"};
+// A BASt hourly file of one station and year is about 3 MB.
+constexpr std::uintmax_t kMaxBastFileBytes = std::uintmax_t{256} << 20;
 constexpr std::array<std::string_view, 8> kBastClasses = {"Pkw", "Lfw", "PmA", "Mot",
                                                           "Bus", "LoA", "Lzg", "Son"};
 constexpr std::array<std::string_view, 6> kClassTargets = {"1", "2", "3", "4a", "4b", "share"};
 constexpr std::array<std::string_view, 18> kRoadVClasses = {
-    "passenger", "private", "taxi",      "bus",   "coach",     "delivery",
-    "truck",     "trailer", "motorcycle", "moped", "evehicle",  "emergency",
-    "authority", "army",    "vip",        "hov",   "custom1",   "custom2"};
+    "passenger", "private", "taxi",       "bus",   "coach",    "delivery",
+    "truck",     "trailer", "motorcycle", "moped", "evehicle", "emergency",
+    "authority", "army",    "vip",        "hov",   "custom1",  "custom2"};
 
 std::vector<StageSpec> PaperStages() {  // paper Table II
   return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
@@ -41,7 +71,7 @@ std::vector<PeriodSpec> PaperPeriods() {  // paper §III-C
 }
 
 std::map<std::string, std::string> DefaultClassMap() {
-  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"}, {"LoA", "2"},
+  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"},  {"LoA", "2"},
           {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
 }
 
@@ -64,6 +94,20 @@ std::vector<ScenarioSpec> PaperScenarios() {
   return {{"S1", "baseline, static 100/80 km/h", ScenarioKind::kStatic, {100, 80}},
           {"S2", "noise-aware VSL controller", ScenarioKind::kController, {}},
           {"S3", "static low, 60/60 km/h", ScenarioKind::kStatic, {60, 60}}};
+}
+
+// True if `k` is a whole multiple (≥ 1) of `unit`, with the run loop's tolerance
+// (experiment/run_loop.cc StepsIn: relative 1e-9).
+bool WholeMultiple(double k_value, double unit) {
+  const double k = k_value / unit;
+  const double r = std::round(k);
+  return r >= 1 && std::fabs(k - r) <= 1e-9 * r;
+}
+
+// Adds an error if `name` is not a safe name (common/text.h): it becomes a folder name,
+// an XML id or plot text.
+void CheckName(TableReader& t, std::string_view key, const std::string& name) {
+  if (!name.empty() && !IsSafeName(name)) t.Error(key, SafeNameProblem(name));
 }
 
 bool ValidSurface(std::string_view s) {
@@ -107,11 +151,15 @@ void ReadAcoustics(TableReader r, AcousticsSpec* a) {
     if (ValidSurface(surface)) {
       a->road.surface = surface;
     } else {
-      r.Error("surface", fmt::format("expected \"DEF\" or \"NL01\"..\"NL14\", got \"{}\"", surface));
+      r.Error("surface",
+              fmt::format("expected \"DEF\" or \"NL01\"..\"NL14\", got {}", QuoteInput(surface)));
     }
   }
-  r.Number("temperature_c", &a->road.temperature_c, Range::Closed(-50, 60));
-  r.Number("slope_percent", &a->road.slope_percent, Range::Closed(-12, 12));
+  // The emission model's own ranges (acoustics/cnossos.h), shared with the emission JSON.
+  r.Number("temperature_c", &a->road.temperature_c,
+           Range::Closed(acoustics::kMinTemperatureC, acoustics::kMaxTemperatureC));
+  r.Number("slope_percent", &a->road.slope_percent,
+           Range::Closed(acoustics::kMinSlopePercent, acoustics::kMaxSlopePercent));
   bool two_way = a->road.slope_direction == acoustics::SlopeDirection::kTwoWay;
   if (r.Bool("two_way", &two_way)) {
     a->road.slope_direction =
@@ -124,10 +172,12 @@ void ReadAcoustics(TableReader r, AcousticsSpec* a) {
                        : junction == "crossing" ? acoustics::JunctionType::kCrossing
                                                 : acoustics::JunctionType::kRoundabout;
   }
-  r.Number("junction_distance_m", &a->road.junction_distance_m, Range::NonNegative());
+  r.Number("junction_distance_m", &a->road.junction_distance_m,
+           Range::Closed(0, acoustics::kMaxJunctionDistanceM));
   TableReader st = r.Sub("studded_tyres");
-  st.Number("months", &a->road.studded_months, Range::Closed(0, 12));
-  st.Number("fraction", &a->road.studded_fraction, Range::Closed(0, 1));
+  st.Number("months", &a->road.studded_months, Range::Closed(0, acoustics::kMaxStuddedMonths));
+  st.Number("fraction", &a->road.studded_fraction,
+            Range::Closed(0, acoustics::kMaxStuddedFraction));
   st.Finish();
   r.Finish();
 }
@@ -152,21 +202,25 @@ void ReadStages(TableReader& r, std::vector<StageSpec>* stages) {
       &count);
   if (!present) return;
   if (count == 0 || count > static_cast<std::size_t>(kMaxStages)) {
-    r.Error("stages", fmt::format("expected 1 to {} [[control.stages]] tables, got {}", kMaxStages, count));
+    r.Error("stages",
+            fmt::format("expected 1 to {} [[control.stages]] tables, got {}", kMaxStages, count));
   }
   for (std::size_t k = 1; k < stages->size(); ++k) {
     const StageSpec& prev = (*stages)[k - 1];
     const StageSpec& cur = (*stages)[k];
     const std::string path = fmt::format("{}[{}]", r.KeyPath("stages"), k);
     if (prev.pass_kmh > 0 && cur.pass_kmh > prev.pass_kmh) {
-      r.errors()->Add(lines[k], path + ".pass_kmh",
-                      fmt::format("must be <= stages[{}].pass_kmh ({}), got {} (limits are non-increasing in k)",
-                                  k - 1, prev.pass_kmh, cur.pass_kmh));
+      r.errors()->Add(
+          lines[k], path + ".pass_kmh",
+          fmt::format(
+              "must be <= stages[{}].pass_kmh ({}), got {} (limits are non-increasing in k)", k - 1,
+              prev.pass_kmh, cur.pass_kmh));
     }
     if (prev.hgv_kmh > 0 && cur.hgv_kmh > prev.hgv_kmh) {
-      r.errors()->Add(lines[k], path + ".hgv_kmh",
-                      fmt::format("must be <= stages[{}].hgv_kmh ({}), got {} (limits are non-increasing in k)",
-                                  k - 1, prev.hgv_kmh, cur.hgv_kmh));
+      r.errors()->Add(
+          lines[k], path + ".hgv_kmh",
+          fmt::format("must be <= stages[{}].hgv_kmh ({}), got {} (limits are non-increasing in k)",
+                      k - 1, prev.hgv_kmh, cur.hgv_kmh));
     }
   }
 }
@@ -189,17 +243,28 @@ void ReadTarget(TableReader r, TargetSpec* t) {
             "periods",
             [&](TableReader& p, int) {
               PeriodSpec ps;
-              p.RequiredString("name", &ps.name);
+              if (p.RequiredString("name", &ps.name)) {
+                CheckName(p, "name", ps.name);
+                if (std::find(kReservedPeriodNames.begin(), kReservedPeriodNames.end(), ps.name) !=
+                    kReservedPeriodNames.end()) {
+                  p.Error("name",
+                          fmt::format(
+                              "\"{}\" is reserved (a fixed key of run.json): choose another name",
+                              ps.name));
+                }
+              }
               ps.start_h = -1;
               p.RequiredNumber("start_h", &ps.start_h, Range::ClosedOpen(0, 24));
               double mean = 0;
-              if (p.Number("mean_level_dba", &mean, Range::Closed(0, 200))) ps.mean_level_dba = mean;
+              if (p.Number("mean_level_dba", &mean, Range::Closed(0, 200)))
+                ps.mean_level_dba = mean;
               t->periods.push_back(ps);
               lines.push_back(p.Line());
             },
             &count) &&
         count < 2) {
-      r.Error("periods", fmt::format("expected at least 2 [[{}]] tables, got {}", r.KeyPath("periods"), count));
+      r.Error("periods", fmt::format("expected at least 2 [[{}]] tables, got {}",
+                                     r.KeyPath("periods"), count));
     }
   } else {
     t->periods = PaperPeriods();
@@ -213,33 +278,39 @@ void ReadTarget(TableReader r, TargetSpec* t) {
     if (p.start_h < 0) starts_ok = false;
     if (!p.name.empty() && !names.insert(p.name).second) {
       r.errors()->Add(lines[i], fmt::format("{}[{}].name", ppath, i),
-                      fmt::format("duplicate period name \"{}\"", p.name));
+                      fmt::format("duplicate period name {}", QuoteInput(p.name)));
     }
     if (i > 0 && p.start_h >= 0 && t->periods[i - 1].start_h >= 0 &&
         p.start_h <= t->periods[i - 1].start_h) {
       starts_ok = false;
-      r.errors()->Add(lines[i], fmt::format("{}[{}].start_h", ppath, i),
-                      fmt::format("must be > periods[{}].start_h ({}), got {} (start hours strictly increasing)",
-                                  i - 1, t->periods[i - 1].start_h, p.start_h));
+      r.errors()->Add(
+          lines[i], fmt::format("{}[{}].start_h", ppath, i),
+          fmt::format(
+              "must be > periods[{}].start_h ({}), got {} (start hours strictly increasing)", i - 1,
+              t->periods[i - 1].start_h, p.start_h));
     }
     if (t->calibrate == TargetCalibration::kConfig && !p.mean_level_dba) {
-      r.errors()->Add(lines[i], fmt::format("{}[{}].mean_level_dba", ppath, i),
-                      "required when control.target.calibrate = \"config\": expected a number in [0, 200]");
+      r.errors()->Add(
+          lines[i], fmt::format("{}[{}].mean_level_dba", ppath, i),
+          "required when control.target.calibrate = \"config\": expected a number in [0, 200]");
     }
   }
   if (names.find(t->night_period) == names.end() && !t->periods.empty()) {
-    r.Error("night_period", fmt::format("expected the name of one of control.target.periods, got \"{}\"",
-                                        t->night_period));
+    r.Error("night_period",
+            fmt::format("expected the name of one of control.target.periods, got {}",
+                        QuoteInput(t->night_period)));
   }
   if (starts_ok && t->periods.size() >= 2) {
     for (std::size_t i = 0; i < t->periods.size(); ++i) {
       const double start = t->periods[i].start_h;
-      const double end = i + 1 < t->periods.size() ? t->periods[i + 1].start_h : t->periods[0].start_h + 24;
+      const double end =
+          i + 1 < t->periods.size() ? t->periods[i + 1].start_h : t->periods[0].start_h + 24;
       const double length_s = (end - start) * 3600;
       if (2 * t->smooth_half_width_s > length_s) {
-        r.Error("smooth_half_width_s",
-                fmt::format("2 x smooth_half_width_s ({} s) must be <= the length of period \"{}\" ({} s)",
-                            2 * t->smooth_half_width_s, t->periods[i].name, length_s));
+        r.Error(
+            "smooth_half_width_s",
+            fmt::format("2 x smooth_half_width_s ({} s) must be <= the length of period {} ({} s)",
+                        2 * t->smooth_half_width_s, QuoteInput(t->periods[i].name), length_s));
       }
     }
   }
@@ -247,8 +318,9 @@ void ReadTarget(TableReader r, TargetSpec* t) {
 }
 
 void ReadControl(TableReader r, ControlSpec* c) {
-  r.Number("window_s", &c->window_s, Range::OpenClosed(0, 86400));
-  r.Number("interval_s", &c->interval_s, Range::OpenClosed(0, 86400));
+  r.Number("window_s", &c->window_s, kControlSecondsRange);
+  r.Number("interval_s", &c->interval_s,
+           kControlSecondsRange);  // a multiple of the step: CheckTimeGrid
   r.Int("persist_intervals", &c->persist_intervals, 1, 10000);
   ReadStages(r, &c->stages);
   {
@@ -269,8 +341,9 @@ void ReadControl(TableReader r, ControlSpec* c) {
     const int max_stage = std::max<int>(0, static_cast<int>(c->stages.size()) - 1);
     o.Int("failsafe_stage", &c->outage.failsafe_stage, 0, max_stage);
     if (!o.Has("failsafe_stage") && c->outage.failsafe_stage > max_stage) {
-      o.Error("failsafe_stage", fmt::format("default {} is out of range for {} stages: set it in [0, {}]",
-                                            c->outage.failsafe_stage, c->stages.size(), max_stage));
+      o.Error("failsafe_stage",
+              fmt::format("default {} is out of range for {} stages: set it in [0, {}]",
+                          c->outage.failsafe_stage, c->stages.size(), max_stage));
     }
     o.Finish();
   }
@@ -278,11 +351,12 @@ void ReadControl(TableReader r, ControlSpec* c) {
 }
 
 void ReadCorridor(TableReader r, CorridorSpec* c) {
-  r.Number("warmup_m", &c->warmup_m, Range::Positive());
-  r.Number("e1_m", &c->e1_m, Range::Positive());
-  r.Number("e2_m", &c->e2_m, Range::Positive());
+  r.Number("warmup_m", &c->warmup_m, kSectionRange);
+  r.Number("e1_m", &c->e1_m, kSectionRange);
+  r.Number("e2_m", &c->e2_m, kSectionRange);
   r.Int("lanes", &c->lanes, 1, 8);
-  r.Number("lane_width_m", &c->lane_width_m, Range::OpenClosed(0, 10));
+  r.Number("lane_width_m", &c->lane_width_m,
+           Range::Closed(2, 10));  // a vehicle is up to 2.55 m wide
   r.Number("entry_speed_kmh", &c->entry_speed_kmh, kSpeedRange);
   r.Finish();
 }
@@ -307,20 +381,25 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
       d->day_group = DayGroup::kDate;
       d->date = day;
     } else if (day.size() == 10 && day[4] == '-' && day[7] == '-') {
-      r.Error("day", fmt::format("expected a calendar date \"YYYY-MM-DD\", got \"{}\"", day));
+      r.Error("day",
+              fmt::format("expected a calendar date \"YYYY-MM-DD\", got {}", QuoteInput(day)));
     } else {
-      r.Error("day", fmt::format("expected \"tue-thu\", \"all\", \"saturday\", \"sunday-holiday\" or a "
-                                 "date \"YYYY-MM-DD\", got \"{}\"", day));
+      r.Error("day",
+              fmt::format("expected \"tue-thu\", \"all\", \"saturday\", \"sunday-holiday\" or a "
+                          "date \"YYYY-MM-DD\", got {}",
+                          QuoteInput(day)));
     }
   }
   static constexpr std::array<std::string_view, 3> kFlagged = {"use", "skip", "fail"};
   std::string flagged;
   if (r.Choice("flagged", &flagged, kFlagged)) {
-    d->flagged = flagged == "use" ? FlaggedPolicy::kUse
+    d->flagged = flagged == "use"    ? FlaggedPolicy::kUse
                  : flagged == "skip" ? FlaggedPolicy::kSkip
                                      : FlaggedPolicy::kFail;
   }
-  r.Number("scale", &d->scale, Range::OpenClosed(0, 100));
+  // ≥ 0.01: a smaller scale empties the road (every level null); ≤ 10: ten times the
+  // measured demand already exceeds any corridor's capacity (8 lanes) many times over.
+  r.Number("scale", &d->scale, Range::Closed(0.01, 10));
   d->class_map = DefaultClassMap();
   if (r.Has("class_map")) {
     TableReader m = r.Sub("class_map");
@@ -330,7 +409,8 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
         const std::string key(k.str());
         if (std::find(kBastClasses.begin(), kBastClasses.end(), key) == kBastClasses.end()) {
           m.Get(key);
-          m.ErrorAt(&v, key, "unknown BASt class: expected one of Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg, Son");
+          m.ErrorAt(&v, key,
+                    "unknown BASt class: expected one of Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg, Son");
           continue;
         }
         std::string target;
@@ -338,8 +418,12 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
       }
       for (std::string_view cls : kBastClasses) {
         if (!m.Has(cls)) {
-          m.Error("", fmt::format("missing BASt class \"{}\": map all of Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg, Son "
-                                  "(to 1, 2, 3, 4a, 4b or \"share\")", cls));
+          m.Error(
+              "",
+              fmt::format(
+                  "missing BASt class \"{}\": map all of Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg, Son "
+                  "(to 1, 2, 3, 4a, 4b or \"share\")",
+                  cls));
         }
       }
     }
@@ -350,29 +434,67 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
     if (c.table() != nullptr) {
       for (const auto& [k, v] : *c.table()) {
         double level = 0;
-        if (c.Number(k.str(), &level, Range::Closed(0, 200))) d->calibrate_to_dba[std::string(k.str())] = level;
+        if (c.Number(k.str(), &level, Range::Closed(0, 200)))
+          d->calibrate_to_dba[std::string(k.str())] = level;
+        // Checked against the periods in CrossChecks (period names are safe names).
       }
     }
     c.Finish();
   }
   r.Finish();
 
-  // Resolve and read the demand file (its digest enters the hash).
+  // Resolve and read the demand file (its digest enters the hash), and check that it is
+  // BASt hourly data (its header) now, at `config check` time.
   if (d->bast_file == embedded::kBastDefaultName) {
     d->bast_file_fnv = Fnv1a64(embedded::BastDefaultCsv());
-  } else {
-    std::filesystem::path p(d->bast_file);
-    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    p = p.lexically_normal();
-    d->bast_file = p.string();
-    auto contents = Env::Default()->ReadFile(d->bast_file);
-    if (!contents.ok()) {
-      r.Error("bast_file", fmt::format("cannot read the demand file \"{}\" (resolved against \"{}\"): {}",
-                                       d->bast_file, base_dir, contents.status().message()));
-    } else {
-      d->bast_file_fnv = Fnv1a64(*contents);
-    }
+    return;
   }
+  std::filesystem::path p(d->bast_file);
+  if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+  p = p.lexically_normal();
+  d->bast_file = p.string();
+  const std::string shown =
+      fmt::format("{} (resolved against {})", QuoteInput(d->bast_file, internal::kMaxPathChars),
+                  QuoteInput(base_dir, internal::kMaxPathChars));
+  // stat, not open: opening a FIFO for reading blocks until a writer comes, and a device
+  // such as /dev/zero never ends.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(p, ec);
+  if (ec || !std::filesystem::exists(st)) {
+    r.Error("bast_file", fmt::format("cannot read the demand file {}: no such file", shown));
+    return;
+  }
+  if (!std::filesystem::is_regular_file(st)) {
+    const char* what = std::filesystem::is_directory(st) ? "a folder"
+                       : std::filesystem::is_fifo(st)    ? "a FIFO (named pipe)"
+                       : std::filesystem::is_socket(st)  ? "a socket"
+                                                         : "a device";
+    r.Error("bast_file", fmt::format("cannot read the demand file {}: it is {}, not a regular file",
+                                     shown, what));
+    return;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(p, ec);
+  if (!ec && size > kMaxBastFileBytes) {
+    r.Error("bast_file",
+            fmt::format(
+                "the demand file {} has {} bytes, more than {} MB: not a BASt hourly file of one "
+                "station",
+                shown, size, kMaxBastFileBytes >> 20));
+    return;
+  }
+  auto contents = Env::Default()->ReadFile(d->bast_file);
+  if (!contents.ok()) {
+    r.Error("bast_file",
+            fmt::format("cannot read the demand file {}: {}", shown,
+                        EscapeInput(contents.status().message(), 2 * internal::kMaxPathChars)));
+    return;
+  }
+  if (std::string problem = demand::BastHeaderProblem(*contents, p.filename().string());
+      !problem.empty()) {
+    r.Error("bast_file", fmt::format("not a BASt hourly file: {}", problem));
+    return;
+  }
+  d->bast_file_fnv = Fnv1a64(*contents);
 }
 
 void ReadFleet(TableReader r, FleetSpec* f) {
@@ -386,7 +508,9 @@ void ReadFleet(TableReader r, FleetSpec* f) {
               VehicleClassSpec v;
               const toml::node* cn = t.Get("category");
               if (cn == nullptr) {
-                t.Error("category", "required key missing: expected a CNOSSOS category \"1\", \"2\", \"3\", \"4a\" or \"4b\"");
+                t.Error("category",
+                        "required key missing: expected a CNOSSOS category \"1\", \"2\", \"3\", "
+                        "\"4a\" or \"4b\"");
               } else if (auto cat = ReadCategory(*cn)) {
                 v.category = *cat;
                 if (!seen.insert(*cat).second) {
@@ -394,22 +518,29 @@ void ReadFleet(TableReader r, FleetSpec* f) {
                                                   acoustics::CategoryName(*cat)));
                 }
               } else {
-                t.Error("category", fmt::format("expected a CNOSSOS category \"1\", \"2\", \"3\", \"4a\" or \"4b\", got {}",
-                                                internal::DescribeNode(*cn)));
+                t.Error(
+                    "category",
+                    fmt::format(
+                        "expected a CNOSSOS category \"1\", \"2\", \"3\", \"4a\" or \"4b\", got {}",
+                        internal::DescribeNode(*cn)));
               }
               std::string vc;
               if (t.String("vclass", &vc)) {
-                if (std::find(kRoadVClasses.begin(), kRoadVClasses.end(), vc) == kRoadVClasses.end()) {
-                  t.Error("vclass", fmt::format("expected a SUMO road vehicle class (passenger, truck, trailer, "
-                                                "bus, coach, delivery, motorcycle, moped, ...), got \"{}\"", vc));
+                if (std::find(kRoadVClasses.begin(), kRoadVClasses.end(), vc) ==
+                    kRoadVClasses.end()) {
+                  t.Error(
+                      "vclass",
+                      fmt::format("expected a SUMO road vehicle class (passenger, truck, trailer, "
+                                  "bus, coach, delivery, motorcycle, moped, ...), got {}",
+                                  QuoteInput(vc)));
                 } else {
                   v.vclass = vc;
                 }
               }
-              t.Number("length_m", &v.length_m, Range::OpenClosed(0, 30));
-              t.Number("max_speed_kmh", &v.max_speed_kmh, Range::OpenClosed(0, 300));
-              t.Number("accel_scale", &v.accel_scale, Range::OpenClosed(0, 10));
-              t.Number("decel_scale", &v.decel_scale, Range::OpenClosed(0, 10));
+              t.Number("length_m", &v.length_m, Range::Closed(0.5, 30));
+              t.Number("max_speed_kmh", &v.max_speed_kmh, Range::Closed(kMinSpeedKmh, 300));
+              t.Number("accel_scale", &v.accel_scale, Range::Closed(0.1, 10));
+              t.Number("decel_scale", &v.decel_scale, Range::Closed(0.1, 10));
               f->classes.push_back(v);
             },
             &count) &&
@@ -428,29 +559,40 @@ void ReadFleet(TableReader r, FleetSpec* f) {
             "profiles",
             [&](TableReader& t, int) {
               DriverProfile p;
-              if (t.RequiredString("name", &p.name) && !names.insert(p.name).second) {
-                t.Error("name", fmt::format("duplicate profile name \"{}\"", p.name));
+              if (t.RequiredString("name", &p.name)) {
+                // Part of SUMO vType ids (sim/sumo_files.cc): no '.' there.
+                if (!IsSafeName(p.name) || p.name.find('.') != std::string::npos) {
+                  t.Error("name",
+                          fmt::format(
+                              "expected a name of letters, digits, '_' or '-' (not leading '-'), "
+                              "1 to {} characters, got {}",
+                              kMaxNameLength, QuoteInput(p.name)));
+                } else if (!names.insert(p.name).second) {
+                  t.Error("name", fmt::format("duplicate profile name {}", QuoteInput(p.name)));
+                }
               }
               t.RequiredNumber("probability", &p.probability, Range::Closed(0, 1));
               sum += p.probability;
-              t.Number("speed_factor_mean", &p.speed_factor_mean, Range::OpenClosed(0, 3));
+              // speedFactor is written as normc(mean, dev, 0.2, 2): the mean inside the clip.
+              t.Number("speed_factor_mean", &p.speed_factor_mean, Range::Closed(0.2, 2));
               t.Number("speed_factor_dev", &p.speed_factor_dev, Range::Closed(0, 1));
-              t.Number("tau_s", &p.tau_s, Range::OpenClosed(0, 10));
+              t.Number("tau_s", &p.tau_s, Range::Closed(0.05, 10));
               t.Number("min_gap_m", &p.min_gap_m, Range::Closed(0, 20));
-              t.Number("accel_mps2", &p.accel_mps2, Range::OpenClosed(0, 10));
-              t.Number("decel_mps2", &p.decel_mps2, Range::OpenClosed(0, 15));
+              t.Number("accel_mps2", &p.accel_mps2, Range::Closed(0.1, 10));
+              t.Number("decel_mps2", &p.decel_mps2, Range::Closed(0.5, 15));
               t.Number("sigma", &p.sigma, Range::Closed(0, 1));
-              t.Number("lc_speed_gain", &p.lc_speed_gain, Range::NonNegative());
-              t.Number("lc_keep_right", &p.lc_keep_right, Range::NonNegative());
+              t.Number("lc_speed_gain", &p.lc_speed_gain, Range::Closed(0, 100));
+              t.Number("lc_keep_right", &p.lc_keep_right, Range::Closed(0, 100));
               t.Number("lc_cooperative", &p.lc_cooperative, Range::Closed(0, 1));
-              t.Number("lc_assertive", &p.lc_assertive, Range::Positive());
+              t.Number("lc_assertive", &p.lc_assertive, Range::OpenClosed(0, 100));
               f->profiles.push_back(p);
             },
             &count)) {
       if (count == 0) {
         r.Error("profiles", "expected at least one [[fleet.profiles]] table");
       } else if (std::fabs(sum - 1.0) > 1e-9) {
-        r.Error("profiles", fmt::format("probabilities must sum to 1 (within 1e-9), got {:.12g}", sum));
+        r.Error("profiles",
+                fmt::format("probabilities must sum to 1 (within 1e-9), got {:.12g}", sum));
       }
     }
   } else {
@@ -460,29 +602,88 @@ void ReadFleet(TableReader r, FleetSpec* f) {
 }
 
 void ReadEvaluation(TableReader r, EvaluationSpec* e, const CorridorSpec& corridor) {
-  const bool offset_given = r.Number("receiver_offset_m", &e->receiver_offset_m, Range::Positive());
-  r.Number("receiver_height_m", &e->receiver_height_m, Range::NonNegative());
-  r.Number("source_height_m", &e->source_height_m, Range::NonNegative());
-  r.Number("sample_interval_s", &e->sample_interval_s, Range::Positive());
-  r.Number("leq_window_s", &e->leq_window_s, Range::Positive());
+  const bool offset_given = r.Number("receiver_offset_m", &e->receiver_offset_m,
+                                     Range::OpenClosed(0, kMaxReceiverOffsetM));
+  const bool height_ok = !r.Has("receiver_height_m") ||
+                         r.Number("receiver_height_m", &e->receiver_height_m, kReceiverHeightRange);
+  const bool source_ok = !r.Has("source_height_m") ||
+                         r.Number("source_height_m", &e->source_height_m, kSourceHeightRange);
+  r.Number("sample_interval_s", &e->sample_interval_s, kSampleIntervalRange);
+  r.Number("leq_window_s", &e->leq_window_s, kLeqWindowRange);
   r.Number("start_h", &e->start_h, Range::ClosedOpen(0, 24));
   r.Number("duration_h", &e->duration_h, Range::OpenClosed(0, 24 * 14));
   r.Number("discard_h", &e->discard_h, Range::NonNegative());
-  r.Number("step_length_s", &e->step_length_s, Range::OpenClosed(0, 1));
+  r.Number("step_length_s", &e->step_length_s, kStepRange);
   const double half_width = corridor.lanes * corridor.lane_width_m / 2;
   if (e->receiver_offset_m <= half_width) {
-    r.Error("receiver_offset_m",
-            fmt::format("receiver inside the road: expected a number > {} (lanes x lane_width_m / 2), got {}{}",
-                        half_width, e->receiver_offset_m, offset_given ? "" : " (default)"));
+    r.Error(
+        "receiver_offset_m",
+        fmt::format(
+            "receiver inside the road: expected a number > {} (lanes x lane_width_m / 2), got {}{}",
+            half_width, e->receiver_offset_m, offset_given ? "" : " (default)"));
+  }
+  if (height_ok && source_ok && e->receiver_height_m == e->source_height_m) {
+    r.Error("receiver_height_m",
+            fmt::format("must differ from source_height_m ({}): a receiver at the source "
+                        "height on its line has zero distance",
+                        e->source_height_m));
   }
   if (e->discard_h >= e->duration_h) {
-    r.Error("discard_h", fmt::format("must be < duration_h ({}), got {}", e->duration_h, e->discard_h));
-  }
-  if (e->sample_interval_s < e->step_length_s) {
-    r.Error("sample_interval_s", fmt::format("must be >= step_length_s ({}), got {}", e->step_length_s,
-                                             e->sample_interval_s));
+    r.Error("discard_h",
+            fmt::format("must be < duration_h ({}), got {}", e->duration_h, e->discard_h));
   }
   r.Finish();
+}
+
+// The time grid the run loop (experiment/run_loop.cc) and SUMO need, checked once every
+// key is valid on its own: SUMO counts whole milliseconds, the loop whole steps, samples
+// and control intervals fall on steps, the Leq window on samples, and the evaluated span
+// holds at least one control interval and one Leq window.
+void CheckTimeGrid(const Scenario& s, const toml::table& root, ErrorList* errors) {
+  const EvaluationSpec& e = s.evaluation;
+  auto line = [&](std::string_view section, std::string_view key) {
+    const toml::node* n = root.at_path(fmt::format("{}.{}", section, key)).node();
+    if (n == nullptr) n = root.get(section);
+    return internal::LineOf(n);
+  };
+  const double dt = e.step_length_s;
+  if (!WholeMultiple(dt, kStepQuantumS)) {
+    errors->Add(
+        line("evaluation", "step_length_s"), "evaluation.step_length_s",
+        fmt::format("expected a whole multiple of 0.001 s (SUMO counts milliseconds), got {}", dt));
+    return;  // the checks below are relative to the step
+  }
+  if (!WholeMultiple(e.sample_interval_s, dt)) {
+    errors->Add(line("evaluation", "sample_interval_s"), "evaluation.sample_interval_s",
+                fmt::format("expected a whole multiple of evaluation.step_length_s ({} s), got {}",
+                            dt, e.sample_interval_s));
+  } else if (!WholeMultiple(e.leq_window_s, e.sample_interval_s)) {
+    errors->Add(
+        line("evaluation", "leq_window_s"), "evaluation.leq_window_s",
+        fmt::format("expected a whole multiple of evaluation.sample_interval_s ({} s), got {}",
+                    e.sample_interval_s, e.leq_window_s));
+  }
+  if (!WholeMultiple(s.control.interval_s, dt)) {
+    errors->Add(line("control", "interval_s"), "control.interval_s",
+                fmt::format("expected a whole multiple of evaluation.step_length_s ({} s), got {}",
+                            dt, s.control.interval_s));
+  }
+  const double duration_s = e.duration_h * 3600.0;
+  const double evaluated_s = (e.duration_h - e.discard_h) * 3600.0;
+  const double needed_s = std::max(s.control.interval_s, e.leq_window_s);
+  if (!WholeMultiple(duration_s, dt)) {
+    errors->Add(
+        line("evaluation", "duration_h"), "evaluation.duration_h",
+        fmt::format("duration_h x 3600 ({} s) must be a whole multiple of step_length_s ({} s)",
+                    duration_s, dt));
+  } else if (evaluated_s < needed_s) {
+    errors->Add(
+        line("evaluation", "duration_h"), "evaluation.duration_h",
+        fmt::format(
+            "the evaluated time (duration_h - discard_h = {} s) must hold at least one control "
+            "interval and one Leq window ({} s)",
+            evaluated_s, needed_s));
+  }
 }
 
 void ReadScenarios(TableReader& r, std::vector<ScenarioSpec>* out) {
@@ -497,8 +698,14 @@ void ReadScenarios(TableReader& r, std::vector<ScenarioSpec>* out) {
           "scenarios",
           [&](TableReader& t, int) {
             ScenarioSpec s;
-            if (t.RequiredString("name", &s.name) && !names.insert(s.name).second) {
-              t.Error("name", fmt::format("duplicate scenario name \"{}\"", s.name));
+            // Scenario names become folder names (runs/<name>_seed<n>), log file names
+            // and plot text: a safe name, so "../x" or a gnuplot backquote never get there.
+            if (t.RequiredString("name", &s.name)) {
+              if (!IsSafeName(s.name)) {
+                t.Error("name", SafeNameProblem(s.name));
+              } else if (!names.insert(s.name).second) {
+                t.Error("name", fmt::format("duplicate scenario name {}", QuoteInput(s.name)));
+              }
             }
             t.String("description", &s.description);
             static constexpr std::array<std::string_view, 2> kKinds = {"static", "controller"};
@@ -531,8 +738,9 @@ void ReadExperiment(TableReader r, ExperimentSpec* e) {
       const std::string path = fmt::format("{}[{}]", r.KeyPath("seeds"), i);
       auto v = n.as_integer();
       if (v == nullptr || v->get() < 0 || v->get() > 2147483647) {
-        r.errors()->Add(&n, path, fmt::format("expected an integer in [0, 2147483647], got {}",
-                                              internal::DescribeNode(n)));
+        r.errors()->Add(&n, path,
+                        fmt::format("expected an integer in [0, 2147483647], got {}",
+                                    internal::DescribeNode(n)));
         continue;
       }
       if (!seen.insert(v->get()).second) {
@@ -542,7 +750,9 @@ void ReadExperiment(TableReader r, ExperimentSpec* e) {
       e->seeds.push_back(static_cast<std::uint32_t>(v->get()));
     }
   }
-  r.String("calibration_scenario", &e->calibration_scenario, true);
+  if (r.String("calibration_scenario", &e->calibration_scenario, true)) {
+    CheckName(r, "calibration_scenario", e->calibration_scenario);
+  }
   r.Int("max_teleports", &e->max_teleports, 0, 1000000000);
   r.Finish();
 }
@@ -562,9 +772,10 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
     for (const auto& name : cats) {
       auto cat = acoustics::ParseCategory(name);
       if (cat && have.find(*cat) == have.end()) {
-        errors->Add(root.LineOfKey("fleet"), "fleet.classes",
-                    fmt::format("no vehicle class for category \"{}\" (demand.class_map.{} = \"{}\")", name,
-                                bast, target));
+        errors->Add(
+            root.LineOfKey("fleet"), "fleet.classes",
+            fmt::format("no vehicle class for category \"{}\" (demand.class_map.{} = \"{}\")", name,
+                        bast, target));  // BASt classes and targets are fixed names
       }
     }
   }
@@ -573,23 +784,40 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
   for (const auto& p : s.control.target.periods) periods.insert(p.name);
   for (const auto& [name, level] : s.demand.calibrate_to_dba) {
     if (periods.find(name) == periods.end()) {
-      errors->Add(root.LineOfKey("demand"), "demand.calibrate_to_dba." + name,
+      errors->Add(root.LineOfKey("demand"), "demand.calibrate_to_dba." + KeyText(name),
                   "unknown period: expected the name of one of control.target.periods");
     }
   }
   // The calibration scenario must exist (and be static) when a controller needs it.
-  const bool has_controller = std::any_of(s.scenarios.begin(), s.scenarios.end(), [](const ScenarioSpec& x) {
-    return x.kind == ScenarioKind::kController;
-  });
+  const bool has_controller =
+      std::any_of(s.scenarios.begin(), s.scenarios.end(),
+                  [](const ScenarioSpec& x) { return x.kind == ScenarioKind::kController; });
   if (has_controller && s.control.target.calibrate == TargetCalibration::kBaseline) {
     auto it = std::find_if(s.scenarios.begin(), s.scenarios.end(), [&](const ScenarioSpec& x) {
       return x.name == s.experiment.calibration_scenario;
     });
     if (it == s.scenarios.end() || it->kind != ScenarioKind::kStatic) {
-      errors->Add(root.LineOfKey("experiment"), "experiment.calibration_scenario",
-                  fmt::format("expected the name of a static scenario (control.target.calibrate = \"baseline\"), "
-                              "got \"{}\"", s.experiment.calibration_scenario));
+      errors->Add(
+          root.LineOfKey("experiment"), "experiment.calibration_scenario",
+          fmt::format(
+              "expected the name of a static scenario (control.target.calibrate = \"baseline\"), "
+              "got {}",
+              QuoteInput(s.experiment.calibration_scenario)));
     }
+  }
+}
+
+// `st`'s code with another message.
+Status WithMessage(const Status& st, std::string message) {
+  switch (st.code()) {
+    case StatusCode::kNotFound:
+      return Status::NotFound(std::move(message));
+    case StatusCode::kIoError:
+      return Status::IoError(std::move(message));
+    case StatusCode::kInvalidInput:
+      return Status::InvalidInput(std::move(message));
+    default:
+      return Status::Internal(std::move(message));
   }
 }
 
@@ -610,9 +838,10 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   try {
     root = toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
-    return Status::InvalidInput(fmt::format("{}:{}:{}: TOML syntax error: {}", source_name,
-                                            e.source().begin.line, e.source().begin.column,
-                                            e.description()));
+    // toml++'s description may quote the input (a key, a bad byte): escape and bound it.
+    return Status::InvalidInput(fmt::format(
+        "{}:{}:{}: TOML syntax error: {}", EscapeInput(source_name, internal::kMaxPathChars),
+        e.source().begin.line, e.source().begin.column, EscapeInput(e.description(), 200)));
   }
   ErrorList errors(source_name);
   TableReader r(&root, "", &errors);
@@ -627,6 +856,7 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   ReadScenarios(r, &s.scenarios);
   ReadExperiment(r.Sub("experiment"), &s.experiment);
   r.Finish();
+  if (errors.empty()) CheckTimeGrid(s, root, &errors);
   if (errors.empty()) CrossChecks(s, r, &errors);
   if (!errors.empty()) return Status::InvalidInput(errors.Join());
   s.hash = fmt::format("{:016x}", Fnv1a64(CanonicalText(s)));
@@ -640,7 +870,10 @@ Result<Scenario> LoadScenario(const std::string& path) {
     return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd);
   }
   auto text = Env::Default()->ReadFile(path);
-  if (!text.ok()) return text.status();
+  if (!text.ok()) {  // the message repeats the path as given: escape it
+    return WithMessage(text.status(),
+                       EscapeInput(text.status().message(), internal::kMaxPathChars + 100));
+  }
   std::filesystem::path p(path);
   std::error_code ec;
   std::filesystem::path dir = std::filesystem::absolute(p, ec).parent_path();

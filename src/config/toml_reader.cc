@@ -1,9 +1,11 @@
 #include "config/toml_reader.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 
-#include <fmt/core.h>
+#include "noisevsl/common/text.h"
 
 namespace noisevsl::config::internal {
 namespace {
@@ -32,7 +34,7 @@ std::string Range::Describe(std::string_view noun) const {
 }
 
 std::string DescribeNode(const toml::node& node) {
-  if (auto s = node.as_string()) return fmt::format("\"{}\"", s->get());
+  if (auto s = node.as_string()) return QuoteInput(s->get());
   if (auto i = node.as_integer()) return fmt::format("{}", i->get());
   if (auto f = node.as_floating_point()) return FormatNumber(f->get());
   if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
@@ -43,6 +45,18 @@ std::string DescribeNode(const toml::node& node) {
   if (node.is_date_time()) return "a date-time";
   return "an unsupported value";
 }
+
+std::string KeyText(std::string_view key) {
+  const bool bare = !key.empty() && key.size() <= kMaxQuotedChars &&
+                    std::all_of(key.begin(), key.end(), [](char c) {
+                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                             (c >= '0' && c <= '9') || c == '_' || c == '-';
+                    });
+  return bare ? std::string(key) : QuoteInput(key);
+}
+
+ErrorList::ErrorList(std::string_view source_name)
+    : source_name_(EscapeInput(source_name, kMaxPathChars)) {}
 
 int LineOf(const toml::node* node) {
   if (node == nullptr) return 0;
@@ -67,9 +81,15 @@ std::string ErrorList::Join() const {
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const Entry& a, const Entry& b) { return a.line < b.line; });
   std::string out;
+  std::size_t shown = 0;
   for (const auto& e : sorted) {
+    if (shown == kMaxErrors) {
+      out += fmt::format("\n{}: {} more errors not shown", source_name_, sorted.size() - shown);
+      break;
+    }
     if (!out.empty()) out += '\n';
     out += e.text;
+    ++shown;
   }
   return out;
 }
@@ -78,8 +98,8 @@ TableReader::TableReader(const toml::table* table, std::string path, ErrorList* 
     : table_(table), path_(std::move(path)), errors_(errors) {}
 
 std::string TableReader::KeyPath(std::string_view key) const {
-  if (path_.empty()) return std::string(key);
-  return fmt::format("{}.{}", path_, key);
+  if (path_.empty()) return KeyText(key);
+  return fmt::format("{}.{}", path_, KeyText(key));
 }
 
 bool TableReader::Has(std::string_view key) const {
@@ -137,7 +157,8 @@ bool TableReader::Integer(std::string_view key, std::int64_t* out, std::int64_t 
   if (n == nullptr) return false;
   auto i = n->as_integer();
   if (i == nullptr || i->get() < lo || i->get() > hi) {
-    ErrorAt(n, key, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, DescribeNode(*n)));
+    ErrorAt(n, key,
+            fmt::format("expected an integer in [{}, {}], got {}", lo, hi, DescribeNode(*n)));
     return false;
   }
   *out = i->get();
@@ -169,7 +190,8 @@ bool TableReader::String(std::string_view key, std::string* out, bool non_empty)
   auto s = n->as_string();
   if (s == nullptr || (non_empty && s->get().empty())) {
     ErrorAt(n, key,
-            fmt::format("expected a {}string, got {}", non_empty ? "non-empty " : "", DescribeNode(*n)));
+            fmt::format("expected a {}string, got {}", non_empty ? "non-empty " : "",
+                        DescribeNode(*n)));
     return false;
   }
   *out = s->get();
@@ -218,8 +240,9 @@ bool TableReader::Tables(std::string_view key, const std::function<void(TableRea
   if (n == nullptr) return false;
   const toml::array* arr = n->as_array();
   if (arr == nullptr) {
-    ErrorAt(n, key, fmt::format("expected an array of tables ([[{}]]), got {}", KeyPath(key),
-                                DescribeNode(*n)));
+    ErrorAt(n, key,
+            fmt::format("expected an array of tables ([[{}]]), got {}", KeyPath(key),
+                        DescribeNode(*n)));
     return false;
   }
   if (count != nullptr) *count = arr->size();

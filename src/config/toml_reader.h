@@ -5,6 +5,8 @@
 // public headers).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -14,8 +16,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 namespace noisevsl::config::internal {
 
@@ -37,18 +37,31 @@ struct Range {
   [[nodiscard]] std::string Describe(std::string_view noun = "a number") const;
 };
 
-// How a TOML value reads in a message: "fast" (quoted), 42, 1.5, true, a table, an array.
+// How a TOML value reads in a message: "fast" (quoted and escaped, common/text.h), 42,
+// 1.5, true, a table, an array.
 std::string DescribeNode(const toml::node& node);
+// A key of the input as it reads in a key path: a TOML bare key (letters, digits, '_',
+// '-'; at most kMaxQuotedChars) as is, anything else quoted and escaped like a TOML quoted
+// key: control.windo_s, demand.calibrate_to_dba."a\nb". A key path never holds a raw
+// input byte, so a key cannot forge a line or reach the terminal.
+std::string KeyText(std::string_view key);
+// Most characters of a file name or path shown in a message.
+inline constexpr std::size_t kMaxPathChars = 256;
 
 class ErrorList {
  public:
-  explicit ErrorList(std::string source_name) : source_name_(std::move(source_name)) {}
-  // `line` 0 = unknown. `path` may be empty (file-level error).
+  // `source_name` (a file name given by the user) is escaped once here.
+  explicit ErrorList(std::string_view source_name);
+  // `line` 0 = unknown. `path` may be empty (file-level error); it is built from KeyText
+  // pieces. `message` must already quote every input fragment it holds (DescribeNode).
   void Add(int line, std::string_view path, std::string_view message);
   void Add(const toml::node* where, std::string_view path, std::string_view message);
   [[nodiscard]] bool empty() const { return entries_.empty(); }
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
-  // All errors, sorted by line (stable), one per line, no trailing newline.
+  // Most errors listed by Join (a file of a million unknown keys gives one screen).
+  static constexpr std::size_t kMaxErrors = 100;
+  // All errors, sorted by line (stable), one per line, no trailing newline; after
+  // kMaxErrors of them one line "<file>: N more errors not shown".
   [[nodiscard]] std::string Join() const;
   [[nodiscard]] const std::string& source_name() const { return source_name_; }
 

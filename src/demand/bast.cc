@@ -1,5 +1,7 @@
 #include "noisevsl/demand/bast.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -7,10 +9,10 @@
 #include <span>
 #include <tuple>
 
-#include <fmt/format.h>
-
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/text.h"
+#include "noisevsl/demand/bast_header.h"
 
 namespace noisevsl::demand {
 namespace {
@@ -22,8 +24,10 @@ constexpr std::array<std::string_view, 2> kDirections = {"R1", "R2"};
 constexpr int Col(BastColumn c) { return static_cast<int>(c); }
 
 std::string_view Strip(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -89,12 +93,12 @@ std::optional<BastColumn> ParseBastClass(std::string_view name) {
 }
 
 std::map<std::string, std::string> DefaultClassMap() {
-  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"}, {"LoA", "2"},
+  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"},  {"LoA", "2"},
           {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
 }
 
 Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& source_name) {
-  const std::string src = BaseName(source_name);
+  const std::string src = EscapeInput(BaseName(source_name), 256);
   BastTable table;
   table.source_name = src;
 
@@ -112,17 +116,12 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
     return true;
   };
 
+  // The required columns are defined once (bast_header.h), also for `config check`.
+  if (std::string problem = BastHeaderProblem(contents, BaseName(source_name)); !problem.empty()) {
+    return Status::InvalidInput(std::move(problem));
+  }
   std::string_view header_line;
-  if (!next_line(header_line) || Strip(header_line).empty()) {
-    return Status::InvalidInput(fmt::format("{}: empty file, expected a BASt header line", src));
-  }
-  if (header_line.find(';') == std::string_view::npos) {
-    const char* hint = header_line.find(',') != std::string_view::npos   ? " (found ',': wrong separator?)"
-                       : header_line.find('\t') != std::string_view::npos ? " (found tabs: wrong separator?)"
-                                                                          : "";
-    return Status::InvalidInput(
-        fmt::format("{}:1: expected a ';'-separated BASt header{}", src, hint));
-  }
+  next_line(header_line);
   std::vector<std::string> header;
   SplitFields(header_line, fields);
   for (auto f : fields) header.emplace_back(f);
@@ -162,10 +161,11 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   if (!missing.empty()) {
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    return Status::InvalidInput(
-        fmt::format("{}:1: missing column(s) {} (expected a BASt hourly file, see docs/demand.md)", src, list));
+    return Status::InvalidInput(fmt::format(
+        "{}:1: missing column(s) {} (expected a BASt hourly file, see docs/demand.md)", src, list));
   }
-  const bool aggregates = table.present[Col(BastColumn::kPlz)] && table.present[Col(BastColumn::kLkw)] &&
+  const bool aggregates = table.present[Col(BastColumn::kPlz)] &&
+                          table.present[Col(BastColumn::kLkw)] &&
                           table.present[Col(BastColumn::kKfz)];
 
   std::string_view line;
@@ -173,19 +173,20 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
     if (Strip(line).empty()) continue;
     SplitFields(line, fields);
     if (fields.size() < header.size()) {
-      return Status::InvalidInput(fmt::format("{}:{}: expected {} ';'-separated fields, got {}", src,
-                                              line_no, header.size(), fields.size()));
+      return Status::InvalidInput(fmt::format("{}:{}: expected {} ';'-separated fields, got {}",
+                                              src, line_no, header.size(), fields.size()));
     }
     for (std::size_t i = header.size(); i < fields.size(); ++i) {
       if (!fields[i].empty()) {
-        return Status::InvalidInput(fmt::format("{}:{}: expected {} ';'-separated fields, got {}", src,
-                                                line_no, header.size(), fields.size()));
+        return Status::InvalidInput(fmt::format("{}:{}: expected {} ';'-separated fields, got {}",
+                                                src, line_no, header.size(), fields.size()));
       }
     }
     auto bad = [&](int column, std::string_view what) {
-      return Status::InvalidInput(fmt::format("{}:{}: column {}: expected {}, got \"{}\"", src, line_no,
-                                              Latin1ToUtf8(header[static_cast<std::size_t>(column)]),
-                                              what, Latin1ToUtf8(fields[static_cast<std::size_t>(column)])));
+      return Status::InvalidInput(
+          fmt::format("{}:{}: column {}: expected {}, got {}", src, line_no,
+                      EscapeInput(Latin1ToUtf8(header[static_cast<std::size_t>(column)])), what,
+                      QuoteInput(Latin1ToUtf8(fields[static_cast<std::size_t>(column)]))));
     };
     BastRow row;
     row.line = line_no;
@@ -232,11 +233,15 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
       bool fails = false;
       for (int d = 0; d < 2; ++d) {
         const auto& v = row.dir[d];
-        auto n = [&](BastColumn c) { return std::int64_t{v[Col(c)].count}; };  // sums of counts near INT_MAX
-        fails |= n(BastColumn::kKfz) !=
-                 n(BastColumn::kPlz) + n(BastColumn::kLkw) + n(BastColumn::kPmA) + n(BastColumn::kSon);
-        fails |= n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot);
-        fails |= n(BastColumn::kLkw) != n(BastColumn::kBus) + n(BastColumn::kLoA) + n(BastColumn::kLzg);
+        auto n = [&](BastColumn c) {
+          return std::int64_t{v[Col(c)].count};
+        };  // sums of counts near INT_MAX
+        fails |= n(BastColumn::kKfz) != n(BastColumn::kPlz) + n(BastColumn::kLkw) +
+                                            n(BastColumn::kPmA) + n(BastColumn::kSon);
+        fails |=
+            n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot);
+        fails |=
+            n(BastColumn::kLkw) != n(BastColumn::kBus) + n(BastColumn::kLoA) + n(BastColumn::kLzg);
       }
       if (fails) ++table.identity_failures;
     }
@@ -250,7 +255,8 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
 
 Result<BastTable> LoadBast(const std::string& path_or_builtin) {
   if (path_or_builtin == embedded::kBastDefaultName) {
-    return ParseBastCsv(embedded::BastDefaultCsv(), std::string(embedded::kBastDefaultName.substr(8)));
+    return ParseBastCsv(embedded::BastDefaultCsv(),
+                        std::string(embedded::kBastDefaultName.substr(8)));
   }
   auto contents = Env::Default()->ReadFile(path_or_builtin);
   if (!contents.ok()) return contents.status();
@@ -263,23 +269,32 @@ constexpr int kShare = -1, kNone = -2, kUnmapped = -3;
 
 std::string_view DayGroupText(config::DayGroup g) {
   switch (g) {
-    case config::DayGroup::kDate: return "date";
-    case config::DayGroup::kAllDays: return "all days";
-    case config::DayGroup::kTueThu: return "Tue-Thu working days";
-    case config::DayGroup::kSaturday: return "Saturdays (not holidays)";
-    case config::DayGroup::kSundayHoliday: return "Sundays and public holidays";
+    case config::DayGroup::kDate:
+      return "date";
+    case config::DayGroup::kAllDays:
+      return "all days";
+    case config::DayGroup::kTueThu:
+      return "Tue-Thu working days";
+    case config::DayGroup::kSaturday:
+      return "Saturdays (not holidays)";
+    case config::DayGroup::kSundayHoliday:
+      return "Sundays and public holidays";
   }
   return "?";
 }
 
 bool Selected(const BastRow& r, const config::DemandSpec& spec, int y, int m, int d) {
   switch (spec.day_group) {
-    case config::DayGroup::kDate: return r.year == y && r.month == m && r.day == d;
-    case config::DayGroup::kAllDays: return true;
+    case config::DayGroup::kDate:
+      return r.year == y && r.month == m && r.day == d;
+    case config::DayGroup::kAllDays:
+      return true;
     case config::DayGroup::kTueThu:
       return r.weekday >= 2 && r.weekday <= 4 && (r.day_type == 'w' || r.day_type == 'u');
-    case config::DayGroup::kSaturday: return r.weekday == 6 && r.day_type != 's';
-    case config::DayGroup::kSundayHoliday: return r.day_type == 's';
+    case config::DayGroup::kSaturday:
+      return r.weekday == 6 && r.day_type != 's';
+    case config::DayGroup::kSundayHoliday:
+      return r.day_type == 's';
   }
   return false;
 }
@@ -306,8 +321,10 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
   for (const auto& [name, value] : class_map) {
     const auto cls = ParseBastClass(name);
     if (!cls) {
-      return Status::InvalidInput(fmt::format(
-          "demand.class_map.{}: unknown BASt class (expected Pkw, Lfw, PmA, Mot, Bus, LoA, Lzg or Son)", name));
+      return Status::InvalidInput(
+          fmt::format("demand.class_map.{}: unknown BASt class (expected Pkw, Lfw, PmA, Mot, Bus, "
+                      "LoA, Lzg or Son)",
+                      name));
     }
     int t = 0;
     if (value == "share") {
@@ -317,9 +334,10 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
     } else if (const auto cat = acoustics::ParseCategory(value)) {
       t = acoustics::Index(*cat);
     } else {
-      return Status::InvalidInput(fmt::format(
-          "demand.class_map.{}: expected a CNOSSOS category (1, 2, 3, 4a, 4b), \"share\" or \"none\", got \"{}\"",
-          name, value));
+      return Status::InvalidInput(
+          fmt::format("demand.class_map.{}: expected a CNOSSOS category (1, 2, 3, 4a, 4b), "
+                      "\"share\" or \"none\", got \"{}\"",
+                      name, value));
     }
     target[Col(*cls)] = t;
   }
@@ -327,9 +345,12 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
   int y = 0, m = 0, d = 0;
   if (spec.day_group == config::DayGroup::kDate) {
     const std::string& s = spec.date;
-    if (s.size() != 10 || s[4] != '-' || s[7] != '-' || !ParseInt(std::string_view(s).substr(0, 4), y) ||
-        !ParseInt(std::string_view(s).substr(5, 2), m) || !ParseInt(std::string_view(s).substr(8, 2), d)) {
-      return Status::InvalidInput(fmt::format("demand.day: expected a date YYYY-MM-DD, got \"{}\"", s));
+    if (s.size() != 10 || s[4] != '-' || s[7] != '-' ||
+        !ParseInt(std::string_view(s).substr(0, 4), y) ||
+        !ParseInt(std::string_view(s).substr(5, 2), m) ||
+        !ParseInt(std::string_view(s).substr(8, 2), d)) {
+      return Status::InvalidInput(
+          fmt::format("demand.day: expected a date YYYY-MM-DD, got \"{}\"", s));
     }
   }
 
@@ -357,9 +378,11 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
     if (flagged > 0) {
       if (spec.flagged == config::FlaggedPolicy::kFail) {
         return Status::InvalidInput(fmt::format(
-            "{}:{}: column K_{}_{}: flagged value '{}' (demand.flagged = \"fail\"; use \"use\" or \"skip\")",
+            "{}:{}: column K_{}_{}: flagged value '{}' (demand.flagged = \"fail\"; use \"use\" or "
+            "\"skip\")",
             src, r.line, kColumnNames[static_cast<std::size_t>(first_flagged)], spec.direction,
-            v[static_cast<std::size_t>(first_flagged)].flag));
+            EscapeInput(
+                Latin1ToUtf8(std::string(1, v[static_cast<std::size_t>(first_flagged)].flag)))));
       }
       if (spec.flagged == config::FlaggedPolicy::kSkip) {
         ++an.skipped_hours;
@@ -369,7 +392,8 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
     if (table.present[Col(BastColumn::kKfz)] && table.present[Col(BastColumn::kPlz)] &&
         table.present[Col(BastColumn::kLkw)]) {
       auto c = [&](BastColumn col) { return std::int64_t{v[Col(col)].count}; };  // no int overflow
-      if (c(BastColumn::kKfz) != c(BastColumn::kPlz) + c(BastColumn::kLkw) + c(BastColumn::kPmA) + c(BastColumn::kSon) ||
+      if (c(BastColumn::kKfz) != c(BastColumn::kPlz) + c(BastColumn::kLkw) + c(BastColumn::kPmA) +
+                                     c(BastColumn::kSon) ||
           c(BastColumn::kPlz) != c(BastColumn::kPkw) + c(BastColumn::kLfw) + c(BastColumn::kMot) ||
           c(BastColumn::kLkw) != c(BastColumn::kBus) + c(BastColumn::kLoA) + c(BastColumn::kLzg)) {
         ++an.identity_failures;
@@ -399,10 +423,12 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
       }
     }
     const auto h = static_cast<std::size_t>(r.hour - 1);
-    for (int k = 0; k < acoustics::kCategories; ++k) sum[h][static_cast<std::size_t>(k)] += q[static_cast<std::size_t>(k)];
+    for (int k = 0; k < acoustics::kCategories; ++k)
+      sum[h][static_cast<std::size_t>(k)] += q[static_cast<std::size_t>(k)];
     ++n[h];
   }
-  an.unmapped_classes = static_cast<int>(std::count(unmapped_seen.begin(), unmapped_seen.end(), true));
+  an.unmapped_classes =
+      static_cast<int>(std::count(unmapped_seen.begin(), unmapped_seen.end(), true));
 
   const std::string what = spec.day_group == config::DayGroup::kDate
                                ? fmt::format("date {}", spec.date)
@@ -415,8 +441,8 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const config::DemandS
   for (std::size_t h = 0; h < 24; ++h) {
     if (n[h] == 0) {
       return Status::InvalidInput(fmt::format(
-          "demand.flagged: {}: hour {:02d} (Stunde) has no usable value on the selected days ({})", src,
-          h + 1, what));
+          "demand.flagged: {}: hour {:02d} (Stunde) has no usable value on the selected days ({})",
+          src, h + 1, what));
     }
     for (std::size_t k = 0; k < acoustics::kCategories; ++k) {
       profile.flow_vph[h][k] = sum[h][k] / n[h] * spec.scale;
@@ -488,7 +514,8 @@ Result<DailyProfile> CalibrateProfileWith(const DailyProfile& profile,
       const double l = indicator(profile.flow_vph[static_cast<std::size_t>(h)]);
       if (!std::isfinite(l)) {
         return Status::InvalidInput(fmt::format(
-            "demand.calibrate_to_dba.{}: hour {:02d}-{:02d} has no traffic, cannot calibrate", name, h, h + 1));
+            "demand.calibrate_to_dba.{}: hour {:02d}-{:02d} has no traffic, cannot calibrate", name,
+            h, h + 1));
       }
       total += l;
       ++hours;
@@ -502,17 +529,18 @@ Result<DailyProfile> CalibrateProfileWith(const DailyProfile& profile,
       if (PeriodOfHour(periods, h) != idx) continue;
       for (auto& q : out.flow_vph[static_cast<std::size_t>(h)]) q *= s;
     }
-    applied += fmt::format("{}{} {:.2f} dB(A) (x{:.4f})", applied.empty() ? "" : ", ", name, target, s);
+    applied +=
+        fmt::format("{}{} {:.2f} dB(A) (x{:.4f})", applied.empty() ? "" : ", ", name, target, s);
   }
   if (!applied.empty()) out.description += "; calibrated to " + applied;
   return out;
 }
 
-Result<DailyProfile> CalibrateProfile(const DailyProfile& profile, const config::TargetSpec& periods,
-                                      const std::map<std::string, double>& targets_dba,
-                                      const acoustics::EmissionModel& model,
-                                      const config::StageSpec& baseline,
-                                      const std::array<config::LimitGroup, acoustics::kCategories>& groups) {
+Result<DailyProfile> CalibrateProfile(
+    const DailyProfile& profile, const config::TargetSpec& periods,
+    const std::map<std::string, double>& targets_dba, const acoustics::EmissionModel& model,
+    const config::StageSpec& baseline,
+    const std::array<config::LimitGroup, acoustics::kCategories>& groups) {
   return CalibrateProfileWith(profile, periods, targets_dba,
                               [&](const std::array<double, acoustics::kCategories>& q) {
                                 return HourIndicatorDba(q, model, baseline, groups);

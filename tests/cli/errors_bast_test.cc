@@ -61,9 +61,12 @@ struct BastDay {
     ADD_FAILURE() << "no column " << name;
     return 0;
   }
-  void Set(std::size_t row, const std::string& col, const std::string& v) { rows.at(row).at(Col(col)) = v; }
+  void Set(std::size_t row, const std::string& col, const std::string& v) {
+    rows.at(row).at(Col(col)) = v;
+  }
   void FlagAllClasses(std::size_t row, const std::string& flag) {
-    for (const char* c : {"Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son"}) Set(row, std::string("K_") + c + "_R1", flag);
+    for (const char* c : {"Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son"})
+      Set(row, std::string("K_") + c + "_R1", flag);
   }
   std::string Text() const {
     std::string s = Join(header) + "\r\n";
@@ -84,21 +87,31 @@ class BastErrors : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
   // Writes b.csv and a configuration naming it (relative: resolved against the config's folder).
-  Proc Run(const std::string& bast_text, const std::string& demand_keys = "day = \"2021-06-15\"\n") {
+  Proc Run(const std::string& bast_text,
+           const std::string& demand_keys = "day = \"2021-06-15\"\n") {
     WriteText(dir_ / "b.csv", bast_text);
     WriteText(dir_ / "b.toml", "[demand]\nbast_file = \"b.csv\"\n" + demand_keys);
     ExecOptions o;
     o.env = {"PATH=/nonexistent-noisevsl-path", "SUMO_HOME=/usr/share/sumo"};
-    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(), "--config",
-                 (dir_ / "b.toml").string(), "--quiet"},
+    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(),
+                 "--config", (dir_ / "b.toml").string(), "--quiet"},
                 o);
+  }
+  // A file that is not BASt hourly data is refused when the configuration is loaded
+  // (also by `config check`): a configuration error naming demand.bast_file, no --out.
+  void ExpectRefusedAtLoad(const Proc& r, const std::string& message) {
+    ExpectOneMessage(r, 2, "b.toml:2: demand.bast_file: not a BASt hourly file: " + message);
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+    const Proc check = Exec({"config", "check", (dir_ / "b.toml").string()});
+    ExpectOneMessage(check, 2, "b.toml:2: demand.bast_file: not a BASt hourly file: " + message);
   }
   // A failed run leaves run.json with "ok": false and no result CSV.
   void ExpectFailedRunFolder() {
     const fs::path run = dir_ / "out" / "runs" / "S1_seed1";
     const std::string json = Slurp(run / "run.json");
     EXPECT_THAT(json, HasSubstr("\"ok\": false"));
-    for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) EXPECT_FALSE(fs::exists(run / f)) << f;
+    for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"})
+      EXPECT_FALSE(fs::exists(run / f)) << f;
   }
   fs::path dir_;
   BastDay day_;
@@ -114,9 +127,8 @@ TEST_F(BastErrors, ShippedDayIsAcceptedAndStopsOnlyAtMissingNetconvert) {
 TEST_F(BastErrors, WrongSeparator) {
   std::string text = day_.Text();
   for (char& c : text) c = c == ';' ? ',' : c;
-  const Proc r = Run(text);
-  ExpectOneMessage(r, 2, "b.csv:1: expected a ';'-separated BASt header (found ',': wrong separator?)");
-  ExpectFailedRunFolder();
+  ExpectRefusedAtLoad(
+      Run(text), "b.csv:1: expected a ';'-separated BASt header (found ',': wrong separator?)");
 }
 
 TEST_F(BastErrors, Utf16EncodingIsNotABastHeader) {
@@ -126,10 +138,7 @@ TEST_F(BastErrors, Utf16EncodingIsNotABastHeader) {
     utf16 += c;
     utf16 += '\0';
   }
-  const Proc r = Run(utf16);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_EQ(r.out, "");
+  ExpectRefusedAtLoad(Run(utf16), "b.csv:1: missing column(s) Datum, Wotag");
 }
 
 TEST_F(BastErrors, Latin1ByteInACountIsQuotedAsUtf8) {
@@ -145,8 +154,7 @@ TEST_F(BastErrors, Utf8ByteOrderMarkIsTolerated) {
 
 TEST_F(BastErrors, MissingColumn) {
   day_.header[day_.Col("Lzg_R1")] = "Xyz_R1";
-  const Proc r = Run(day_.Text());
-  ExpectOneMessage(r, 2, "b.csv:1: missing column(s) Lzg_R1");
+  ExpectRefusedAtLoad(Run(day_.Text()), "b.csv:1: missing column(s) Lzg_R1");
 }
 
 TEST_F(BastErrors, ShortRow) {
@@ -157,14 +165,16 @@ TEST_F(BastErrors, ShortRow) {
 
 TEST_F(BastErrors, NonNumericAndNegativeCounts) {
   day_.Set(9, "Lzg_R1", "x1");
-  ExpectOneMessage(Run(day_.Text()), 2, "b.csv:11: column Lzg_R1: expected an integer count, got \"x1\"");
+  ExpectOneMessage(Run(day_.Text()), 2,
+                   "b.csv:11: column Lzg_R1: expected an integer count, got \"x1\"");
   day_.Set(9, "Lzg_R1", "-4");
   ExpectOneMessage(Run(day_.Text()), 2, "b.csv:11: column Lzg_R1:");
 }
 
 TEST_F(BastErrors, EmptyFileAndHeaderOnly) {
-  EXPECT_EQ(Run("").exit_code, 2);
-  const Proc r = Run(Join(day_.header) + "\r\n");
+  ExpectRefusedAtLoad(Run(""), "b.csv: empty file, expected a BASt header line");
+  ExpectRefusedAtLoad(Run("\r\n\r\n"), "b.csv: empty file");
+  const Proc r = Run(Join(day_.header) + "\r\n");  // a header, no data: refused by the run
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(Lines(r.err), 1) << r.err;
 }
@@ -189,14 +199,16 @@ TEST_F(BastErrors, AllFlaggedDay) {
 }
 
 TEST_F(BastErrors, DaySelectionMatchingNothing) {
-  ExpectOneMessage(Run(day_.Text(), "day = \"2021-06-20\"\n"), 2, "demand.day: no day in b.csv matches date 2021-06-20");
-  ExpectOneMessage(Run(day_.Text(), "day = \"saturday\"\n"), 2, "demand.day: no day in b.csv matches Saturdays");
+  ExpectOneMessage(Run(day_.Text(), "day = \"2021-06-20\"\n"), 2,
+                   "demand.day: no day in b.csv matches date 2021-06-20");
+  ExpectOneMessage(Run(day_.Text(), "day = \"saturday\"\n"), 2,
+                   "demand.day: no day in b.csv matches Saturdays");
 }
 
 TEST_F(BastErrors, MissingFileIsAConfigurationError) {
   WriteText(dir_ / "b.toml", "[demand]\nbast_file = \"gone.csv\"\n");
-  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(), "--config",
-                       (dir_ / "b.toml").string(), "--quiet"});
+  const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(),
+                       "--config", (dir_ / "b.toml").string(), "--quiet"});
   ExpectOneMessage(r, 2, "b.toml:2: demand.bast_file: cannot read the demand file");
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }

@@ -25,28 +25,41 @@ std::vector<BadConfig> Cases() {
       {"UnterminatedString", "[demand]\nday = \"tue-thu\n", "bad.toml:2:"},
       {"UnknownKey", "[control]\nwindo_s = 60\n", "bad.toml:2: control.windo_s: unknown key"},
       {"UnknownSection", "[controll]\nwindow_s = 60\n", "bad.toml:1: controll: unknown key"},
-      {"WrongType", "[control]\nwindow_s = \"x\"\n", "bad.toml:2: control.window_s: expected a number in (0, 86400], got \"x\""},
-      {"IntegerGotFloat", "[corridor]\nlanes = 2.5\n", "bad.toml:2: corridor.lanes: expected an integer"},
-      {"OutOfRange", "[corridor]\nlanes = 9\n", "bad.toml:2: corridor.lanes: expected an integer in [1, 8], got 9"},
-      {"NaN", "[control]\ninterval_s = nan\n", "control.interval_s: expected a number in (0, 86400], got nan"},
+      {"WrongType", "[control]\nwindow_s = \"x\"\n",
+       "bad.toml:2: control.window_s: expected a number in [1, 86400], got \"x\""},
+      {"IntegerGotFloat", "[corridor]\nlanes = 2.5\n",
+       "bad.toml:2: corridor.lanes: expected an integer"},
+      {"OutOfRange", "[corridor]\nlanes = 9\n",
+       "bad.toml:2: corridor.lanes: expected an integer in [1, 8], got 9"},
+      {"NaN", "[control]\ninterval_s = nan\n",
+       "control.interval_s: expected a number in [1, 86400], got nan"},
       {"StagesIncreasing",
-       "[[control.stages]]\npass_kmh = 100\nhgv_kmh = 80\n[[control.stages]]\npass_kmh = 110\nhgv_kmh = 80\n"
+       "[[control.stages]]\npass_kmh = 100\nhgv_kmh = 80\n[[control.stages]]\npass_kmh = "
+       "110\nhgv_kmh = 80\n"
        "[[control.stages]]\npass_kmh = 60\nhgv_kmh = 60\n",
-       "bad.toml:4: control.stages[1].pass_kmh: must be <= stages[0].pass_kmh (100), got 110 (limits are non-increasing in k)"},
+       "bad.toml:4: control.stages[1].pass_kmh: must be <= stages[0].pass_kmh (100), got 110 "
+       "(limits are non-increasing in k)"},
       {"PeriodsOutOfOrder",
-       "[[control.target.periods]]\nname = \"night\"\nstart_h = 22\n[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n",
+       "[[control.target.periods]]\nname = \"night\"\nstart_h = "
+       "22\n[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n",
        "control.target.periods[1].start_h: must be > periods[0].start_h (22), got 6"},
       {"PeriodsOverlapSameStart",
-       "[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n[[control.target.periods]]\nname = \"night\"\nstart_h = 6\n",
+       "[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n[[control.target.periods]]\nname "
+       "= \"night\"\nstart_h = 6\n",
        "control.target.periods[1].start_h: must be > periods[0].start_h (6), got 6"},
-      {"PeriodBeyond24h", "[[control.target.periods]]\nname = \"day\"\nstart_h = 7\n[[control.target.periods]]\nname = \"night\"\nstart_h = 24\n",
+      {"PeriodBeyond24h",
+       "[[control.target.periods]]\nname = \"day\"\nstart_h = 7\n[[control.target.periods]]\nname "
+       "= \"night\"\nstart_h = 24\n",
        "bad.toml:6: control.target.periods[1].start_h: expected a number in [0, 24), got 24"},
       {"SinglePeriod", "[[control.target.periods]]\nname = \"night\"\nstart_h = 0\n",
        "control.target.periods: expected at least 2 [[control.target.periods]] tables, got 1"},
       {"ReceiverInsideRoad", "[evaluation]\nreceiver_offset_m = 5\n",
-       "bad.toml:2: evaluation.receiver_offset_m: receiver inside the road: expected a number > 5.25"},
-      {"MissingBastFile", "[demand]\nbast_file = \"no/such.csv\"\n", "demand.bast_file: cannot read the demand file"},
-      {"BastFileIsAFolder", "[demand]\nbast_file = \".\"\n", "demand.bast_file: cannot read the demand file"},
+       "bad.toml:2: evaluation.receiver_offset_m: receiver inside the road: expected a number > "
+       "5.25"},
+      {"MissingBastFile", "[demand]\nbast_file = \"no/such.csv\"\n",
+       "demand.bast_file: cannot read the demand file"},
+      {"BastFileIsAFolder", "[demand]\nbast_file = \".\"\n",
+       "demand.bast_file: cannot read the demand file"},
   };
 }
 
@@ -75,7 +88,8 @@ TEST_P(ConfigErrors, ExperimentExitsTwoAndCreatesNoOutputFolder) {
   if (!HasSubcommand("experiment")) GTEST_SKIP() << "built without SUMO";
   const fs::path dir = FreshDir("cfg");
   WriteText(dir / "bad.toml", GetParam().toml);
-  const Proc r = Exec({"experiment", "--config", (dir / "bad.toml").string(), "--out", (dir / "out").string()});
+  const Proc r = Exec(
+      {"experiment", "--config", (dir / "bad.toml").string(), "--out", (dir / "out").string()});
   ExpectOneMessage(r, 2, "noisevsl experiment: ");
   EXPECT_THAT(r.err, HasSubstr(GetParam().message));
   EXPECT_FALSE(fs::exists(dir / "out")) << "no output folder for a configuration error";
@@ -83,7 +97,9 @@ TEST_P(ConfigErrors, ExperimentExitsTwoAndCreatesNoOutputFolder) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Errors, ConfigErrors, ::testing::ValuesIn(Cases()),
-                         [](const ::testing::TestParamInfo<BadConfig>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<BadConfig>& info) {
+                           return std::string(info.param.name);
+                         });
 
 // Several errors: all reported at once, one per line, sorted by line, exit 2.
 TEST(ConfigErrorsAtOnce, EveryErrorOnItsOwnLineSortedByLine) {
@@ -99,8 +115,10 @@ TEST(ConfigErrorsAtOnce, EveryErrorOnItsOwnLineSortedByLine) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(Lines(r.err), 4) << r.err;
-    const auto p0 = r.err.find("bad.toml:2: evaluation.receiver_offset_m: receiver inside the road");
-    const auto p1 = r.err.find("bad.toml:4: control.window_s: expected a number in (0, 86400], got -1");
+    const auto p0 =
+        r.err.find("bad.toml:2: evaluation.receiver_offset_m: receiver inside the road");
+    const auto p1 =
+        r.err.find("bad.toml:4: control.window_s: expected a number in [1, 86400], got -1");
     const auto p2 = r.err.find("bad.toml:5: control.colour: unknown key");
     const auto p3 = r.err.find("bad.toml:7: corridor.lanes: expected an integer in [1, 8], got 0");
     EXPECT_NE(p1, std::string::npos) << r.err;
@@ -131,7 +149,8 @@ TEST(ConfigFileErrors, FolderGivenAsConfigFileIsAnError) {
 }
 
 TEST(ConfigFileErrors, GoodConfigStillPasses) {
-  const Proc r = Exec({"config", "check", std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml"});
+  const Proc r =
+      Exec({"config", "check", std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::StartsWith("ok "));
   EXPECT_EQ(r.err, "");

@@ -1,13 +1,13 @@
 #include "noisevsl/config/scenario.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "noisevsl/common/embedded.h"
 
@@ -145,81 +145,144 @@ const char* kTwoStages = "[[control.stages]]\npass_kmh = 100\nhgv_kmh = 80\n";
 INSTANTIATE_TEST_SUITE_P(
     Config, ValidationRule,
     ::testing::Values(
-        RuleCase{"WrongType", "[control]\nwindow_s = \"x\"\n", "t.toml:2: control.window_s: expected a number in (0, 86400], got \"x\""},
-        RuleCase{"Interval", "[control]\ninterval_s = 0\n", "control.interval_s: expected a number in (0, 86400], got 0"},
-        RuleCase{"Persist", "[control]\npersist_intervals = 0\n", "control.persist_intervals: expected an integer in [1, 10000], got 0"},
-        RuleCase{"PersistFloat", "[control]\npersist_intervals = 2.5\n", "control.persist_intervals: expected an integer"},
+        RuleCase{"WrongType", "[control]\nwindow_s = \"x\"\n",
+                 "t.toml:2: control.window_s: expected a number in [1, 86400], got \"x\""},
+        RuleCase{"Interval", "[control]\ninterval_s = 0\n",
+                 "control.interval_s: expected a number in [1, 86400], got 0"},
+        RuleCase{"Persist", "[control]\npersist_intervals = 0\n",
+                 "control.persist_intervals: expected an integer in [1, 10000], got 0"},
+        RuleCase{"PersistFloat", "[control]\npersist_intervals = 2.5\n",
+                 "control.persist_intervals: expected an integer"},
         RuleCase{"StagesEmpty", "[control]\nstages = []\n", "control.stages: expected 1 to 16"},
-        RuleCase{"StagesNotTables", "[control]\nstages = [1, 2]\n", "control.stages[0]: expected a table, got 1"},
-        RuleCase{"StageHgvFast",
-                 std::string(kTwoStages) + "[[control.stages]]\npass_kmh = 90\nhgv_kmh = \"fast\"\n",
-                 "t.toml:6: control.stages[1].hgv_kmh: expected a number in (0, 200], got \"fast\""},
+        RuleCase{"StagesNotTables", "[control]\nstages = [1, 2]\n",
+                 "control.stages[0]: expected a table, got 1"},
+        RuleCase{
+            "StageHgvFast",
+            std::string(kTwoStages) + "[[control.stages]]\npass_kmh = 90\nhgv_kmh = \"fast\"\n",
+            "t.toml:6: control.stages[1].hgv_kmh: expected a number in [5, 200], got \"fast\""},
         RuleCase{"StageIncreasing",
                  std::string(kTwoStages) + "[[control.stages]]\npass_kmh = 90\nhgv_kmh = 90\n",
                  "control.stages[1].hgv_kmh: must be <= stages[0].hgv_kmh (80), got 90"},
-        RuleCase{"StageMissing", "[[control.stages]]\npass_kmh = 100\n", "control.stages[0].hgv_kmh: required key missing"},
-        RuleCase{"StageNegative", "[[control.stages]]\npass_kmh = -5\nhgv_kmh = 80\n", "control.stages[0].pass_kmh: expected a number in (0, 200], got -5"},
-        RuleCase{"FailsafeRange", "[control.outage]\nfailsafe_stage = 5\n", "control.outage.failsafe_stage: expected an integer in [0, 4], got 5"},
-        RuleCase{"Group", "[control.groups]\n2 = \"truck\"\n", "control.groups.2: expected \"pass\" or \"hgv\", got \"truck\""},
-        RuleCase{"OnePeriod", "[[control.target.periods]]\nname = \"all\"\nstart_h = 0\n", "control.target.periods: expected at least 2"},
+        RuleCase{"StageMissing", "[[control.stages]]\npass_kmh = 100\n",
+                 "control.stages[0].hgv_kmh: required key missing"},
+        RuleCase{"StageNegative", "[[control.stages]]\npass_kmh = -5\nhgv_kmh = 80\n",
+                 "control.stages[0].pass_kmh: expected a number in [5, 200], got -5"},
+        RuleCase{"FailsafeRange", "[control.outage]\nfailsafe_stage = 5\n",
+                 "control.outage.failsafe_stage: expected an integer in [0, 4], got 5"},
+        RuleCase{"Group", "[control.groups]\n2 = \"truck\"\n",
+                 "control.groups.2: expected \"pass\" or \"hgv\", got \"truck\""},
+        RuleCase{"OnePeriod", "[[control.target.periods]]\nname = \"all\"\nstart_h = 0\n",
+                 "control.target.periods: expected at least 2"},
         RuleCase{"PeriodOrder",
-                 "[[control.target.periods]]\nname = \"night\"\nstart_h = 22\n[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n",
+                 "[[control.target.periods]]\nname = \"night\"\nstart_h = "
+                 "22\n[[control.target.periods]]\nname = \"day\"\nstart_h = 6\n",
                  "control.target.periods[1].start_h: must be > periods[0].start_h (22), got 6"},
-        RuleCase{"PeriodHour24", "[[control.target.periods]]\nname = \"a\"\nstart_h = 24\n", "control.target.periods[0].start_h: expected a number in [0, 24), got 24"},
+        RuleCase{"PeriodHour24", "[[control.target.periods]]\nname = \"a\"\nstart_h = 24\n",
+                 "control.target.periods[0].start_h: expected a number in [0, 24), got 24"},
         RuleCase{"PeriodDuplicate",
-                 "[[control.target.periods]]\nname = \"night\"\nstart_h = 6\n[[control.target.periods]]\nname = \"night\"\nstart_h = 20\n",
+                 "[[control.target.periods]]\nname = \"night\"\nstart_h = "
+                 "6\n[[control.target.periods]]\nname = \"night\"\nstart_h = 20\n",
                  "control.target.periods[1].name: duplicate period name \"night\""},
-        RuleCase{"NightPeriod", "[control.target]\nnight_period = \"nacht\"\n", "control.target.night_period: expected the name of one of control.target.periods, got \"nacht\""},
-        RuleCase{"Smooth", "[control.target]\nsmooth_half_width_s = 7201\n", "control.target.smooth_half_width_s: 2 x smooth_half_width_s (14402 s) must be <= the length of period \"evening\" (14400 s)"},
+        RuleCase{"NightPeriod", "[control.target]\nnight_period = \"nacht\"\n",
+                 "control.target.night_period: expected the name of one of control.target.periods, "
+                 "got \"nacht\""},
+        RuleCase{"Smooth", "[control.target]\nsmooth_half_width_s = 7201\n",
+                 "control.target.smooth_half_width_s: 2 x smooth_half_width_s (14402 s) must be <= "
+                 "the length of period \"evening\" (14400 s)"},
         RuleCase{"CalibrateConfigNeedsMeans",
-                 "[control.target]\ncalibrate = \"config\"\n[[control.target.periods]]\nname = \"night\"\nstart_h = 6\nmean_level_dba = 80\n[[control.target.periods]]\nname = \"b\"\nstart_h = 20\n",
-                 "control.target.periods[1].mean_level_dba: required when control.target.calibrate = \"config\""},
-        RuleCase{"Calibrate", "[control.target]\ncalibrate = \"s1\"\n", "control.target.calibrate: expected \"config\" or \"baseline\", got \"s1\""},
-        RuleCase{"CorridorLength", "[corridor]\ne1_m = 0\n", "corridor.e1_m: expected a number > 0, got 0"},
-        RuleCase{"Lanes", "[corridor]\nlanes = 9\n", "corridor.lanes: expected an integer in [1, 8], got 9"},
-        RuleCase{"ReceiverInsideRoad", "[evaluation]\nreceiver_offset_m = 5\n", "evaluation.receiver_offset_m: receiver inside the road: expected a number > 5.25"},
-        RuleCase{"ReceiverInsideWiderRoad", "[corridor]\nlanes = 8\nlane_width_m = 7\n", "evaluation.receiver_offset_m: receiver inside the road: expected a number > 28"},
-        RuleCase{"Height", "[evaluation]\nreceiver_height_m = -1\n", "evaluation.receiver_height_m: expected a number >= 0, got -1"},
-        RuleCase{"Discard", "[evaluation]\nduration_h = 2\ndiscard_h = 2\n", "evaluation.discard_h: must be < duration_h (2), got 2"},
-        RuleCase{"Step", "[evaluation]\nstep_length_s = 2\n", "evaluation.step_length_s: expected a number in (0, 1], got 2"},
-        RuleCase{"Direction", "[demand]\ndirection = \"R3\"\n", "demand.direction: expected \"R1\" or \"R2\", got \"R3\""},
-        RuleCase{"DayWord", "[demand]\nday = \"monday\"\n", "demand.day: expected \"tue-thu\", \"all\", \"saturday\", \"sunday-holiday\" or a date"},
-        RuleCase{"BadDate", "[demand]\nday = \"2021-02-29\"\n", "demand.day: expected a calendar date \"YYYY-MM-DD\", got \"2021-02-29\""},
-        RuleCase{"Flagged", "[demand]\nflagged = \"maybe\"\n", "demand.flagged: expected \"use\", \"skip\" or \"fail\""},
+                 "[control.target]\ncalibrate = \"config\"\n[[control.target.periods]]\nname = "
+                 "\"night\"\nstart_h = 6\nmean_level_dba = 80\n[[control.target.periods]]\nname = "
+                 "\"b\"\nstart_h = 20\n",
+                 "control.target.periods[1].mean_level_dba: required when control.target.calibrate "
+                 "= \"config\""},
+        RuleCase{"Calibrate", "[control.target]\ncalibrate = \"s1\"\n",
+                 "control.target.calibrate: expected \"config\" or \"baseline\", got \"s1\""},
+        RuleCase{"CorridorLength", "[corridor]\ne1_m = 0\n",
+                 "corridor.e1_m: expected a number in [50, 100000], got 0"},
+        RuleCase{"Lanes", "[corridor]\nlanes = 9\n",
+                 "corridor.lanes: expected an integer in [1, 8], got 9"},
+        RuleCase{
+            "ReceiverInsideRoad", "[evaluation]\nreceiver_offset_m = 5\n",
+            "evaluation.receiver_offset_m: receiver inside the road: expected a number > 5.25"},
+        RuleCase{"ReceiverInsideWiderRoad", "[corridor]\nlanes = 8\nlane_width_m = 7\n",
+                 "evaluation.receiver_offset_m: receiver inside the road: expected a number > 28"},
+        RuleCase{"Height", "[evaluation]\nreceiver_height_m = -1\n",
+                 "evaluation.receiver_height_m: expected a number in [0, 1000], got -1"},
+        RuleCase{"Discard", "[evaluation]\nduration_h = 2\ndiscard_h = 2\n",
+                 "evaluation.discard_h: must be < duration_h (2), got 2"},
+        RuleCase{"Step", "[evaluation]\nstep_length_s = 2\n",
+                 "evaluation.step_length_s: expected a number in [0.001, 1], got 2"},
+        RuleCase{"Direction", "[demand]\ndirection = \"R3\"\n",
+                 "demand.direction: expected \"R1\" or \"R2\", got \"R3\""},
+        RuleCase{"DayWord", "[demand]\nday = \"monday\"\n",
+                 "demand.day: expected \"tue-thu\", \"all\", \"saturday\", \"sunday-holiday\" or a "
+                 "date"},
+        RuleCase{"BadDate", "[demand]\nday = \"2021-02-29\"\n",
+                 "demand.day: expected a calendar date \"YYYY-MM-DD\", got \"2021-02-29\""},
+        RuleCase{"Flagged", "[demand]\nflagged = \"maybe\"\n",
+                 "demand.flagged: expected \"use\", \"skip\" or \"fail\""},
         RuleCase{"ClassMapKey",
-                 "[demand.class_map]\nPkw=\"1\"\nLfw=\"1\"\nPmA=\"1\"\nMot=\"4b\"\nBus=\"2\"\nLoA=\"2\"\nLzg=\"3\"\nSon=\"share\"\nKfz=\"1\"\n",
+                 "[demand.class_map]\nPkw=\"1\"\nLfw=\"1\"\nPmA=\"1\"\nMot=\"4b\"\nBus=\"2\"\nLoA="
+                 "\"2\"\nLzg=\"3\"\nSon=\"share\"\nKfz=\"1\"\n",
                  "demand.class_map.Kfz: unknown BASt class"},
         RuleCase{"ClassMapValue",
-                 "[demand.class_map]\nPkw=\"1\"\nLfw=\"1\"\nPmA=\"1\"\nMot=\"4c\"\nBus=\"2\"\nLoA=\"2\"\nLzg=\"3\"\nSon=\"share\"\n",
-                 "demand.class_map.Mot: expected \"1\", \"2\", \"3\", \"4a\", \"4b\" or \"share\", got \"4c\""},
-        RuleCase{"ClassMapMissing", "[demand.class_map]\nPkw=\"1\"\n", "demand.class_map: missing BASt class \"Lfw\""},
-        RuleCase{"ClassMapNeedsFleet",
-                 "[demand.class_map]\nPkw=\"1\"\nLfw=\"1\"\nPmA=\"1\"\nMot=\"4a\"\nBus=\"2\"\nLoA=\"2\"\nLzg=\"3\"\nSon=\"share\"\n",
-                 "fleet.classes: no vehicle class for category \"4a\" (demand.class_map.Mot = \"4a\")"},
-        RuleCase{"CalibrateToUnknownPeriod", "[demand.calibrate_to_dba]\nmorning = 80\n", "demand.calibrate_to_dba.morning: unknown period"},
-        RuleCase{"MissingBastFile", "[demand]\nbast_file = \"no/such.csv\"\n", "demand.bast_file: cannot read the demand file \"/tmp/no/such.csv\""},
+                 "[demand.class_map]\nPkw=\"1\"\nLfw=\"1\"\nPmA=\"1\"\nMot=\"4c\"\nBus=\"2\"\nLoA="
+                 "\"2\"\nLzg=\"3\"\nSon=\"share\"\n",
+                 "demand.class_map.Mot: expected \"1\", \"2\", \"3\", \"4a\", \"4b\" or \"share\", "
+                 "got \"4c\""},
+        RuleCase{"ClassMapMissing", "[demand.class_map]\nPkw=\"1\"\n",
+                 "demand.class_map: missing BASt class \"Lfw\""},
+        RuleCase{
+            "ClassMapNeedsFleet",
+            "[demand.class_map]\nPkw=\"1\"\nLfw=\"1\"\nPmA=\"1\"\nMot=\"4a\"\nBus=\"2\"\nLoA="
+            "\"2\"\nLzg=\"3\"\nSon=\"share\"\n",
+            "fleet.classes: no vehicle class for category \"4a\" (demand.class_map.Mot = \"4a\")"},
+        RuleCase{"CalibrateToUnknownPeriod", "[demand.calibrate_to_dba]\nmorning = 80\n",
+                 "demand.calibrate_to_dba.morning: unknown period"},
+        RuleCase{"MissingBastFile", "[demand]\nbast_file = \"no/such.csv\"\n",
+                 "demand.bast_file: cannot read the demand file \"/tmp/no/such.csv\""},
         RuleCase{"ProfileSum",
-                 "[[fleet.profiles]]\nname = \"a\"\nprobability = 0.6\n[[fleet.profiles]]\nname = \"b\"\nprobability = 0.3\n",
+                 "[[fleet.profiles]]\nname = \"a\"\nprobability = 0.6\n[[fleet.profiles]]\nname = "
+                 "\"b\"\nprobability = 0.3\n",
                  "fleet.profiles: probabilities must sum to 1 (within 1e-9), got 0.9"},
         RuleCase{"ProfileDuplicate",
-                 "[[fleet.profiles]]\nname = \"a\"\nprobability = 0.5\n[[fleet.profiles]]\nname = \"a\"\nprobability = 0.5\n",
+                 "[[fleet.profiles]]\nname = \"a\"\nprobability = 0.5\n[[fleet.profiles]]\nname = "
+                 "\"a\"\nprobability = 0.5\n",
                  "fleet.profiles[1].name: duplicate profile name \"a\""},
-        RuleCase{"VClass", "[[fleet.classes]]\ncategory = \"1\"\nvclass = \"car\"\n", "fleet.classes[0].vclass: expected a SUMO road vehicle class"},
-        RuleCase{"ScenarioNameEmpty", "[[scenarios]]\nname = \"\"\npass_kmh = 100\nhgv_kmh = 80\n", "scenarios[0].name: expected a non-empty string, got \"\""},
+        RuleCase{"VClass", "[[fleet.classes]]\ncategory = \"1\"\nvclass = \"car\"\n",
+                 "fleet.classes[0].vclass: expected a SUMO road vehicle class"},
+        RuleCase{"ScenarioNameEmpty", "[[scenarios]]\nname = \"\"\npass_kmh = 100\nhgv_kmh = 80\n",
+                 "scenarios[0].name: expected a non-empty string, got \"\""},
         RuleCase{"ScenarioDuplicate",
-                 "[[scenarios]]\nname = \"S1\"\npass_kmh = 100\nhgv_kmh = 80\n[[scenarios]]\nname = \"S1\"\npass_kmh = 60\nhgv_kmh = 60\n",
+                 "[[scenarios]]\nname = \"S1\"\npass_kmh = 100\nhgv_kmh = 80\n[[scenarios]]\nname "
+                 "= \"S1\"\npass_kmh = 60\nhgv_kmh = 60\n",
                  "scenarios[1].name: duplicate scenario name \"S1\""},
-        RuleCase{"StaticNeedsLimits", "[[scenarios]]\nname = \"S1\"\nkind = \"static\"\npass_kmh = 100\n", "scenarios[0].hgv_kmh: required key missing"},
-        RuleCase{"StaticLimitPositive", "[[scenarios]]\nname = \"S1\"\npass_kmh = 0\nhgv_kmh = 80\n", "scenarios[0].pass_kmh: expected a number in (0, 200], got 0"},
-        RuleCase{"ControllerNoLimits", "[[scenarios]]\nname = \"S1\"\npass_kmh = 100\nhgv_kmh = 80\n[[scenarios]]\nname = \"S2\"\nkind = \"controller\"\npass_kmh = 90\n", "scenarios[1].pass_kmh: only allowed for kind = \"static\""},
-        RuleCase{"CalibrationScenario", "[experiment]\ncalibration_scenario = \"S9\"\n", "experiment.calibration_scenario: expected the name of a static scenario"},
-        RuleCase{"SeedsEmpty", "[experiment]\nseeds = []\n", "experiment.seeds: expected a non-empty array of integers"},
-        RuleCase{"SeedsDuplicate", "[experiment]\nseeds = [1, 2, 1]\n", "experiment.seeds[2]: duplicate seed 1"},
-        RuleCase{"SeedsType", "[experiment]\nseeds = [1, \"2\"]\n", "experiment.seeds[1]: expected an integer in [0, 2147483647], got \"2\""},
-        RuleCase{"Surface", "[acoustics]\nsurface = \"NL15\"\n", "acoustics.surface: expected \"DEF\" or \"NL01\"..\"NL14\", got \"NL15\""},
-        RuleCase{"Coefficients", "[acoustics]\ncoefficients = \"2019\"\n", "acoustics.coefficients: expected \"2015\" or \"2021\", got \"2019\""},
-        RuleCase{"Studded", "[acoustics.studded_tyres]\nmonths = 13\n", "acoustics.studded_tyres.months: expected a number in [0, 12], got 13"},
-        RuleCase{"NaN", "[control]\nwindow_s = nan\n", "control.window_s: expected a number in (0, 86400], got nan"},
+        RuleCase{"StaticNeedsLimits",
+                 "[[scenarios]]\nname = \"S1\"\nkind = \"static\"\npass_kmh = 100\n",
+                 "scenarios[0].hgv_kmh: required key missing"},
+        RuleCase{"StaticLimitPositive",
+                 "[[scenarios]]\nname = \"S1\"\npass_kmh = 0\nhgv_kmh = 80\n",
+                 "scenarios[0].pass_kmh: expected a number in [5, 200], got 0"},
+        RuleCase{"ControllerNoLimits",
+                 "[[scenarios]]\nname = \"S1\"\npass_kmh = 100\nhgv_kmh = 80\n[[scenarios]]\nname "
+                 "= \"S2\"\nkind = \"controller\"\npass_kmh = 90\n",
+                 "scenarios[1].pass_kmh: only allowed for kind = \"static\""},
+        RuleCase{"CalibrationScenario", "[experiment]\ncalibration_scenario = \"S9\"\n",
+                 "experiment.calibration_scenario: expected the name of a static scenario"},
+        RuleCase{"SeedsEmpty", "[experiment]\nseeds = []\n",
+                 "experiment.seeds: expected a non-empty array of integers"},
+        RuleCase{"SeedsDuplicate", "[experiment]\nseeds = [1, 2, 1]\n",
+                 "experiment.seeds[2]: duplicate seed 1"},
+        RuleCase{"SeedsType", "[experiment]\nseeds = [1, \"2\"]\n",
+                 "experiment.seeds[1]: expected an integer in [0, 2147483647], got \"2\""},
+        RuleCase{"Surface", "[acoustics]\nsurface = \"NL15\"\n",
+                 "acoustics.surface: expected \"DEF\" or \"NL01\"..\"NL14\", got \"NL15\""},
+        RuleCase{"Coefficients", "[acoustics]\ncoefficients = \"2019\"\n",
+                 "acoustics.coefficients: expected \"2015\" or \"2021\", got \"2019\""},
+        RuleCase{"Studded", "[acoustics.studded_tyres]\nmonths = 13\n",
+                 "acoustics.studded_tyres.months: expected a number in [0, 12], got 13"},
+        RuleCase{"NaN", "[control]\nwindow_s = nan\n",
+                 "control.window_s: expected a number in [1, 86400], got nan"},
         RuleCase{"SectionNotTable", "control = 3\n", "t.toml:1: control: expected a table, got 3"}),
     [](const ::testing::TestParamInfo<RuleCase>& info) { return std::string(info.param.name); });
 
@@ -233,7 +296,7 @@ TEST(Config, SeveralErrorsAtOnceOnePerLineSortedByLine) {
       "[experiment]\n"
       "seeds = []\n");
   EXPECT_EQ(msg,
-            "t.toml:2: control.window_s: expected a number in (0, 86400], got -1\n"
+            "t.toml:2: control.window_s: expected a number in [1, 86400], got -1\n"
             "t.toml:3: control.persist_intervals: expected an integer in [1, 10000], got 0\n"
             "t.toml:5: corridor.lanes: expected an integer in [1, 8], got 0\n"
             "t.toml:7: experiment.seeds: expected a non-empty array of integers");
@@ -284,7 +347,9 @@ TEST(Config, MissingFileIsNotFound) {
 TEST(Config, RelativeBastFileResolvesAgainstConfigFolder) {
   const auto dir = std::filesystem::temp_directory_path() / "noisevsl_config_test";
   std::filesystem::create_directories(dir / "data");
-  { std::ofstream(dir / "data" / "b.csv") << "TKNR;Zst\n"; }
+  const std::string header =
+      std::string(embedded::BastDefaultCsv().substr(0, embedded::BastDefaultCsv().find('\n') + 1));
+  { std::ofstream(dir / "data" / "b.csv") << header; }
   { std::ofstream(dir / "c.toml") << "[demand]\nbast_file = \"data/b.csv\"\n"; }
   auto r = LoadScenario((dir / "c.toml").string());
   ASSERT_TRUE(r.ok()) << r.status().message();
@@ -292,7 +357,7 @@ TEST(Config, RelativeBastFileResolvesAgainstConfigFolder) {
   // The file's bytes enter the hash, its path does not.
   auto paper = LoadScenario("");
   EXPECT_NE(r->hash, paper->hash);
-  { std::ofstream(dir / "data" / "b.csv") << "TKNR;Zst;changed\n"; }
+  { std::ofstream(dir / "data" / "b.csv") << header << "changed\n"; }
   auto r2 = LoadScenario((dir / "c.toml").string());
   ASSERT_TRUE(r2.ok());
   EXPECT_NE(r->hash, r2->hash);
@@ -307,10 +372,10 @@ TEST(Config, DateDayGroup) {
 }
 
 TEST(Hash, StableUnderCommentsWhitespaceAndReordering) {
-  const std::string a =
-      "[control]\nwindow_s = 60\ninterval_s = 60\n[corridor]\nlanes = 3\n";
+  const std::string a = "[control]\nwindow_s = 60\ninterval_s = 60\n[corridor]\nlanes = 3\n";
   const std::string b =
-      "# a comment\n[corridor]\n  lanes   = 3   # three\n\n[control]\ninterval_s = 60.0\nwindow_s = 60\n";
+      "# a comment\n[corridor]\n  lanes   = 3   # three\n\n[control]\ninterval_s = 60.0\nwindow_s "
+      "= 60\n";
   auto ra = Parse(a), rb = Parse(b);
   ASSERT_TRUE(ra.ok() && rb.ok());
   EXPECT_EQ(ra->hash, rb->hash);
@@ -349,7 +414,8 @@ TEST(Hash, ChangesWithAnyValue) {
     EXPECT_NE(r->hash, base) << to;
   }
   // The description is cosmetic.
-  auto d = Parse(PaperWith("description = \"noise-aware VSL controller\"", "description = \"other\""));
+  auto d =
+      Parse(PaperWith("description = \"noise-aware VSL controller\"", "description = \"other\""));
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(d->hash, base);
 }

@@ -47,6 +47,20 @@ enum class JunctionType : std::uint8_t { kNone, kCrossing, kRoundabout };
 // the direction to the source line; see docs/acoustics.md).
 enum class SlopeDirection : std::uint8_t { kOneWay, kTwoWay };
 
+// Accepted ranges of RoadConditions, defined once: EmissionModel::Create enforces them and
+// the emission JSON (emission_case.h) and the TOML configuration ([acoustics]) check and
+// name the same bounds (all closed intervals).
+inline constexpr double kMinTemperatureC = -30.0;  // CNOSSOS temperature correction: -30..60 °C
+inline constexpr double kMaxTemperatureC = 60.0;
+// The gradient formulas saturate at |s| = 12 % (a 15 % slope emits like 12 %); beyond
+// ±100 % (45°) a road is not a road.
+inline constexpr double kMinSlopePercent = -100.0;
+inline constexpr double kMaxSlopePercent = 100.0;
+// The junction correction fades out at 100 m; farther values are accepted up to 1000 km.
+inline constexpr double kMaxJunctionDistanceM = 1e6;
+inline constexpr double kMaxStuddedMonths = 12.0;   // Ts, months per year
+inline constexpr double kMaxStuddedFraction = 1.0;  // Pm, share of category-1 vehicles
+
 // Everything about the road and its surroundings that corrects the emission.
 struct RoadConditions {
   std::string surface = "DEF";  // "DEF" (reference surface) or "NL01".."NL14"

@@ -5,11 +5,14 @@
 // Input JSON (every key but "traffic" optional):
 //   {"coefficients": "2015"|"2021", "surface": "DEF"|"NL01".."NL14", "temperature_c": 20,
 //    "slope_percent": 0, "two_way": false,
-//    "junction": {"type": "crossing"|"roundabout", "distance_m": 50},   (absent: none)
+//    "junction": {"type": "none"|"crossing"|"roundabout", "distance_m": 50},  (absent: none)
 //    "studded_tyres": {"months": 4, "fraction": 0.5},                    (absent: none)
 //    "traffic": [{"category": "1", "flow_vph": 1000, "speed_kmh": 70}, ...]}
 // Units: flow veh/h, speed km/h, levels dB re 1 pW (per metre for line sources).
-// Unknown keys, duplicate keys and duplicate categories are rejected.
+// Unknown keys, duplicate keys and duplicate categories are rejected. Ranges of the road
+// conditions are the model's own (cnossos.h: kMinTemperatureC, kMinSlopePercent, ...);
+// distance_m is required unless the type is "none". Input fragments in messages are quoted
+// and escaped (common/text.h).
 #pragma once
 
 #include <string>
