@@ -671,18 +671,19 @@ void CheckTimeGrid(const Scenario& s, const toml::table& root, ErrorList* errors
   const double duration_s = e.duration_h * 3600.0;
   const double evaluated_s = (e.duration_h - e.discard_h) * 3600.0;
   const double needed_s = std::max(s.control.interval_s, e.leq_window_s);
-  if (!WholeMultiple(duration_s, dt)) {
-    errors->Add(
-        line("evaluation", "duration_h"), "evaluation.duration_h",
-        fmt::format("duration_h x 3600 ({} s) must be a whole multiple of step_length_s ({} s)",
-                    duration_s, dt));
-  } else if (evaluated_s < needed_s) {
+  // The evaluated time first (with the loop's relative tolerance): 1/60 h holds 60 s.
+  if (evaluated_s < needed_s * (1 - 1e-9)) {
     errors->Add(
         line("evaluation", "duration_h"), "evaluation.duration_h",
         fmt::format(
-            "the evaluated time (duration_h - discard_h = {} s) must hold at least one control "
+            "the evaluated time (duration_h - discard_h = {:.6g} s) must hold at least one control "
             "interval and one Leq window ({} s)",
             evaluated_s, needed_s));
+  } else if (!WholeMultiple(duration_s, dt)) {
+    errors->Add(
+        line("evaluation", "duration_h"), "evaluation.duration_h",
+        fmt::format("duration_h x 3600 ({:.9g} s) must be a whole multiple of step_length_s ({} s)",
+                    duration_s, dt));
   }
 }
 

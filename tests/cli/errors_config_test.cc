@@ -1,6 +1,8 @@
 // Bad configuration files through the three commands that load one: `config check`,
 // `control --config` and `experiment --config` (docs/errors.md §1). Each must exit 2 with
 // the file, line and key path on stderr, print nothing on stdout and write no output folder.
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -60,10 +62,68 @@ std::vector<BadConfig> Cases() {
        "demand.bast_file: cannot read the demand file"},
       {"BastFileIsAFolder", "[demand]\nbast_file = \".\"\n",
        "demand.bast_file: cannot read the demand file"},
+      // Issue #11 item 2: names that become folder names or plot text.
+      {"ScenarioNamePathTraversal",
+       "[[scenarios]]\nname = \"../../victim\"\npass_kmh = 100\nhgv_kmh = 80\n",
+       "bad.toml:2: scenarios[0].name: expected a name of letters, digits, '_', '-' or '.' (not "
+       "leading '.' or '-'), "
+       "1 to 64 characters, got \"../../victim\""},
+      {"ScenarioNameGnuplotBackquote",
+       "[[scenarios]]\nname = \"X`id>PWN`\"\npass_kmh = 100\nhgv_kmh = 80\n",
+       "bad.toml:2: scenarios[0].name: expected a name of letters, digits, '_', '-' or '.'"},
+      {"PeriodNameWithSlash",
+       "[control.target]\nnight_period = \"n\"\n[[control.target.periods]]\nname = "
+       "\"a/b\"\nstart_h = 7\n"
+       "[[control.target.periods]]\nname = \"n\"\nstart_h = 22\n",
+       "bad.toml:4: control.target.periods[0].name: expected a name"},
+      {"CalibrationScenarioTraversal", "[experiment]\ncalibration_scenario = \"../S1\"\n",
+       "bad.toml:2: experiment.calibration_scenario: expected a name"},
+      // Item 4: values that hung or crashed a run, now refused naming key and range.
+      {"IntervalTinyHungControl", "[control]\ninterval_s = 1e-300\n",
+       "bad.toml:2: control.interval_s: expected a number in [1, 86400], got 1e-300"},
+      {"DurationTinyWasInternalError", "[evaluation]\nduration_h = 1e-9\ndiscard_h = 0\n",
+       "bad.toml:2: evaluation.duration_h: the evaluated time (duration_h - discard_h = 3.6e-06 s) "
+       "must hold "
+       "at least one control interval and one Leq window (60 s)"},
+      {"StepBelowSumoMinimum", "[evaluation]\nstep_length_s = 0.0001\n",
+       "bad.toml:2: evaluation.step_length_s: expected a number in [0.001, 1], got 0.0001"},
+      {"StepNotWholeMilliseconds", "[evaluation]\nstep_length_s = 0.0015\n",
+       "bad.toml:2: evaluation.step_length_s: expected a whole multiple of 0.001 s"},
+      {"SampleIntervalOffTheStepGrid", "[evaluation]\nsample_interval_s = 2.5\n",
+       "bad.toml:2: evaluation.sample_interval_s: expected a whole multiple of "
+       "evaluation.step_length_s (1 s), "
+       "got 2.5"},
+      {"ReceiverFarAwayAllLevelsNull", "[evaluation]\nreceiver_offset_m = 1e300\n",
+       "bad.toml:2: evaluation.receiver_offset_m: expected a number in (0, 10000], got 1e+300"},
+      {"ReceiverAtSourceHeight", "[evaluation]\nreceiver_height_m = 0.05\n",
+       "bad.toml:2: evaluation.receiver_height_m: must differ from source_height_m (0.05)"},
+      {"TemperatureTheModelRejects", "[acoustics]\ntemperature_c = -40\n",
+       "bad.toml:2: acoustics.temperature_c: expected a number in [-30, 60], got -40"},
+      {"CorridorOfAHugeLength", "[corridor]\ne2_m = 1e300\n",
+       "bad.toml:2: corridor.e2_m: expected a number in [50, 100000], got 1e+300"},
+      // Item 8: untrusted bytes on stderr: quoted, escaped, bounded, one line.
+      {"KeyWithNewlineForgesNoLine", "[control]\n\"x\\nbad.toml:1: forged\" = 1\n",
+       "bad.toml:2: control.\"x\\nbad.toml:1: forged\": unknown key"},
+      {"KeyWithEscape", "\"\\u001b[2J\\u001b]0;owned\\u0007\" = 1\n",
+       "bad.toml:1: \"\\x1B[2J\\x1B]0;owned\\x07\": unknown key"},
+      {"KeyWithNul", "\"a\\u0000b\" = 1\n", "bad.toml:1: \"a\\x00b\": unknown key"},
+      {"ValueWithEscape", "[demand]\nday = \"\\u001b[31mred\"\n", "got \"\\x1B[31mred\""},
+      {"HugeKey", std::string("\"").append(10'000'000, 'k').append("\" = 1\n"),
+       "…(10000000 bytes)\": unknown key"},
+      {"InvalidUtf8", "a = \"\xC3\x28\"\n", "bad.toml:1:"},
   };
 }
 
 class ConfigErrors : public ::testing::TestWithParam<BadConfig> {};
+
+// No raw control byte (ESC, NUL, CR, ...) and no flood reaches the terminal, whatever the
+// configuration holds.
+void ExpectTerminalSafe(const std::string& err) {
+  for (unsigned char c : err) {
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c != 0x7F)) << "raw byte " << static_cast<int>(c);
+  }
+  EXPECT_LT(err.size(), 2000u);
+}
 
 // `noisevsl config check FILE`: every error, one per line; here exactly one.
 TEST_P(ConfigErrors, ConfigCheckExitsTwoNamingLineAndKey) {
@@ -71,6 +131,7 @@ TEST_P(ConfigErrors, ConfigCheckExitsTwoNamingLineAndKey) {
   WriteText(dir / "bad.toml", GetParam().toml);
   const Proc r = Exec({"config", "check", (dir / "bad.toml").string()});
   ExpectOneMessage(r, 2, GetParam().message);
+  ExpectTerminalSafe(r.err);
   fs::remove_all(dir);
 }
 
@@ -81,6 +142,7 @@ TEST_P(ConfigErrors, ControlExitsTwoBeforeReadingStdin) {
   o.stdin_text = "{\"time\": 100, \"category\": \"1\", \"speed_kmh\": 90}\n";
   const Proc r = Exec({"control", "--config", (dir / "bad.toml").string()}, o);
   ExpectOneMessage(r, 2, GetParam().message);
+  ExpectTerminalSafe(r.err);
   fs::remove_all(dir);
 }
 
@@ -145,6 +207,42 @@ TEST(ConfigFileErrors, FolderGivenAsConfigFileIsAnError) {
   EXPECT_NE(r.exit_code, 0) << "a folder is not an (empty) configuration: " << r.out;
   EXPECT_EQ(r.out, "");
   EXPECT_THAT(r.err, HasSubstr(dir.filename().string()));
+  fs::remove_all(dir);
+}
+
+// Issue #11 item 14: `config check` blocked forever on a FIFO named as bast_file; now
+// it is refused from its stat, without being opened (a hang here is the old defect).
+TEST(ConfigFileErrors, BastFileFifoOrDeviceIsRefusedWithoutBlocking) {
+  const fs::path dir = FreshDir("fifo");
+  ASSERT_EQ(::mkfifo((dir / "b.csv").c_str(), 0600), 0);
+  WriteText(dir / "f.toml", "[demand]\nbast_file = \"b.csv\"\n");
+  ExpectOneMessage(Exec({"config", "check", (dir / "f.toml").string()}), 2,
+                   "f.toml:2: demand.bast_file: cannot read the demand file");
+  EXPECT_THAT(Exec({"config", "check", (dir / "f.toml").string()}).err,
+              HasSubstr("it is a FIFO (named pipe)"));
+  WriteText(dir / "d.toml", "[demand]\nbast_file = \"/dev/zero\"\n");
+  ExpectOneMessage(Exec({"config", "check", (dir / "d.toml").string()}), 2,
+                   "d.toml:2: demand.bast_file: cannot read the demand file \"/dev/zero\"");
+  fs::remove_all(dir);
+}
+
+// `config check` accepted any file as BASt data; it now reads the header line.
+TEST(ConfigFileErrors, BastFileThatIsNotBastDataIsRefusedAtCheck) {
+  const fs::path dir = FreshDir("notbast");
+  WriteText(dir / "b.csv", "name,value\nx,1\n");
+  WriteText(dir / "c.toml", "[demand]\nbast_file = \"b.csv\"\n");
+  ExpectOneMessage(
+      Exec({"config", "check", (dir / "c.toml").string()}), 2,
+      "c.toml:2: demand.bast_file: not a BASt hourly file: b.csv:1: expected a ';'-separated BASt "
+      "header (found ',': wrong separator?)");
+  WriteText(dir / "b.csv", "#!/bin/sh;rm -rf /\n");
+  ExpectOneMessage(
+      Exec({"config", "check", (dir / "c.toml").string()}), 2,
+      "not a BASt hourly file: b.csv:1: missing column(s) Datum, Wotag, Fahrtzw, Stunde, Pkw_R1");
+  std::string header = Slurp(std::string(NOISEVSL_SOURCE_DIR) + "/data/bast/zst5651_2021.csv");
+  header.resize(header.find('\n') + 1);
+  WriteText(dir / "b.csv", header);
+  EXPECT_EQ(Exec({"config", "check", (dir / "c.toml").string()}).exit_code, 0);
   fs::remove_all(dir);
 }
 
