@@ -28,7 +28,13 @@ namespace noisevsl::cli {
 
 namespace {
 
+// Largest seed: SUMO's --seed is a C int; the same range as experiment.seeds
+// (docs/configuration.md, docs/running.md).
+constexpr std::uint32_t kMaxSeed = 2147483647;
+
 // "day=86.2,evening=85,night=77" → one value per period, in the order of the periods.
+// Each value a level in [0, 200] dB(A) (as control.target.periods[].mean_level_dba), each
+// period given once.
 Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
                                              const config::TargetSpec& target) {
   std::map<std::string, double> given;
@@ -39,7 +45,7 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos) {
       return Status::InvalidInput(
-          fmt::format("--period-means: expected NAME=dBA, got \"{}\"", item));
+          fmt::format("--period-means: expected NAME=dBA, got {}", QuoteInput(item)));
     }
     const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
     std::size_t used = 0;
@@ -50,10 +56,18 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
       used = 0;
     }
     if (used == 0 || used != value.size() || !std::isfinite(v)) {
-      return Status::InvalidInput(
-          fmt::format("--period-means: {}: expected a number, got \"{}\"", name, value));
+      return Status::InvalidInput(fmt::format("--period-means: {}: expected a number, got {}",
+                                              EscapeInput(name), QuoteInput(value)));
     }
-    given[name] = v;
+    if (!(v >= 0 && v <= 200)) {
+      return Status::InvalidInput(
+          fmt::format("--period-means: {}: expected a level in [0, 200] dB(A), got {}",
+                      EscapeInput(name), QuoteInput(value)));
+    }
+    if (!given.emplace(name, v).second) {
+      return Status::InvalidInput(
+          fmt::format("--period-means: period {} given twice", QuoteInput(name)));
+    }
     pos = comma + 1;
   }
   std::vector<double> out;
@@ -66,9 +80,16 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
   }
   if (!given.empty()) {
     return Status::InvalidInput(
-        fmt::format("--period-means: unknown period \"{}\"", given.begin()->first));
+        fmt::format("--period-means: unknown period {}", QuoteInput(given.begin()->first)));
   }
   return out;
+}
+
+bool HasScenario(const config::Scenario& sc, const std::string& name) {
+  for (const auto& s : sc.scenarios) {
+    if (s.name == name) return true;
+  }
+  return false;
 }
 
 bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
@@ -91,7 +112,9 @@ Action AddRunCommand(CLI::App& root) {
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)")->required();
-  cmd->add_option("--seed", o->seed, "SUMO random seed")->required();
+  cmd->add_option("--seed", o->seed, "SUMO random seed, 0 to 2147483647")
+      ->required()
+      ->check(CLI::Range(std::uint32_t{0}, kMaxSeed));
   cmd->add_option("--out", o->out, "experiment folder DIR")->required();
   cmd->add_option("--config", o->config,
                   "configuration TOML (default: the embedded configs/paper.toml)");
@@ -105,14 +128,16 @@ Action AddRunCommand(CLI::App& root) {
   return [o]() -> int {
     auto scenario = config::LoadScenario(o->config);
     if (!scenario.ok()) {
-      fmt::print(stderr, "noisevsl run: {}\n", scenario.status().message());
+      fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(scenario.status().message()));
       return scenario.status().ExitCode();
     }
-    if (std::none_of(scenario->scenarios.begin(), scenario->scenarios.end(),
-                     [&](const config::ScenarioSpec& s) { return s.name == o->scenario; })) {
+    // The scenario name becomes a folder name: only a scenario of the configuration (whose
+    // names are safe names, checked at load) gets that far.
+    if (!HasScenario(*scenario, o->scenario)) {
       std::string names;
       for (const auto& s : scenario->scenarios) names += (names.empty() ? "" : ", ") + s.name;
-      fmt::print(stderr, "noisevsl run: unknown scenario {} (the configuration has: {})\n",
+      fmt::print(stderr,
+                 "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
                  QuoteInput(o->scenario), names);
       return 2;
     }

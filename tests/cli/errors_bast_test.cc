@@ -87,7 +87,6 @@ class BastErrors : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
   // Writes b.csv and a configuration naming it (relative: resolved against the config's folder).
-  int runs_ = 0;
   Proc Run(const std::string& bast_text,
            const std::string& demand_keys = "day = \"2021-06-15\"\n") {
     WriteText(dir_ / "b.csv", bast_text);
@@ -96,10 +95,19 @@ class BastErrors : public ::testing::Test {
     o.env = {"PATH=/nonexistent-noisevsl-path", "SUMO_HOME=/usr/share/sumo"};
     // A fresh folder per call: each damaged file is another configuration (hash), and a
     // folder of another configuration is refused (docs/errors.md, configuration guard).
-    const std::string out = (dir_ / ("out" + std::to_string(++runs_))).string();
-    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", out, "--config",
+    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", Out(++runs_).string(), "--config",
                  (dir_ / "b.toml").string(), "--quiet"},
                 o);
+  }
+  fs::path Out(int n) const { return dir_ / ("out" + std::to_string(n)); }
+  int runs_ = 0;
+  // A file that is not BASt hourly data is refused when the configuration is loaded
+  // (also by `config check`): a configuration error naming demand.bast_file, no --out.
+  void ExpectRefusedAtLoad(const Proc& r, const std::string& message) {
+    ExpectOneMessage(r, 2, "b.toml:2: demand.bast_file: not a BASt hourly file: " + message);
+    EXPECT_FALSE(fs::exists(Out(runs_)));
+    const Proc check = Exec({"config", "check", (dir_ / "b.toml").string()});
+    ExpectOneMessage(check, 2, "b.toml:2: demand.bast_file: not a BASt hourly file: " + message);
   }
   // A failed run leaves run.json with "ok": false and no result CSV.
   void ExpectFailedRunFolder() {
@@ -124,10 +132,8 @@ TEST_F(BastErrors, ShippedDayIsAcceptedAndStopsOnlyAtMissingNetconvert) {
 TEST_F(BastErrors, WrongSeparator) {
   std::string text = day_.Text();
   for (char& c : text) c = c == ';' ? ',' : c;
-  const Proc r = Run(text);
-  ExpectOneMessage(r, 2,
-                   "b.csv:1: expected a ';'-separated BASt header (found ',': wrong separator?)");
-  ExpectFailedRunFolder();
+  ExpectRefusedAtLoad(
+      Run(text), "b.csv:1: expected a ';'-separated BASt header (found ',': wrong separator?)");
 }
 
 TEST_F(BastErrors, Utf16EncodingIsNotABastHeader) {
@@ -137,10 +143,7 @@ TEST_F(BastErrors, Utf16EncodingIsNotABastHeader) {
     utf16 += c;
     utf16 += '\0';
   }
-  const Proc r = Run(utf16);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  EXPECT_EQ(r.out, "");
+  ExpectRefusedAtLoad(Run(utf16), "b.csv:1: missing column(s) Datum, Wotag");
 }
 
 TEST_F(BastErrors, Latin1ByteInACountIsQuotedAsUtf8) {
@@ -156,8 +159,7 @@ TEST_F(BastErrors, Utf8ByteOrderMarkIsTolerated) {
 
 TEST_F(BastErrors, MissingColumn) {
   day_.header[day_.Col("Lzg_R1")] = "Xyz_R1";
-  const Proc r = Run(day_.Text());
-  ExpectOneMessage(r, 2, "b.csv:1: missing column(s) Lzg_R1");
+  ExpectRefusedAtLoad(Run(day_.Text()), "b.csv:1: missing column(s) Lzg_R1");
 }
 
 TEST_F(BastErrors, ShortRow) {
@@ -175,8 +177,9 @@ TEST_F(BastErrors, NonNumericAndNegativeCounts) {
 }
 
 TEST_F(BastErrors, EmptyFileAndHeaderOnly) {
-  EXPECT_EQ(Run("").exit_code, 2);
-  const Proc r = Run(Join(day_.header) + "\r\n");
+  ExpectRefusedAtLoad(Run(""), "b.csv: empty file, expected a BASt header line");
+  ExpectRefusedAtLoad(Run("\r\n\r\n"), "b.csv: empty file");
+  const Proc r = Run(Join(day_.header) + "\r\n");  // a header, no data: refused by the run
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(Lines(r.err), 1) << r.err;
 }
