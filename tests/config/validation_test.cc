@@ -258,10 +258,14 @@ TEST(RangeBoundaryRuns, ShortestIntervalRunsInTheLiveController) {
   r.kind = live::RecordKind::kPassage;
   r.time_s = r.passage.time_s = 0.5;
   r.passage.speed_kmh = 90;
-  ASSERT_TRUE(live->Add(r).ok());
+  ASSERT_TRUE(live->Add(r).empty());
+  r.time_s = r.passage.time_s = 0.7;  // confirms the first record (docs/live.md)
+  ASSERT_TRUE(live->Add(r).empty());
   r.time_s = r.passage.time_s = 86400.5;
-  ASSERT_TRUE(live->Add(r).ok());
-  live->Finish();
+  ASSERT_TRUE(live->Add(r).empty());  // a day ahead: held until the next record confirms it
+  r.time_s = r.passage.time_s = 86400.7;
+  ASSERT_TRUE(live->Add(r).empty());
+  EXPECT_TRUE(live->Finish().empty());
   EXPECT_EQ(decisions, 86401);
 }
 
