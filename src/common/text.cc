@@ -93,7 +93,11 @@ std::string Escape(std::string_view s, std::size_t max_chars, bool quote) {
 std::string EscapeInput(std::string_view s, std::size_t max_chars) { return Escape(s, max_chars, false); }
 
 std::string QuoteInput(std::string_view s, std::size_t max_chars) {
-  return "\"" + Escape(s, max_chars, true) + "\"";
+  // Appended rather than "\"" + ...: GCC 12 reports a false -Wrestrict on operator+.
+  std::string out = "\"";
+  out += Escape(s, max_chars, true);
+  out += '"';
+  return out;
 }
 
 std::string TerminalSafe(std::string_view message, std::size_t max_lines) {
