@@ -13,6 +13,8 @@
 #include "cli/commands.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/folder_lock.h"
+#include "noisevsl/common/subprocess.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
@@ -59,8 +61,16 @@ int Run(const ExperimentArgs& a) {
     text = std::move(*r);
   }
 
+  // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
+  // on the same --out is refused until this process (and its run children) ends.
+  if (Status st = Env::Default()->CreateDirs(a.out); !st.ok()) return Fail(st);
+  Result<FolderLock> lock = FolderLock::Acquire(a.out, FolderLock::Mode::kExclusive, "experiment");
+  if (!lock.ok()) return Fail(lock.status());
+  SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
+
   experiment::ExperimentOptions o;
   o.out_dir = a.out;
+  o.run_timeout_s = scenario->experiment.run_timeout_s;
   o.seeds = a.seeds;
   o.jobs = a.jobs;
   o.scenarios = a.scenarios;

@@ -3,10 +3,12 @@
 // One (scenario, seed) into DIR/runs/<scenario>_seed<seed>/, so a cluster scheduler can
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,8 @@
 
 #include "cli/commands.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/folder_lock.h"
+#include "noisevsl/common/subprocess.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/run.h"
@@ -97,6 +101,27 @@ Action AddRunCommand(CLI::App& root) {
     req.scenario_name = o->scenario;
     req.seed = o->seed;
     req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
+    // Locks (common/folder_lock.h): DIR shared (several runs may share it, never with an
+    // `experiment` or `report` on it), the run folder exclusive (one run of it at a time).
+    // An unknown scenario is left to RunOne's message, before any folder is created.
+    std::optional<FolderLock> dir_lock, run_lock;
+    const bool known =
+        std::any_of(scenario->scenarios.begin(), scenario->scenarios.end(),
+                    [&](const config::ScenarioSpec& s) { return s.name == o->scenario; });
+    if (known) {
+      const auto fail = [&](const Status& st) {
+        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
+        return st.ExitCode();
+      };
+      if (Status st = Env::Default()->CreateDirs(req.out_dir); !st.ok()) return fail(st);
+      Result<FolderLock> l = FolderLock::Acquire(o->out, FolderLock::Mode::kShared, "run");
+      if (!l.ok()) return fail(l.status());
+      dir_lock.emplace(std::move(*l));
+      l = FolderLock::Acquire(req.out_dir, FolderLock::Mode::kExclusive, "run");
+      if (!l.ok()) return fail(l.status());
+      run_lock.emplace(std::move(*l));
+    }
+    SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
     const config::TargetSpec& target = scenario->control.target;
     std::string means_source = "configuration";
     if (!o->period_means.empty()) {
@@ -134,7 +159,20 @@ Action AddRunCommand(CLI::App& root) {
       };
     }
     experiment::InstallCancelSignalHandlers();
-    const Status st = experiment::RunOne(req);
+    Status st;
+    {
+      // libsumo steps in this process: the watchdog enforces experiment.run_timeout_s and
+      // ends a run that ignores a signal (second signal, or 10 s after the first).
+      const double limit_s = scenario->experiment.run_timeout_s;
+      experiment::RunWatchdog watchdog(
+          limit_s, 10.0, fmt::format("noisevsl run {} seed {}", o->scenario, o->seed));
+      st = experiment::RunOne(req);
+      if (watchdog.timed_out() && st.code() == StatusCode::kCancelled) {
+        st = Status::External(fmt::format(
+            "the run exceeded its time limit of {:g} s (experiment.run_timeout_s) and was stopped",
+            limit_s));
+      }
+    }
     experiment::RestoreCancelSignalHandlers();
     if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {

@@ -1,20 +1,39 @@
 #include "noisevsl/common/env.h"
 
 #include <fcntl.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <fmt/core.h>
+
 namespace noisevsl {
 namespace {
 
 std::string ErrnoText(int err) { return std::strerror(err); }
+
+// 16 hex digits from getrandom(2) (a counter and the clock if that fails).
+std::string RandomSuffix() {
+  static std::atomic<std::uint64_t> counter{0};
+  std::uint64_t v = 0;
+  if (::getrandom(&v, sizeof v, GRND_NONBLOCK) != static_cast<ssize_t>(sizeof v)) {
+    v = static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
+        (counter.fetch_add(1) * 0x9E3779B97F4A7C15ULL);
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
 
 class PosixEnv final : public Env {
  public:
@@ -23,7 +42,8 @@ class PosixEnv final : public Env {
     // never ends: accept regular files and pipes only.
     std::error_code ec;
     const std::filesystem::file_status st = std::filesystem::status(path, ec);
-    if (std::filesystem::is_directory(st)) return Status::InvalidInput(path + ": is a folder, not a file");
+    if (std::filesystem::is_directory(st))
+      return Status::InvalidInput(path + ": is a folder, not a file");
     if (std::filesystem::is_character_file(st) || std::filesystem::is_block_file(st) ||
         std::filesystem::is_socket(st)) {
       return Status::InvalidInput(path + ": is a device or socket, not a data file");
@@ -40,9 +60,37 @@ class PosixEnv final : public Env {
   }
 
   Status WriteFileAtomic(const std::string& path, std::string_view contents) override {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) return Status::IoError(path + ": cannot create: " + ErrnoText(errno));
+    // The folder is opened once and everything happens relative to it (openat/renameat):
+    // the temporary file, its rename and the fsync all hit the same folder even if a path
+    // component is swapped meanwhile. The temporary name is unpredictable and created with
+    // O_EXCL | O_NOFOLLOW, so a symlink or file planted there is never written through.
+    NOISEVSL_RETURN_IF_ERROR(CheckNoForeignSymlinks(path));
+    const std::filesystem::path fs_path(path);
+    const std::string parent = fs_path.parent_path().string();
+    const std::string name = fs_path.filename().string();
+    if (name.empty() || name == "." || name == "..")
+      return Status::IoError(path + ": cannot create: not a file name");
+    const int dir_fd =
+        ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dir_fd < 0) return Status::IoError(path + ": cannot create: " + ErrnoText(errno));
+    std::string tmp;
+    int fd = -1;
+    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+      tmp = name + ".tmp." + std::to_string(::getpid()) + "." + RandomSuffix();
+      fd =
+          ::openat(dir_fd, tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+      if (fd < 0 && errno != EEXIST) break;
+    }
+    if (fd < 0) {
+      const int err = errno;
+      ::close(dir_fd);
+      return Status::IoError(path + ": cannot create: " + ErrnoText(err));
+    }
+    const auto fail = [&](const char* what, int err) {
+      ::unlinkat(dir_fd, tmp.c_str(), 0);
+      ::close(dir_fd);
+      return Status::IoError(path + ": " + what + ": " + ErrnoText(err));
+    };
     const char* p = contents.data();
     size_t left = contents.size();
     while (left > 0) {
@@ -51,33 +99,28 @@ class PosixEnv final : public Env {
         if (errno == EINTR) continue;
         const int err = errno;
         ::close(fd);
-        ::unlink(tmp.c_str());
-        return Status::IoError(path + ": write failed: " + ErrnoText(err));
+        return fail("write failed", err);
       }
       p += n;
       left -= static_cast<size_t>(n);
     }
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    if (::fsync(fd) != 0) {
       const int err = errno;
-      ::unlink(tmp.c_str());
-      return Status::IoError(path + ": flush failed: " + ErrnoText(err));
+      ::close(fd);
+      return fail("flush failed", err);
     }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-      const int err = errno;
-      ::unlink(tmp.c_str());
-      return Status::IoError(path + ": rename failed: " + ErrnoText(err));
-    }
+    if (::close(fd) != 0) return fail("flush failed", errno);
+    // rename replaces a symlink at the final name; it never writes through it.
+    if (::renameat(dir_fd, tmp.c_str(), dir_fd, name.c_str()) != 0)
+      return fail("rename failed", errno);
     // Make the rename itself durable (a power cut right after must not lose the file).
-    const std::string parent = std::filesystem::path(path).parent_path().string();
-    const int dir_fd = ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dir_fd >= 0) {
-      (void)::fsync(dir_fd);
-      ::close(dir_fd);
-    }
+    (void)::fsync(dir_fd);
+    ::close(dir_fd);
     return Status::Ok();
   }
 
   Status CreateDirs(const std::string& path) override {
+    NOISEVSL_RETURN_IF_ERROR(CheckNoForeignSymlinks(path));
     std::error_code ec;
     std::filesystem::create_directories(path, ec);
     if (ec) return Status::IoError(path + ": cannot create directory: " + ec.message());
@@ -100,6 +143,41 @@ class PosixEnv final : public Env {
 };
 
 }  // namespace
+
+Status CheckNoForeignSymlinks(const std::string& path) {
+  const uid_t me = ::geteuid();
+  std::filesystem::path prefix;
+  for (const std::filesystem::path& part : std::filesystem::path(path)) {
+    prefix /= part;
+    if (part == "/" || part == "." || part == "..") continue;
+    struct stat st {};
+    if (::lstat(prefix.c_str(), &st) != 0) break;  // the rest does not exist yet
+    if (S_ISLNK(st.st_mode) && st.st_uid != me && st.st_uid != 0) {
+      return Status::IoError(fmt::format(
+          "{}: {} is a symbolic link owned by another user (uid {}); refusing to follow it", path,
+          prefix.string(), st.st_uid));
+    }
+  }
+  return Status::Ok();
+}
+
+Result<int> CreateFreshFile(const std::string& path) {
+  NOISEVSL_RETURN_IF_ERROR(CheckNoForeignSymlinks(path));
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0) return fd;
+    if (errno != EEXIST) return Status::IoError(path + ": cannot create: " + ErrnoText(errno));
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      return Status::IoError(path + ": cannot create: is a folder");
+    }
+    // An old file, or a symlink / hard link planted at the name: unlink the name only.
+    if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
+      return Status::IoError(path + ": cannot replace: " + ErrnoText(errno));
+    }
+  }
+  return Status::IoError(path + ": cannot create: the name keeps reappearing");
+}
 
 Env* Env::Default() {
   static PosixEnv env;

@@ -544,6 +544,8 @@ void ReadExperiment(TableReader r, ExperimentSpec* e) {
   }
   r.String("calibration_scenario", &e->calibration_scenario, true);
   r.Int("max_teleports", &e->max_teleports, 0, 1000000000);
+  r.Number("tool_timeout_s", &e->tool_timeout_s, Range::Closed(0, 604800));
+  r.Number("run_timeout_s", &e->run_timeout_s, Range::Closed(0, 31536000));
   r.Finish();
 }
 

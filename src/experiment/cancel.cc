@@ -1,42 +1,65 @@
 #include "noisevsl/experiment/cancel.h"
 
-#include <csignal>
+#include <unistd.h>
+
+#include <chrono>
+#include <utility>
+
+#include <fmt/core.h>
 
 namespace noisevsl::experiment {
-namespace {
 
-struct sigaction g_old_int {};
-struct sigaction g_old_term {};
-bool g_installed = false;
-
-extern "C" void OnCancelSignal(int sig) {
-  g_cancel_signal.store(sig, std::memory_order_relaxed);
-  g_cancel_signals.fetch_add(1, std::memory_order_relaxed);
-  g_cancel_requested.store(true, std::memory_order_relaxed);
+RunWatchdog::RunWatchdog(double time_limit_s, double grace_s, std::string message_prefix)
+    : time_limit_s_(time_limit_s), grace_s_(grace_s), prefix_(std::move(message_prefix)) {
+  thread_ = std::thread([this] { Loop(); });
 }
 
-}  // namespace
-
-void InstallCancelSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnCancelSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: poll/sleep return EINTR
-  struct sigaction old_int {}, old_term {};
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  if (!g_installed) {
-    g_old_int = old_int;
-    g_old_term = old_term;
-    g_installed = true;
+RunWatchdog::~RunWatchdog() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
   }
+  cv_.notify_all();
+  thread_.join();
 }
 
-void RestoreCancelSignalHandlers() {
-  if (!g_installed) return;
-  sigaction(SIGINT, &g_old_int, nullptr);
-  sigaction(SIGTERM, &g_old_term, nullptr);
-  g_installed = false;
+void RunWatchdog::Loop() {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point cancel_at{};
+  bool cancel_seen = false;
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!cv_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; })) {
+    const Clock::time_point now = Clock::now();
+    const double elapsed_s = std::chrono::duration<double>(now - start).count();
+    if (time_limit_s_ > 0 && elapsed_s > time_limit_s_ && !timed_out_.load() &&
+        !CancelRequested()) {
+      timed_out_.store(true);
+      RequestCancel();
+    }
+    if (!CancelRequested()) continue;
+    if (!cancel_seen) {
+      cancel_seen = true;
+      cancel_at = now;
+    }
+    const bool second_signal = g_cancel_signals.load() >= 2;
+    if (second_signal || std::chrono::duration<double>(now - cancel_at).count() > grace_s_) {
+      const bool by_timeout = timed_out_.load() && g_cancel_signals.load() == 0;
+      const std::string line =
+          by_timeout
+              ? fmt::format(
+                    "{}: external tool failed: the run exceeded its time limit of {:g} s "
+                    "(experiment.run_timeout_s) and did not "
+                    "stop within {:g} s; ended\n",
+                    prefix_, time_limit_s_, grace_s_)
+              : fmt::format("{}: interrupted: {}; ended without cleaning up the run folder\n",
+                            prefix_,
+                            second_signal ? "signalled again"
+                                          : fmt::format("did not stop within {:g} s", grace_s_));
+      (void)!::write(STDERR_FILENO, line.data(), line.size());
+      ::_exit(by_timeout ? 4 : 130);
+    }
+  }
 }
 
 }  // namespace noisevsl::experiment

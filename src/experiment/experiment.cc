@@ -353,7 +353,7 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
               r.progress = progress;
               return run_fn(r);
             },
-            log);
+            log, options.run_timeout_s, "experiment.run_timeout_s");
         if (!id.ok()) {
           loop_error = id.status();
           RequestCancel();

@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -17,8 +19,14 @@
 
 #include <fmt/core.h>
 
+#include "noisevsl/common/env.h"
+
 namespace noisevsl::experiment {
 namespace {
+
+double NowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 // Writes all of `data` to fd (child side; retries on EINTR and short writes).
 void WriteAll(int fd, std::string_view data) {
@@ -63,14 +71,21 @@ std::string Unescape(std::string_view s) {
 
 Status FromCode(int code, std::string msg) {
   switch (static_cast<StatusCode>(code)) {
-    case StatusCode::kOk: return Status::Ok();
-    case StatusCode::kInvalidInput: return Status::InvalidInput(std::move(msg));
-    case StatusCode::kNotFound: return Status::NotFound(std::move(msg));
-    case StatusCode::kIoError: return Status::IoError(std::move(msg));
-    case StatusCode::kExternal: return Status::External(std::move(msg));
-    case StatusCode::kCancelled: return Status::Cancelled(std::move(msg));
+    case StatusCode::kOk:
+      return Status::Ok();
+    case StatusCode::kInvalidInput:
+      return Status::InvalidInput(std::move(msg));
+    case StatusCode::kNotFound:
+      return Status::NotFound(std::move(msg));
+    case StatusCode::kIoError:
+      return Status::IoError(std::move(msg));
+    case StatusCode::kExternal:
+      return Status::External(std::move(msg));
+    case StatusCode::kCancelled:
+      return Status::Cancelled(std::move(msg));
     case StatusCode::kInternal:
-    default: return Status::Internal(std::move(msg));
+    default:
+      return Status::Internal(std::move(msg));
   }
 }
 
@@ -80,16 +95,17 @@ Status FromCode(int code, std::string msg) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(137);
   if (!log_path.empty()) {
-    const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (log < 0) {
+    // A fresh file: a symlink or hard link planted at the log's name is unlinked, never
+    // written through (env.h CreateFreshFile).
+    Result<int> log = CreateFreshFile(log_path);
+    if (!log.ok()) {
       WriteAll(fd, fmt::format("X {} {}\n", static_cast<int>(StatusCode::kIoError),
-                               Escape(log_path + ": cannot create log file: " +
-                                      std::strerror(errno))));
+                               Escape("cannot create log file: " + log.status().message())));
       ::_exit(3);
     }
-    ::dup2(log, STDOUT_FILENO);
-    ::dup2(log, STDERR_FILENO);
-    ::close(log);
+    ::dup2(*log, STDOUT_FILENO);
+    ::dup2(*log, STDERR_FILENO);
+    ::close(*log);
   }
   const ProcessPool::ProgressFn progress = [fd](double value) {
     char line[64];
@@ -121,7 +137,8 @@ ProcessPool::~ProcessPool() {
   }
 }
 
-Result<int> ProcessPool::Start(const ChildFn& fn, const std::string& log_path) {
+Result<int> ProcessPool::Start(const ChildFn& fn, const std::string& log_path, double time_limit_s,
+                               std::string_view limit_name) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     return Status::IoError(std::string("cannot create a pipe: ") + std::strerror(errno));
@@ -151,6 +168,9 @@ Result<int> ProcessPool::Start(const ChildFn& fn, const std::string& log_path) {
   child.id = next_id_++;
   child.pid = pid;
   child.fd = fds[0];
+  child.time_limit_s = time_limit_s;
+  child.limit_name = std::string(limit_name);
+  child.deadline_s = time_limit_s > 0 ? NowS() + time_limit_s : 0;
   children_.push_back(std::move(child));
   return children_.back().id;
 }
@@ -195,8 +215,14 @@ void ProcessPool::ParseLines(Child& child) {
 Status ProcessPool::ExitStatus(const Child& child, int ws) const {
   if (WIFSIGNALED(ws)) {
     const int sig = WTERMSIG(ws);
+    if (sig == SIGKILL && child.timed_out && !killed_) {
+      return Status::External(fmt::format(
+          "ran longer than its time limit of {:g} s{} and was killed", child.time_limit_s,
+          child.limit_name.empty() ? "" : " (" + child.limit_name + ")"));
+    }
     if (sig == SIGKILL && killed_) return Status::Cancelled("killed after interrupt");
-    return Status::Internal(fmt::format("crashed: killed by signal {} ({})", sig, ::strsignal(sig)));
+    return Status::Internal(
+        fmt::format("crashed: killed by signal {} ({})", sig, ::strsignal(sig)));
   }
   const int code = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
   if (child.has_result) {
@@ -221,7 +247,18 @@ std::vector<ProcessPool::Event> ProcessPool::Wait(double timeout_s) {
       waiting_for_reap = true;
     }
   }
-  int timeout_ms = static_cast<int>(timeout_s * 1000.0);
+  // Children past their time limit are killed; poll no longer than the nearest deadline.
+  const double now = NowS();
+  for (Child& c : children_) {
+    if (c.deadline_s <= 0 || c.timed_out) continue;
+    if (now >= c.deadline_s) {
+      ::kill(c.pid, SIGKILL);
+      c.timed_out = true;
+    } else {
+      timeout_s = std::min(timeout_s, c.deadline_s - now);
+    }
+  }
+  int timeout_ms = static_cast<int>(timeout_s * 1000.0) + (timeout_s > 0 ? 1 : 0);
   if (waiting_for_reap && timeout_ms > 10) timeout_ms = 10;
   if (timeout_ms < 0) timeout_ms = 0;
   const int n = ::poll(pfds.data(), pfds.size(), timeout_ms);
@@ -235,7 +272,7 @@ std::vector<ProcessPool::Event> ProcessPool::Wait(double timeout_s) {
     int ws = 0;
     const pid_t r = ::waitpid(c.pid, &ws, WNOHANG);
     if (r == c.pid) {
-      ReadFrom(c);  // what the child wrote just before exiting
+      ReadFrom(c);      // what the child wrote just before exiting
       if (c.fd >= 0) {  // a grandchild may still hold the pipe; do not wait for it
         ::close(c.fd);
         c.fd = -1;

@@ -2,22 +2,20 @@
 
 #include "noisevsl/report/report.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
 
 #include <fmt/core.h>
 
-extern char** environ;
+#include "noisevsl/common/subprocess.h"
 
 namespace noisevsl::report {
 namespace {
@@ -649,84 +647,77 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
 
 namespace {
 
-struct SpawnResult {
-  int spawn_errno = 0;
-  int exit_code = -1;
-};
-
-SpawnResult Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& cwd,
-                  const std::string& stderr_path) {
-  SpawnResult out;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, stderr_path.empty() ? "/dev/null" : stderr_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> storage;
-  storage.push_back(program);
-  for (const auto& a : args) storage.push_back(a);
-  std::vector<char*> argv;
-  for (auto& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    out.spawn_errno = rc;
-    return out;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      out.spawn_errno = errno;
-      return out;
-    }
-  }
-  if (WIFEXITED(status)) {
-    out.exit_code = WEXITSTATUS(status);
-    // posix_spawnp reports a missing program as exit 127 on some libcs.
-    if (out.exit_code == 127) out.spawn_errno = ENOENT;
-  } else {
-    out.exit_code = 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  }
-  return out;
+// gnuplot through common/subprocess.h: own process group, the tool time limit, stdin
+// /dev/null, output captured in memory (bounded), interruptible (kCancelled).
+Result<ToolResult> RunGnuplot(const std::string& gnuplot, const std::vector<std::string>& args,
+                              const std::string& cwd) {
+  ToolRun run;
+  run.argv.push_back(gnuplot);
+  run.argv.insert(run.argv.end(), args.begin(), args.end());
+  run.cwd = cwd;
+  run.max_output_bytes = 16 * 1024;
+  return RunTool(run);
 }
 
 }  // namespace
 
 bool GnuplotAvailable(const std::string& gnuplot) {
-  const SpawnResult r = Spawn(gnuplot, {"--version"}, "", "");
-  return r.spawn_errno == 0 && r.exit_code == 0;
+  const Result<ToolResult> r = RunGnuplot(gnuplot, {"--version"}, "");
+  return r.ok() && r->exit_code == 0;
 }
 
 Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::string& gnuplot, Env* env) {
   Status first_error;
   const std::string data_dir = figures_dir + "/data";
-  if (!GnuplotAvailable(gnuplot)) {
-    const std::string why = fmt::format("gnuplot (\"{}\") not found or not runnable; install gnuplot-nox", gnuplot);
-    for (auto& f : set->figures) {
-      if (f.has_data) f.missing_reason = why;
+  {
+    const Result<ToolResult> probe = RunGnuplot(gnuplot, {"--version"}, "");
+    if (!probe.ok() && probe.status().code() == StatusCode::kCancelled) return probe.status();
+    if (!probe.ok() || probe->exit_code != 0) {
+      std::string why =
+          fmt::format("gnuplot (\"{}\") not found or not runnable; install gnuplot-nox", gnuplot);
+      if (!probe.ok() && IsToolTimeout(probe.status())) why = probe.status().message();
+      for (auto& f : set->figures) {
+        if (f.has_data) f.missing_reason = why;
+      }
+      return Status::External(why);
     }
-    return Status::External(why);
   }
+  // gnuplot writes into a private folder (mkdtemp: new name, mode 0700) inside data/, so it
+  // never writes through a name planted in a shared output folder; noisevsl then copies
+  // each file into figures/ with WriteFileAtomic.
+  std::string render_dir = data_dir + "/.render-XXXXXX";
+  if (::mkdtemp(render_dir.data()) == nullptr) {
+    return Status::IoError(
+        fmt::format("{}: cannot create a temporary folder: {}", data_dir, std::strerror(errno)));
+  }
+  const std::string render_name =
+      render_dir.substr(data_dir.size() + 1);  // [A-Za-z0-9.-]: safe in a gnuplot string
+  std::string timed_out;  // the figure gnuplot hung on: the others are not tried
   for (auto& f : set->figures) {
     if (!f.has_data) continue;
-    const std::string log = data_dir + "/." + f.id + ".gnuplot.log";
-    const SpawnResult r = Spawn(gnuplot, {"-e", "out='../.tmp-'", f.id + ".gp"}, data_dir, log);
-    std::string log_text;
-    if (auto t = env->ReadFile(log); t.ok()) log_text = *t;
-    (void)env->RemoveFile(log);
+    if (!timed_out.empty()) {
+      f.missing_reason =
+          fmt::format("not rendered: gnuplot did not finish {} within its time limit", timed_out);
+      continue;
+    }
+    const Result<ToolResult> r =
+        RunGnuplot(gnuplot, {"-e", "out='" + render_name + "/'", f.id + ".gp"}, data_dir);
+    if (!r.ok() && r.status().code() == StatusCode::kCancelled) {
+      std::error_code ec;
+      std::filesystem::remove_all(render_dir, ec);
+      f.missing_reason = r.status().message();
+      return r.status();
+    }
     Status st;
-    if (r.spawn_errno != 0) {
-      st = Status::External(fmt::format("{}: cannot run gnuplot: {}", f.id, std::strerror(r.spawn_errno)));
-    } else if (r.exit_code != 0) {
-      if (log_text.size() > 600) log_text = log_text.substr(0, 600) + "...";
-      st = Status::External(fmt::format("{}/{}.gp: gnuplot exited with {}: {}", data_dir, f.id, r.exit_code, log_text));
+    if (!r.ok()) {
+      st = Status::External(fmt::format("{}/{}.gp: {}", data_dir, f.id, r.status().message()));
+      if (IsToolTimeout(r.status())) timed_out = f.id;
+    } else if (r->exit_code != 0) {
+      st = Status::External(fmt::format("{}/{}.gp: gnuplot exited with {}: {}", data_dir, f.id,
+                                        r->exit_code, ToolOutputForMessage(r->output)));
     }
     for (const char* ext : {"png", "svg"}) {
-      const std::string tmp = figures_dir + "/.tmp-" + f.id + "." + ext;
+      const std::string tmp = render_dir + "/" + f.id + "." + ext;
       if (st.ok()) {
         auto bytes = env->ReadFile(tmp);
         if (!bytes.ok() || bytes->empty()) {
@@ -745,6 +736,8 @@ Status RenderFigures(FigureSet* set, const std::string& figures_dir, const std::
       if (first_error.ok()) first_error = st;
     }
   }
+  std::error_code ec;
+  std::filesystem::remove_all(render_dir, ec);
   return first_error;
 }
 

@@ -1,8 +1,5 @@
 #include "noisevsl/sim/sumo_files.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -10,12 +7,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include <fmt/format.h>
 
 #include "noisevsl/common/env.h"
-
-extern char** environ;
+#include "noisevsl/common/subprocess.h"
 
 namespace noisevsl::sim {
 namespace {
@@ -63,55 +60,34 @@ bool ValidId(std::string_view s) {
   return true;
 }
 
-// Runs argv[0] (PATH search) with stdout+stderr captured; returns the exit status.
+// Runs argv[0] (PATH search) with stdout+stderr captured (bounded), under the tool time
+// limit and interruptible (common/subprocess.h); returns the exit status.
 Result<int> RunCapture(const std::vector<std::string>& args, std::string& output) {
-  int fds[2];
-  if (::pipe(fds) != 0) return Status::IoError(fmt::format("pipe: {}", std::strerror(errno)));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  posix_spawn_file_actions_addclose(&actions, fds[1]);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
+  ToolRun run;
+  run.argv = args;
   // The child gets SUMO_HOME if the caller has none (netconvert looks for its schemas there).
-  std::vector<std::string> env_store;
-  std::vector<char*> envp;
-  for (char** e = environ; e && *e; ++e) envp.push_back(*e);
-  if (std::getenv("SUMO_HOME") == nullptr) {
-    env_store.emplace_back("SUMO_HOME=/usr/share/sumo");
-    envp.push_back(env_store.back().data());
+  run.default_env = {"SUMO_HOME=/usr/share/sumo"};
+  run.not_found_hint = "(is SUMO installed and on PATH?)";
+  Result<ToolResult> r = RunTool(run);
+  if (!r.ok()) return r.status();
+  output = std::move(r->output);
+  return r->exit_code;
+}
+
+// A private folder for netconvert's output inside `dir` (mkdtemp: a new name, mode 0700),
+// so netconvert never writes through a name someone could plant in a shared folder.
+Result<std::string> PrivateTempDir(const std::string& dir) {
+  std::string tmpl = Join(dir, ".netconvert-XXXXXX");
+  if (::mkdtemp(tmpl.data()) == nullptr) {
+    return Status::IoError(
+        fmt::format("{}: cannot create a temporary folder: {}", dir, std::strerror(errno)));
   }
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(fds[1]);
-  if (rc != 0) {
-    ::close(fds[0]);
-    return Status::External(fmt::format("cannot run {}: {} (is SUMO installed and on PATH?)", args[0],
-                                        std::strerror(rc)));
-  }
-  char buf[4096];
-  while (true) {
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      output.append(buf, static_cast<std::size_t>(n));
-    } else if (n < 0 && errno == EINTR) {
-      continue;
-    } else {
-      break;
-    }
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return Status::External(fmt::format("waitpid {}: {}", args[0], std::strerror(errno)));
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return tmpl;
+}
+
+void RemoveTempDir(const std::string& tmp_dir) {
+  std::error_code ec;
+  std::filesystem::remove_all(tmp_dir, ec);
 }
 
 // Removes netconvert's "<!-- generated on <date> ... -->" header (date and paths).
@@ -239,21 +215,26 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   edges += "</edges>\n";
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kNodes), nodes));
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kEdges), edges));
-  const std::string tmp_net = out.net_file + ".netconvert.tmp";
+  Result<std::string> tmp_dir = PrivateTempDir(dir);
+  if (!tmp_dir.ok()) return tmp_dir.status();
+  const std::string tmp_net = Join(*tmp_dir, kNet);
   std::string log;
   auto rc = RunCapture({netconvert_program, "--node-files", Join(dir, kNodes), "--edge-files", Join(dir, kEdges),
                         "--output-file", tmp_net, "--no-turnarounds", "true", "--offset.disable-normalization",
                         "true"},
                        log);
-  if (!rc.ok()) return rc.status();
+  if (!rc.ok()) {
+    RemoveTempDir(*tmp_dir);
+    return rc.status();
+  }
   if (*rc != 0) {
-    (void)env->RemoveFile(tmp_net);
-    return Status::External(fmt::format("{} failed (exit {}) building {}: {}", netconvert_program, *rc,
-                                        out.net_file, log));
+    RemoveTempDir(*tmp_dir);
+    return Status::External(fmt::format("{} failed (exit {}) building {}: {}", netconvert_program,
+                                        *rc, out.net_file, ToolOutputForMessage(log)));
   }
   auto net = env->ReadFile(tmp_net);
+  RemoveTempDir(*tmp_dir);
   if (!net.ok()) return net.status();
-  (void)env->RemoveFile(tmp_net);
   {  // The header comment names the netconvert release: no extra `netconvert --version` spawn.
     const std::size_t c = net->find("<!-- generated on");
     if (c != std::string::npos) out.netconvert_version = VersionIn(std::string_view(*net).substr(c, 200));

@@ -3,6 +3,7 @@
 // the test may mount one), and never a temporary file left behind. docs/errors.md.
 #include "noisevsl/common/env.h"  // first: the header compiles alone
 
+#include <fcntl.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -183,6 +184,113 @@ TEST(EnvReadFile, MissingIsNotFoundUnreadableIsIoError) {
   fs::remove_all(dir);
   ASSERT_FALSE(folder.ok());
   EXPECT_NE(folder.status().code(), StatusCode::kOk);
+}
+
+// Issue #11 item 7: the temporary name used to be the predictable <path>.tmp.<pid>, opened
+// without O_EXCL | O_NOFOLLOW. Someone who can write into a shared output folder plants a
+// symlink there (for every likely pid) pointing at a file of ours: the victim must stay
+// untouched and the result must be written.
+TEST(EnvWriteFileAtomic, SymlinkPlantedAtThePredictableTemporaryNameIsNotFollowed) {
+  const fs::path dir = FreshDir("tmp_symlink");
+  const fs::path victim = dir / "victim.txt";
+  std::ofstream(victim) << "precious\n";
+  const std::string path = (dir / "summary.json").string();
+  fs::create_symlink(victim, path + ".tmp." + std::to_string(::getpid()));
+  fs::create_symlink(dir / "created-through-link", path + ".tmp." + std::to_string(::getpid() + 1));
+  ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, "result\n").ok());
+  EXPECT_EQ(Slurp(path), "result\n");
+  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_FALSE(fs::exists(dir / "created-through-link"));
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path)));
+  fs::remove_all(dir);
+}
+
+// A symlink at the final name is replaced by the new file, never written through.
+TEST(EnvWriteFileAtomic, SymlinkAtTheFinalNameIsReplacedNotFollowed) {
+  const fs::path dir = FreshDir("final_symlink");
+  const fs::path victim = dir / "victim.txt";
+  std::ofstream(victim) << "precious\n";
+  const fs::path path = dir / "run.json";
+  fs::create_symlink(victim, path);
+  ASSERT_TRUE(Env::Default()->WriteFileAtomic(path.string(), "{}\n").ok());
+  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path)));
+  EXPECT_EQ(Slurp(path), "{}\n");
+  EXPECT_THAT(OtherEntries(dir, {"victim.txt", "run.json"}), ::testing::IsEmpty());
+  fs::remove_all(dir);
+}
+
+// Threads of one process writing the same file: each gets its own temporary (the old pid
+// suffix was shared, so they truncated each other's temporary file). Every write succeeds
+// and the file is one complete version.
+TEST(EnvWriteFileAtomic, ConcurrentWritersInOneProcessDoNotShareATemporary) {
+  const fs::path dir = FreshDir("threads");
+  const std::string path = (dir / "f.txt").string();
+  std::atomic<int> failures{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      const std::string contents(50000, static_cast<char>('a' + t));
+      for (int i = 0; i < 20; ++i) {
+        if (!Env::Default()->WriteFileAtomic(path, contents).ok()) ++failures;
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(failures.load(), 0);
+  const std::string got = Slurp(path);
+  ASSERT_EQ(got.size(), 50000u);
+  EXPECT_EQ(std::count(got.begin(), got.end(), got[0]), 50000);
+  EXPECT_THAT(OtherEntries(dir, {"f.txt"}), ::testing::IsEmpty());
+  fs::remove_all(dir);
+}
+
+// A folder symlink planted by another user (runs -> the victim's folder) is not followed
+// by WriteFileAtomic or CreateDirs; our own symlinks (and root's) are. Needs root to
+// create a symlink owned by someone else.
+TEST(EnvWriteFileAtomic, SymlinkedFolderOfAnotherUserIsNotFollowed) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make a symlink owned by another user";
+  const fs::path dir = FreshDir("foreign_dir");
+  fs::create_directories(dir / "victim_home");
+  std::ofstream(dir / "victim_home" / "run.json") << "precious\n";
+  fs::create_symlink(dir / "victim_home", dir / "runs");
+  ASSERT_EQ(::lchown((dir / "runs").c_str(), 65534, 65534), 0);
+  Status s = Env::Default()->WriteFileAtomic((dir / "runs" / "run.json").string(), "{}\n");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_THAT(
+      s.message(),
+      HasSubstr("is a symbolic link owned by another user (uid 65534); refusing to follow it"));
+  EXPECT_EQ(Slurp(dir / "victim_home" / "run.json"), "precious\n");
+  s = Env::Default()->CreateDirs((dir / "runs" / "S1_seed1").string());
+  EXPECT_FALSE(s.ok());
+  EXPECT_FALSE(fs::exists(dir / "victim_home" / "S1_seed1"));
+  ASSERT_EQ(::lchown((dir / "runs").c_str(), 0, 0), 0);  // our own link: followed
+  EXPECT_TRUE(Env::Default()->WriteFileAtomic((dir / "runs" / "other.json").string(), "{}\n").ok());
+  fs::remove_all(dir);
+}
+
+// CreateFreshFile (the experiment's per-run logs): a planted symlink or hard link at the
+// name is unlinked and replaced, its target untouched; an old file is replaced by an empty one.
+TEST(EnvCreateFreshFile, PlantedLinksAreReplacedNotWrittenThrough) {
+  const fs::path dir = FreshDir("fresh");
+  const fs::path victim = dir / "victim.txt";
+  std::ofstream(victim) << "precious\n";
+  for (const char* kind : {"symlink", "hardlink", "old"}) {
+    const fs::path log = dir / (std::string(kind) + ".log");
+    if (std::string(kind) == "symlink") fs::create_symlink(victim, log);
+    if (std::string(kind) == "hardlink") fs::create_hard_link(victim, log);
+    if (std::string(kind) == "old") std::ofstream(log) << "old log\n";
+    Result<int> fd = CreateFreshFile(log.string());
+    ASSERT_TRUE(fd.ok()) << kind << ": " << fd.status().ToString();
+    ASSERT_EQ(::write(*fd, "new\n", 4), 4);
+    ::close(*fd);
+    EXPECT_EQ(Slurp(log), "new\n") << kind;
+    EXPECT_EQ(Slurp(victim), "precious\n") << kind;
+  }
+  fs::create_directories(dir / "a_folder.log");
+  EXPECT_FALSE(CreateFreshFile((dir / "a_folder.log").string()).ok());
+  fs::remove_all(dir);
 }
 
 TEST(StatusExitCode, FollowsTheConvention) {

@@ -90,6 +90,57 @@ TEST(ProcessPool, ReportsProgressResultsAndCrashes) {
   EXPECT_EQ(ReadAll(dir + "/ok.log"), "to the log\n");
 }
 
+// A child that hangs (libsumo stuck in a step; SIGTERM ignored) is killed once past its
+// time limit and reported as kExternal naming the limit; a child within its limit is not
+// touched. Issue #11 item 6.
+TEST(ProcessPool, ChildPastItsTimeLimitIsKilledAndReportedAsExternal) {
+  ProcessPool pool;
+  auto hung = pool.Start(
+      [](const ProcessPool::ProgressFn&) -> Status {
+        std::signal(SIGTERM, SIG_IGN);
+        std::signal(SIGINT, SIG_IGN);
+        for (;;) ::pause();
+      },
+      "", 1.0, "experiment.run_timeout_s");
+  auto quick =
+      pool.Start([](const ProcessPool::ProgressFn&) { return Status::Ok(); }, "", 600.0, "limit");
+  ASSERT_TRUE(hung.ok() && quick.ok());
+  std::map<int, Status> exits;
+  for (const auto& e : DrainAll(pool)) {
+    if (e.kind == ProcessPool::Event::Kind::kExited) exits[e.id] = e.status;
+  }
+  ASSERT_EQ(exits.size(), 2u);
+  EXPECT_TRUE(exits[*quick].ok()) << exits[*quick].ToString();
+  EXPECT_EQ(exits[*hung].code(), StatusCode::kExternal);
+  EXPECT_EQ(exits[*hung].message(),
+            "ran longer than its time limit of 1 s (experiment.run_timeout_s) and was killed");
+}
+
+// The per-run log is a fresh file: a symlink planted at its name (logs/<run>.log in a
+// shared folder) is replaced, its target untouched. Issue #11 item 7.
+TEST(ProcessPool, LogFileSymlinkIsNotFollowed) {
+  const std::string dir = FreshDir("pool_log_link");
+  { std::ofstream(dir + "/victim") << "precious\n"; }
+  fs::create_symlink(dir + "/victim", dir + "/run.log");
+  ProcessPool pool;
+  auto id = pool.Start(
+      [](const ProcessPool::ProgressFn&) {
+        std::printf("child output\n");
+        return Status::Ok();
+      },
+      dir + "/run.log");
+  ASSERT_TRUE(id.ok());
+  for (const auto& e : DrainAll(pool)) {
+    if (e.kind == ProcessPool::Event::Kind::kExited) {
+      EXPECT_TRUE(e.status.ok()) << e.status.ToString();
+    }
+  }
+  EXPECT_EQ(ReadAll(dir + "/victim"), "precious\n");
+  EXPECT_FALSE(fs::is_symlink(dir + "/run.log"));
+  EXPECT_EQ(ReadAll(dir + "/run.log"), "child output\n");
+  fs::remove_all(dir);
+}
+
 // --- Experiment with fake runs ---------------------------------------------------------
 
 config::Scenario TestScenario(const std::string& hash) {
@@ -145,6 +196,10 @@ struct Fake {
       }
       if (b->second == "abort") std::abort();
       if (b->second == "fail") return Status::External("teleport storm: 250 teleports > 100");
+      if (b->second == "hang") {  // a stuck simulation step: no cooperation at all
+        std::signal(SIGTERM, SIG_IGN);
+        for (;;) ::pause();
+      }
       if (b->second == "wait") {  // until cancelled
         while (!CancelRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
         return Status::Cancelled("run cancelled");
@@ -311,6 +366,27 @@ TEST(Experiment, CrashingAndFailingRunsAreReportedAndTheOthersComplete) {
   std::fclose(progress);
   EXPECT_NE(out.find("runs/S3_seed1 FAILED"), std::string::npos) << out;
   EXPECT_NE(out.find("logs/S3_seed1.log"), std::string::npos);
+}
+
+// A run that hangs past experiment.run_timeout_s is killed and reported as failed (not as
+// an interrupt), the other runs complete and the summary is written.
+TEST(Experiment, HungRunIsKilledAtTheRunTimeLimitAndTheOthersComplete) {
+  const std::string dir = FreshDir("hung");
+  Fake fake{dir + "/../calls_hung_" + std::to_string(::getpid()), {{"S3_seed2", "hang"}}};
+  fs::remove(fake.calls);
+  ExperimentOptions o = Options(dir);
+  o.run_timeout_s = 1;
+  Result<ExperimentResult> r = RunExperiment(TestScenario("h1"), "", o, fake);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_FALSE(r->cancelled);
+  EXPECT_EQ(r->failed, 1);
+  EXPECT_EQ(r->completed, 8);
+  const json s = json::parse(ReadAll(dir + "/summary.json"));
+  EXPECT_EQ(s["failed_runs"], json({"S3_seed2"}));
+  EXPECT_NE(s["scenarios"]["S3"]["runs"][1]["error"].get<std::string>().find(
+                "time limit of 1 s (experiment.run_timeout_s)"),
+            std::string::npos)
+      << s["scenarios"]["S3"]["runs"][1]["error"];
 }
 
 TEST(Experiment, FailedCalibrationRunMeansS2IsNotRun) {

@@ -3,6 +3,11 @@
 //
 // WriteFileAtomic writes to a temporary sibling, fsyncs it and renames it into place,
 // so a reader sees either the previous file or the complete new one, never a prefix.
+// The temporary name is <name>.tmp.<pid>.<16 random hex digits>, created with O_EXCL |
+// O_NOFOLLOW relative to the opened folder: a symlink or file planted at any name in a
+// shared output folder is never written through (a symlink at the final name is replaced,
+// not followed). Every file noisevsl creates goes through WriteFileAtomic or
+// CreateFreshFile; docs/errors.md §6.
 #pragma once
 
 #include <string>
@@ -26,5 +31,17 @@ class Env {
   // The process-wide POSIX implementation.
   static Env* Default();
 };
+
+// kIoError when a component of `path` that exists is a symbolic link owned by neither the
+// effective user nor root: such a link in a shared folder (`runs` -> a victim's folder)
+// was planted by someone else and is not followed (the rule of fs.protected_symlinks,
+// applied to every folder). WriteFileAtomic and CreateDirs check it.
+Status CheckNoForeignSymlinks(const std::string& path);
+
+// Creates `path` as a new empty file for writing (O_CREAT | O_EXCL | O_NOFOLLOW |
+// O_CLOEXEC, 0644) and returns its descriptor; an existing entry of that name (an old
+// log, a planted symlink or hard link) is unlinked first, never opened. For files written
+// as a stream (a child's log), where WriteFileAtomic does not fit.
+Result<int> CreateFreshFile(const std::string& path);
 
 }  // namespace noisevsl

@@ -161,6 +161,10 @@ struct ExperimentSpec {
   std::vector<std::uint32_t> seeds = {1, 2, 3, 4, 5};
   std::string calibration_scenario = "S1";  // S2 targets calibrated from its runs
   int max_teleports = 100;                  // more than this fails the run ("teleport storm")
+  // Wall-clock limits (0 = none). Not hashed: they change how long noisevsl waits, never a
+  // result. tool_timeout_s: each netconvert/gnuplot call; run_timeout_s: one whole run.
+  double tool_timeout_s = 600;
+  double run_timeout_s = 21600;
 };
 
 struct Scenario {

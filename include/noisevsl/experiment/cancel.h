@@ -1,35 +1,55 @@
-// Cooperative cancellation of runs and experiments (SIGINT / SIGTERM).
+// Cooperative cancellation of runs and experiments (SIGINT / SIGTERM), and the watchdog
+// that ends a `noisevsl run` whose simulation does not stop by itself.
 //
-// One process-wide flag. The signal handlers installed by InstallCancelSignalHandlers()
-// set it; long operations (RunOne's simulation loop, the experiment's scheduler) poll
-// CancelRequested() and stop cleanly, returning Status::Cancelled (exit code 130).
-// The flag is a lock-free std::atomic, so setting it from a signal handler is safe.
+// The flag lives in common/cancel.h (external tools waited for in common/subprocess.h
+// poll it too); this header re-exports it under noisevsl::experiment.
 #pragma once
 
-#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "noisevsl/common/cancel.h"
 
 namespace noisevsl::experiment {
 
-// True once SIGINT/SIGTERM arrived (or RequestCancel was called).
-inline std::atomic<bool> g_cancel_requested{false};
-// Number of SIGINT/SIGTERM received since the handlers were installed (a second one makes
-// the experiment kill its children instead of waiting for them).
-inline std::atomic<int> g_cancel_signals{0};
-// The last signal number received (0 = none).
-inline std::atomic<int> g_cancel_signal{0};
+using noisevsl::CancelRequested;
+using noisevsl::CancelSignalHandlersInstalled;
+using noisevsl::g_cancel_requested;
+using noisevsl::g_cancel_signal;
+using noisevsl::g_cancel_signals;
+using noisevsl::InstallCancelSignalHandlers;
+using noisevsl::RequestCancel;
+using noisevsl::ResetCancel;
+using noisevsl::RestoreCancelSignalHandlers;
 
-inline bool CancelRequested() { return g_cancel_requested.load(std::memory_order_relaxed); }
-inline void RequestCancel() { g_cancel_requested.store(true, std::memory_order_relaxed); }
-// Clears the flag and the counters (tests; a new experiment in the same process).
-inline void ResetCancel() {
-  g_cancel_requested.store(false);
-  g_cancel_signals.store(0);
-  g_cancel_signal.store(0);
-}
+// Watches one in-process run (`noisevsl run`; libsumo steps in this process, so a hung
+// step cannot be interrupted cooperatively). A thread that checks every 100 ms:
+//  - past time_limit_s (> 0): sets timed_out() and requests cancellation, so the run loop
+//    stops at its next step and the caller reports a time-out (kExternal);
+//  - after a cancellation (signal or time-out), if the run has not returned within
+//    grace_s, or at a second SIGINT/SIGTERM: writes `message_prefix` and why to stderr and
+//    ends the process with _exit (130 after a signal, 4 after a time-out).
+// Stopped (and joined) by the destructor. A pool child does not use it: the experiment
+// parent enforces the run limit and the second signal itself (experiment/pool.h).
+class RunWatchdog {
+ public:
+  RunWatchdog(double time_limit_s, double grace_s, std::string message_prefix);
+  RunWatchdog(const RunWatchdog&) = delete;
+  RunWatchdog& operator=(const RunWatchdog&) = delete;
+  ~RunWatchdog();
+  [[nodiscard]] bool timed_out() const { return timed_out_.load(); }
 
-// Installs handlers for SIGINT and SIGTERM that set the flag (no SA_RESTART, so blocking
-// calls return EINTR). Keeps the previous handlers for RestoreCancelSignalHandlers().
-void InstallCancelSignalHandlers();
-void RestoreCancelSignalHandlers();
+ private:
+  void Loop();
+  double time_limit_s_, grace_s_;
+  std::string prefix_;
+  std::atomic<bool> timed_out_{false};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
 
 }  // namespace noisevsl::experiment

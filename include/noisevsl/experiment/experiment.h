@@ -45,6 +45,9 @@ struct ExperimentOptions {
   // After an interrupt, children still running this long after the signal are killed
   // (SIGKILL); their partial folders are deleted either way.
   double cancel_grace_s = 10;
+  // A run still going after this many seconds is killed and counted as failed (kExternal);
+  // 0 = no limit. The CLI sets it from experiment.run_timeout_s.
+  double run_timeout_s = 0;
   // Called in the parent after each run ended (tests; e.g. to send a signal).
   std::function<void(const RunRecord&)> on_run_finished;
   // Called once after the folder is checked (same configuration) and before any run, to

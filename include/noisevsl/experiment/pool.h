@@ -8,13 +8,16 @@
 // it dies with the parent (PR_SET_PDEATHSIG = SIGKILL, so a SIGKILLed experiment leaves
 // no orphaned simulations behind), and it ends with "X <code> <message>\n" and
 // _exit(status.ExitCode()). A child that crashes (signal) or exits without that frame
-// is reported as an internal error naming the signal or exit code.
+// is reported as an internal error naming the signal or exit code. A child past its time
+// limit is killed by the parent (libsumo runs in the child and cannot be interrupted
+// cooperatively when a step hangs).
 #pragma once
 
 #include <sys/types.h>
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "noisevsl/common/status.h"
@@ -29,9 +32,9 @@ class ProcessPool {
   struct Event {
     enum class Kind { kProgress, kExited };
     Kind kind = Kind::kProgress;
-    int id = 0;          // as returned by Start()
-    double value = 0;    // kProgress: the last reported value
-    Status status;       // kExited: the child's result
+    int id = 0;        // as returned by Start()
+    double value = 0;  // kProgress: the last reported value
+    Status status;     // kExited: the child's result
   };
 
   ProcessPool() = default;
@@ -40,10 +43,13 @@ class ProcessPool {
   // Kills (SIGKILL) and reaps children still running.
   ~ProcessPool();
 
-  // Forks a child that runs fn. stdout/stderr of the child go to log_path (truncated;
-  // empty = inherited). Returns the task id (0, 1, 2, ...). Errors: kIoError (pipe, fork,
-  // log file).
-  Result<int> Start(const ChildFn& fn, const std::string& log_path);
+  // Forks a child that runs fn. stdout/stderr of the child go to log_path (a fresh file,
+  // env.h CreateFreshFile; empty = inherited). A child still running time_limit_s (> 0)
+  // after Start is killed (SIGKILL) by Wait() and reported as kExternal "ran longer than
+  // its time limit of N s (<limit_name>) and was killed". Returns the task id (0, 1, 2,
+  // ...). Errors: kIoError (pipe, fork, log file).
+  Result<int> Start(const ChildFn& fn, const std::string& log_path, double time_limit_s = 0,
+                    std::string_view limit_name = {});
 
   // Waits up to timeout_s (returns early on events or EINTR) and returns the events:
   // at most one kProgress per child (its latest value) and one kExited per finished child.
@@ -64,6 +70,10 @@ class ProcessPool {
     Status result;
     bool has_progress = false;
     double progress = 0;
+    double time_limit_s = 0;
+    std::string limit_name;
+    double deadline_s = 0;   // steady clock; 0 = none
+    bool timed_out = false;  // killed by Wait() at the deadline
   };
   void ReadFrom(Child& child);
   void ParseLines(Child& child);

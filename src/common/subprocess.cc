@@ -1,0 +1,355 @@
+#include "noisevsl/common/subprocess.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <utility>
+
+#include <fmt/core.h>
+
+#include "noisevsl/common/cancel.h"
+#include "noisevsl/common/text.h"
+
+extern char** environ;
+
+namespace noisevsl {
+namespace {
+
+std::mutex g_timeout_mu;
+double g_timeout_s = kDefaultToolTimeout_s;
+std::string g_timeout_source = "the default tool time limit";
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool IsExecutableFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(path.c_str(), X_OK) == 0;
+}
+
+// The file execve will run, searched on PATH as execvp does; errno-style code on failure.
+int Resolve(const std::string& name, std::string* path) {
+  if (name.empty()) return ENOENT;
+  if (name.find('/') != std::string::npos) {
+    *path = name;
+    return 0;
+  }
+  const char* env_path = std::getenv("PATH");
+  const std::string dirs = env_path != nullptr ? env_path : "/usr/local/bin:/usr/bin:/bin";
+  int err = ENOENT;
+  std::size_t pos = 0;
+  while (pos <= dirs.size()) {
+    const std::size_t colon = std::min(dirs.find(':', pos), dirs.size());
+    std::string candidate(colon > pos ? std::string_view(dirs).substr(pos, colon - pos)
+                                      : std::string_view("."));
+    pos = colon + 1;
+    candidate.push_back('/');
+    candidate += name;
+    if (IsExecutableFile(candidate)) {
+      *path = candidate;
+      return 0;
+    }
+    if (::access(candidate.c_str(), F_OK) == 0) err = EACCES;
+  }
+  return err;
+}
+
+// First and last half of the output, with a marker of what was cut in between.
+class BoundedOutput {
+ public:
+  explicit BoundedOutput(std::size_t max) : half_(std::max<std::size_t>(max / 2, 1)) {}
+  void Append(const char* p, std::size_t n) {
+    if (head_.size() < half_) {
+      const std::size_t take = std::min(n, half_ - head_.size());
+      head_.append(p, take);
+      p += take;
+      n -= take;
+    }
+    if (n == 0) return;
+    tail_.append(p, n);
+    if (tail_.size() > 2 * half_) {
+      cut_ += tail_.size() - half_;
+      tail_.erase(0, tail_.size() - half_);
+    }
+  }
+  std::string Take() {
+    if (tail_.size() > half_) {
+      cut_ += tail_.size() - half_;
+      tail_.erase(0, tail_.size() - half_);
+    }
+    if (cut_ == 0) return head_ + tail_;
+    return head_ + fmt::format("\n[... {} bytes of output not kept ...]\n", cut_) + tail_;
+  }
+
+ private:
+  std::size_t half_;
+  std::string head_, tail_;
+  std::size_t cut_ = 0;
+};
+
+std::string SignalName(int sig) {
+  if (sig == SIGINT) return "SIGINT";
+  if (sig == SIGTERM) return "SIGTERM";
+  return fmt::format("signal {}", sig);
+}
+
+// Installs the cancel handlers for the lifetime of the object if nobody has.
+class ScopedCancelHandlers {
+ public:
+  ScopedCancelHandlers() : installed_here_(!CancelSignalHandlersInstalled()) {
+    if (installed_here_) InstallCancelSignalHandlers();
+  }
+  ~ScopedCancelHandlers() {
+    if (installed_here_) RestoreCancelSignalHandlers();
+  }
+  ScopedCancelHandlers(const ScopedCancelHandlers&) = delete;
+  ScopedCancelHandlers& operator=(const ScopedCancelHandlers&) = delete;
+
+ private:
+  bool installed_here_;
+};
+
+// Child side, between fork and exec: async-signal-safe calls only.
+[[noreturn]] void ExecChild(const char* path, char* const* argv, char* const* envp, const char* cwd,
+                            int null_fd, int out_fd, int err_pipe, pid_t parent) {
+  ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(127);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  int err = 0;
+  if (::dup2(null_fd, STDIN_FILENO) < 0 || ::dup2(out_fd, STDOUT_FILENO) < 0 ||
+      ::dup2(out_fd, STDERR_FILENO) < 0) {
+    err = errno;
+  } else if (cwd != nullptr && ::chdir(cwd) != 0) {
+    err = errno;
+  } else {
+    ::execve(path, argv, envp);
+    err = errno;
+  }
+  (void)!::write(err_pipe, &err, sizeof err);
+  ::_exit(127);
+}
+
+bool Reap(pid_t pid, int* status, bool block) {
+  for (;;) {
+    const pid_t r = ::waitpid(pid, status, block ? 0 : WNOHANG);
+    if (r == pid) return true;
+    if (r < 0 && errno == EINTR) continue;
+    return false;
+  }
+}
+
+}  // namespace
+
+void SetToolTimeout(double seconds, std::string source) {
+  std::lock_guard<std::mutex> lock(g_timeout_mu);
+  g_timeout_s = seconds;
+  g_timeout_source = std::move(source);
+}
+
+double ToolTimeoutS() {
+  std::lock_guard<std::mutex> lock(g_timeout_mu);
+  return g_timeout_s;
+}
+
+bool IsToolTimeout(const Status& status) {
+  return status.code() == StatusCode::kExternal &&
+         status.message().find(" did not finish within ") != std::string::npos;
+}
+
+std::string ToolOutputForMessage(std::string_view output, std::size_t max_chars) {
+  while (!output.empty() &&
+         (output.back() == '\n' || output.back() == '\r' || output.back() == ' ')) {
+    output.remove_suffix(1);
+  }
+  if (output.size() <= max_chars) return EscapeInput(output, max_chars);
+  std::string_view tail = output.substr(output.size() - max_chars);
+  while (!tail.empty() && (static_cast<unsigned char>(tail.front()) & 0xC0) == 0x80)
+    tail.remove_prefix(1);
+  return "..." + EscapeInput(tail, max_chars);
+}
+
+Result<ToolResult> RunTool(const ToolRun& run) {
+  if (run.argv.empty()) return Status::Internal("RunTool: no program");
+  const std::string& name = run.argv[0];
+  double timeout_s = run.timeout_s;
+  std::string timeout_source;
+  if (timeout_s < 0) {
+    std::lock_guard<std::mutex> lock(g_timeout_mu);
+    timeout_s = g_timeout_s;
+    timeout_source = g_timeout_source;
+  }
+  const auto cannot_run = [&](int err) {
+    std::string msg = fmt::format("cannot run {}: {}", name, std::strerror(err));
+    if (!run.not_found_hint.empty()) msg += " " + run.not_found_hint;
+    return Status::External(std::move(msg));
+  };
+  std::string path;
+  if (const int err = Resolve(name, &path); err != 0) return cannot_run(err);
+
+  // Everything the child needs, built before fork (no allocation after it).
+  std::vector<std::string> argv_store = run.argv;
+  argv_store[0] = name;
+  std::vector<char*> argv;
+  for (std::string& a : argv_store) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store;
+  for (const std::string& e : run.default_env) {
+    const std::string var = e.substr(0, e.find('='));
+    if (std::getenv(var.c_str()) == nullptr) env_store.push_back(e);
+  }
+  std::vector<char*> envp;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) envp.push_back(*e);
+  for (std::string& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (null_fd < 0) return Status::IoError(fmt::format("/dev/null: {}", std::strerror(errno)));
+  int out[2], errp[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) {
+    const int err = errno;
+    ::close(null_fd);
+    return Status::IoError(
+        fmt::format("cannot create a pipe for {}: {}", name, std::strerror(err)));
+  }
+  if (::pipe2(errp, O_CLOEXEC) != 0) {
+    const int err = errno;
+    ::close(null_fd);
+    ::close(out[0]);
+    ::close(out[1]);
+    return Status::IoError(
+        fmt::format("cannot create a pipe for {}: {}", name, std::strerror(err)));
+  }
+  ScopedCancelHandlers handlers;
+  if (CancelRequested()) {
+    ::close(null_fd);
+    for (int fd : {out[0], out[1], errp[0], errp[1]}) ::close(fd);
+    return Status::Cancelled(fmt::format("{} not started: interrupted", name));
+  }
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ExecChild(path.c_str(), argv.data(), envp.data(), run.cwd.empty() ? nullptr : run.cwd.c_str(),
+              null_fd, out[1], errp[1], parent);
+  }
+  const int fork_err = errno;
+  ::close(null_fd);
+  ::close(out[1]);
+  ::close(errp[1]);
+  if (pid < 0) {
+    ::close(out[0]);
+    ::close(errp[0]);
+    return Status::IoError(fmt::format("cannot start {}: fork: {}", name, std::strerror(fork_err)));
+  }
+  ::setpgid(pid, pid);  // also in the child: whichever runs first
+
+  // exec failed? The error pipe closes at exec (CLOEXEC) or carries the errno.
+  int exec_err = 0;
+  for (;;) {
+    const ssize_t n = ::read(errp[0], &exec_err, sizeof exec_err);
+    if (n < 0 && errno == EINTR) continue;
+    if (n != static_cast<ssize_t>(sizeof exec_err)) exec_err = 0;
+    break;
+  }
+  ::close(errp[0]);
+  if (exec_err != 0) {
+    int ws = 0;
+    (void)Reap(pid, &ws, true);
+    ::close(out[0]);
+    return cannot_run(exec_err);
+  }
+
+  BoundedOutput output(run.max_output_bytes);
+  const double start = Now();
+  int out_fd = out[0];
+  int ws = 0;
+  enum class Stop { kNone, kTimeout, kCancel } stop = Stop::kNone;
+  double term_sent_at = 0;
+  bool killed = false;
+  for (;;) {
+    double wait_s = 0.1;
+    if (stop == Stop::kNone && timeout_s > 0)
+      wait_s = std::min(wait_s, std::max(0.0, start + timeout_s - Now()));
+    const int wait_ms = static_cast<int>(wait_s * 1000.0) + 1;
+    if (out_fd >= 0) {
+      pollfd p{out_fd, POLLIN, 0};
+      if (::poll(&p, 1, wait_ms) > 0) {
+        char buf[4096];
+        const ssize_t r = ::read(out_fd, buf, sizeof buf);
+        if (r > 0) {
+          output.Append(buf, static_cast<std::size_t>(r));
+        } else if (r == 0 || (errno != EINTR && errno != EAGAIN)) {
+          ::close(out_fd);
+          out_fd = -1;
+        }
+      }
+    } else {
+      ::poll(nullptr, 0, wait_ms);  // returns early on a signal (EINTR)
+    }
+    if (Reap(pid, &ws, false)) break;
+    // A signal wins over a time-out that is already being handled.
+    const Stop want = CancelRequested()                             ? Stop::kCancel
+                      : timeout_s > 0 && Now() - start >= timeout_s ? Stop::kTimeout
+                                                                    : Stop::kNone;
+    if (stop == Stop::kNone && want != Stop::kNone) {
+      ::kill(-pid, SIGTERM);
+      term_sent_at = Now();
+    }
+    if (want == Stop::kCancel || stop == Stop::kNone) stop = want;
+    if (stop != Stop::kNone && !killed && Now() - term_sent_at >= kToolKillGrace_s) {
+      ::kill(-pid, SIGKILL);
+      killed = true;
+    }
+  }
+  // Drain what is left without waiting for a grandchild that keeps the pipe open.
+  if (out_fd >= 0) {
+    ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
+    char buf[4096];
+    for (;;) {
+      const ssize_t r = ::read(out_fd, buf, sizeof buf);
+      if (r > 0) {
+        output.Append(buf, static_cast<std::size_t>(r));
+        continue;
+      }
+      if (r < 0 && errno == EINTR) continue;
+      break;
+    }
+    ::close(out_fd);
+  }
+  ::kill(-pid, SIGKILL);  // nothing of the tool outlives it
+
+  if (stop == Stop::kCancel) {
+    const int sig = g_cancel_signal.load();
+    return Status::Cancelled(fmt::format("{} stopped: interrupted{}", name,
+                                         sig != 0 ? " by " + SignalName(sig) : std::string()));
+  }
+  if (stop == Stop::kTimeout) {
+    return Status::External(
+        fmt::format("{} did not finish within {:g} s{} and was stopped", name, timeout_s,
+                    timeout_source.empty() ? std::string() : " (" + timeout_source + ")"));
+  }
+  ToolResult result;
+  if (WIFEXITED(ws)) {
+    result.exit_code = WEXITSTATUS(ws);
+  } else if (WIFSIGNALED(ws)) {
+    result.term_signal = WTERMSIG(ws);
+    result.exit_code = 128 + result.term_signal;
+  }
+  result.output = output.Take();
+  return result;
+}
+
+}  // namespace noisevsl
