@@ -5,6 +5,7 @@
 #ifdef NOISEVSL_WITH_SUMO
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,11 +62,6 @@ int Run(const ExperimentArgs& a) {
     text = std::move(*r);
   }
 
-  // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
-  // on the same --out is refused until this process (and its run children) ends.
-  if (Status st = Env::Default()->CreateDirs(a.out); !st.ok()) return Fail(st);
-  Result<FolderLock> lock = FolderLock::Acquire(a.out, FolderLock::Mode::kExclusive, "experiment");
-  if (!lock.ok()) return Fail(lock.status());
   SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
 
   experiment::ExperimentOptions o;
@@ -88,6 +84,16 @@ int Run(const ExperimentArgs& a) {
   o.resume_command = resume;
   const config::Scenario* sc = &scenario.value();
   o.prepare = [sc](const std::string& dir) { return experiment::WriteExperimentInputs(*sc, dir); };
+  // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
+  // on the same --out is refused until this process (and its run children) ends. Taken
+  // once the options are valid (a usage error writes nothing), held through the report.
+  std::optional<FolderLock> lock;
+  o.lock_folder = [&lock](const std::string& dir) -> Status {
+    Result<FolderLock> l = FolderLock::Acquire(dir, FolderLock::Mode::kExclusive, "experiment");
+    if (!l.ok()) return l.status();
+    lock.emplace(std::move(*l));
+    return Status::Ok();
+  };
 
   Result<experiment::ExperimentResult> r =
       experiment::RunExperiment(*scenario, text, o, &experiment::RunOne);

@@ -101,26 +101,6 @@ Action AddRunCommand(CLI::App& root) {
     req.scenario_name = o->scenario;
     req.seed = o->seed;
     req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
-    // Locks (common/folder_lock.h): DIR shared (several runs may share it, never with an
-    // `experiment` or `report` on it), the run folder exclusive (one run of it at a time).
-    // An unknown scenario is left to RunOne's message, before any folder is created.
-    std::optional<FolderLock> dir_lock, run_lock;
-    const bool known =
-        std::any_of(scenario->scenarios.begin(), scenario->scenarios.end(),
-                    [&](const config::ScenarioSpec& s) { return s.name == o->scenario; });
-    if (known) {
-      const auto fail = [&](const Status& st) {
-        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
-        return st.ExitCode();
-      };
-      if (Status st = Env::Default()->CreateDirs(req.out_dir); !st.ok()) return fail(st);
-      Result<FolderLock> l = FolderLock::Acquire(o->out, FolderLock::Mode::kShared, "run");
-      if (!l.ok()) return fail(l.status());
-      dir_lock.emplace(std::move(*l));
-      l = FolderLock::Acquire(req.out_dir, FolderLock::Mode::kExclusive, "run");
-      if (!l.ok()) return fail(l.status());
-      run_lock.emplace(std::move(*l));
-    }
     SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
     const config::TargetSpec& target = scenario->control.target;
     std::string means_source = "configuration";
@@ -157,6 +137,27 @@ Action AddRunCommand(CLI::App& root) {
         fmt::print(stderr, "\r  {:5.2f} / {:.2f} h simulated", h, duration_h);
         std::fflush(stderr);
       };
+    }
+    // Locks (common/folder_lock.h): DIR shared (several runs may share it, never with an
+    // `experiment` or `report` on it), the run folder exclusive (one run of it at a time).
+    // Taken after the arguments are checked (a usage error writes nothing); an unknown
+    // scenario is left to RunOne's message, before any folder is created.
+    std::optional<FolderLock> dir_lock, run_lock;
+    const bool known =
+        std::any_of(scenario->scenarios.begin(), scenario->scenarios.end(),
+                    [&](const config::ScenarioSpec& s) { return s.name == o->scenario; });
+    if (known) {
+      const auto fail = [&](const Status& st) {
+        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
+        return st.ExitCode();
+      };
+      if (Status st = Env::Default()->CreateDirs(req.out_dir); !st.ok()) return fail(st);
+      Result<FolderLock> l = FolderLock::Acquire(o->out, FolderLock::Mode::kShared, "run");
+      if (!l.ok()) return fail(l.status());
+      dir_lock.emplace(std::move(*l));
+      l = FolderLock::Acquire(req.out_dir, FolderLock::Mode::kExclusive, "run");
+      if (!l.ok()) return fail(l.status());
+      run_lock.emplace(std::move(*l));
     }
     experiment::InstallCancelSignalHandlers();
     Status st;

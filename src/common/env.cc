@@ -148,15 +148,22 @@ Status CheckNoForeignSymlinks(const std::string& path) {
   const uid_t me = ::geteuid();
   std::filesystem::path prefix;
   for (const std::filesystem::path& part : std::filesystem::path(path)) {
+    const std::filesystem::path parent = prefix.empty() ? std::filesystem::path(".") : prefix;
     prefix /= part;
     if (part == "/" || part == "." || part == "..") continue;
     struct stat st {};
     if (::lstat(prefix.c_str(), &st) != 0) break;  // the rest does not exist yet
-    if (S_ISLNK(st.st_mode) && st.st_uid != me && st.st_uid != 0) {
-      return Status::IoError(fmt::format(
-          "{}: {} is a symbolic link owned by another user (uid {}); refusing to follow it", path,
-          prefix.string(), st.st_uid));
-    }
+    if (!S_ISLNK(st.st_mode) || st.st_uid == me || st.st_uid == 0) continue;
+    // Someone else's link: harmless where only the folder's owner can create entries
+    // (a site's /scratch link in /), planted where others may write (a shared output folder).
+    struct stat dir {};
+    if (::stat(parent.c_str(), &dir) != 0) continue;
+    const bool others_write = (dir.st_mode & (S_IWGRP | S_IWOTH)) != 0;
+    if (!others_write) continue;
+    return Status::IoError(fmt::format(
+        "{}: {} is a symbolic link owned by another user (uid {}) in a folder others can write; "
+        "refusing to follow it",
+        path, prefix.string(), st.st_uid));
   }
   return Status::Ok();
 }

@@ -297,7 +297,9 @@ Result<ToolResult> RunTool(const ToolRun& run) {
         }
       }
     } else {
-      ::poll(nullptr, 0, wait_ms);  // returns early on a signal (EINTR)
+      // Output closed: the tool is exiting. Short naps, so its end is seen at once (a tool
+      // is run once per run or figure: no busy loop, no 100 ms added to each).
+      ::poll(nullptr, 0, std::min(wait_ms, 2));  // returns early on a signal (EINTR)
     }
     if (Reap(pid, &ws, false)) break;
     // A signal wins over a time-out that is already being handled.

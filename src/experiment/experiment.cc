@@ -189,6 +189,7 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
 
   // The folder: refuse another configuration's results.
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
+  if (options.lock_folder) NOISEVSL_RETURN_IF_ERROR(options.lock_folder(dir));
   const std::string hash_path = dir + "/config_hash.txt";
   if (env->FileExists(hash_path)) {
     Result<std::string> old = env->ReadFile(hash_path);

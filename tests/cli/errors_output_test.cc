@@ -418,6 +418,7 @@ TEST_F(ToolAndFolderErrors, SecondProcessOnALockedFolderIsRefused) {
                      2, "noisevsl experiment: " + busy);
     EXPECT_TRUE(fs::exists(out_ / "runs" / "S1_seed1" / "receiver_10s.csv"))
         << "the other process's files deleted";
+    fs::remove(out_ / "calibration.json");  // the synthetic one is not a real calibration
     ExpectOneMessage(
         Exec({"run", "--scenario", "S1", "--seed", "1", "--out", out_.string(), "--quiet"}), 2,
         "noisevsl run S1 seed 1: invalid input: " + busy);

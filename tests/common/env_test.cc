@@ -251,6 +251,7 @@ TEST(EnvWriteFileAtomic, ConcurrentWritersInOneProcessDoNotShareATemporary) {
 TEST(EnvWriteFileAtomic, SymlinkedFolderOfAnotherUserIsNotFollowed) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to make a symlink owned by another user";
   const fs::path dir = FreshDir("foreign_dir");
+  fs::permissions(dir, fs::perms::all);  // a shared output folder: everyone may write
   fs::create_directories(dir / "victim_home");
   std::ofstream(dir / "victim_home" / "run.json") << "precious\n";
   fs::create_symlink(dir / "victim_home", dir / "runs");
@@ -260,13 +261,19 @@ TEST(EnvWriteFileAtomic, SymlinkedFolderOfAnotherUserIsNotFollowed) {
   EXPECT_EQ(s.code(), StatusCode::kIoError);
   EXPECT_THAT(
       s.message(),
-      HasSubstr("is a symbolic link owned by another user (uid 65534); refusing to follow it"));
+      HasSubstr(
+          "is a symbolic link owned by another user (uid 65534) in a folder others can write; "
+          "refusing to follow it"));
   EXPECT_EQ(Slurp(dir / "victim_home" / "run.json"), "precious\n");
   s = Env::Default()->CreateDirs((dir / "runs" / "S1_seed1").string());
   EXPECT_FALSE(s.ok());
   EXPECT_FALSE(fs::exists(dir / "victim_home" / "S1_seed1"));
-  ASSERT_EQ(::lchown((dir / "runs").c_str(), 0, 0), 0);  // our own link: followed
+  fs::permissions(dir, fs::perms::owner_all);  // only we may write there: followed
   EXPECT_TRUE(Env::Default()->WriteFileAtomic((dir / "runs" / "other.json").string(), "{}\n").ok());
+  fs::permissions(dir, fs::perms::all);
+  ASSERT_EQ(::lchown((dir / "runs").c_str(), 0, 0), 0);  // our own (root's) link: followed
+  EXPECT_TRUE(
+      Env::Default()->WriteFileAtomic((dir / "runs" / "other2.json").string(), "{}\n").ok());
   fs::remove_all(dir);
 }
 

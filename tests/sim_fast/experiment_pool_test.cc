@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -139,6 +141,70 @@ TEST(ProcessPool, LogFileSymlinkIsNotFollowed) {
   EXPECT_FALSE(fs::is_symlink(dir + "/run.log"));
   EXPECT_EQ(ReadAll(dir + "/run.log"), "child output\n");
   fs::remove_all(dir);
+}
+
+// --- RunWatchdog (noisevsl run: libsumo in this process) -------------------------------
+
+// Runs body in a forked child (the watchdog may _exit the process) and returns its exit
+// code, or 128 + signal.
+int InChild(const std::function<int()>& body) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(STDERR_FILENO);  // the watchdog's message is not part of the test output
+    ::_exit(body());
+  }
+  int ws = 0;
+  while (::waitpid(pid, &ws, 0) < 0) {
+  }
+  return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+}
+
+// A run that stops at the cancel flag: past the limit the watchdog cancels it and reports
+// timed_out(); the process is not ended.
+TEST(RunWatchdog, TimeLimitCancelsACooperativeRun) {
+  EXPECT_EQ(InChild([] {
+              ResetCancel();
+              RunWatchdog w(0.5, 30, "test");
+              while (!CancelRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+              return w.timed_out() ? 0 : 1;
+            }),
+            0);
+}
+
+// A hung run (a libsumo step that never returns): past the limit and the grace period the
+// process ends with 4 (time-out, a tool/SUMO failure).
+TEST(RunWatchdog, HungRunPastTheLimitEndsTheProcessWithExitFour) {
+  EXPECT_EQ(InChild([] {
+              ResetCancel();
+              RunWatchdog w(0.5, 0.5, "test");
+              for (;;) ::pause();
+              return 0;
+            }),
+            4);
+}
+
+// A hung run and SIGTERM: 130 after the grace period; a second SIGINT ends it at once.
+TEST(RunWatchdog, HungRunEndsWith130AfterTheGracePeriodOrASecondSignal) {
+  EXPECT_EQ(InChild([] {
+              ResetCancel();
+              InstallCancelSignalHandlers();
+              RunWatchdog w(0, 0.5, "test");
+              ::kill(::getpid(), SIGTERM);
+              for (;;) ::pause();
+              return 0;
+            }),
+            130);
+  EXPECT_EQ(InChild([] {
+              ResetCancel();
+              InstallCancelSignalHandlers();
+              RunWatchdog w(0, 3600, "test");  // only the second signal can end it
+              ::kill(::getpid(), SIGINT);
+              ::kill(::getpid(), SIGINT);
+              for (;;) ::pause();
+              return 0;
+            }),
+            130);
 }
 
 // --- Experiment with fake runs ---------------------------------------------------------

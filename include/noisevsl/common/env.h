@@ -33,9 +33,10 @@ class Env {
 };
 
 // kIoError when a component of `path` that exists is a symbolic link owned by neither the
-// effective user nor root: such a link in a shared folder (`runs` -> a victim's folder)
-// was planted by someone else and is not followed (the rule of fs.protected_symlinks,
-// applied to every folder). WriteFileAtomic and CreateDirs check it.
+// effective user nor root, in a folder that group or others may write: such a link in a
+// shared output folder (`runs` -> a victim's folder) was planted by someone else and is not
+// followed (the idea of fs.protected_symlinks, for every shared folder, not only sticky
+// ones). WriteFileAtomic and CreateDirs check it.
 Status CheckNoForeignSymlinks(const std::string& path);
 
 // Creates `path` as a new empty file for writing (O_CREAT | O_EXCL | O_NOFOLLOW |

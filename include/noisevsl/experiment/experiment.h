@@ -50,6 +50,10 @@ struct ExperimentOptions {
   double run_timeout_s = 0;
   // Called in the parent after each run ended (tests; e.g. to send a signal).
   std::function<void(const RunRecord&)> on_run_finished;
+  // Called once the folder exists, after the options are checked and before anything in it
+  // is read or changed; an error ends the experiment. The CLI takes the folder lock here
+  // (common/folder_lock.h) and keeps it until the report is written. Empty = nothing.
+  std::function<Status(const std::string& dir)> lock_folder;
   // Called once after the folder is checked (same configuration) and before any run, to
   // write experiment-level inputs (demand_hourly.csv, sumo/). Empty = nothing.
   std::function<Status(const std::string& dir)> prepare;
