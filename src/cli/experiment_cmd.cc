@@ -5,6 +5,7 @@
 #ifdef NOISEVSL_WITH_SUMO
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "cli/commands.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/folder_lock.h"
+#include "noisevsl/common/subprocess.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
@@ -59,8 +62,11 @@ int Run(const ExperimentArgs& a) {
     text = std::move(*r);
   }
 
+  SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
+
   experiment::ExperimentOptions o;
   o.out_dir = a.out;
+  o.run_timeout_s = scenario->experiment.run_timeout_s;
   o.seeds = a.seeds;
   o.jobs = a.jobs;
   o.scenarios = a.scenarios;
@@ -78,6 +84,16 @@ int Run(const ExperimentArgs& a) {
   o.resume_command = resume;
   const config::Scenario* sc = &scenario.value();
   o.prepare = [sc](const std::string& dir) { return experiment::WriteExperimentInputs(*sc, dir); };
+  // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
+  // on the same --out is refused until this process (and its run children) ends. Taken
+  // once the options are valid (a usage error writes nothing), held through the report.
+  std::optional<FolderLock> lock;
+  o.lock_folder = [&lock](const std::string& dir) -> Status {
+    Result<FolderLock> l = FolderLock::Acquire(dir, FolderLock::Mode::kExclusive, "experiment");
+    if (!l.ok()) return l.status();
+    lock.emplace(std::move(*l));
+    return Status::Ok();
+  };
 
   Result<experiment::ExperimentResult> r =
       experiment::RunExperiment(*scenario, text, o, &experiment::RunOne);

@@ -4,19 +4,21 @@
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
 #include <fmt/core.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/folder_lock.h"
 #include "noisevsl/common/paths.h"
+#include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/cancel.h"
@@ -146,6 +148,7 @@ Action AddRunCommand(CLI::App& root) {
     req.scenario_name = o->scenario;
     req.seed = o->seed;
     req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
+    SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
     const config::TargetSpec& target = scenario->control.target;
     std::string means_source = "configuration";
     if (!o->period_means.empty()) {
@@ -174,18 +177,6 @@ Action AddRunCommand(CLI::App& root) {
                  o->scenario, o->out, scenario->experiment.calibration_scenario, o->out);
       return 2;
     }
-    {  // The folder's configuration guard, as for `experiment` (config_hash.txt, the runs).
-      Result<std::string> text = o->config.empty()
-                                     ? Result<std::string>(std::string(embedded::PaperConfigToml()))
-                                     : Env::Default()->ReadFile(o->config);
-      Status claim =
-          text.ok() ? experiment::ClaimFolder(o->out, *scenario, *text, o->force) : text.status();
-      if (claim.ok()) claim = CreateDirsInside(o->out, "runs");
-      if (!claim.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", claim.message());
-        return claim.ExitCode();
-      }
-    }
     const double duration_h = scenario->evaluation.duration_h;
     bool progress_shown = false;  // end the progress line only if one was started
     if (!o->quiet) {
@@ -195,8 +186,50 @@ Action AddRunCommand(CLI::App& root) {
         std::fflush(stderr);
       };
     }
+    // Locks (common/folder_lock.h): DIR shared (several runs may share it, never with an
+    // `experiment` or `report` on it), the run folder exclusive (one run of it at a time).
+    // Taken after the arguments are checked (a usage error writes nothing).
+    std::optional<FolderLock> dir_lock, run_lock;
+    {
+      const auto fail = [&](const Status& st) {
+        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
+        return st.ExitCode();
+      };
+      if (Status st = Env::Default()->CreateDirs(o->out); !st.ok()) return fail(st);
+      Result<FolderLock> l = FolderLock::Acquire(o->out, FolderLock::Mode::kShared, "run");
+      if (!l.ok()) return fail(l.status());
+      dir_lock.emplace(std::move(*l));
+      // The folder's configuration guard, as for `experiment` (config_hash.txt, the runs).
+      Result<std::string> text = o->config.empty()
+                                     ? Result<std::string>(std::string(embedded::PaperConfigToml()))
+                                     : Env::Default()->ReadFile(o->config);
+      if (!text.ok()) return fail(text.status());
+      if (Status st = experiment::ClaimFolder(o->out, *scenario, *text, o->force); !st.ok()) {
+        fmt::print(stderr, "noisevsl run: {}\n", st.message());
+        return st.ExitCode();
+      }
+      if (Status st = CreateDirsInside(o->out, "runs/" + experiment::RunDirName(o->scenario, o->seed)); !st.ok()) {
+        return fail(st);
+      }
+      l = FolderLock::Acquire(req.out_dir, FolderLock::Mode::kExclusive, "run");
+      if (!l.ok()) return fail(l.status());
+      run_lock.emplace(std::move(*l));
+    }
     experiment::InstallCancelSignalHandlers();
-    const Status st = experiment::RunOne(req);
+    Status st;
+    {
+      // libsumo steps in this process: the watchdog enforces experiment.run_timeout_s and
+      // ends a run that ignores a signal (second signal, or 10 s after the first).
+      const double limit_s = scenario->experiment.run_timeout_s;
+      experiment::RunWatchdog watchdog(
+          limit_s, 10.0, fmt::format("noisevsl run {} seed {}", o->scenario, o->seed));
+      st = experiment::RunOne(req);
+      if (watchdog.timed_out() && st.code() == StatusCode::kCancelled) {
+        st = Status::External(fmt::format(
+            "the run exceeded its time limit of {:g} s (experiment.run_timeout_s) and was stopped",
+            limit_s));
+      }
+    }
     experiment::RestoreCancelSignalHandlers();
     if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {

@@ -270,6 +270,8 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   }
 
   // The folder: refuse another configuration's results.
+  NOISEVSL_RETURN_IF_ERROR(Env::Default()->CreateDirs(dir));
+  if (options.lock_folder) NOISEVSL_RETURN_IF_ERROR(options.lock_folder(dir));
   NOISEVSL_RETURN_IF_ERROR(ClaimFolder(dir, scenario, config_text, options.force));
   NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(dir, "runs"));
   NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(dir, "logs"));
@@ -422,7 +424,7 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
               r.progress = progress;
               return run_fn(r);
             },
-            log);
+            log, options.run_timeout_s, "experiment.run_timeout_s");
         if (!id.ok()) {
           loop_error = id.status();
           RequestCancel();

@@ -45,8 +45,15 @@ struct ExperimentOptions {
   // After an interrupt, children still running this long after the signal are killed
   // (SIGKILL); their partial folders are deleted either way.
   double cancel_grace_s = 10;
+  // A run still going after this many seconds is killed and counted as failed (kExternal);
+  // 0 = no limit. The CLI sets it from experiment.run_timeout_s.
+  double run_timeout_s = 0;
   // Called in the parent after each run ended (tests; e.g. to send a signal).
   std::function<void(const RunRecord&)> on_run_finished;
+  // Called once the folder exists, after the options are checked and before anything in it
+  // is read or changed; an error ends the experiment. The CLI takes the folder lock here
+  // (common/folder_lock.h) and keeps it until the report is written. Empty = nothing.
+  std::function<Status(const std::string& dir)> lock_folder;
   // Called once after the folder is checked (same configuration) and before any run, to
   // write experiment-level inputs (demand_hourly.csv, sumo/). Empty = nothing.
   std::function<Status(const std::string& dir)> prepare;
