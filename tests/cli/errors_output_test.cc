@@ -74,7 +74,7 @@ class RunOutputErrors : public ::testing::Test {
 
 TEST_F(RunOutputErrors, RunIntoProcExitsThree) {
   const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", "/proc/nope", "--quiet"});
-  ExpectOneMessage(r, 3, "noisevsl run: /proc/nope: cannot create directory");
+  ExpectOneMessage(r, 3, "noisevsl run S1 seed 1: I/O error: /proc/nope: cannot create directory");
 }
 
 TEST_F(RunOutputErrors, RunIntoAFileExitsThree) {
