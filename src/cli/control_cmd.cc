@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/line_reader.h"
@@ -55,7 +56,7 @@ using Clock = std::chrono::steady_clock;
 int Run(const Options& opt) {
   auto scenario = config::LoadScenario(opt.config);
   if (!scenario.ok()) {
-    fmt::print(stderr, "{}\n", scenario.status().message());
+    fmt::print(stderr, "{}\n", TerminalSafe(scenario.status().message()));
     return scenario.status().ExitCode();
   }
   const config::ControlSpec& spec = scenario->control;
@@ -71,7 +72,7 @@ int Run(const Options& opt) {
   live_options.strict = opt.strict;
   auto lc = live::LiveController::Create(scenario->acoustics, spec, sink, live_options);
   if (!lc.ok()) {
-    fmt::print(stderr, "{}: {}\n", scenario->source_name, lc.status().message());
+    fmt::print(stderr, "{}: {}\n", scenario->source_name, TerminalSafe(lc.status().message()));
     return lc.status().ExitCode();
   }
   const double stall_timeout_s = opt.stall_timeout_s.value_or(spec.outage.timeout_s);
@@ -85,7 +86,8 @@ int Run(const Options& opt) {
   bool header_error = false;
   auto report = [&](std::int64_t line_no, const std::string& message) {
     std::fflush(stdout);
-    fmt::print(stderr, "noisevsl control: stdin:{}: {} (record skipped)\n", line_no, message);
+    fmt::print(stderr, "noisevsl control: stdin:{}: {} (record skipped)\n", line_no,
+               TerminalSafe(message));
     if (opt.strict) exit_code = 2;
   };
   auto report_all = [&](const std::vector<live::Rejection>& rejections) {
@@ -96,13 +98,14 @@ int Run(const Options& opt) {
       const std::string what = fmt::format("line too long: {} bytes, the limit is {} bytes",
                                            l.bytes, live::kMaxLineBytes);
       if (csv_input && !csv_parser) {  // the header: nothing can be read
-        fmt::print(stderr, "noisevsl control: stdin:{}: header: {}\n", l.number, what);
+        fmt::print(stderr, "noisevsl control: stdin:{}: header: {}\n", l.number,
+                   TerminalSafe(what));
         header_error = true;
         return false;
       }
       lc->CountLine();
       lc->CountTooLong();
-      report(l.number, what);
+      report(l.number, TerminalSafe(what));
       return exit_code == 0 && write_state == WriteState::kOk;
     }
     std::string_view line = l.text;
@@ -111,7 +114,8 @@ int Run(const Options& opt) {
     if (csv_input && !csv_parser) {
       auto p = live::CsvRecordParser::Create(line);
       if (!p.ok()) {  // nothing can be read: one message, no summary
-        fmt::print(stderr, "noisevsl control: stdin:{}: {}\n", l.number, p.status().message());
+        fmt::print(stderr, "noisevsl control: stdin:{}: {}\n", l.number,
+                   TerminalSafe(p.status().message()));
         header_error = true;
         return false;
       }

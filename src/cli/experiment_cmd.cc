@@ -3,19 +3,20 @@
 // Every (scenario, seed) of the configuration, each in its own process, resumable
 // (docs/running.md). Exit: 0 all runs ok, 2 user error, 3 I/O, 4 a run failed, 130 interrupted.
 #ifdef NOISEVSL_WITH_SUMO
+#include <fmt/core.h>
+
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <fmt/core.h>
-
 #include "cli/commands.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/folder_lock.h"
 #include "noisevsl/common/subprocess.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
@@ -36,7 +37,7 @@ struct ExperimentArgs {
 
 int Fail(const Status& s) {
   std::fflush(stdout);
-  fmt::print(stderr, "noisevsl experiment: {}\n", s.message());
+  fmt::print(stderr, "noisevsl experiment: {}\n", TerminalSafe(s.message()));
   return s.ExitCode();
 }
 
@@ -103,7 +104,7 @@ int Run(const ExperimentArgs& a) {
   if (!a.no_report) {
     Status rs = report::WriteReport(a.out);
     if (!rs.ok()) {
-      fmt::print(stderr, "noisevsl experiment: report: {}\n", rs.message());
+      fmt::print(stderr, "noisevsl experiment: report: {}\n", TerminalSafe(rs.message()));
       if (r->failed == 0) return rs.ExitCode();
     }
   }
@@ -120,8 +121,10 @@ int Run(const ExperimentArgs& a) {
 Action AddExperimentCommand(CLI::App& root) {
   auto args = std::make_shared<ExperimentArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "experiment", "Run every (scenario, seed) of a configuration in parallel processes (resumable)");
-  cmd->add_option("--config", args->config, "Configuration TOML (default: the embedded configs/paper.toml)");
+      "experiment",
+      "Run every (scenario, seed) of a configuration in parallel processes (resumable)");
+  cmd->add_option("--config", args->config,
+                  "Configuration TOML (default: the embedded configs/paper.toml)");
   cmd->add_option("--out", args->out, "Experiment folder (default: results)");
   cmd->add_option("--seeds", args->seeds, "Use only the first N seeds of experiment.seeds")
       ->check(CLI::Range(1, 1000000));  // PositiveNumber's message shows a 300-digit bound

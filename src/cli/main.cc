@@ -1,4 +1,6 @@
 // noisevsl: command-line entry point. Parses the subcommand with CLI11 and runs it.
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -8,9 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include <fmt/core.h>
-
 #include "cli/commands.h"
+#include "noisevsl/common/text.h"
 
 int main(int argc, char** argv) {
   using noisevsl::cli::Action;
@@ -19,7 +20,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::vector<std::pair<CLI::App*, Action>> commands;
-  auto add = [&](Action action) { commands.emplace_back(app.get_subcommands({}).back(), std::move(action)); };
+  auto add = [&](Action action) {
+    commands.emplace_back(app.get_subcommands({}).back(), std::move(action));
+  };
   add(noisevsl::cli::AddEmissionCommand(app));
   add(noisevsl::cli::AddControlCommand(app));
   add(noisevsl::cli::AddReportCommand(app));
@@ -45,18 +48,22 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
       const auto subs = cur->get_subcommands({});
       if (subs.empty()) break;
-      const auto it = std::find_if(subs.begin(), subs.end(), [&](CLI::App* s) { return s->get_name() == argv[i]; });
+      const auto it = std::find_if(subs.begin(), subs.end(),
+                                   [&](CLI::App* s) { return s->get_name() == argv[i]; });
       if (it != subs.end()) {
         cur = *it;
         continue;
       }
       std::string names;
       for (const CLI::App* sub : subs) names += (names.empty() ? "" : ", ") + sub->get_name();
-      fmt::print(stderr, "noisevsl: unknown subcommand \"{}\" (expected one of: {}; see noisevsl {}--help)\n", argv[i],
-                 names, cur == &app ? "" : cur->get_name() + " ");
+      fmt::print(
+          stderr,
+          "noisevsl: unknown subcommand \"{}\" (expected one of: {}; see noisevsl {}--help)\n",
+          noisevsl::EscapeInput(argv[i]), names, cur == &app ? "" : cur->get_name() + " ");
       return 2;
     }
-    fmt::print(stderr, "noisevsl: {}\n", e.what());
+    fmt::print(stderr, "noisevsl: {}\n",
+               noisevsl::EscapeInput(e.what(), 500));  // CLI11 echoes argv raw
     return 2;
   }
   for (auto& [sub, action] : commands) {

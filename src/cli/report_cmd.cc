@@ -1,13 +1,14 @@
 // `noisevsl report DIR`: (re)builds the results report of an experiment folder.
+#include <fmt/core.h>
+
 #include <memory>
 #include <string>
-
-#include <fmt/core.h>
 
 #include "cli/commands.h"
 #include "noisevsl/common/cancel.h"
 #include "noisevsl/common/folder_lock.h"
 #include "noisevsl/common/subprocess.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/report/report.h"
 
 namespace noisevsl::cli {
@@ -48,7 +49,7 @@ Action AddReportCommand(CLI::App& root) {
     Result<FolderLock> lock =
         FolderLock::Acquire(args->dir, FolderLock::Mode::kExclusive, "report");
     if (!lock.ok()) {
-      fmt::print(stderr, "noisevsl report: {}\n", lock.status().message());
+      fmt::print(stderr, "noisevsl report: {}\n", TerminalSafe(lock.status().message()));
       return lock.status().ExitCode();
     }
     SetToolTimeout(args->tool_timeout_s, "--tool-timeout");
@@ -63,14 +64,16 @@ Action AddReportCommand(CLI::App& root) {
     if (CancelRequested() ||
         (outcome.ok() && outcome->figures_status.code() == StatusCode::kCancelled)) {
       const Status& why = !outcome.ok() ? outcome.status() : outcome->figures_status;
-      fmt::print(stderr, "noisevsl report: interrupted{}\n", why.ok() ? "" : ": " + why.message());
+      fmt::print(stderr, "noisevsl report: interrupted{}\n",
+                 why.ok() ? "" : ": " + TerminalSafe(why.message()));
       return 130;
     }
     if (!outcome.ok()) {
-      fmt::print(stderr, "noisevsl report: {}\n", outcome.status().ToString());
+      fmt::print(stderr, "noisevsl report: {}\n", TerminalSafe(outcome.status().ToString()));
       return outcome.status().ExitCode();
     }
-    for (const auto& w : outcome->warnings) fmt::print(stderr, "noisevsl report: warning: {}\n", w);
+    for (const auto& w : outcome->warnings)
+      fmt::print(stderr, "noisevsl report: warning: {}\n", TerminalSafe(w));
     int rendered = 0;
     for (const auto& f : outcome->figures.figures) rendered += f.rendered ? 1 : 0;
     fmt::print("wrote {}/report.html, {}/report.md, {} tables, {} of {} figures\n", args->dir,

@@ -4,6 +4,7 @@
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
 #include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -154,7 +155,7 @@ Action AddRunCommand(CLI::App& root) {
     if (!o->period_means.empty()) {
       auto m = ParsePeriodMeans(o->period_means, target);
       if (!m.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", m.status().message());
+        fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(m.status().message()));
         return 2;
       }
       req.period_means_dba = m.value();
@@ -162,7 +163,7 @@ Action AddRunCommand(CLI::App& root) {
     } else if (Env::Default()->FileExists(o->out + "/calibration.json")) {
       auto m = experiment::LoadCalibration(o->out, target, scenario->hash);
       if (!m.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", m.status().message());
+        fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(m.status().message()));
         return m.status().ExitCode();
       }
       req.period_means_dba = m.value();
@@ -192,7 +193,8 @@ Action AddRunCommand(CLI::App& root) {
     std::optional<FolderLock> dir_lock, run_lock;
     {
       const auto fail = [&](const Status& st) {
-        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
+        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed,
+                   TerminalSafe(st.ToString()));
         return st.ExitCode();
       };
       if (Status st = Env::Default()->CreateDirs(o->out); !st.ok()) return fail(st);
@@ -205,10 +207,12 @@ Action AddRunCommand(CLI::App& root) {
                                      : Env::Default()->ReadFile(o->config);
       if (!text.ok()) return fail(text.status());
       if (Status st = experiment::ClaimFolder(o->out, *scenario, *text, o->force); !st.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", st.message());
+        fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(st.message()));
         return st.ExitCode();
       }
-      if (Status st = CreateDirsInside(o->out, "runs/" + experiment::RunDirName(o->scenario, o->seed)); !st.ok()) {
+      if (Status st =
+              CreateDirsInside(o->out, "runs/" + experiment::RunDirName(o->scenario, o->seed));
+          !st.ok()) {
         return fail(st);
       }
       l = FolderLock::Acquire(req.out_dir, FolderLock::Mode::kExclusive, "run");
@@ -233,7 +237,8 @@ Action AddRunCommand(CLI::App& root) {
     experiment::RestoreCancelSignalHandlers();
     if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {
-      fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed, st.ToString());
+      fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed,
+                 TerminalSafe(st.ToString()));
       return st.ExitCode();
     }
     fmt::print("{} (period means: {})\n", req.out_dir, means_source);

@@ -54,7 +54,7 @@ class ProgressDisplay {
   void Event(const std::string& line) {
     if (out_ == nullptr) return;
     if (tty_ && drawn_) std::fputs("\r\x1b[K", out_);
-    std::fputs(line.c_str(), out_);
+    std::fputs(TerminalSafe(line).c_str(), out_);  // run errors may quote input
     std::fputc('\n', out_);
     drawn_ = false;
     std::fflush(out_);

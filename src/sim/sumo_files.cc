@@ -1,5 +1,6 @@
 #include "noisevsl/sim/sumo_files.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -8,8 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/subprocess.h"
@@ -32,7 +31,8 @@ std::string Join(const std::string& dir, const char* name) {
 }
 
 // corridor.sumocfg and replay.sumocfg: file names relative to the folder.
-std::string ConfigXml(const char* name, const std::string& additional_files, double end_s, double step_length_s) {
+std::string ConfigXml(const char* name, const std::string& additional_files, double end_s,
+                      double step_length_s) {
   return fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<!-- noisevsl corridor; view with: sumo-gui -c {} (SUMO_HOME=/usr/share/sumo) -->\n"
@@ -54,7 +54,8 @@ std::string ConfigXml(const char* name, const std::string& additional_files, dou
 bool ValidId(std::string_view s) {
   if (s.empty()) return false;
   for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
     if (!ok) return false;
   }
   return true;
@@ -62,9 +63,11 @@ bool ValidId(std::string_view s) {
 
 // Runs argv[0] (PATH search) with stdout+stderr captured (bounded), under the tool time
 // limit and interruptible (common/subprocess.h); returns the exit status.
-Result<int> RunCapture(const std::vector<std::string>& args, std::string& output) {
+Result<int> RunCapture(const std::vector<std::string>& args, std::string& output,
+                       const std::string& cwd = "") {
   ToolRun run;
   run.argv = args;
+  run.cwd = cwd;
   // The child gets SUMO_HOME if the caller has none (netconvert looks for its schemas there).
   run.default_env = {"SUMO_HOME=/usr/share/sumo"};
   run.not_found_hint = "(is SUMO installed and on PATH?)";
@@ -97,7 +100,9 @@ std::string VersionIn(std::string_view text) {
   const std::size_t at = text.find(key);
   if (at == std::string_view::npos) return {};
   std::size_t end = at + key.size();
-  while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) != 0 || text[end] == '.')) ++end;
+  while (end < text.size() &&
+         (std::isdigit(static_cast<unsigned char>(text[end])) != 0 || text[end] == '.'))
+    ++end;
   return std::string(text.substr(at + key.size(), end - at - key.size()));
 }
 
@@ -143,11 +148,13 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   const config::EvaluationSpec& ev = scenario.evaluation;
 
   // Checks the few things the SUMO files need beyond the config loader's invariants.
-  if (fleet.profiles.empty()) return Status::InvalidInput("fleet.profiles: at least one driver profile is required");
+  if (fleet.profiles.empty())
+    return Status::InvalidInput("fleet.profiles: at least one driver profile is required");
   for (std::size_t i = 0; i < fleet.profiles.size(); ++i) {
     if (!ValidId(fleet.profiles[i].name)) {
-      return Status::InvalidInput(fmt::format(
-          "fleet.profiles[{}].name: expected letters, digits, '_' or '-', got \"{}\"", i, fleet.profiles[i].name));
+      return Status::InvalidInput(
+          fmt::format("fleet.profiles[{}].name: expected letters, digits, '_' or '-', got \"{}\"",
+                      i, fleet.profiles[i].name));
     }
   }
   std::array<const config::VehicleClassSpec*, acoustics::kCategories> by_cat{};
@@ -162,21 +169,24 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   const double end_s = ev.duration_h * 3600.0;
   const std::size_t hours = hourly_flows_vph.size();
   if (static_cast<double>(hours) * 3600.0 < end_s - 1e-6) {
-    return Status::Internal(fmt::format("WriteSumoFiles: {} hourly flows for {} h", hours, ev.duration_h));
+    return Status::Internal(
+        fmt::format("WriteSumoFiles: {} hourly flows for {} h", hours, ev.duration_h));
   }
   for (std::size_t k = 0; k < acoustics::kCategories; ++k) {
     double total = 0;
     for (const auto& q : hourly_flows_vph) {
       if (!(q[k] >= 0) || !std::isfinite(q[k])) {
-        return Status::InvalidInput(fmt::format("demand: flow of category {} is not a non-negative number",
-                                                acoustics::CategoryName(acoustics::kAllCategories[k])));
+        return Status::InvalidInput(
+            fmt::format("demand: flow of category {} is not a non-negative number",
+                        acoustics::CategoryName(acoustics::kAllCategories[k])));
       }
       total += q[k];
     }
     if (total > 0 && by_cat[k] == nullptr) {
-      return Status::InvalidInput(fmt::format(
-          "fleet.classes: no vehicle class for CNOSSOS category {}, which has demand ({:.0f} vehicles)",
-          acoustics::CategoryName(acoustics::kAllCategories[k]), total));
+      return Status::InvalidInput(
+          fmt::format("fleet.classes: no vehicle class for CNOSSOS category {}, which has demand "
+                      "({:.0f} vehicles)",
+                      acoustics::CategoryName(acoustics::kAllCategories[k]), total));
     }
   }
 
@@ -204,11 +214,13 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   }
   nodes += "</nodes>\n";
   std::string edges = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<edges>\n";
-  const std::array<const std::string*, 3> ids = {&out.ids.warmup_edge, &out.ids.e1_edge, &out.ids.e2_edge};
+  const std::array<const std::string*, 3> ids = {&out.ids.warmup_edge, &out.ids.e1_edge,
+                                                 &out.ids.e2_edge};
   const std::array<double, 3> lengths = {c.warmup_m, c.e1_m, c.e2_m};
   for (std::size_t i = 0; i < 3; ++i) {
     edges += fmt::format(
-        "    <edge id=\"{}\" from=\"n{}\" to=\"n{}\" priority=\"1\" numLanes=\"{}\" speed=\"{}\" width=\"{}\" "
+        "    <edge id=\"{}\" from=\"n{}\" to=\"n{}\" priority=\"1\" numLanes=\"{}\" speed=\"{}\" "
+        "width=\"{}\" "
         "length=\"{}\"/>\n",
         *ids[i], i, i + 1, c.lanes, speed_mps, c.lane_width_m, lengths[i]);
   }
@@ -219,10 +231,17 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   if (!tmp_dir.ok()) return tmp_dir.status();
   const std::string tmp_net = Join(*tmp_dir, kNet);
   std::string log;
-  auto rc = RunCapture({netconvert_program, "--node-files", Join(dir, kNodes), "--edge-files", Join(dir, kEdges),
-                        "--output-file", tmp_net, "--no-turnarounds", "true", "--offset.disable-normalization",
-                        "true"},
-                       log);
+  // netconvert runs in `dir` and gets file names relative to it: its --node-files and
+  // --edge-files are comma-separated lists, so a ',' in the output folder's path (the user's
+  // --out) would split a path in two. The names below are fixed and comma-free.
+  const std::string program = netconvert_program.find('/') == std::string::npos
+                                  ? netconvert_program
+                                  : std::filesystem::absolute(netconvert_program).string();
+  const std::string tmp_rel = std::filesystem::path(*tmp_dir).filename().string() + "/" + kNet;
+  auto rc =
+      RunCapture({program, "--node-files", kNodes, "--edge-files", kEdges, "--output-file", tmp_rel,
+                  "--no-turnarounds", "true", "--offset.disable-normalization", "true"},
+                 log, dir);
   if (!rc.ok()) {
     RemoveTempDir(*tmp_dir);
     return rc.status();
@@ -237,13 +256,18 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   if (!net.ok()) return net.status();
   {  // The header comment names the netconvert release: no extra `netconvert --version` spawn.
     const std::size_t c = net->find("<!-- generated on");
-    if (c != std::string::npos) out.netconvert_version = VersionIn(std::string_view(*net).substr(c, 200));
+    if (c != std::string::npos)
+      out.netconvert_version = VersionIn(std::string_view(*net).substr(c, 200));
   }
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.net_file, StripGeneratedComment(std::move(*net))));
+  NOISEVSL_RETURN_IF_ERROR(
+      env->WriteFileAtomic(out.net_file, StripGeneratedComment(std::move(*net))));
 
   // Vehicle types: one distribution per category of the fleet, one vType per profile.
-  std::string vt = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl fleet: one vTypeDistribution per CNOSSOS "
-                   "category, one Krauss vType per driver profile (assumptions, docs/demand.md) -->\n<additional>\n";
+  std::string vt =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl fleet: one vTypeDistribution per "
+      "CNOSSOS "
+      "category, one Krauss vType per driver profile (assumptions, docs/demand.md) "
+      "-->\n<additional>\n";
   for (const acoustics::Category cat : acoustics::kAllCategories) {
     const auto* cls = by_cat[static_cast<std::size_t>(acoustics::Index(cat))];
     if (cls == nullptr) continue;
@@ -251,13 +275,14 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
     for (const config::DriverProfile& p : fleet.profiles) {
       vt += fmt::format(
           "        <vType id=\"{}\" probability=\"{}\" vClass=\"{}\" length=\"{}\" maxSpeed=\"{}\" "
-          "carFollowModel=\"Krauss\" speedFactor=\"normc({},{},0.2,2)\" tau=\"{}\" minGap=\"{}\" accel=\"{}\" "
+          "carFollowModel=\"Krauss\" speedFactor=\"normc({},{},0.2,2)\" tau=\"{}\" minGap=\"{}\" "
+          "accel=\"{}\" "
           "decel=\"{}\" sigma=\"{}\" lcSpeedGain=\"{}\" lcKeepRight=\"{}\" lcCooperative=\"{}\" "
           "lcAssertive=\"{}\"/>\n",
           TypeId(cat, p.name), p.probability, cls->vclass, cls->length_m, cls->max_speed_kmh / 3.6,
-          p.speed_factor_mean, p.speed_factor_dev, p.tau_s, p.min_gap_m, p.accel_mps2 * cls->accel_scale,
-          p.decel_mps2 * cls->decel_scale, p.sigma, p.lc_speed_gain, p.lc_keep_right, p.lc_cooperative,
-          p.lc_assertive);
+          p.speed_factor_mean, p.speed_factor_dev, p.tau_s, p.min_gap_m,
+          p.accel_mps2 * cls->accel_scale, p.decel_mps2 * cls->decel_scale, p.sigma,
+          p.lc_speed_gain, p.lc_keep_right, p.lc_cooperative, p.lc_assertive);
     }
     vt += "    </vTypeDistribution>\n";
   }
@@ -267,9 +292,12 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   // Demand: per simulated hour and category `number` vehicles evenly spaced; rounding
   // carries the remainder so the cumulative count tracks the cumulative demand.
   std::string rou = fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl demand: simulation second 0 = {:02d}:{:02d} local "
-      "time; one flow per hour and CNOSSOS category -->\n<routes>\n    <route id=\"corridor\" edges=\"{} {} {}\"/>\n",
-      static_cast<int>(std::floor(ev.start_h)) % 24, static_cast<int>(std::lround((ev.start_h - std::floor(ev.start_h)) * 60)) % 60,
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl demand: simulation second 0 = "
+      "{:02d}:{:02d} local "
+      "time; one flow per hour and CNOSSOS category -->\n<routes>\n    <route id=\"corridor\" "
+      "edges=\"{} {} {}\"/>\n",
+      static_cast<int>(std::floor(ev.start_h)) % 24,
+      static_cast<int>(std::lround((ev.start_h - std::floor(ev.start_h)) * 60)) % 60,
       out.ids.warmup_edge, out.ids.e1_edge, out.ids.e2_edge);
   out.vehicles_per_category.assign(acoustics::kCategories, 0);
   std::array<double, acoustics::kCategories> cumulative{};
@@ -285,7 +313,8 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
       if (number <= 0) continue;
       out.vehicles_per_category[k] += number;
       rou += fmt::format(
-          "    <flow id=\"h{:02d}_{}\" type=\"{}\" route=\"corridor\" begin=\"{}\" end=\"{}\" number=\"{}\" "
+          "    <flow id=\"h{:02d}_{}\" type=\"{}\" route=\"corridor\" begin=\"{}\" end=\"{}\" "
+          "number=\"{}\" "
           "departLane=\"best\" departSpeed=\"max\"/>\n",
           h, DistributionId(cat), DistributionId(cat), begin, end, number);
     }
@@ -299,30 +328,37 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   return out;
 }
 
-Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<LaneLimitStep>& steps) {
+Result<std::string> WriteReplayFiles(const SumoFiles& files,
+                                     const std::vector<LaneLimitStep>& steps) {
   Env* env = Env::Default();
-  if (steps.empty()) return Status::InvalidInput("WriteReplayFiles: no limit steps (t = 0 at least)");
+  if (steps.empty())
+    return Status::InvalidInput("WriteReplayFiles: no limit steps (t = 0 at least)");
   std::string lanes;
   for (const std::string* edge : {&files.ids.e1_edge, &files.ids.e2_edge}) {
-    for (int i = 0; i < files.lanes; ++i) lanes += fmt::format("{}{}_{}", lanes.empty() ? "" : " ", *edge, i);
+    for (int i = 0; i < files.lanes; ++i)
+      lanes += fmt::format("{}{}_{}", lanes.empty() ? "" : " ", *edge, i);
   }
   std::string add = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<!-- noisevsl replay: the lane limit of E1 and E2 as the run set it (limits.csv), as variable speed "
-      "signs. Not replayed: an HGV limit below the lane limit (noisevsl lowers those HGVs' speed factor "
+      "<!-- noisevsl replay: the lane limit of E1 and E2 as the run set it (limits.csv), as "
+      "variable speed "
+      "signs. Not replayed: an HGV limit below the lane limit (noisevsl lowers those HGVs' speed "
+      "factor "
       "instead; docs/simulation.md). -->\n"
       "<additional>\n    <variableSpeedSign id=\"noisevsl_limits\" lanes=\"{}\">\n",
       lanes);
   for (const LaneLimitStep& st : steps) {
     // {} prints the shortest string that parses back to the same double: SUMO gets exactly
     // the m/s value noisevsl passes to Edge::setMaxSpeed.
-    add += fmt::format("        <step time=\"{:.1f}\" speed=\"{}\"/>\n", st.time_s, st.speed_kmh / 3.6);
+    add += fmt::format("        <step time=\"{:.1f}\" speed=\"{}\"/>\n", st.time_s,
+                       st.speed_kmh / 3.6);
   }
   add += "    </variableSpeedSign>\n</additional>\n";
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(files.dir, kReplayVss), add));
   const std::string config = Join(files.dir, kReplayConfig);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-      config, ConfigXml(kReplayConfig, fmt::format("{},{}", kVtypes, kReplayVss), files.end_s, files.step_length_s)));
+      config, ConfigXml(kReplayConfig, fmt::format("{},{}", kVtypes, kReplayVss), files.end_s,
+                        files.step_length_s)));
   return config;
 }
 
@@ -332,7 +368,8 @@ Result<std::string> SumoToolVersion(const std::string& program) {
   if (!rc.ok()) return rc.status();
   std::string version = VersionIn(out);
   if (*rc != 0 || version.empty()) {
-    return Status::External(fmt::format("{} --version: no SUMO version in its output (exit {})", program, *rc));
+    return Status::External(
+        fmt::format("{} --version: no SUMO version in its output (exit {})", program, *rc));
   }
   return version;
 }

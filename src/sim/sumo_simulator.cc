@@ -1,14 +1,20 @@
 // libsumo adapter: the Simulator interface over an in-process SUMO 1.15 simulation.
 #include "noisevsl/sim/sumo_simulator.h"
 
-#include <algorithm>
-#include <cmath>
-#include <exception>
-#include <iostream>
-#include <unordered_map>
-
+#include <fcntl.h>
 #include <fmt/core.h>
 #include <libsumo/libsumo.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <unordered_map>
 
 namespace noisevsl::sim {
 
@@ -79,8 +85,9 @@ class SumoSimulator final : public Simulator {
         // SUMO's acceleration is SPEED2ACCEL(v(t) − v(t − dt)) = Δv / TS (MSVehicle::updateState):
         // with the speed read one step earlier it is that quotient, bit for bit; SUMO is asked
         // only on the first step on E1 (or after a gap).
-        s.accel_mps2 = info.speed_tick != 0 && info.speed_tick + 1 == tick_ ? (s.speed_mps - info.last_speed_mps) / ts_
-                                                    : libsumo::Vehicle::getAcceleration(id);
+        s.accel_mps2 = info.speed_tick != 0 && info.speed_tick + 1 == tick_
+                           ? (s.speed_mps - info.last_speed_mps) / ts_
+                           : libsumo::Vehicle::getAcceleration(id);
         info.last_speed_mps = s.speed_mps;
         info.speed_tick = tick_;
         if (is_new) entries_.push_back({time_s_, info.category, s.speed_mps * 3.6});
@@ -150,13 +157,16 @@ class SumoSimulator final : public Simulator {
       }
       zone_hgv_.resize(keep);
     } catch (const std::exception& e) {
-      if (deferred_.ok()) deferred_ = Status::External(fmt::format("SUMO read of E2 at t = {} s: {}", time_s_, e.what()));
+      if (deferred_.ok())
+        deferred_ =
+            Status::External(fmt::format("SUMO read of E2 at t = {} s: {}", time_s_, e.what()));
     }
   }
 
   Status SetLimits(double pass_kmh, double hgv_kmh) override {
     if (!(pass_kmh > 0) || !(hgv_kmh > 0)) {
-      return Status::InvalidInput(fmt::format("speed limits must be > 0, got {}/{} km/h", pass_kmh, hgv_kmh));
+      return Status::InvalidInput(
+          fmt::format("speed limits must be > 0, got {}/{} km/h", pass_kmh, hgv_kmh));
     }
     try {
       if (pass_kmh != pass_kmh_) {
@@ -177,16 +187,17 @@ class SumoSimulator final : public Simulator {
         zone_hgv_.resize(keep);
       }
     } catch (const std::exception& e) {
-      return Status::External(fmt::format("SUMO: setting limits {}/{} km/h at t = {} s: {}", pass_kmh, hgv_kmh,
-                                          time_s_, e.what()));
+      return Status::External(fmt::format("SUMO: setting limits {}/{} km/h at t = {} s: {}",
+                                          pass_kmh, hgv_kmh, time_s_, e.what()));
     }
     return Status::Ok();
   }
 
   [[nodiscard]] Counters counters() const override { return counters_; }
   [[nodiscard]] std::string VehicleName(int handle) const override {
-    return handle >= 0 && static_cast<std::size_t>(handle) < names_.size() ? names_[static_cast<std::size_t>(handle)]
-                                                                           : std::string();
+    return handle >= 0 && static_cast<std::size_t>(handle) < names_.size()
+               ? names_[static_cast<std::size_t>(handle)]
+               : std::string();
   }
 
  private:
@@ -195,7 +206,7 @@ class SumoSimulator final : public Simulator {
     bool mapped = false, hgv = false, alive = true;
     double sf0 = 1, half_length_m = 0;
     std::uint64_t last_e1_tick = 0, last_e2_tick = 0;
-    double last_speed_mps = 0;    // E1 speed read at speed_tick
+    double last_speed_mps = 0;     // E1 speed read at speed_tick
     std::uint64_t speed_tick = 0;  // 0: never
   };
 
@@ -218,7 +229,8 @@ class SumoSimulator final : public Simulator {
   int NewVehicle(const std::string& id) {
     const int h = static_cast<int>(info_.size());
     Info info;
-    const std::optional<acoustics::Category> c = category_of_ ? category_of_(libsumo::Vehicle::getTypeID(id)) : std::nullopt;
+    const std::optional<acoustics::Category> c =
+        category_of_ ? category_of_(libsumo::Vehicle::getTypeID(id)) : std::nullopt;
     if (c) {
       info.mapped = true;
       info.category = *c;
@@ -249,7 +261,7 @@ class SumoSimulator final : public Simulator {
   std::vector<Info> info_;                          // by handle
   std::vector<std::string> names_;                  // by handle
   std::vector<int> e1_prev_, e1_now_, zone_hgv_;
-  std::vector<std::string> prev_ids_;             // E1 list of the previous step
+  std::vector<std::string> prev_ids_;                // E1 list of the previous step
   std::vector<int> prev_ids_handles_, ids_handles_;  // handles of those ids, in list order
   std::vector<VehicleSample> e1_samples_;
   std::vector<traffic::Observation> entries_;
@@ -261,14 +273,44 @@ class SumoSimulator final : public Simulator {
 }  // namespace
 
 Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& o) {
+  // SUMO resolves the files a .sumocfg names against the configuration's absolute path and
+  // then splits list options at ',': a ',' anywhere in the output folder's path would break
+  // them. So SUMO is started from the configuration's folder with relative names, and the
+  // working directory is restored at once (SUMO reads every input file during start; the
+  // configuration names no output file).
+  const std::filesystem::path config_path(o.config_file);
+  const int cwd_fd = ::open(".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (cwd_fd < 0)
+    return Status::IoError(std::string("cannot open the working directory: ") +
+                           std::strerror(errno));
+  const std::string config_dir = config_path.parent_path().string();
+  if (!config_dir.empty() && ::chdir(config_dir.c_str()) != 0) {
+    const int err = errno;
+    ::close(cwd_fd);
+    return Status::IoError(fmt::format("{}: cannot enter: {}", config_dir, std::strerror(err)));
+  }
+  struct RestoreCwd {
+    int fd;
+    ~RestoreCwd() {
+      if (::fchdir(fd) != 0) std::abort();  // the process would write in the wrong place
+      ::close(fd);
+    }
+  } restore{cwd_fd};
   std::vector<std::string> args = {"sumo",
-                                   "-c", o.config_file,
-                                   "--seed", std::to_string(o.seed),
-                                   "--step-length", fmt::format("{}", o.step_length_s),
-                                   "--no-step-log", "true",
-                                   "--no-warnings", "true",
-                                   "--duration-log.disable", "true",
-                                   "--xml-validation", "never"};
+                                   "-c",
+                                   config_path.filename().string(),
+                                   "--seed",
+                                   std::to_string(o.seed),
+                                   "--step-length",
+                                   fmt::format("{}", o.step_length_s),
+                                   "--no-step-log",
+                                   "true",
+                                   "--no-warnings",
+                                   "true",
+                                   "--duration-log.disable",
+                                   "true",
+                                   "--xml-validation",
+                                   "never"};
   args.insert(args.end(), o.extra_args.begin(), o.extra_args.end());
   std::ios saved(nullptr);
   saved.copyfmt(std::cout);
@@ -282,7 +324,8 @@ Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& o) {
       libsumo::Simulation::close();
     } catch (...) {
     }
-    return Status::External(fmt::format("SUMO failed to start with {}: {}", o.config_file, e.what()));
+    return Status::External(
+        fmt::format("SUMO failed to start with {}: {}", o.config_file, e.what()));
   }
   return std::unique_ptr<Simulator>(std::make_unique<SumoSimulator>(o));
 }

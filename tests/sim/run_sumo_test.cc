@@ -1,22 +1,21 @@
 // RunOne with SUMO on short, dense horizons. One libsumo simulation per process: every
 // run happens in a forked child (fork before start), the parent compares the files.
+#include <fmt/core.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
-#include <algorithm>
-
-#include <fmt/core.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/run.h"
@@ -97,15 +96,21 @@ int RunInChild(const std::string& scenario, std::uint32_t seed, const std::strin
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
-nlohmann::json RunJson(const std::string& tag) { return nlohmann::json::parse(Slurp(Root() + "/" + tag + "/run.json")); }
+nlohmann::json RunJson(const std::string& tag) {
+  return nlohmann::json::parse(Slurp(Root() + "/" + tag + "/run.json"));
+}
 
 class RunSumoTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ::setenv("SUMO_HOME", "/usr/share/sumo", 0);
     (void)Root();  // fixed in the parent, before any fork
-    for (const auto& [sc, seed, tag] : std::vector<std::tuple<std::string, std::uint32_t, std::string>>{
-             {"S1", 1, "S1_a"}, {"S1", 1, "S1_b"}, {"S1", 2, "S1_seed2"}, {"S3", 1, "S3"}, {"SX", 1, "SX"}}) {
+    for (const auto& [sc, seed, tag] :
+         std::vector<std::tuple<std::string, std::uint32_t, std::string>>{{"S1", 1, "S1_a"},
+                                                                          {"S1", 1, "S1_b"},
+                                                                          {"S1", 2, "S1_seed2"},
+                                                                          {"S3", 1, "S3"},
+                                                                          {"SX", 1, "SX"}}) {
       codes_[tag] = RunInChild(sc, seed, tag);
     }
   }
@@ -143,7 +148,8 @@ TEST_F(RunSumoTest, E2SpeedsFollowTheLimitsPerClass) {
   // it (the HGV limit is no lane cap; cars are still slowed by the slower HGVs ahead).
   const auto s1 = RunJson("S1_a"), sx = RunJson("SX");
   EXPECT_GT(sx["speed_kmh"]["car"]["24h"].get<double>(), 60.0 + 5.0);
-  EXPECT_LT(sx["speed_kmh"]["hgv"]["24h"].get<double>(), s1["speed_kmh"]["hgv"]["24h"].get<double>() - 10.0);
+  EXPECT_LT(sx["speed_kmh"]["hgv"]["24h"].get<double>(),
+            s1["speed_kmh"]["hgv"]["24h"].get<double>() - 10.0);
 }
 
 TEST_F(RunSumoTest, StaticLowIsQuieterAtTheReceiver) {
@@ -154,7 +160,8 @@ TEST_F(RunSumoTest, StaticLowIsQuieterAtTheReceiver) {
 }
 
 TEST_F(RunSumoTest, SameSeedGivesIdenticalFilesOtherSeedDiffers) {
-  for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "sumo/demand.rou.xml"}) {
+  for (const char* f :
+       {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "sumo/demand.rou.xml"}) {
     const std::string a = Slurp(Root() + "/S1_a/" + f), b = Slurp(Root() + "/S1_b/" + f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, b) << f;
@@ -185,16 +192,21 @@ TEST_F(RunSumoTest, RunFilesHaveTheContractedShape) {
 // while the uncontrolled corridor.sumocfg runs clearly faster. The 60/60 scenario has no
 // HGV limit below the lane limit, so the replay is complete (docs/simulation.md).
 TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
-  EXPECT_EQ(Slurp(Root() + "/S1_a/limits.csv"), "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,0,100.0,80.0\n");
-  EXPECT_EQ(Slurp(Root() + "/S3/limits.csv"), "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,4,60.0,60.0\n");
+  EXPECT_EQ(Slurp(Root() + "/S1_a/limits.csv"),
+            "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,0,100.0,80.0\n");
+  EXPECT_EQ(Slurp(Root() + "/S3/limits.csv"),
+            "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,4,60.0,60.0\n");
   const std::string dir = Root() + "/S3/sumo";
   auto e2_speed = [&](const std::string& cfg, const std::string& additional) {
     const std::string out = fmt::format("{}/{}.edgedata.xml", dir, cfg);
     const std::string add = fmt::format("{}/{}.edgedata.add.xml", dir, cfg);
     std::ofstream(add) << fmt::format(
-        "<additional><edgeData id=\"e2\" file=\"{}\" begin=\"900\" excludeEmpty=\"true\"/></additional>\n", out);
+        "<additional><edgeData id=\"e2\" file=\"{}\" begin=\"900\" "
+        "excludeEmpty=\"true\"/></additional>\n",
+        out);
     const std::string cmd = fmt::format(
-        "cd '{}' && sumo -c {} --seed 1 --no-step-log true --no-warnings true --xml-validation never "
+        "cd '{}' && sumo -c {} --seed 1 --no-step-log true --no-warnings true --xml-validation "
+        "never "
         "--additional-files {},{} > {}.log 2>&1",
         dir, cfg, additional, add, cfg);
     EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir + "/" + cfg + ".log");
@@ -202,7 +214,8 @@ TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
     const std::size_t e2 = xml.find("<edge id=\"E2\"");
     const std::size_t at = xml.find(" speed=\"", e2);
     EXPECT_NE(e2, std::string::npos) << xml;
-    return e2 == std::string::npos || at == std::string::npos ? 0.0 : std::stod(xml.substr(at + 8)) * 3.6;
+    return e2 == std::string::npos || at == std::string::npos ? 0.0
+                                                              : std::stod(xml.substr(at + 8)) * 3.6;
   };
   const double noisevsl_kmh = RunJson("S3")["speed_kmh"]["all"]["24h"].get<double>();
   const double replay_kmh = e2_speed("replay.sumocfg", "vtypes.add.xml,replay_vss.add.xml");
@@ -221,6 +234,27 @@ TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
   const Status st = RunOne(req);
   EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
   EXPECT_NE(st.message().find("S1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace noisevsl::experiment
+
+namespace noisevsl::experiment {
+namespace {
+
+// A ',' in --out: netconvert's --node-files/--edge-files and SUMO's file options are
+// comma-separated lists, so both get relative names from their own folder (issue #11).
+TEST(RunSumo, CommaInTheOutputFolderRuns) {
+  const fs::path out = fs::path(Root()) / "with,comma" / "out";
+  const std::string cmd = fmt::format(
+      "SUMO_HOME=/usr/share/sumo '{}' run --config '{}/configs/short.toml' --scenario S1 --seed 1 "
+      "--out '{}' --quiet "
+      ">/dev/null 2>'{}/comma.err'",
+      NOISEVSL_BINARY, NOISEVSL_SOURCE_DIR, out.string(), Root());
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(Root() + "/comma.err");
+  const auto j = nlohmann::json::parse(Slurp((out / "runs/S1_seed1/run.json").string()));
+  EXPECT_TRUE(j.at("ok").get<bool>());
+  EXPECT_GT(fs::file_size(out / "runs/S1_seed1/receiver_10s.csv"), 1000u);
 }
 
 }  // namespace
