@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,11 +25,14 @@
 #include <fmt/format.h>
 
 #include "noisevsl/acoustics/emission_case.h"
+#include "noisevsl/common/paths.h"
 #include "noisevsl/common/status.h"
+#include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/demand/bast.h"
 #include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/records.h"
+#include "noisevsl/report/figures.h"
 
 namespace noisevsl::fuzz {
 
@@ -48,6 +52,70 @@ inline Status CheckedError(const Status& s, std::string_view prefix) {
     return Invariant("error message does not start with \"" + std::string(prefix) + "\": " + s.message());
   }
   return s;
+}
+
+// True if the text between a gnuplot literal's quotes holds only plain characters and
+// \ooo octal escapes (and the enhanced-text "\\"): nothing gnuplot's lexer substitutes.
+inline bool InertGnuplotLiteral(std::string_view lit) {
+  if (lit.size() < 2 || lit.front() != '"' || lit.back() != '"') return false;
+  const std::string_view body = lit.substr(1, lit.size() - 2);
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const char c = body[i];
+    if (c == '\\') {
+      if (i + 1 < body.size() && body[i + 1] == '\\') {
+        ++i;
+        continue;
+      }
+      if (i + 3 >= body.size()) return false;
+      for (std::size_t k = 1; k <= 3; ++k) {
+        if (body[i + k] < '0' || body[i + k] > '7') return false;
+      }
+      i += 3;
+      continue;
+    }
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       std::string_view(" ,.:;()%+=/-").find(c) != std::string_view::npos;
+    if (!plain) return false;
+  }
+  return true;
+}
+
+// The names-to-files and names-to-gnuplot property for one name: accepted names are safe,
+// the run folder built from one is a direct child of <out>/runs, every name's gnuplot
+// literal is inert, and its message quote is one printable line.
+inline Status CheckName(std::string_view name, bool must_be_safe = true) {
+  const bool safe = IsSafeName(name);
+  if (must_be_safe && !safe) return Invariant("an accepted configuration holds an unsafe name");
+  if (safe) {
+    auto joined = JoinInside("/out", "runs/" + std::string(name) + "_seed1");
+    if (!joined.ok()) return Invariant("a safe name does not join inside the output folder");
+    if (std::filesystem::path(*joined).lexically_normal().parent_path() != "/out/runs") {
+      return Invariant("a safe name leaves <out>/runs");
+    }
+  }
+  if (!InertGnuplotLiteral(report::GpStr(name)) || !InertGnuplotLiteral(report::GpLabel(name))) {
+    return Invariant("a gnuplot literal is not inert");
+  }
+  for (char c : QuoteInput(name)) {
+    if (static_cast<unsigned char>(c) < 0x20) return Invariant("QuoteInput left a control character");
+  }
+  return Status::Ok();
+}
+
+// Names: any bytes as a scenario name (CheckName without the "accepted" premise), and as a
+// relative path (JoinInside refuses what would leave the root). OK for a safe name, else
+// the InvalidInput a configuration would give.
+inline Status RunNames(std::string_view input) {
+  NOISEVSL_RETURN_IF_ERROR(CheckName(input, false));
+  auto joined = JoinInside("/out", input);
+  if (joined.ok()) {
+    for (std::size_t at = 0; (at = joined->find("/..", at)) != std::string::npos; ++at) {
+      if (at + 3 == joined->size() || (*joined)[at + 3] == '/') return Invariant("JoinInside accepted a '..' component");
+    }
+  }
+  // Like a parser: a name outside the pattern is a user error with a message.
+  if (!IsSafeName(input)) return Status::InvalidInput(SafeNameProblem(input));
+  return Status::Ok();
 }
 
 // Configuration: config::ParseScenario. Relative paths resolve against a directory that
@@ -77,6 +145,17 @@ inline Status RunConfig(std::string_view input) {
     if (i > 0 && !(periods[i].start_h > periods[i - 1].start_h)) {
       return Invariant("control.target.periods: start_h not strictly increasing");
     }
+  }
+  // Names that become paths, XML ids and plot text: an accepted configuration holds only
+  // safe names, and each yields a run folder inside the output folder and inert gnuplot text.
+  for (const auto& sc : s.scenarios) {
+    if (Status st = CheckName(sc.name); !st.ok()) return st;
+  }
+  for (const auto& p : s.control.target.periods) {
+    if (Status st = CheckName(p.name); !st.ok()) return st;
+  }
+  for (const auto& p : s.fleet.profiles) {
+    if (Status st = CheckName(p.name); !st.ok()) return st;
   }
   if (s.hash.size() != 16) return Invariant("hash: not 16 hex digits");
   if (fmt::format("{:016x}", config::Fnv1a64(config::CanonicalText(s))) != s.hash) {
@@ -277,6 +356,9 @@ inline int FuzzEmission(const std::uint8_t* data, std::size_t size) {
 inline int FuzzLive(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("live", RunLive(AsText(data, size)));
 }
+inline int FuzzNames(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("names", RunNames(AsText(data, size)));
+}
 inline int FuzzLiveCsv(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("live_csv", RunLiveCsv(AsText(data, size)));
 }
@@ -288,6 +370,6 @@ struct Target {
 };
 inline constexpr Target kTargets[] = {
     {"config", &RunConfig}, {"bast", &RunBast}, {"emission", &RunEmission}, {"live", &RunLive},
-    {"live_csv", &RunLiveCsv}};
+    {"live_csv", &RunLiveCsv}, {"names", &RunNames}};
 
 }  // namespace noisevsl::fuzz
