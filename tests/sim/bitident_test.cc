@@ -3,16 +3,16 @@
 // S2, seed 1) and compares the CSV files byte for byte, and run.json without the fields
 // that legitimately vary (wall time, versions, config hash), with the golden copies in
 // tests/golden/run_short/<run>/, which were produced by the code before the optimisation.
+#include <fmt/core.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <fmt/core.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-#include <unistd.h>
 
 namespace {
 
@@ -27,7 +27,12 @@ std::string Slurp(const fs::path& path) {
 
 nlohmann::json DeterministicRunJson(const fs::path& path) {
   nlohmann::json j = nlohmann::json::parse(Slurp(path));
-  for (const char* k : {"wall_time_s", "sumo_version", "noisevsl_version", "config_hash"}) j.erase(k);
+  // The seal ("files", "digest") is checked by the CSV comparison and the resume tests; the
+  // digest covers wall_time_s, so it differs from run to run.
+  for (const char* k :
+       {"wall_time_s", "sumo_version", "noisevsl_version", "config_hash", "files", "digest"}) {
+    j.erase(k);
+  }
   return j;
 }
 
@@ -36,10 +41,12 @@ class BitIdentical : public ::testing::TestWithParam<const char*> {};
 TEST_P(BitIdentical, RunShortMatchesGolden) {
   const std::string scenario = GetParam();
   const fs::path golden = fs::path(NOISEVSL_TEST_DATA_DIR) / "golden" / "run_short";
-  const fs::path out = fs::temp_directory_path() / fmt::format("noisevsl_bitident_{}_{}", ::getpid(), scenario);
+  const fs::path out =
+      fs::temp_directory_path() / fmt::format("noisevsl_bitident_{}_{}", ::getpid(), scenario);
   fs::remove_all(out);
   const std::string cmd = fmt::format(
-      "SUMO_HOME=${{SUMO_HOME:-/usr/share/sumo}} '{}' run --config '{}' --scenario {} --seed 1 --out '{}' --quiet "
+      "SUMO_HOME=${{SUMO_HOME:-/usr/share/sumo}} '{}' run --config '{}' --scenario {} --seed 1 "
+      "--out '{}' --quiet "
       ">'{}.log' 2>&1",
       NOISEVSL_BINARY, (golden / "config.toml").string(), scenario, out.string(), out.string());
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << Slurp(out.string() + ".log");
@@ -49,7 +56,8 @@ TEST_P(BitIdentical, RunShortMatchesGolden) {
     ASSERT_FALSE(want.empty()) << "missing golden file " << (golden / run / f);
     EXPECT_TRUE(Slurp(out / "runs" / run / f) == want) << f << " differs from the golden copy";
   }
-  EXPECT_EQ(DeterministicRunJson(out / "runs" / run / "run.json"), DeterministicRunJson(golden / run / "run.json"));
+  EXPECT_EQ(DeterministicRunJson(out / "runs" / run / "run.json"),
+            DeterministicRunJson(golden / run / "run.json"));
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }

@@ -167,8 +167,11 @@ TEST_F(RunSumoTest, SameSeedGivesIdenticalFilesOtherSeedDiffers) {
     EXPECT_EQ(a, b) << f;
   }
   auto ja = RunJson("S1_a"), jb = RunJson("S1_b");
-  ja.erase("wall_time_s");
-  jb.erase("wall_time_s");
+  // wall_time_s differs, and so the digest that seals run.json; the files' digests do not.
+  for (const char* k : {"wall_time_s", "digest"}) {
+    ja.erase(k);
+    jb.erase(k);
+  }
   EXPECT_EQ(ja.dump(), jb.dump());
   EXPECT_NE(Slurp(Root() + "/S1_a/receiver_10s.csv"), Slurp(Root() + "/S1_seed2/receiver_10s.csv"));
   EXPECT_NE(Slurp(Root() + "/S1_a/stability_e1.csv"), Slurp(Root() + "/S1_seed2/stability_e1.csv"));

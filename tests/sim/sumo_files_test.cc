@@ -1,5 +1,6 @@
 #include "noisevsl/sim/sumo_files.h"  // first: the header compiles alone
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -7,11 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <pugixml.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <pugixml.hpp>
 
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/demand/bast.h"
@@ -36,11 +35,13 @@ config::Scenario TestScenario() {
     v.decel_scale = dec;
     return v;
   };
-  s.fleet.classes = {cls(Category::k1, "passenger", 4.5, 200, 1, 1), cls(Category::k2, "truck", 7.1, 80, 0.5, 0.9),
+  s.fleet.classes = {cls(Category::k1, "passenger", 4.5, 200, 1, 1),
+                     cls(Category::k2, "truck", 7.1, 80, 0.5, 0.9),
                      cls(Category::k3, "trailer", 16.5, 80, 0.4, 0.9),
                      cls(Category::k4b, "motorcycle", 2.2, 180, 1.2, 1)};
-  auto prof = [](const char* name, double p, double sf, double dev, double tau, double gap, double acc, double dec,
-                 double sigma, double lsg, double lkr, double lco, double las) {
+  auto prof = [](const char* name, double p, double sf, double dev, double tau, double gap,
+                 double acc, double dec, double sigma, double lsg, double lkr, double lco,
+                 double las) {
     config::DriverProfile d;
     d.name = name;
     d.probability = p;
@@ -57,9 +58,10 @@ config::Scenario TestScenario() {
     d.lc_assertive = las;
     return d;
   };
-  s.fleet.profiles = {prof("conservative", 0.3, 0.95, 0.05, 1.6, 3.0, 2.0, 4.0, 0.6, 0.5, 2, 1, 0.8),
-                      prof("normal", 0.5, 1.02, 0.07, 1.2, 2.5, 2.6, 4.5, 0.5, 1, 1, 0.8, 1),
-                      prof("aggressive", 0.2, 1.12, 0.07, 1.0, 1.5, 3.2, 5.0, 0.3, 2, 0.3, 0.3, 1.5)};
+  s.fleet.profiles = {
+      prof("conservative", 0.3, 0.95, 0.05, 1.6, 3.0, 2.0, 4.0, 0.6, 0.5, 2, 1, 0.8),
+      prof("normal", 0.5, 1.02, 0.07, 1.2, 2.5, 2.6, 4.5, 0.5, 1, 1, 0.8, 1),
+      prof("aggressive", 0.2, 1.12, 0.07, 1.0, 1.5, 3.2, 5.0, 0.3, 2, 0.3, 0.3, 1.5)};
   return s;
 }
 
@@ -72,7 +74,8 @@ std::vector<std::array<double, 5>> RealFlows(const config::Scenario& s) {
 }
 
 std::string TempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("noisevsl_sumo_files_" + std::to_string(::getpid())) / name;
+  const fs::path p =
+      fs::temp_directory_path() / ("noisevsl_sumo_files_" + std::to_string(::getpid())) / name;
   fs::remove_all(p);
   return p.string();
 }
@@ -88,7 +91,8 @@ class SumoFilesTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { ::setenv("SUMO_HOME", "/usr/share/sumo", 0); }
   static void TearDownTestSuite() {
-    fs::remove_all(fs::temp_directory_path() / ("noisevsl_sumo_files_" + std::to_string(::getpid())));
+    fs::remove_all(fs::temp_directory_path() /
+                   ("noisevsl_sumo_files_" + std::to_string(::getpid())));
   }
 };
 
@@ -101,7 +105,8 @@ TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
   ASSERT_TRUE(tool.ok()) << tool.status().ToString();
   EXPECT_EQ(files->netconvert_version, *tool);
   EXPECT_EQ(files->netconvert_version.rfind("1.", 0), 0u) << files->netconvert_version;
-  for (const auto& f : {files->net_file, files->route_file, files->vtype_file, files->config_file}) {
+  for (const auto& f :
+       {files->net_file, files->route_file, files->vtype_file, files->config_file}) {
     EXPECT_TRUE(fs::exists(f)) << f;
   }
   EXPECT_DOUBLE_EQ(files->e1_start_m, 1000);
@@ -112,7 +117,8 @@ TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
   ASSERT_TRUE(doc.load_file(files->net_file.c_str()));
   std::map<std::string, pugi::xml_node> edges;
   for (auto e : doc.child("net").children("edge")) {
-    if (std::string(e.attribute("function").as_string()) != "internal") edges[e.attribute("id").as_string()] = e;
+    if (std::string(e.attribute("function").as_string()) != "internal")
+      edges[e.attribute("id").as_string()] = e;
   }
   ASSERT_EQ(edges.size(), 3u);
   double y_sum = 0;
@@ -128,7 +134,9 @@ TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
       EXPECT_NEAR(lane.attribute("speed").as_double(), 100 / 3.6, 0.01);
       EXPECT_NEAR(lane.attribute("width").as_double(), 3.5, 1e-9);
       double x0, y0, x1, y1;
-      ASSERT_EQ(std::sscanf(lane.attribute("shape").as_string(), "%lf,%lf %lf,%lf", &x0, &y0, &x1, &y1), 4);
+      ASSERT_EQ(
+          std::sscanf(lane.attribute("shape").as_string(), "%lf,%lf %lf,%lf", &x0, &y0, &x1, &y1),
+          4);
       EXPECT_NEAR(x0, expect_x.at(id).first, 1e-6);
       EXPECT_NEAR(x1, expect_x.at(id).second, 1e-6);
       EXPECT_NEAR(y0, y1, 1e-9);
@@ -167,7 +175,8 @@ TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
     EXPECT_NEAR(p, 1.0, 1e-12);
   }
   EXPECT_EQ(dists, 4);
-  const auto normal = vt.child("additional").find_child_by_attribute("vTypeDistribution", "id", "c2")
+  const auto normal = vt.child("additional")
+                          .find_child_by_attribute("vTypeDistribution", "id", "c2")
                           .find_child_by_attribute("vType", "id", "c2_normal");
   ASSERT_TRUE(normal);
   EXPECT_STREQ(normal.attribute("speedFactor").as_string(), "normc(1.02,0.07,0.2,2)");
@@ -176,7 +185,8 @@ TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
   pugi::xml_document rou;
   ASSERT_TRUE(rou.load_file(files->route_file.c_str()));
   std::array<double, 5> demand{}, written{};
-  for (const auto& q : flows) for (int k = 0; k < 5; ++k) demand[k] += q[k];
+  for (const auto& q : flows)
+    for (int k = 0; k < 5; ++k) demand[k] += q[k];
   double last_begin = -1;
   for (auto f : rou.child("routes").children("flow")) {
     const auto cat = CategoryFromTypeId(f.attribute("type").as_string());
@@ -200,8 +210,8 @@ TEST_F(SumoFilesTest, Deterministic) {
   auto a = WriteSumoFiles(s, flows, TempDir("a"));
   auto b = WriteSumoFiles(s, flows, TempDir("b"));
   ASSERT_TRUE(a.ok() && b.ok());
-  for (const char* name : {"corridor.net.xml", "demand.rou.xml", "vtypes.add.xml", "corridor.sumocfg",
-                           "corridor.nod.xml", "corridor.edg.xml"}) {
+  for (const char* name : {"corridor.net.xml", "demand.rou.xml", "vtypes.add.xml",
+                           "corridor.sumocfg", "corridor.nod.xml", "corridor.edg.xml"}) {
     const std::string fa = Slurp(a->dir + "/" + name);
     EXPECT_FALSE(fa.empty()) << name;
     EXPECT_EQ(fa, Slurp(b->dir + "/" + name)) << name;
@@ -215,9 +225,10 @@ TEST_F(SumoFilesTest, SumoRunsAndInsertsVehicles) {
   auto files = WriteSumoFiles(s, flows, TempDir("run"));
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   const std::string stats = files->dir + "/stats.xml";
-  const std::string cmd = "cd '" + files->dir +
-                          "' && SUMO_HOME=/usr/share/sumo sumo -c corridor.sumocfg --end 600 --no-step-log "
-                          "--statistic-output stats.xml > sumo.log 2>&1";
+  const std::string cmd =
+      "cd '" + files->dir +
+      "' && SUMO_HOME=/usr/share/sumo sumo -c corridor.sumocfg --end 600 --no-step-log "
+      "--statistic-output stats.xml > sumo.log 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(files->dir + "/sumo.log");
   pugi::xml_document doc;
   ASSERT_TRUE(doc.load_file(stats.c_str())) << Slurp(files->dir + "/sumo.log");
@@ -229,7 +240,8 @@ TEST_F(SumoFilesTest, SumoRunsAndInsertsVehicles) {
   EXPECT_GT(inserted, 0.8 * expected) << Slurp(stats);
   EXPECT_LT(inserted, 1.2 * expected + 5) << Slurp(stats);
   EXPECT_EQ(doc.child("statistics").child("teleports").attribute("total").as_int(), 0);
-  EXPECT_EQ(Slurp(files->dir + "/sumo.log").find("Error"), std::string::npos) << Slurp(files->dir + "/sumo.log");
+  EXPECT_EQ(Slurp(files->dir + "/sumo.log").find("Error"), std::string::npos)
+      << Slurp(files->dir + "/sumo.log");
 }
 
 TEST_F(SumoFilesTest, Errors) {
@@ -245,7 +257,8 @@ TEST_F(SumoFilesTest, Errors) {
   auto failed = WriteSumoFiles(bad, flows, TempDir("fail"));
   ASSERT_FALSE(failed.ok());
   EXPECT_EQ(failed.status().code(), StatusCode::kExternal);
-  EXPECT_NE(failed.status().message().find("Error"), std::string::npos) << failed.status().message();
+  EXPECT_NE(failed.status().message().find("Error"), std::string::npos)
+      << failed.status().message();
 
   auto no_moto = s;
   no_moto.fleet.classes.pop_back();
