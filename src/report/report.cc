@@ -479,19 +479,19 @@ std::string RenderHtml(const ExperimentResults& results, const PaperResults& pap
 
 Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& options) {
   Env* env = options.env != nullptr ? options.env : Env::Default();
+  // All or nothing: report.md and report.html are the report's completeness marks, written
+  // last. Any earlier report goes first, also when this one fails before writing (a folder
+  // that no longer verifies): a failed report leaves no report.md that would look complete.
+  for (const char* mark : {"report.md", "report.html"}) {
+    if (env->FileExists(dir + "/" + mark))
+      NOISEVSL_RETURN_IF_ERROR(env->RemoveFile(dir + "/" + mark));
+  }
   auto loaded = LoadExperiment(dir, env);
   if (!loaded.ok()) return loaded.status();
   const ExperimentResults& results = *loaded;
   auto paper = EmbeddedPaperResults();
   if (!paper.ok()) return paper.status();
 
-  // All or nothing: report.md and report.html are the report's completeness marks, written
-  // last. Any earlier report goes first, so a report that fails half-way leaves tables or
-  // figures but no report.md that would look complete.
-  for (const char* mark : {"report.md", "report.html"}) {
-    if (env->FileExists(dir + "/" + mark))
-      NOISEVSL_RETURN_IF_ERROR(env->RemoveFile(dir + "/" + mark));
-  }
   ReportOutcome out;
   out.warnings = results.warnings;
   out.tables = BuildTables(results, *paper, options.tolerances, options.baseline);
