@@ -580,3 +580,32 @@ TEST(Experiment, InterruptStopsChildrenRemovesPartialRunsAndResumes) {
 
 }  // namespace
 }  // namespace noisevsl::experiment
+
+namespace noisevsl::experiment {
+namespace {
+
+// `--scenarios S3` after a full experiment runs S3 again only where needed and keeps S1
+// and S2 in summary.json (was: summary.json rewritten with S3 alone).
+TEST(Experiment, SelectedScenariosKeepTheOthersInTheSummary) {
+  const std::string dir = FreshDir("selected");
+  Fake fake{dir + "/../calls_selected_" + std::to_string(::getpid()), {}};
+  fs::remove(fake.calls);
+  Result<ExperimentResult> r = RunExperiment(TestScenario("h1"), "", Options(dir), fake);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const json before = json::parse(ReadAll(dir + "/summary.json"));
+  fs::remove_all(dir + "/runs/S3_seed2");  // one S3 run to redo
+  fs::remove(fake.calls);
+  ExperimentOptions o = Options(dir);
+  o.scenarios = {"S3"};
+  r = RunExperiment(TestScenario("h1"), "", o, fake);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(Lines(fake.calls), std::vector<std::string>{"S3_seed2"});
+  const json after = json::parse(ReadAll(dir + "/summary.json"));
+  for (const char* s : {"S1", "S2", "S3"}) {
+    ASSERT_TRUE(after["scenarios"].contains(s)) << s;
+    EXPECT_EQ(after["scenarios"][s]["leq_dba"], before["scenarios"][s]["leq_dba"]) << s;
+  }
+}
+
+}  // namespace
+}  // namespace noisevsl::experiment
