@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <iterator>
 #include <memory>
@@ -41,14 +42,31 @@ std::string Cell(double db) {
   return std::isfinite(db) ? fmt::format("{:8.2f}", db) : fmt::format("{:>8}", "-");
 }
 
+// Largest emission case read (JSON; a full case is a few kB).
+constexpr std::size_t kMaxCaseBytes = 4 << 20;
+
 int RunCase(const EmissionOptions& o) {
   std::string text;
   std::string source = o.input;
   if (o.input == "-") {
     source = "<stdin>";
-    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    // Bounded: an emission case is a few kB; more than kMaxCaseBytes is refused unread.
+    char buf[65536];
+    while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+      text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
+      if (text.size() > kMaxCaseBytes) {
+        return Fail(Status::InvalidInput(
+            fmt::format("<stdin>: longer than {} bytes: not an emission case", kMaxCaseBytes)));
+      }
+    }
     if (std::cin.bad()) return Fail(Status::IoError("<stdin>: read failed"));
   } else {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(o.input, ec) &&
+        std::filesystem::file_size(o.input, ec) > kMaxCaseBytes) {
+      return Fail(Status::InvalidInput(fmt::format("{}: longer than {} bytes: not an emission case",
+                                                   EscapeInput(o.input), kMaxCaseBytes)));
+    }
     auto r = Env::Default()->ReadFile(o.input);
     if (!r.ok()) return Fail(r.status());
     text = std::move(r.value());

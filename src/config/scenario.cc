@@ -872,6 +872,14 @@ Result<Scenario> LoadScenario(const std::string& path) {
     const std::string cwd = std::filesystem::current_path(ec).string();
     return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd);
   }
+  {  // Bounded: a configuration is a few kB; a huge file is refused unread.
+    constexpr std::uintmax_t kMaxConfigBytes = 4 << 20;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
+      return Status::InvalidInput(fmt::format("{}: longer than {} bytes: not a noisevsl configuration",
+                                              EscapeInput(path, internal::kMaxPathChars), kMaxConfigBytes));
+    }
+  }
   auto text = Env::Default()->ReadFile(path);
   if (!text.ok()) {  // the message repeats the path as given: escape it
     return WithMessage(text.status(),

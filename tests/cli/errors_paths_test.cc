@@ -225,5 +225,26 @@ TEST(ConfigurationGuard, HoldsWithoutConfigHashTxtAndForRun) {
   EXPECT_EQ(r.exit_code, 4) << r.err;  // past the guard
 }
 
+// Bounded inputs: a configuration or an emission case of megabytes is refused with one
+// message (was: read whole, whatever its size).
+TEST(InputSize, HugeConfigurationAndEmissionCaseAreRefused) {
+  const fs::path dir = FreshDir("size");
+  WriteText(dir / "huge.toml", "# " + std::string(5 << 20, 'x') + "\n");
+  Proc r = Exec({"config", "check", (dir / "huge.toml").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("longer than 4194304 bytes: not a noisevsl configuration"));
+  EXPECT_EQ(Lines(r.err), 1);
+  WriteText(dir / "huge.json", "{\"traffic\": [" + std::string(5 << 20, ' ') + "]}");
+  r = Exec({"emission", "--input", (dir / "huge.json").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("longer than 4194304 bytes: not an emission case"));
+  ExecOptions o;
+  o.stdin_path = (dir / "huge.json").string();
+  r = Exec({"emission", "--input", "-"}, o);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("<stdin>: longer than 4194304 bytes"));
+  EXPECT_TRUE(r.out.empty());
+}
+
 }  // namespace
 }  // namespace noisevsl::errors_test
