@@ -12,6 +12,8 @@
 // The Fuzz* functions have the libFuzzer signature and abort() on an unacceptable Status.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,8 +23,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <fmt/format.h>
 
 #include "noisevsl/acoustics/emission_case.h"
 #include "noisevsl/common/paths.h"
@@ -49,7 +49,8 @@ inline Status Invariant(std::string_view what) {
 inline Status CheckedError(const Status& s, std::string_view prefix) {
   if (s.ok() || !Acceptable(s)) return s;
   if (!prefix.empty() && s.message().compare(0, prefix.size(), prefix) != 0) {
-    return Invariant("error message does not start with \"" + std::string(prefix) + "\": " + s.message());
+    return Invariant("error message does not start with \"" + std::string(prefix) +
+                     "\": " + s.message());
   }
   return s;
 }
@@ -97,7 +98,8 @@ inline Status CheckName(std::string_view name, bool must_be_safe = true) {
     return Invariant("a gnuplot literal is not inert");
   }
   for (char c : QuoteInput(name)) {
-    if (static_cast<unsigned char>(c) < 0x20) return Invariant("QuoteInput left a control character");
+    if (static_cast<unsigned char>(c) < 0x20)
+      return Invariant("QuoteInput left a control character");
   }
   return Status::Ok();
 }
@@ -110,7 +112,8 @@ inline Status RunNames(std::string_view input) {
   auto joined = JoinInside("/out", input);
   if (joined.ok()) {
     for (std::size_t at = 0; (at = joined->find("/..", at)) != std::string::npos; ++at) {
-      if (at + 3 == joined->size() || (*joined)[at + 3] == '/') return Invariant("JoinInside accepted a '..' component");
+      if (at + 3 == joined->size() || (*joined)[at + 3] == '/')
+        return Invariant("JoinInside accepted a '..' component");
     }
   }
   // Like a parser: a name outside the pattern is a user error with a message.
@@ -189,10 +192,11 @@ inline Status RunBast(std::string_view input) {
                      : variant < 4 ? config::DayGroup::kTueThu
                                    : config::DayGroup::kDate;
     spec.date = fmt::format("{:04d}-{:02d}-{:02d}", first.year, first.month, first.day);
-    spec.flagged = variant == 1 ? config::FlaggedPolicy::kSkip
+    spec.flagged = variant == 1   ? config::FlaggedPolicy::kSkip
                    : variant == 5 ? config::FlaggedPolicy::kFail
                                   : config::FlaggedPolicy::kUse;
-    if (variant == 3) spec.class_map = {{"Pkw", "1"}, {"Lzg", "3"}, {"Son", "none"}, {"Bus", "share"}};
+    if (variant == 3)
+      spec.class_map = {{"Pkw", "1"}, {"Lzg", "3"}, {"Son", "none"}, {"Bus", "share"}};
     demand::DemandAnomalies an;
     auto p = demand::SelectProfile(t, spec, &an);
     if (!p.ok()) {
@@ -203,7 +207,8 @@ inline Status RunBast(std::string_view input) {
     if (p->days_used < 1) return Invariant("SelectProfile: ok with no day used");
     for (const auto& hour : p->flow_vph) {
       for (double q : hour) {
-        if (!std::isfinite(q) || q < 0) return Invariant("SelectProfile: flow not finite or negative");
+        if (!std::isfinite(q) || q < 0)
+          return Invariant("SelectProfile: flow not finite or negative");
       }
     }
     if (demand::HourlyFlows(*p, 6, 25).size() != 25) return Invariant("HourlyFlows: count != 25");
@@ -218,14 +223,17 @@ inline Status RunEmission(std::string_view input) {
   if (!r.ok()) return CheckedError(r.status(), "fuzz.json");
   if (r->traffic.empty()) return Invariant("ParseEmissionCase: ok with no traffic");
   auto e = acoustics::EvaluateEmissionCase(*r);
-  if (!e.ok()) return Invariant("EvaluateEmissionCase failed on a parsed case: " + e.status().message());
+  if (!e.ok())
+    return Invariant("EvaluateEmissionCase failed on a parsed case: " + e.status().message());
   if (std::isnan(e->lw_line_dba)) return Invariant("EvaluateEmissionCase: lw_line_dba is NaN");
   for (const auto& c : e->categories) {
-    if (!std::isfinite(c.lw_vehicle_dba)) return Invariant("EvaluateEmissionCase: lw_vehicle_dba not finite");
+    if (!std::isfinite(c.lw_vehicle_dba))
+      return Invariant("EvaluateEmissionCase: lw_vehicle_dba not finite");
     if (std::isnan(c.lw_line_dba)) return Invariant("EvaluateEmissionCase: lw_line_dba is NaN");
   }
   const std::string json = acoustics::EmissionResultToJson(*e);
-  if (json.empty() || json.back() != '\n') return Invariant("EmissionResultToJson: not ending in '\\n'");
+  if (json.empty() || json.back() != '\n')
+    return Invariant("EmissionResultToJson: not ending in '\\n'");
   return Status::Ok();
 }
 
@@ -243,15 +251,18 @@ inline Status CheckRecord(const live::Record& rec) {
       return Invariant("Record: passage speed outside [0, 400]");
     }
   } else if (rec.kind == live::RecordKind::kAggregate) {
-    if (rec.aggregate.start_s != rec.time_s) return Invariant("Record: aggregate.start_s != time_s");
+    if (rec.aggregate.start_s != rec.time_s)
+      return Invariant("Record: aggregate.start_s != time_s");
     if (!(rec.aggregate.length_s > 0 && rec.aggregate.length_s <= live::kMaxAggregateLengthS)) {
       return Invariant("Record: aggregate length outside (0, 86400]");
     }
     for (int i = 0; i < acoustics::kCategories; ++i) {
       const int n = rec.aggregate.count[static_cast<std::size_t>(i)];
-      if (n < 0 || n > live::kMaxAggregateCount) return Invariant("Record: count outside [0, 10^6]");
+      if (n < 0 || n > live::kMaxAggregateCount)
+        return Invariant("Record: count outside [0, 10^6]");
       const double v = rec.aggregate.mean_speed_kmh[static_cast<std::size_t>(i)];
-      if (!(v >= 0 && v <= live::kMaxSpeedKmh)) return Invariant("Record: aggregate speed outside [0, 400]");
+      if (!(v >= 0 && v <= live::kMaxSpeedKmh))
+        return Invariant("Record: aggregate speed outside [0, 400]");
     }
   }
   return Status::Ok();
@@ -270,7 +281,8 @@ Status ForEachStreamLine(std::string_view input, Fn fn) {
     pos = nl + 1;
     ++line_no;
     while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;  // blank, as in control_cmd.cc
+    if (line.find_first_not_of(" \t") == std::string_view::npos)
+      continue;  // blank, as in control_cmd.cc
     NOISEVSL_RETURN_IF_ERROR(fn(line, line_no));
   }
   return Status::Ok();
@@ -283,23 +295,25 @@ Status ForEachStreamLine(std::string_view input, Fn fn) {
 inline Status RunLive(std::string_view input) {
   live::ParseContext ctx;
   Status first_error;
-  NOISEVSL_RETURN_IF_ERROR(ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
-    if (line.front() != '{') {
-      live::ParseContext time_ctx = ctx;
-      auto t = live::ParseIsoLocalTime(line, &time_ctx);
-      if (!t.ok() && !Acceptable(t.status())) return t.status();
-      if (t.ok() && !(*t >= 0 && *t <= live::kMaxRecordTimeS)) {
-        return Invariant("ParseIsoLocalTime: time outside [0, kMaxRecordTimeS]");
-      }
-    }
-    auto r = live::ParseRecordLine(line, &ctx);
-    if (!r.ok()) {
-      if (!Acceptable(r.status())) return r.status();
-      if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
-      return Status::Ok();
-    }
-    return CheckRecord(*r);
-  }));
+  NOISEVSL_RETURN_IF_ERROR(
+      ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
+        if (line.front() != '{') {
+          live::ParseContext time_ctx = ctx;
+          auto t = live::ParseIsoLocalTime(line, &time_ctx);
+          if (!t.ok() && !Acceptable(t.status())) return t.status();
+          if (t.ok() && !(*t >= 0 && *t <= live::kMaxRecordTimeS)) {
+            return Invariant("ParseIsoLocalTime: time outside [0, kMaxRecordTimeS]");
+          }
+        }
+        auto r = live::ParseRecordLine(line, &ctx);
+        if (!r.ok()) {
+          if (!Acceptable(r.status())) return r.status();
+          if (first_error.ok())
+            first_error = r.status().WithContext(fmt::format("line {}", line_no));
+          return Status::Ok();
+        }
+        return CheckRecord(*r);
+      }));
   return first_error;
 }
 
@@ -311,25 +325,27 @@ inline Status RunLiveCsv(std::string_view input) {
   live::ParseContext ctx;
   std::optional<live::CsvRecordParser> parser;
   Status first_error;
-  NOISEVSL_RETURN_IF_ERROR(ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
-    if (!parser) {
-      auto p = live::CsvRecordParser::Create(line);
-      if (!p.ok()) return p.status();
-      parser = std::move(p).value();
-      return Status::Ok();
-    }
-    auto r = parser->Parse(line, &ctx);
-    if (!r.ok()) {
-      if (!Acceptable(r.status())) return r.status();
-      if (first_error.ok()) first_error = r.status().WithContext(fmt::format("line {}", line_no));
-      return Status::Ok();
-    }
-    const bool aggregate = r->kind == live::RecordKind::kAggregate;
-    if (aggregate != (parser->layout() == live::RecordKind::kAggregate)) {
-      return Invariant("CsvRecordParser: record kind does not match the header's layout");
-    }
-    return CheckRecord(*r);
-  }));
+  NOISEVSL_RETURN_IF_ERROR(
+      ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
+        if (!parser) {
+          auto p = live::CsvRecordParser::Create(line);
+          if (!p.ok()) return p.status();
+          parser = std::move(p).value();
+          return Status::Ok();
+        }
+        auto r = parser->Parse(line, &ctx);
+        if (!r.ok()) {
+          if (!Acceptable(r.status())) return r.status();
+          if (first_error.ok())
+            first_error = r.status().WithContext(fmt::format("line {}", line_no));
+          return Status::Ok();
+        }
+        const bool aggregate = r->kind == live::RecordKind::kAggregate;
+        if (aggregate != (parser->layout() == live::RecordKind::kAggregate)) {
+          return Invariant("CsvRecordParser: record kind does not match the header's layout");
+        }
+        return CheckRecord(*r);
+      }));
   return first_error;
 }
 
@@ -368,8 +384,8 @@ struct Target {
   const char* name;
   Status (*run)(std::string_view);
 };
-inline constexpr Target kTargets[] = {
-    {"config", &RunConfig}, {"bast", &RunBast}, {"emission", &RunEmission}, {"live", &RunLive},
-    {"live_csv", &RunLiveCsv}, {"names", &RunNames}};
+inline constexpr Target kTargets[] = {{"config", &RunConfig},     {"bast", &RunBast},
+                                      {"emission", &RunEmission}, {"live", &RunLive},
+                                      {"live_csv", &RunLiveCsv},  {"names", &RunNames}};
 
 }  // namespace noisevsl::fuzz
