@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+bash scripts/build.sh noisevsl   # only what the experiment runs; the tests reuse it
 export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
 out=${1:-results}
 ./build/src/noisevsl experiment --out "$out"

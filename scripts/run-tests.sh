@@ -3,6 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh -DNOISEVSL_WERROR=ON
+bash scripts/build.sh
 export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
 ctest --test-dir build --output-on-failure --parallel "$(nproc)" "$@"

@@ -43,7 +43,7 @@ std::string Cell(double db) {
 }
 
 // Largest emission case read (JSON; a full case is a few kB).
-constexpr std::size_t kMaxCaseBytes = 4 << 20;
+constexpr std::size_t kMaxCaseBytes = 16 << 20;
 
 int RunCase(const EmissionOptions& o) {
   std::string text;

@@ -79,6 +79,12 @@ Action AddReportCommand(CLI::App& root) {
     fmt::print("wrote {}/report.html, {}/report.md, {} tables, {} of {} figures\n", args->dir,
                args->dir, outcome->tables.tables.size() + 1, rendered,
                outcome->figures.figures.size());
+    // A figure asked for but missing: the report says so at its top, the exit status too.
+    if (const auto missing = outcome->figures.Missing(); !missing.empty()) {
+      fmt::print(stderr, "noisevsl report: {} of {} figures missing; the report is incomplete\n",
+                 missing.size(), outcome->figures.figures.size());
+      return 4;
+    }
     return 0;
   };
 }

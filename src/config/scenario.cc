@@ -873,7 +873,7 @@ Result<Scenario> LoadScenario(const std::string& path) {
     return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd);
   }
   {  // Bounded: a configuration is a few kB; a huge file is refused unread.
-    constexpr std::uintmax_t kMaxConfigBytes = 4 << 20;
+    constexpr std::uintmax_t kMaxConfigBytes = 16 << 20;
     std::error_code ec;
     if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
       return Status::InvalidInput(fmt::format("{}: longer than {} bytes: not a noisevsl configuration",

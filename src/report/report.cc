@@ -199,6 +199,18 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
         fmt::format("{} (all {} runs failed{})", s.name, s.runs.size(),
                     why.empty() ? "" : "; first error: " + EscapeInput(why, 200)));
   }
+  if (const std::vector<std::string> missing = figures.Missing(); !missing.empty()) {
+    doc.push_back(
+        {Block::kQuote,
+         fmt::format(
+             "**INCOMPLETE: {} of {} figures were asked for but are missing** ({}). Re-make "
+             "them with `noisevsl report` on this folder once the cause is fixed.",
+             missing.size(), figures.figures.size(), EscapeInput(Join(missing, "; "), 600)),
+         "",
+         "",
+         {},
+         -1});
+  }
   if (!failed_scenarios.empty()) {
     doc.push_back(
         {Block::kQuote,
@@ -522,6 +534,7 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
   if (options.figures) {
     out.figures_status = RenderFigures(&out.figures, figures_dir, options.gnuplot, env);
   } else {
+    out.figures.requested = false;
     out.figures_status = Status::External("figures not rendered (--no-figures)");
     for (auto& f : out.figures.figures) {
       if (f.has_data)
@@ -553,7 +566,15 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
 
 Status WriteReport(const std::string& dir, const ReportOptions& options) {
   auto r = BuildReport(dir, options);
-  return r.ok() ? Status::Ok() : r.status();
+  if (!r.ok()) return r.status();
+  // Figures asked for but missing: the report is written and says so at its top, and the
+  // caller's exit status says so too (kExternal).
+  if (const std::vector<std::string> missing = r->figures.Missing(); !missing.empty()) {
+    return Status::External(
+        fmt::format("{} of {} figures missing ({}); the report says so at its top", missing.size(),
+                    r->figures.figures.size(), Join(missing, "; ")));
+  }
+  return Status::Ok();
 }
 
 }  // namespace noisevsl::report

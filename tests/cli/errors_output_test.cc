@@ -279,12 +279,15 @@ TEST_F(ToolAndFolderErrors, HangingGnuplotIsStoppedAtTheToolTimeout) {
                        "--tool-timeout", "1", "--require-figures"});
   ExpectOneMessage(r, 4, "gnuplot did not finish within 1 s (--tool-timeout) and was stopped");
   EXPECT_TRUE(ProcessGone(WaitForPidFile(bin_ / "gnuplot.pid"))) << "gnuplot survived";
-  // Without --require-figures: the report is written, the time-out is a warning.
+  // Without --require-figures: the report is written and says at its top that figures are
+  // missing; the exit status says so too (issue #12: a report without the figures it was
+  // asked for must not look complete).
   const Proc w = Exec(
       {"report", out_.string(), "--gnuplot", (bin_ / "gnuplot").string(), "--tool-timeout", "1"});
-  EXPECT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_EQ(w.exit_code, 4) << w.err;
   EXPECT_THAT(w.err, HasSubstr("did not finish within 1 s"));
-  EXPECT_TRUE(fs::exists(out_ / "report.md"));
+  EXPECT_THAT(w.err, HasSubstr("figures missing; the report is incomplete"));
+  EXPECT_THAT(Slurp(out_ / "report.md"), HasSubstr("**INCOMPLETE: 6 of 6 figures were asked for but are missing**"));
 }
 
 // SIGTERM to `noisevsl report` while gnuplot hangs (ignoring SIGTERM): gnuplot is ended and

@@ -229,20 +229,20 @@ TEST(ConfigurationGuard, HoldsWithoutConfigHashTxtAndForRun) {
 // message (was: read whole, whatever its size).
 TEST(InputSize, HugeConfigurationAndEmissionCaseAreRefused) {
   const fs::path dir = FreshDir("size");
-  WriteText(dir / "huge.toml", "# " + std::string(5 << 20, 'x') + "\n");
+  WriteText(dir / "huge.toml", "# " + std::string(17 << 20, 'x') + "\n");
   Proc r = Exec({"config", "check", (dir / "huge.toml").string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("longer than 4194304 bytes: not a noisevsl configuration"));
+  EXPECT_THAT(r.err, HasSubstr("longer than 16777216 bytes: not a noisevsl configuration"));
   EXPECT_EQ(Lines(r.err), 1);
-  WriteText(dir / "huge.json", "{\"traffic\": [" + std::string(5 << 20, ' ') + "]}");
+  WriteText(dir / "huge.json", "{\"traffic\": [" + std::string(17 << 20, ' ') + "]}");
   r = Exec({"emission", "--input", (dir / "huge.json").string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("longer than 4194304 bytes: not an emission case"));
+  EXPECT_THAT(r.err, HasSubstr("longer than 16777216 bytes: not an emission case"));
   ExecOptions o;
   o.stdin_path = (dir / "huge.json").string();
   r = Exec({"emission", "--input", "-"}, o);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("<stdin>: longer than 4194304 bytes"));
+  EXPECT_THAT(r.err, HasSubstr("<stdin>: longer than 16777216 bytes"));
   EXPECT_TRUE(r.out.empty());
 }
 

@@ -31,6 +31,16 @@ struct FigureSet {
   std::vector<Figure> figures;
   std::vector<std::string> warnings;      // missing/short time series etc.
   std::uint32_t representative_seed = 0;  // Fig. 5 (0 = none)
+  bool requested = true;                  // rendering was asked for (false: report --no-figures)
+  // Figures with data that were asked for but not rendered ("fig3_indicator: why").
+  [[nodiscard]] std::vector<std::string> Missing() const {
+    std::vector<std::string> out;
+    if (!requested) return out;
+    for (const auto& f : figures) {
+      if (f.has_data && !f.rendered) out.push_back(f.id + ": " + f.missing_reason);
+    }
+    return out;
+  }
 };
 
 // Reads the runs' time series and writes figures/data/*.csv and *.gp. Missing time series
