@@ -1,6 +1,8 @@
 // CNOSSOS-EU road source model, Directive 2002/49/EC Annex II §2.2 (see docs/acoustics.md).
 #include "noisevsl/acoustics/cnossos.h"
 
+#include "noisevsl/common/text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -101,7 +103,7 @@ Result<EmissionModel> EmissionModel::Create(CoefficientSet set, const RoadCondit
                                 ? " is not a surface of the Directive (French Cerema 2016 surface)"
                                 : " is unknown";
     return Status::InvalidInput(
-        fmt::format("surface: \"{}\"{}; expected one of {}", road.surface, why, SurfaceList()));
+        fmt::format("surface: {}{}; expected one of {}", QuoteInput(road.surface), why, SurfaceList()));
   }
   if (!(road.temperature_c >= kMinTemperatureC && road.temperature_c <= kMaxTemperatureC)) {
     return Status::InvalidInput(

@@ -103,7 +103,10 @@ double Controller::StageIndicatorDba(const traffic::TrafficState& state, int k) 
   double energy = 0;
   for (int m = 0; m < acoustics::kCategories; ++m) {
     const double q = state.categories[m].flow_vph;
-    if (!(q > 0) || !std::isfinite(q)) continue;  // zero flow: silence
+    // An infinite (or NaN) flow is no silence: it reads as the loudest indicator, so no
+    // stage meets the target and the most restrictive one is chosen (issue #11 item 13).
+    if (!(q >= 0) || std::isinf(q)) return std::numeric_limits<double>::infinity();
+    if (q == 0) continue;  // zero flow: silence
     const double l = model_.LineLwA(acoustics::kAllCategories[m], q, speed_kmh_[k][m]);
     energy += std::pow(10.0, l / 10.0);
   }

@@ -2,15 +2,15 @@
 // persistence, core night, outages, validation; plus properties over random days.
 #include "noisevsl/control/controller.h"
 
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <rapidcheck/gtest.h>
 
 namespace noisevsl::control {
 namespace {
@@ -19,7 +19,9 @@ using acoustics::Category;
 constexpr double kH = 3600.0;
 constexpr double kNoon = 12 * kH;  // day period, far from ramps: target 88.04
 
-std::vector<config::StageSpec> TableII() { return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}}; }
+std::vector<config::StageSpec> TableII() {
+  return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
+}
 
 config::ControlSpec PaperControl() {
   config::ControlSpec c;
@@ -60,11 +62,14 @@ TEST(ValidateStages, AcceptsTableIIAndNamesEveryError) {
   ASSERT_FALSE(s.ok());
   const std::string& m = s.message();
   EXPECT_NE(m.find("control.stages[1].hgv_kmh: must be <= stages[0].hgv_kmh (80), got 90"),
-            std::string::npos) << m;
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("control.stages[2].pass_kmh: expected a finite speed > 0, got 0"),
-            std::string::npos) << m;
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("control.stages[3].pass_kmh: must be <= stages[2].pass_kmh (0), got 95"),
-            std::string::npos) << m;
+            std::string::npos)
+      << m;
   std::vector<config::StageSpec> many(kMaxStages + 1, {80, 80});
   EXPECT_NE(ValidateStages(many).message().find("at most 16"), std::string::npos);
 }
@@ -117,7 +122,8 @@ TEST(Controller, StageIndicatorUsesGroupLimitsAndEnergeticSum) {
   // Stages 1 and 2 differ only in the car limit; with cars only they must differ, with
   // HGVs only they must be equal.
   EXPECT_LT(c.StageIndicatorDba(State(3000, 0, 0), 2), c.StageIndicatorDba(State(3000, 0, 0), 1));
-  EXPECT_DOUBLE_EQ(c.StageIndicatorDba(State(0, 100, 300), 2), c.StageIndicatorDba(State(0, 100, 300), 0));
+  EXPECT_DOUBLE_EQ(c.StageIndicatorDba(State(0, 100, 300), 2),
+                   c.StageIndicatorDba(State(0, 100, 300), 0));
   // Groups are configurable: put category 3 on the car limit.
   config::ControlSpec spec = PaperControl();
   spec.groups[2] = config::LimitGroup::kPassenger;
@@ -129,11 +135,23 @@ TEST(Controller, EmptyRoadIsSilentAndDesiresStageZero) {
   Controller c = MakeController(PaperControl(), 3);
   const auto empty = State(0, 0, 0);
   EXPECT_EQ(c.StageIndicatorDba(empty, 0), -std::numeric_limits<double>::infinity());
-  auto bad = State(std::numeric_limits<double>::quiet_NaN(), -5, 0);
-  EXPECT_EQ(c.StageIndicatorDba(bad, 0), -std::numeric_limits<double>::infinity());
   Decision d = c.Decide(empty, kNoon);
   EXPECT_EQ(d.desired_stage, 0);
   EXPECT_EQ(d.reason, Reason::kPersisting);
+}
+
+// A flow that is not a number >= 0 (infinite: 10^6 vehicles in 1e-300 s; NaN; negative)
+// is no silence: the indicator is +inf and the controller desires the most restrictive
+// stage, never stage 0 (was: -inf, the least restrictive; issue #11 item 13).
+TEST(Controller, NonFiniteOrNegativeFlowDesiresTheMostRestrictiveStage) {
+  Controller c = MakeController(PaperControl(), 3);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const auto& bad : {State(inf, 0, 0), State(std::numeric_limits<double>::quiet_NaN(), 0, 0),
+                          State(3000, -5, 0), State(0, 0, inf)}) {
+    EXPECT_EQ(c.StageIndicatorDba(bad, 0), inf);
+    const Decision d = c.Decide(bad, kNoon);
+    EXPECT_EQ(d.desired_stage, c.num_stages() - 1);
+  }
 }
 
 TEST(Controller, DesiredStageIsLeastRestrictiveMeetingTarget) {
@@ -184,7 +202,8 @@ TEST(Persistence, FiveConsistentIntervalsThenOneStage) {
   EXPECT_EQ(d.persistence_count, 0);
   EXPECT_DOUBLE_EQ(d.limits.pass_kmh, 90);
   // After a move the count restarts: four more intervals hold, the fifth moves.
-  for (int i = 1; i <= 4; ++i, t += 60) EXPECT_EQ(c.DecideWithIndicators(Want(3, T), t).active_stage, 1);
+  for (int i = 1; i <= 4; ++i, t += 60)
+    EXPECT_EQ(c.DecideWithIndicators(Want(3, T), t).active_stage, 1);
   EXPECT_EQ(c.DecideWithIndicators(Want(3, T), t).active_stage, 2);
 }
 
@@ -225,7 +244,8 @@ TEST(Persistence, DirectionFlipRestartsAtOne) {
   EXPECT_EQ(d.persistence_count, 1);  // the flipped interval counts for the new direction
   EXPECT_EQ(d.direction, -1);
   EXPECT_EQ(d.active_stage, 2);
-  for (int i = 2; i <= 4; ++i, t += 60) EXPECT_EQ(c.DecideWithIndicators(Want(0, T), t).persistence_count, i);
+  for (int i = 2; i <= 4; ++i, t += 60)
+    EXPECT_EQ(c.DecideWithIndicators(Want(0, T), t).persistence_count, i);
   d = c.DecideWithIndicators(Want(1, T), t);
   EXPECT_EQ(d.active_stage, 1);
   EXPECT_EQ(d.reason, Reason::kStepUp);
@@ -235,7 +255,8 @@ TEST(Persistence, NPersistOneMovesEveryInterval) {
   config::ControlSpec spec = PaperControl();
   spec.persist_intervals = 1;
   Controller c = MakeController(spec);
-  for (int i = 1; i <= 4; ++i) EXPECT_EQ(c.DecideWithIndicators(Want(4, 88.04), kNoon + 60 * i).active_stage, i);
+  for (int i = 1; i <= 4; ++i)
+    EXPECT_EQ(c.DecideWithIndicators(Want(4, 88.04), kNoon + 60 * i).active_stage, i);
   EXPECT_EQ(c.DecideWithIndicators(Want(4, 88.04), kNoon + 300).reason, Reason::kHold);
 }
 
@@ -267,7 +288,8 @@ TEST(CoreNight, EntryJumpsToLastStageAndExitResumesPersistence) {
   EXPECT_EQ(d.reason, Reason::kCoreNightExit);
   EXPECT_EQ(d.active_stage, 4);
   EXPECT_EQ(d.persistence_count, 1);
-  for (int i = 2; i <= 4; ++i) EXPECT_EQ(c.DecideWithIndicators(quiet, t += 60).reason, Reason::kPersisting);
+  for (int i = 2; i <= 4; ++i)
+    EXPECT_EQ(c.DecideWithIndicators(quiet, t += 60).reason, Reason::kPersisting);
   d = c.DecideWithIndicators(quiet, t += 60);
   EXPECT_EQ(d.active_stage, 3);
   EXPECT_EQ(d.reason, Reason::kStepUp);
@@ -311,7 +333,8 @@ TEST(Outage, HoldThenFailsafeThenRecovery) {
   EXPECT_EQ(d.active_stage, 2);
   EXPECT_EQ(d.persistence_count, 1);
   EXPECT_EQ(d.no_data_intervals, 0);
-  for (int i = 2; i <= 4; ++i, t += 60) EXPECT_EQ(c.DecideWithIndicators(Want(4, 88.04), t).active_stage, 2);
+  for (int i = 2; i <= 4; ++i, t += 60)
+    EXPECT_EQ(c.DecideWithIndicators(Want(4, 88.04), t).active_stage, 2);
   EXPECT_EQ(c.DecideWithIndicators(Want(4, 88.04), t).active_stage, 3);
 }
 
@@ -378,7 +401,8 @@ RC_GTEST_PROP(ControllerProp, StageBoundsAndPersistence, ()) {
     }
   }
   int prev = initial, steps = 0;
-  for (const Decision& d : log) steps += d.reason == Reason::kStepDown || d.reason == Reason::kStepUp;
+  for (const Decision& d : log)
+    steps += d.reason == Reason::kStepDown || d.reason == Reason::kStepUp;
   RC_CLASSIFY(steps == 0, "no persistence step");
   RC_CLASSIFY(steps > 0 && steps < 20, "1-19 steps");
   RC_CLASSIFY(steps >= 20, ">=20 steps");
