@@ -55,32 +55,6 @@ inline Status CheckedError(const Status& s, std::string_view prefix) {
   return s;
 }
 
-// True if the text between a gnuplot literal's quotes holds only plain characters and
-// \ooo octal escapes (and the enhanced-text "\\"): nothing gnuplot's lexer substitutes.
-inline bool InertGnuplotLiteral(std::string_view lit) {
-  if (lit.size() < 2 || lit.front() != '"' || lit.back() != '"') return false;
-  const std::string_view body = lit.substr(1, lit.size() - 2);
-  for (std::size_t i = 0; i < body.size(); ++i) {
-    const char c = body[i];
-    if (c == '\\') {
-      if (i + 1 < body.size() && body[i + 1] == '\\') {
-        ++i;
-        continue;
-      }
-      if (i + 3 >= body.size()) return false;
-      for (std::size_t k = 1; k <= 3; ++k) {
-        if (body[i + k] < '0' || body[i + k] > '7') return false;
-      }
-      i += 3;
-      continue;
-    }
-    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-                       std::string_view(" ,.:;()%+=/-").find(c) != std::string_view::npos;
-    if (!plain) return false;
-  }
-  return true;
-}
-
 // The names-to-files and names-to-gnuplot property for one name: accepted names are safe,
 // the run folder built from one is a direct child of <out>/runs, every name's gnuplot
 // literal is inert, and its message quote is one printable line.
@@ -94,7 +68,8 @@ inline Status CheckName(std::string_view name, bool must_be_safe = true) {
       return Invariant("a safe name leaves <out>/runs");
     }
   }
-  if (!InertGnuplotLiteral(report::GpStr(name)) || !InertGnuplotLiteral(report::GpLabel(name))) {
+  if (!report::IsInertGnuplotLiteral(report::GpStr(name)) ||
+      !report::IsInertGnuplotLiteral(report::GpLabel(name))) {
     return Invariant("a gnuplot literal is not inert");
   }
   for (char c : QuoteInput(name)) {

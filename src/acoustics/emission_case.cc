@@ -29,16 +29,7 @@ constexpr std::size_t kMaxPathChars = 256;
 
 std::string TypeName(const json& j) { return j.type_name(); }
 
-// A key of the input as it appears in a key path: as is when it is a plain identifier,
-// else quoted and escaped (so '\n', ESC or a 10 MB key cannot forge or flood a message).
-std::string KeyText(std::string_view key) {
-  const bool bare = !key.empty() && key.size() <= kMaxQuotedChars &&
-                    std::all_of(key.begin(), key.end(), [](char c) {
-                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                             (c >= '0' && c <= '9') || c == '_' || c == '-';
-                    });
-  return bare ? std::string(key) : QuoteInput(key);
-}
+std::string KeyText(std::string_view key) { return KeyInPath(key); }
 
 // A value of the input as it appears in a message: strings quoted and escaped, numbers,
 // booleans and null as JSON, arrays and objects by their type (never dumped whole).

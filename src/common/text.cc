@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace noisevsl {
@@ -170,6 +171,15 @@ std::string ToValidUtf8(std::string_view s) {
     }
   }
   return out;
+}
+
+std::string KeyInPath(std::string_view key) {
+  const bool bare = !key.empty() && key.size() <= kMaxQuotedChars &&
+                    std::all_of(key.begin(), key.end(), [](char c) {
+                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                             (c >= '0' && c <= '9') || c == '_' || c == '-';
+                    });
+  return bare ? std::string(key) : QuoteInput(key);
 }
 
 bool IsSafeName(std::string_view name) {

@@ -46,14 +46,7 @@ std::string DescribeNode(const toml::node& node) {
   return "an unsupported value";
 }
 
-std::string KeyText(std::string_view key) {
-  const bool bare = !key.empty() && key.size() <= kMaxQuotedChars &&
-                    std::all_of(key.begin(), key.end(), [](char c) {
-                      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                             (c >= '0' && c <= '9') || c == '_' || c == '-';
-                    });
-  return bare ? std::string(key) : QuoteInput(key);
-}
+std::string KeyText(std::string_view key) { return KeyInPath(key); }
 
 ErrorList::ErrorList(std::string_view source_name)
     : source_name_(EscapeInput(source_name, kMaxPathChars)) {}

@@ -1,5 +1,6 @@
 #include "noisevsl/report/figures.h"
 
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,8 +11,6 @@
 #include <map>
 #include <string>
 #include <utility>
-
-#include <fmt/core.h>
 
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
@@ -48,6 +47,30 @@ std::string Num(double v) {
 
 std::string GpStr(std::string_view s) { return GnuplotLiteral(s, false); }
 std::string GpLabel(std::string_view s) { return GnuplotLiteral(s, true); }
+
+bool IsInertGnuplotLiteral(std::string_view lit) {
+  if (lit.size() < 2 || lit.front() != '"' || lit.back() != '"') return false;
+  const std::string_view body = lit.substr(1, lit.size() - 2);
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const char c = body[i];
+    if (c == '\\') {
+      if (i + 1 < body.size() && body[i + 1] == '\\') {  // enhanced-text escape
+        ++i;
+        continue;
+      }
+      if (i + 3 >= body.size()) return false;
+      for (std::size_t k = 1; k <= 3; ++k) {
+        if (body[i + k] < '0' || body[i + k] > '7') return false;
+      }
+      i += 3;
+      continue;
+    }
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       std::string_view(" ,.:;()%+=/-").find(c) != std::string_view::npos;
+    if (!plain) return false;
+  }
+  return true;
+}
 
 std::string GnuplotLiteral(std::string_view text, bool enhanced) {
   // Control characters become spaces, invalid UTF-8 U+FFFD: the value stays printable text.

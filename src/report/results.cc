@@ -21,8 +21,7 @@ std::string Quote(const Json& j) {
   return EscapeInput(j.dump(-1, ' ', false, Json::error_handler_t::replace), 40);
 }
 
-// A key of the file in a key path: as it is when it is a safe name, else quoted and escaped.
-std::string K(std::string_view key) { return IsSafeName(key) ? std::string(key) : QuoteInput(key); }
+std::string K(std::string_view key) { return KeyInPath(key); }
 
 // Reads obj[key] as a number; null or absent → NaN (absent is an error when required).
 Status Number(const Json& obj, const char* key, const std::string& path, double* out,

@@ -26,31 +26,7 @@ std::string Slurp(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// The literal's text between its quotes holds only characters gnuplot's lexer treats as
-// plain: letters, digits, a few punctuation marks, and backslash + three octal digits.
-bool Inert(const std::string& lit) {
-  if (lit.size() < 2 || lit.front() != '"' || lit.back() != '"') return false;
-  const std::string body = lit.substr(1, lit.size() - 2);
-  for (std::size_t i = 0; i < body.size(); ++i) {
-    const char c = body[i];
-    if (c == '\\') {
-      if (i + 1 < body.size() && body[i + 1] == '\\') {  // enhanced-text escape "\\"
-        ++i;
-        continue;
-      }
-      if (i + 3 >= body.size() + 0 || body[i + 1] < '0' || body[i + 1] > '3') return false;
-      for (int k = 1; k <= 3; ++k) {
-        if (body[i + k] < '0' || body[i + k] > '7') return false;
-      }
-      i += 3;
-      continue;
-    }
-    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-                       std::string(" ,.:;()%+=/-").find(c) != std::string::npos;
-    if (!plain) return false;
-  }
-  return true;
-}
+bool Inert(const std::string& lit) { return IsInertGnuplotLiteral(lit); }
 
 RC_GTEST_PROP(GnuplotLiteral, AnyTextIsInert, (const std::string& text)) {
   RC_ASSERT(Inert(GpStr(text)));

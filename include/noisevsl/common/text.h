@@ -32,6 +32,11 @@ std::string QuoteInput(std::string_view s, std::size_t max_chars = kMaxQuotedCha
 // kMaxMessageLineBytes; at most `max_lines` lines, then "… (N more lines)".
 std::string TerminalSafe(std::string_view message, std::size_t max_lines = 200);
 
+// A key of an input file as it appears in a key path: as is when it is a plain
+// identifier ([A-Za-z0-9_-], at most kMaxQuotedChars), else QuoteInput(key), so a key
+// holding '\n', ESC or 10 MB cannot forge or flood a message: `control."a\nb"`.
+std::string KeyInPath(std::string_view key);
+
 // `s` with every byte that is not part of valid UTF-8 replaced by U+FFFD.
 std::string ToValidUtf8(std::string_view s);
 

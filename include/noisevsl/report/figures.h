@@ -71,6 +71,10 @@ std::uint32_t RepresentativeSeed(const ScenarioResults& scenario);
 // too, so a label prints as written. Every text in a generated script that comes from a
 // configuration, a result file or a data file goes through this function.
 std::string GnuplotLiteral(std::string_view text, bool enhanced);
+// True if `literal` is of GnuplotLiteral's form: quotes around plain characters
+// [A-Za-z0-9 ,.:;()%+=/-], octal escapes \ooo and the enhanced-text escape "\\" — nothing
+// gnuplot's lexer substitutes (the check of the fuzz target and the tests).
+bool IsInertGnuplotLiteral(std::string_view literal);
 // GnuplotLiteral(text, false): exact values (column names, comparisons, file names).
 std::string GpStr(std::string_view text);
 // GnuplotLiteral(text, true): drawn text (titles, key entries, labels).
