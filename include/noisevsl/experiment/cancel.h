@@ -5,10 +5,10 @@
 // poll it too); this header re-exports it under noisevsl::experiment.
 #pragma once
 
-#include <condition_variable>
-#include <mutex>
+#include <signal.h>
+
+#include <atomic>
 #include <string>
-#include <thread>
 
 #include "noisevsl/common/cancel.h"
 
@@ -25,31 +25,27 @@ using noisevsl::ResetCancel;
 using noisevsl::RestoreCancelSignalHandlers;
 
 // Watches one in-process run (`noisevsl run`; libsumo steps in this process, so a hung
-// step cannot be interrupted cooperatively). A thread that checks every 100 ms:
+// step cannot be interrupted cooperatively). A SIGALRM timer (every 250 ms, SA_RESTART;
+// no thread, so the process stays single-threaded and keeps glibc's single-thread fast
+// paths — a watchdog thread cost 1.5–3 % of a 25 h run, bench/ab.sh):
 //  - past time_limit_s (> 0): sets timed_out() and requests cancellation, so the run loop
 //    stops at its next step and the caller reports a time-out (kExternal);
 //  - after a cancellation (signal or time-out), if the run has not returned within
 //    grace_s, or at a second SIGINT/SIGTERM: writes `message_prefix` and why to stderr and
 //    ends the process with _exit (130 after a signal, 4 after a time-out).
-// Stopped (and joined) by the destructor. A pool child does not use it: the experiment
-// parent enforces the run limit and the second signal itself (experiment/pool.h).
+// The destructor stops the timer and restores SIGALRM. One at a time per process. A pool
+// child does not use it: the experiment parent enforces the run limit and the second
+// signal itself (experiment/pool.h).
 class RunWatchdog {
  public:
   RunWatchdog(double time_limit_s, double grace_s, std::string message_prefix);
   RunWatchdog(const RunWatchdog&) = delete;
   RunWatchdog& operator=(const RunWatchdog&) = delete;
   ~RunWatchdog();
-  [[nodiscard]] bool timed_out() const { return timed_out_.load(); }
+  [[nodiscard]] bool timed_out() const;
 
  private:
-  void Loop();
-  double time_limit_s_, grace_s_;
-  std::string prefix_;
-  std::atomic<bool> timed_out_{false};
-  std::mutex mu_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-  std::thread thread_;
+  struct sigaction old_action_ {};
 };
 
 }  // namespace noisevsl::experiment
