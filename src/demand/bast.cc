@@ -23,13 +23,7 @@ constexpr std::array<std::string_view, 2> kDirections = {"R1", "R2"};
 
 constexpr int Col(BastColumn c) { return static_cast<int>(c); }
 
-std::string_view Strip(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+std::string_view Strip(std::string_view s) { return StripBastField(s); }
 
 // Latin-1 bytes → UTF-8, for quoting file contents in messages.
 std::string Latin1ToUtf8(std::string_view s) {

@@ -7,9 +7,7 @@
 #include "noisevsl/common/text.h"
 
 namespace noisevsl::demand {
-namespace {
-
-std::string_view Strip(std::string_view s) {
+std::string_view StripBastField(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
     s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
@@ -17,6 +15,8 @@ std::string_view Strip(std::string_view s) {
   return s;
 }
 
+namespace {
+std::string_view Strip(std::string_view s) { return StripBastField(s); }
 }  // namespace
 
 const std::vector<std::string>& RequiredBastColumns() {

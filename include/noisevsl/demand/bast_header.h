@@ -15,6 +15,9 @@ namespace noisevsl::demand {
 // PmA, Mot, Bus, LoA, Lzg, Son with their flags: "Pkw_R1", "K_Pkw_R1", ...
 const std::vector<std::string>& RequiredBastColumns();
 
+// A field of a BASt line without the blanks, tabs and CRs around it.
+std::string_view StripBastField(std::string_view s);
+
 // The header line of `contents` (the file's first line, CR stripped; a UTF-8 byte-order
 // mark is tolerated as part of the first, unused column).
 std::string_view BastHeaderLine(std::string_view contents);
