@@ -157,14 +157,8 @@ std::pair<std::string, std::string> RunsHash(const std::string& dir, const std::
     runs.push_back(it->path());
   std::sort(runs.begin(), runs.end());
   for (const fs::path& run : runs) {
-    Result<std::string> text = Env::Default()->ReadFile((run / "run.json").string());
-    if (!text.ok()) continue;
-    const std::string key = "\"config_hash\": \"";
-    const std::size_t at = text->find(key);
-    if (at == std::string::npos) continue;
-    const std::size_t end = text->find('"', at + key.size());
-    if (end == std::string::npos) continue;
-    std::string hash = text->substr(at + key.size(), end - at - key.size());
+    const std::string hash = RunConfigHash(run.string());
+    if (hash.empty()) continue;
     const std::string where = (run / "run.json").string();
     if (hash != ours) return {hash, where};
     if (found.first.empty()) found = {hash, where};

@@ -174,6 +174,13 @@ bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
   return IncompleteRunReason(run_dir, config_hash, scenario, seed).empty();
 }
 
+std::string RunConfigHash(const std::string& run_dir) {
+  Result<Json> run = ReadJson(run_dir + "/run.json");
+  if (!run.ok() || !run->is_object()) return {};
+  auto it = run->find("config_hash");
+  return it != run->end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
 std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
                                 const std::string& scenario, std::uint32_t seed) {
   Env* env = Env::Default();

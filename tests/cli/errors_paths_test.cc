@@ -192,7 +192,10 @@ TEST(ConfigurationGuard, HoldsWithoutConfigHashTxtAndForRun) {
   const fs::path out = dir / "out";
   WriteText(
       out / "runs" / "S1_seed1" / "run.json",
-      "{\"ok\": true, \"scenario\": \"S1\", \"seed\": 1, \"config_hash\": \"0123456789abcdef\"}");
+      "{\"ok\":true,\"scenario\":\"S1\",\"seed\":1,\"config_hash\":\"0123456789abcdef\"}");  // compact:
+                                                                                             // parsed,
+                                                                                             // not
+                                                                                             // searched
   WriteText(out / "runs" / "S1_seed1" / "receiver_10s.csv", "precious\n");
   ExecOptions o;
   o.env = {"PATH=/nonexistent-noisevsl-path"};

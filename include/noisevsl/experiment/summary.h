@@ -28,6 +28,9 @@ std::optional<double> PaperMeanLevelDba(const std::string& period_name);
 // the size and digest run.json records; report::SealRunJson).
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed);
+// The "config_hash" of run_dir/run.json, or "" when it has none (missing, not JSON, no
+// such key).
+std::string RunConfigHash(const std::string& run_dir);
 // "" when IsCompleteRun holds, else why not (names the file): not ok, another
 // configuration, a seal that does not verify (report::RunSealProblem).
 std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
