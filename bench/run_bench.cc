@@ -7,19 +7,19 @@
 #include <benchmark/benchmark.h>
 
 #include "noisevsl/acoustics/cnossos.h"
-#include "noisevsl/experiment/receiver.h"
-#include "noisevsl/experiment/stability.h"
+#include "noisevsl/acoustics/receiver.h"
+#include "noisevsl/traffic/stability.h"
 
 namespace {
 
 using noisevsl::acoustics::Category;
 namespace ex = noisevsl::experiment;
 
-std::vector<noisevsl::sim::VehicleSample> Vehicles(int n, bool e2) {
+std::vector<noisevsl::traffic::VehicleSample> Vehicles(int n, bool e2) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> x(e2 ? 2000 : 1000, e2 ? 3000 : 2000), v(15, 38), a(-2, 2);
   const Category cats[] = {Category::k1, Category::k1, Category::k1, Category::k2, Category::k3, Category::k4b};
-  std::vector<noisevsl::sim::VehicleSample> out(static_cast<std::size_t>(n));
+  std::vector<noisevsl::traffic::VehicleSample> out(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     auto& s = out[static_cast<std::size_t>(i)];
     s.handle = i;
@@ -34,16 +34,18 @@ std::vector<noisevsl::sim::VehicleSample> Vehicles(int n, bool e2) {
 
 void BM_ReceiverSample(benchmark::State& state) {
   const auto model = noisevsl::acoustics::EmissionModel::Create(noisevsl::acoustics::CoefficientSet::k2015, {}).value();
-  const ex::Receiver rec = ex::Receiver::Create(model, {2500, -30.25, 4}, 0.05).value();
-  const auto vehicles = Vehicles(static_cast<int>(state.range(0)), true);
-  for (auto _ : state) benchmark::DoNotOptimize(rec.Sample(vehicles));
+  const noisevsl::acoustics::Receiver rec = noisevsl::acoustics::Receiver::Create(model, {2500, -30.25, 4}, 0.05).value();
+  std::vector<noisevsl::acoustics::PointSource> sources;
+  for (const auto& v : Vehicles(static_cast<int>(state.range(0)), true))
+    sources.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
+  for (auto _ : state) benchmark::DoNotOptimize(rec.Sample(sources));
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));
 }
 BENCHMARK(BM_ReceiverSample)->Arg(100);
 
 void BM_StabilityObserve(benchmark::State& state) {
-  std::array<noisevsl::config::LimitGroup, noisevsl::acoustics::kCategories> groups{};
-  ex::StabilityTracker tracker(groups);
+  std::array<noisevsl::traffic::LimitGroup, noisevsl::acoustics::kCategories> groups{};
+  noisevsl::traffic::StabilityTracker tracker(groups);
   auto vehicles = Vehicles(static_cast<int>(state.range(0)), false);
   double t = 0;
   for (auto _ : state) {

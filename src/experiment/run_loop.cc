@@ -13,6 +13,12 @@
 
 namespace noisevsl::experiment {
 
+acoustics::ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& geometry,
+                                                 double offset_m, double height_m) {
+  return {0.5 * (geometry.e2_start_m + geometry.e2_end_m), geometry.centreline_y_m - offset_m,
+          height_m};
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -103,9 +109,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   auto est = traffic::WindowEstimator::Create(control.window_s);
   if (!est.ok()) return est.status();
   traffic::WindowEstimator estimator = std::move(est).value();
-  auto rec_or = Receiver::Create(*spec.model, spec.receiver, ev.source_height_m);
+  auto rec_or = acoustics::Receiver::Create(*spec.model, spec.receiver, ev.source_height_m);
   if (!rec_or.ok()) return rec_or.status();
-  const Receiver receiver = rec_or.value();
+  const acoustics::Receiver receiver = rec_or.value();
 
   RunResult rec;
   rec.scenario_name = run.name;
@@ -121,15 +127,17 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   rec.receiver.reserve(static_cast<std::size_t>(end_steps / sample_steps + 1));
   rec.control.reserve(static_cast<std::size_t>(end_steps / control_steps + 1));
 
-  StabilityTracker stability(control.groups);
-  SlidingLeq leq60(static_cast<std::size_t>(window_samples));
+  traffic::StabilityTracker stability(control.groups);
+  acoustics::SlidingLeq leq60(static_cast<std::size_t>(window_samples));
   std::vector<traffic::Observation> entries;
   std::vector<int> exits;
-  std::vector<sim::VehicleSample> on_e1, on_e2;
+  std::vector<traffic::VehicleSample> on_e1, on_e2;
+  std::vector<acoustics::PointSource> sources;  // on_e2 as the receiver sees it
   entries.reserve(256);
   exits.reserve(64);
   on_e1.reserve(512);
   on_e2.reserve(512);
+  sources.reserve(512);
   std::array<MeanAcc, 3> interval_speed{};
 
   // --- Initial limits (t = 0) -----------------------------------------------------------
@@ -166,7 +174,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
     // account: receiver and E2 speeds (every sample_interval_s)
     if (n % sample_steps == 0) {
       simulator.VehiclesOn(sim::Zone::kE2, &on_e2);
-      const ReceiverSample s = receiver.Sample(on_e2);
+      sources.clear();
+      for (const traffic::VehicleSample& v : on_e2) sources.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
+      const acoustics::ReceiverSample s = receiver.Sample(sources);
       leq60.Add(s.lp_dba);
       if (evaluated) {
         const double clock = clock0_s + t;
@@ -175,7 +185,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         rec.leq[p].Add(s.lp_dba);
         rec.leq[P].Add(s.lp_dba);
         rec.clamped_speeds += s.clamped;
-        for (const sim::VehicleSample& v : on_e2) {
+        for (const traffic::VehicleSample& v : on_e2) {
           const double kmh = v.speed_mps * 3.6;
           const int g = control.groups[acoustics::Index(v.category)] == config::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
           rec.speed_kmh[p][g].Add(kmh);
@@ -255,9 +265,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   rec.counters = simulator.counters();
   rec.stability = stability.records();
   rec.stability_names.reserve(rec.stability.size());
-  for (const VehicleStability& v : rec.stability) rec.stability_names.push_back(simulator.VehicleName(v.handle));
-  rec.stability_car = stability.Summary(config::LimitGroup::kPassenger);
-  rec.stability_hgv = stability.Summary(config::LimitGroup::kHgv);
+  for (const traffic::VehicleStability& v : rec.stability) rec.stability_names.push_back(simulator.VehicleName(v.handle));
+  rec.stability_car = stability.Summary(traffic::LimitGroup::kPassenger);
+  rec.stability_hgv = stability.Summary(traffic::LimitGroup::kHgv);
   rec.sim_time_s = static_cast<double>(end_steps) * dt;
   return rec;
 }

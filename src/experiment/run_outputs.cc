@@ -27,7 +27,7 @@ std::string_view GroupName(config::LimitGroup g) {
   return g == config::LimitGroup::kHgv ? "hgv" : "car";
 }
 
-Json StabilityJson(const ClassStability& s) {
+Json StabilityJson(const traffic::ClassStability& s) {
   Json j;
   j["speed_sd_mps"] = s.vehicles > 0 ? Json(s.speed_sd_mps) : Json(nullptr);
   j["max_decel_mps2"] = s.vehicles > 0 ? Json(s.max_decel_mps2) : Json(nullptr);
@@ -97,7 +97,7 @@ std::string StabilityCsv(const RunResult& r) {
   out.reserve(out.size() + r.stability.size() * 56);
   auto it = std::back_inserter(out);
   for (std::size_t i = 0; i < r.stability.size(); ++i) {
-    const VehicleStability& v = r.stability[i];
+    const traffic::VehicleStability& v = r.stability[i];
     fmt::format_to(it, "{},{},{},{:.1f},{:.4f},{:.4f},{}\n", r.stability_names[i],
                    acoustics::CategoryName(v.category), GroupName(v.group), v.entry_time_s,
                    v.speed_sd_mps, v.max_decel_mps2, v.reversals);

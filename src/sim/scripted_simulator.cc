@@ -10,7 +10,7 @@
 namespace noisevsl::sim {
 
 ScriptedSimulator::ScriptedSimulator(CorridorGeometry geometry, std::vector<ScriptedVehicle> vehicles,
-                                     std::array<config::LimitGroup, acoustics::kCategories> groups,
+                                     std::array<traffic::LimitGroup, acoustics::kCategories> groups,
                                      double step_length_s)
     : geo_(geometry), vehicles_(std::move(vehicles)), groups_(groups), dt_(step_length_s) {
   std::stable_sort(vehicles_.begin(), vehicles_.end(),
@@ -19,7 +19,7 @@ ScriptedSimulator::ScriptedSimulator(CorridorGeometry geometry, std::vector<Scri
 }
 
 double ScriptedSimulator::LimitMps(acoustics::Category c) const {
-  const double kmh = groups_[acoustics::Index(c)] == config::LimitGroup::kHgv ? hgv_kmh_ : pass_kmh_;
+  const double kmh = groups_[acoustics::Index(c)] == traffic::LimitGroup::kHgv ? hgv_kmh_ : pass_kmh_;
   return kmh / 3.6;
 }
 
@@ -66,14 +66,14 @@ void ScriptedSimulator::TakeE1Exits(std::vector<int>* out) {
   exits_.clear();
 }
 
-void ScriptedSimulator::VehiclesOn(Zone zone, std::vector<VehicleSample>* out) {
+void ScriptedSimulator::VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) {
   out->clear();
   const double lo = zone == Zone::kE1 ? geo_.e1_start_m : geo_.e2_start_m;
   const double hi = zone == Zone::kE1 ? geo_.e2_start_m : geo_.e2_end_m;
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     const State& s = state_[i];
     if (!s.active || s.x_m < lo || s.x_m >= hi) continue;
-    VehicleSample v;
+    traffic::VehicleSample v;
     v.handle = static_cast<int>(i);
     v.category = vehicles_[i].category;
     v.speed_mps = s.speed_mps;

@@ -20,6 +20,8 @@ namespace noisevsl::sim {
 
 namespace {
 
+using traffic::VehicleSample;
+
 class SumoSimulator final : public Simulator {
  public:
   explicit SumoSimulator(const SumoStartOptions& o)

@@ -44,6 +44,14 @@ struct Fixture {
   }
 };
 
+TEST(RunLoopTest, ReceiverAtE2MidpointRightOfTravel) {
+  sim::CorridorGeometry g{1000, 2000, 3000, 5.25};
+  const acoustics::ReceiverPosition p = ReceiverAtE2Midpoint(g, 25, 4);
+  EXPECT_DOUBLE_EQ(p.x_m, 2500);
+  EXPECT_DOUBLE_EQ(p.y_m, 5.25 - 25);
+  EXPECT_DOUBLE_EQ(p.z_m, 4);
+}
+
 // The controller with an unreachable target steps down one stage per N_persist = 5
 // intervals; every change of the active stage reaches the simulator as SetLimits with
 // that stage's limits, and E2 speeds follow.

@@ -14,6 +14,7 @@
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/common/status.h"
+#include "noisevsl/traffic/vehicle.h"
 
 namespace noisevsl::config {
 
@@ -23,8 +24,8 @@ struct AcousticsSpec {
   acoustics::RoadConditions road;  // surface, temperature_c, slope_percent, ...
 };
 
-// Which speed limit a CNOSSOS category follows.
-enum class LimitGroup : std::uint8_t { kPassenger, kHgv };
+// Which speed limit a CNOSSOS category follows: owned by the traffic layer.
+using traffic::LimitGroup;
 
 // Most stages a configuration may define.
 inline constexpr int kMaxStages = 16;

@@ -23,8 +23,8 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/control/controller.h"
-#include "noisevsl/experiment/receiver.h"
-#include "noisevsl/experiment/stability.h"
+#include "noisevsl/acoustics/receiver.h"
+#include "noisevsl/traffic/stability.h"
 #include "noisevsl/sim/simulator.h"
 
 namespace noisevsl::experiment {
@@ -37,9 +37,14 @@ struct LoopSpec {
   // (here or in the configuration) for controller scenarios; optional for static ones
   // (without it their target_dba column stays empty).
   std::vector<double> period_means_dba;
-  ReceiverPosition receiver;
+  acoustics::ReceiverPosition receiver;
   std::function<void(double sim_hours_done)> progress;  // every 10 simulated minutes
 };
+
+// The paper's receiver: at the midpoint of E2, offset_m to the right of the driving
+// direction (+x), i.e. at y = centreline − offset_m, height_m above the road.
+acoustics::ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& geometry,
+                                                 double offset_m, double height_m);
 
 inline constexpr int kGroupCar = 0, kGroupHgv = 1, kGroupAll = 2;  // speed classes
 
@@ -86,14 +91,14 @@ struct RunResult {
   std::vector<ReceiverRow> receiver;
   std::vector<ControlRow> control;
   std::vector<LimitChange> limit_changes;  // every actuation from t = 0, warm-up included
-  std::vector<VehicleStability> stability;   // evaluated vehicles
+  std::vector<traffic::VehicleStability> stability;   // evaluated vehicles
   std::vector<std::string> stability_names;  // vehicle names, parallel to `stability`
   // Per period p (0..P-1) and, at index P, the 24 h evaluated.
   std::vector<acoustics::EnergyAccumulator> leq;
   std::vector<std::array<MeanAcc, 3>> speed_kmh;  // [period][car, hgv, all]
   std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
   std::vector<std::int64_t> transitions;                   // [period]
-  ClassStability stability_car, stability_hgv;
+  traffic::ClassStability stability_car, stability_hgv;
   sim::Counters counters;
   std::int64_t clamped_speeds = 0;  // receiver vehicle samples below 20 km/h
   double sim_time_s = 0;

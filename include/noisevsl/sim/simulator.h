@@ -16,22 +16,11 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/traffic/estimator.h"
+#include "noisevsl/traffic/vehicle.h"
 
 namespace noisevsl::sim {
 
 enum class Zone : std::uint8_t { kE1, kE2 };
-
-// One vehicle in a zone at the current step. `handle` is a small integer assigned by the
-// simulator on the vehicle's entry to E1 (stable for the vehicle's life). Which fields are
-// filled depends on the zone: E1 fills speed and acceleration (stability, every step);
-// E2 fills the source position and speed (receiver and space-mean speed, every sample).
-struct VehicleSample {
-  int handle = -1;
-  acoustics::Category category = acoustics::Category::k1;
-  double x_m = 0, y_m = 0;  // E2 only: source position (vehicle centre), network coords
-  double speed_mps = 0;
-  double accel_mps2 = 0;    // E1 only
-};
 
 // Cumulative event counts since the start of the simulation.
 struct Counters {
@@ -62,7 +51,7 @@ class Simulator {
   // Appends the handles of vehicles that left E1 onto E2 since the previous call.
   virtual void TakeE1Exits(std::vector<int>* out) = 0;
   // Replaces *out with the vehicles now on `zone` (reuses its capacity).
-  virtual void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) = 0;
+  virtual void VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) = 0;
   // Speed limits of the controlled zone (E1 and E2): passenger group via the lane limit,
   // HGV group via each vehicle's speed factor (docs/simulation.md §Actuation).
   virtual Status SetLimits(double pass_kmh, double hgv_kmh) = 0;
@@ -90,13 +79,13 @@ struct LimitCall {
 class ScriptedSimulator final : public Simulator {
  public:
   ScriptedSimulator(CorridorGeometry geometry, std::vector<ScriptedVehicle> vehicles,
-                    std::array<config::LimitGroup, acoustics::kCategories> groups,
+                    std::array<traffic::LimitGroup, acoustics::kCategories> groups,
                     double step_length_s);
   Status Step() override;
   [[nodiscard]] double TimeS() const override { return time_s_; }
   void TakeE1Entries(std::vector<traffic::Observation>* out) override;
   void TakeE1Exits(std::vector<int>* out) override;
-  void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) override;
+  void VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) override;
   Status SetLimits(double pass_kmh, double hgv_kmh) override;
   [[nodiscard]] Counters counters() const override { return counters_; }
   [[nodiscard]] std::string VehicleName(int handle) const override;
@@ -113,7 +102,7 @@ class ScriptedSimulator final : public Simulator {
   CorridorGeometry geo_;
   std::vector<ScriptedVehicle> vehicles_;  // sorted by enter_s
   std::vector<State> state_;
-  std::array<config::LimitGroup, acoustics::kCategories> groups_;
+  std::array<traffic::LimitGroup, acoustics::kCategories> groups_;
   double dt_;
   double time_s_ = 0;
   double pass_kmh_ = 1e9, hgv_kmh_ = 1e9;

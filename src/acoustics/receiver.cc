@@ -1,5 +1,5 @@
 // Virtual receiver (paper §III-E, Eq. 5) and the sliding Leq of its snapshots.
-#include "noisevsl/experiment/receiver.h"
+#include "noisevsl/acoustics/receiver.h"
 
 #include <cmath>
 
@@ -7,18 +7,13 @@
 
 #include "noisevsl/acoustics/levels.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::acoustics {
 
 namespace {
 constexpr double kCnossosSpeedFloorKmh = 20.0;
 }
 
-ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& geometry, double offset_m,
-                                      double height_m) {
-  return {0.5 * (geometry.e2_start_m + geometry.e2_end_m), geometry.centreline_y_m - offset_m, height_m};
-}
-
-Result<Receiver> Receiver::Create(const acoustics::EmissionModel& model, ReceiverPosition position,
+Result<Receiver> Receiver::Create(const EmissionModel& model, ReceiverPosition position,
                                   double source_height_m) {
   if (!std::isfinite(position.x_m) || !std::isfinite(position.y_m) || !std::isfinite(position.z_m)) {
     return Status::InvalidInput("receiver: position must be finite");
@@ -33,16 +28,16 @@ Result<Receiver> Receiver::Create(const acoustics::EmissionModel& model, Receive
   return Receiver(model, position, source_height_m);
 }
 
-double Receiver::VehicleLevel(const sim::VehicleSample& v) const {
+double Receiver::VehicleLevel(const PointSource& v) const {
   const double dx = v.x_m - pos_.x_m, dy = v.y_m - pos_.y_m, dz = source_height_m_ - pos_.z_m;
   const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-  return acoustics::PointSourceLevel(model_->VehicleLwA(v.category, v.speed_mps * 3.6), d);
+  return PointSourceLevel(model_->VehicleLwA(v.category, v.speed_mps * 3.6), d);
 }
 
-ReceiverSample Receiver::Sample(std::span<const sim::VehicleSample> vehicles) const {
-  acoustics::EnergyAccumulator acc;
+ReceiverSample Receiver::Sample(std::span<const PointSource> vehicles) const {
+  EnergyAccumulator acc;
   ReceiverSample out;
-  for (const sim::VehicleSample& v : vehicles) {
+  for (const PointSource& v : vehicles) {
     acc.Add(VehicleLevel(v));
     if (v.speed_mps * 3.6 < kCnossosSpeedFloorKmh) ++out.clamped;
   }
@@ -54,7 +49,7 @@ ReceiverSample Receiver::Sample(std::span<const sim::VehicleSample> vehicles) co
 SlidingLeq::SlidingLeq(std::size_t n) : ring_(n == 0 ? 1 : n, 0.0) {}
 
 void SlidingLeq::Add(double level_db) {
-  ring_[next_] = level_db == acoustics::kSilenceDb ? 0.0 : std::pow(10.0, level_db / 10.0);
+  ring_[next_] = level_db == kSilenceDb ? 0.0 : std::pow(10.0, level_db / 10.0);
   next_ = (next_ + 1) % ring_.size();
   ++count_;
 }
@@ -63,8 +58,8 @@ double SlidingLeq::LeqDb() const {
   const std::size_t n = count_ < ring_.size() ? count_ : ring_.size();
   double e = 0;
   for (std::size_t i = 0; i < n; ++i) e += ring_[(next_ + ring_.size() - 1 - i) % ring_.size()];
-  if (n == 0 || e <= 0) return acoustics::kSilenceDb;
+  if (n == 0 || e <= 0) return kSilenceDb;
   return 10.0 * std::log10(e / static_cast<double>(n));
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::acoustics

@@ -1,19 +1,19 @@
-#include "noisevsl/experiment/stability.h"
+#include "noisevsl/traffic/stability.h"
 
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-namespace noisevsl::experiment {
+namespace noisevsl::traffic {
 namespace {
 
-const std::array<config::LimitGroup, acoustics::kCategories> kGroups = {
-    config::LimitGroup::kPassenger, config::LimitGroup::kHgv, config::LimitGroup::kHgv,
-    config::LimitGroup::kPassenger, config::LimitGroup::kPassenger};
+const std::array<LimitGroup, acoustics::kCategories> kGroups = {
+    LimitGroup::kPassenger, LimitGroup::kHgv, LimitGroup::kHgv,
+    LimitGroup::kPassenger, LimitGroup::kPassenger};
 
-sim::VehicleSample V(int h, acoustics::Category c, double v, double a) {
-  sim::VehicleSample s;
+VehicleSample V(int h, acoustics::Category c, double v, double a) {
+  VehicleSample s;
   s.handle = h;
   s.category = c;
   s.speed_mps = v;
@@ -29,7 +29,7 @@ TEST(StabilityTest, ScriptedTrace) {
   const double v[] = {30, 29, 28, 29, 30, 30};
   const double a[] = {0, -1, -1, 1, 1, 0.05};
   for (int i = 0; i < 6; ++i) {
-    t.Observe(100 + i, std::vector<sim::VehicleSample>{V(7, acoustics::Category::k1, v[i], a[i])});
+    t.Observe(100 + i, std::vector<VehicleSample>{V(7, acoustics::Category::k1, v[i], a[i])});
     EXPECT_EQ(t.DropStale(), 0);
   }
   EXPECT_DOUBLE_EQ(t.EntryTime(7), 100);
@@ -45,7 +45,7 @@ TEST(StabilityTest, ScriptedTrace) {
   EXPECT_DOUBLE_EQ(r.max_decel_mps2, 1.0);
   EXPECT_EQ(r.reversals, 1);
   EXPECT_EQ(r.samples, 6);
-  EXPECT_EQ(r.group, config::LimitGroup::kPassenger);
+  EXPECT_EQ(r.group, LimitGroup::kPassenger);
   EXPECT_DOUBLE_EQ(r.entry_time_s, 100);
 }
 
@@ -53,32 +53,32 @@ TEST(StabilityTest, DeadBandNeitherCountsNorResets) {
   StabilityTracker t(kGroups, 0.1);
   // +0.5, −0.05, +0.5, −0.5, +0.2, −0.09 → signs +, +, −, + → 2 reversals.
   const double a[] = {0.5, -0.05, 0.5, -0.5, 0.2, -0.09};
-  for (int i = 0; i < 6; ++i) t.Observe(i, std::vector<sim::VehicleSample>{V(1, acoustics::Category::k3, 20, a[i])});
+  for (int i = 0; i < 6; ++i) t.Observe(i, std::vector<VehicleSample>{V(1, acoustics::Category::k3, 20, a[i])});
   ASSERT_TRUE(t.Finish(1, true));
   EXPECT_EQ(t.records()[0].reversals, 2);
   EXPECT_DOUBLE_EQ(t.records()[0].max_decel_mps2, 0.5);
   EXPECT_DOUBLE_EQ(t.records()[0].speed_sd_mps, 0.0);
-  EXPECT_EQ(t.records()[0].group, config::LimitGroup::kHgv);
+  EXPECT_EQ(t.records()[0].group, LimitGroup::kHgv);
 }
 
 TEST(StabilityTest, ClassMeansStaleTracksAndUnrecorded) {
   StabilityTracker t(kGroups);
-  t.Observe(0, std::vector<sim::VehicleSample>{V(1, acoustics::Category::k1, 30, -2), V(2, acoustics::Category::k1, 30, -4),
+  t.Observe(0, std::vector<VehicleSample>{V(1, acoustics::Category::k1, 30, -2), V(2, acoustics::Category::k1, 30, -4),
                                                V(3, acoustics::Category::k2, 20, -1), V(4, acoustics::Category::k1, 30, -9)});
   // Vehicle 4 vanishes (teleport): dropped; vehicle 3 finishes but is not recorded.
-  t.Observe(1, std::vector<sim::VehicleSample>{V(1, acoustics::Category::k1, 30, 0), V(2, acoustics::Category::k1, 30, 0),
+  t.Observe(1, std::vector<VehicleSample>{V(1, acoustics::Category::k1, 30, 0), V(2, acoustics::Category::k1, 30, 0),
                                                V(3, acoustics::Category::k2, 20, 0)});
   EXPECT_EQ(t.DropStale(), 1);
   EXPECT_TRUE(t.Finish(1, true));
   EXPECT_TRUE(t.Finish(2, true));
   EXPECT_TRUE(t.Finish(3, false));
   EXPECT_FALSE(t.Finish(4, true));
-  const ClassStability car = t.Summary(config::LimitGroup::kPassenger);
+  const ClassStability car = t.Summary(LimitGroup::kPassenger);
   EXPECT_EQ(car.vehicles, 2);
   EXPECT_DOUBLE_EQ(car.max_decel_mps2, 3.0);
-  EXPECT_EQ(t.Summary(config::LimitGroup::kHgv).vehicles, 0);
+  EXPECT_EQ(t.Summary(LimitGroup::kHgv).vehicles, 0);
   EXPECT_EQ(t.open_tracks(), 0u);
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::traffic

@@ -1,4 +1,4 @@
-#include "noisevsl/experiment/receiver.h"
+#include "noisevsl/acoustics/receiver.h"
 
 #include <cmath>
 #include <vector>
@@ -7,21 +7,13 @@
 
 #include "noisevsl/acoustics/levels.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::acoustics {
 namespace {
 
 acoustics::EmissionModel Model() {
   auto m = acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015, acoustics::RoadConditions{});
   EXPECT_TRUE(m.ok()) << m.status().ToString();
   return m.value();
-}
-
-TEST(ReceiverTest, PositionAtE2MidpointRightOfTravel) {
-  sim::CorridorGeometry g{1000, 2000, 3000, 5.25};
-  const ReceiverPosition p = ReceiverAtE2Midpoint(g, 25, 4);
-  EXPECT_DOUBLE_EQ(p.x_m, 2500);
-  EXPECT_DOUBLE_EQ(p.y_m, 5.25 - 25);
-  EXPECT_DOUBLE_EQ(p.z_m, 4);
 }
 
 // One car passing at 90 km/h on the centreline: at the closest point the 3-D distance is
@@ -33,7 +25,7 @@ TEST(ReceiverTest, OneVehiclePassingMatchesHandComputation) {
   ASSERT_TRUE(r.ok());
   const double lwa = model.VehicleLwA(acoustics::Category::k1, 90);
   ASSERT_TRUE(std::isfinite(lwa));
-  sim::VehicleSample v;
+  PointSource v;
   v.category = acoustics::Category::k1;
   v.speed_mps = 25;  // 90 km/h
   v.y_m = 0;
@@ -41,7 +33,7 @@ TEST(ReceiverTest, OneVehiclePassingMatchesHandComputation) {
     v.x_m = x;
     const double d = std::sqrt((x - 2500) * (x - 2500) + 25.0 * 25.0 + 3.95 * 3.95);
     const double expected = lwa - 20 * std::log10(d) - 11;
-    const ReceiverSample s = r->Sample(std::vector<sim::VehicleSample>{v});
+    const ReceiverSample s = r->Sample(std::vector<PointSource>{v});
     EXPECT_NEAR(s.lp_dba, expected, 1e-9) << "x = " << x;
     EXPECT_EQ(s.vehicles, 1);
   }
@@ -54,17 +46,17 @@ TEST(ReceiverTest, EnergeticSumAndSilence) {
   auto r = Receiver::Create(model, {2500, -25, 4}, 0.05);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->Sample({}).lp_dba, acoustics::kSilenceDb);
-  sim::VehicleSample a{0, acoustics::Category::k1, 2500, 0, 25, 0};
-  sim::VehicleSample b{1, acoustics::Category::k3, 2450, 3.5, 22, 0};
+  PointSource a{Category::k1, 2500, 0, 25};
+  PointSource b{Category::k3, 2450, 3.5, 22};
   const double la = r->VehicleLevel(a), lb = r->VehicleLevel(b);
-  const ReceiverSample s = r->Sample(std::vector<sim::VehicleSample>{a, b});
+  const ReceiverSample s = r->Sample(std::vector<PointSource>{a, b});
   EXPECT_NEAR(s.lp_dba, 10 * std::log10(std::pow(10, la / 10) + std::pow(10, lb / 10)), 1e-9);
   // Two identical vehicles at the same spot: +3.0103 dB.
-  const ReceiverSample twice = r->Sample(std::vector<sim::VehicleSample>{a, a});
+  const ReceiverSample twice = r->Sample(std::vector<PointSource>{a, a});
   EXPECT_NEAR(twice.lp_dba - la, 10 * std::log10(2.0), 1e-9);
   // Below the CNOSSOS speed floor the vehicle counts as clamped.
   a.speed_mps = 3;
-  EXPECT_EQ(r->Sample(std::vector<sim::VehicleSample>{a}).clamped, 1);
+  EXPECT_EQ(r->Sample(std::vector<PointSource>{a}).clamped, 1);
 }
 
 TEST(ReceiverTest, RejectsZeroDistanceGeometry) {
@@ -94,4 +86,4 @@ TEST(SlidingLeqTest, WindowArithmetic) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::acoustics

@@ -1,20 +1,20 @@
 // Per-vehicle traffic-stability indicators on E1 (paper §IV-C).
-#include "noisevsl/experiment/stability.h"
+#include "noisevsl/traffic/stability.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace noisevsl::experiment {
+namespace noisevsl::traffic {
 
-StabilityTracker::StabilityTracker(std::array<config::LimitGroup, acoustics::kCategories> groups,
+StabilityTracker::StabilityTracker(std::array<LimitGroup, acoustics::kCategories> groups,
                                    double dead_band_mps2)
     : groups_(groups), dead_band_(dead_band_mps2) {
   tracks_.reserve(1024);
 }
 
-void StabilityTracker::Observe(double time_s, std::span<const sim::VehicleSample> on_e1) {
+void StabilityTracker::Observe(double time_s, std::span<const VehicleSample> on_e1) {
   ++tick_;
-  for (const sim::VehicleSample& v : on_e1) {
+  for (const VehicleSample& v : on_e1) {
     auto [it, inserted] = tracks_.try_emplace(v.handle, Track{v.category, time_s});
     Track& t = it->second;
     (void)inserted;
@@ -66,7 +66,7 @@ double StabilityTracker::EntryTime(int handle) const {
   return it == tracks_.end() ? -1.0 : it->second.entry_time_s;
 }
 
-ClassStability StabilityTracker::Summary(config::LimitGroup group) const {
+ClassStability StabilityTracker::Summary(LimitGroup group) const {
   ClassStability s;
   for (const VehicleStability& r : records_) {
     if (r.group != group) continue;
@@ -84,4 +84,4 @@ ClassStability StabilityTracker::Summary(config::LimitGroup group) const {
   return s;
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::traffic

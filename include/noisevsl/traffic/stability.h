@@ -17,17 +17,16 @@
 #include <vector>
 
 #include "noisevsl/acoustics/cnossos.h"
-#include "noisevsl/config/scenario.h"
-#include "noisevsl/sim/simulator.h"
+#include "noisevsl/traffic/vehicle.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::traffic {
 
 inline constexpr double kDefaultReversalDeadBandMps2 = 0.1;
 
 struct VehicleStability {
   int handle = -1;
   acoustics::Category category = acoustics::Category::k1;
-  config::LimitGroup group = config::LimitGroup::kPassenger;
+  LimitGroup group = LimitGroup::kPassenger;
   double entry_time_s = 0;
   double speed_sd_mps = 0;
   double max_decel_mps2 = 0;
@@ -42,12 +41,12 @@ struct ClassStability {
 
 class StabilityTracker {
  public:
-  StabilityTracker(std::array<config::LimitGroup, acoustics::kCategories> groups,
+  StabilityTracker(std::array<LimitGroup, acoustics::kCategories> groups,
                    double dead_band_mps2 = kDefaultReversalDeadBandMps2);
 
   // All vehicles on E1 at time_s (one call per step). A handle seen for the first time
   // starts a track with entry_time_s = time_s.
-  void Observe(double time_s, std::span<const sim::VehicleSample> on_e1);
+  void Observe(double time_s, std::span<const VehicleSample> on_e1);
   // The vehicle left E1 onto E2: its track is complete. Returns false if it had no track.
   // The record is kept only if record == true (e.g. entered during evaluation).
   bool Finish(int handle, bool record);
@@ -57,7 +56,7 @@ class StabilityTracker {
 
   [[nodiscard]] const std::vector<VehicleStability>& records() const { return records_; }
   [[nodiscard]] std::size_t open_tracks() const { return tracks_.size(); }
-  [[nodiscard]] ClassStability Summary(config::LimitGroup group) const;
+  [[nodiscard]] ClassStability Summary(LimitGroup group) const;
   // Entry time of an open track, or a negative value.
   [[nodiscard]] double EntryTime(int handle) const;
 
@@ -72,7 +71,7 @@ class StabilityTracker {
     int reversals = 0;
     std::uint64_t seen_at = 0;
   };
-  std::array<config::LimitGroup, acoustics::kCategories> groups_;
+  std::array<LimitGroup, acoustics::kCategories> groups_;
   double dead_band_;
   std::uint64_t tick_ = 0;
   std::unordered_map<int, Track> tracks_;
@@ -80,4 +79,4 @@ class StabilityTracker {
   std::vector<int> stale_;
 };
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::traffic

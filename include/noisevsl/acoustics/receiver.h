@@ -14,18 +14,20 @@
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/common/status.h"
-#include "noisevsl/sim/simulator.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::acoustics {
 
 struct ReceiverPosition {
   double x_m = 0, y_m = 0, z_m = 4;
 };
 
-// Receiver at the midpoint of E2, offset_m to the right of the driving direction (+x),
-// i.e. at y = centreline − offset_m, height_m above the road.
-ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& geometry, double offset_m,
-                                      double height_m);
+// One moving point source seen by the receiver: a vehicle of `category` at (x_m, y_m)
+// (network coordinates, vehicle centre; the source is source_height_m above it).
+struct PointSource {
+  Category category = Category::k1;
+  double x_m = 0, y_m = 0;
+  double speed_mps = 0;
+};
 
 struct ReceiverSample {
   double lp_dba = 0;     // energetic sum, -inf with no vehicle
@@ -36,20 +38,20 @@ struct ReceiverSample {
 class Receiver {
  public:
   // source_height_m >= 0; the receiver must not coincide with a source (z_m != source height).
-  static Result<Receiver> Create(const acoustics::EmissionModel& model, ReceiverPosition position,
+  static Result<Receiver> Create(const EmissionModel& model, ReceiverPosition position,
                                  double source_height_m);
 
   // One snapshot: Lp of every vehicle, summed energetically. No allocation.
-  [[nodiscard]] ReceiverSample Sample(std::span<const sim::VehicleSample> vehicles) const;
+  [[nodiscard]] ReceiverSample Sample(std::span<const PointSource> vehicles) const;
   // Lp of one vehicle (dB(A)).
-  [[nodiscard]] double VehicleLevel(const sim::VehicleSample& v) const;
+  [[nodiscard]] double VehicleLevel(const PointSource& v) const;
 
   [[nodiscard]] const ReceiverPosition& position() const { return pos_; }
 
  private:
-  Receiver(const acoustics::EmissionModel& model, ReceiverPosition pos, double hs)
+  Receiver(const EmissionModel& model, ReceiverPosition pos, double hs)
       : model_(&model), pos_(pos), source_height_m_(hs) {}
-  const acoustics::EmissionModel* model_;  // not owned; outlives the receiver
+  const EmissionModel* model_;  // not owned; outlives the receiver
   ReceiverPosition pos_;
   double source_height_m_;
 };
@@ -70,4 +72,4 @@ class SlidingLeq {
   std::size_t count_ = 0;
 };
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::acoustics
