@@ -10,7 +10,7 @@ endif()
 # Receiver sample and stability tracker (experiment layer, in noisevsl_sumo).
 if(NOISEVSL_WITH_SUMO)
   add_executable(noisevsl_run_bench run_bench.cc)
-  target_link_libraries(noisevsl_run_bench PRIVATE noisevsl_sumo benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(noisevsl_run_bench PRIVATE noisevsl_core benchmark::benchmark benchmark::benchmark_main)
   # The libsumo floor of bench/overhead.sh: libsumo stepping alone.
   find_package(SUMO REQUIRED PATHS /usr/share/sumo/cmake NO_DEFAULT_PATH)
   add_executable(noisevsl_libsumo_floor libsumo_floor.cc)

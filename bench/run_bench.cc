@@ -13,7 +13,6 @@
 namespace {
 
 using noisevsl::acoustics::Category;
-namespace ex = noisevsl::experiment;
 
 std::vector<noisevsl::traffic::VehicleSample> Vehicles(int n, bool e2) {
   std::mt19937 rng(7);

@@ -1,25 +1,62 @@
-# The core library: everything that does not need SUMO.
-file(GLOB NOISEVSL_CORE_SOURCES CONFIGURE_DEPENDS
-  common/*.cc acoustics/*.cc traffic/*.cc control/*.cc config/*.cc demand/*.cc live/*.cc report/*.cc)
-add_library(noisevsl_core STATIC ${NOISEVSL_CORE_SOURCES})
-target_include_directories(noisevsl_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(noisevsl_core
-  PUBLIC noisevsl_options fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(noisevsl_core PUBLIC NOISEVSL_VERSION="${PROJECT_VERSION}")
-noisevsl_embed(noisevsl_core noisevsl_cnossos_json ${PROJECT_SOURCE_DIR}/data/cnossos/coefficients.json)
-noisevsl_embed(noisevsl_core noisevsl_paper_toml ${PROJECT_SOURCE_DIR}/configs/paper.toml)
-noisevsl_embed(noisevsl_core noisevsl_bast_csv ${PROJECT_SOURCE_DIR}/data/bast/zst5651_2021.csv)
-noisevsl_embed(noisevsl_core noisevsl_paper_results_json ${PROJECT_SOURCE_DIR}/data/paper/paper_results.json)
+# One static library per layer (docs/conventions.md §Layers), linked downward only: a
+# layer's tests link that layer alone, so a call into a layer it does not depend on fails
+# to link, and tests/layers_test.sh fails on an include that goes upward.
+#
+#   common ← acoustics ← traffic ← control ← demand ← config ← {live, sim, results}
+#   sim, results ← experiment;  results ← report;  sim ← sumo (libsumo, the only SUMO code)
+#
+# Everything but `sumo` builds and is tested without SUMO (-DNOISEVSL_WITH_SUMO=OFF).
+function(noisevsl_layer name)
+  cmake_parse_arguments(L "" "" "DEPS;PRIVATE_DEPS;SOURCES" ${ARGN})
+  if(NOT L_SOURCES)
+    file(GLOB L_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)
+  endif()
+  if(NOT L_SOURCES)  # a layer of headers only
+    add_library(noisevsl_${name} INTERFACE)
+    target_link_libraries(noisevsl_${name} INTERFACE noisevsl_options ${L_DEPS})
+    return()
+  endif()
+  add_library(noisevsl_${name} STATIC ${L_SOURCES})
+  target_include_directories(noisevsl_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                              PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(noisevsl_${name} PUBLIC noisevsl_options ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS})
+endfunction()
 
-# The SUMO edge: libsumo adapter and the experiment runner.
+noisevsl_layer(common DEPS fmt::fmt PRIVATE_DEPS Threads::Threads)
+target_compile_definitions(noisevsl_common PUBLIC NOISEVSL_VERSION="${PROJECT_VERSION}")
+# Data linked into the program byte for byte (common/embedded.h).
+noisevsl_embed(noisevsl_common noisevsl_cnossos_json ${PROJECT_SOURCE_DIR}/data/cnossos/coefficients.json)
+noisevsl_embed(noisevsl_common noisevsl_paper_toml ${PROJECT_SOURCE_DIR}/configs/paper.toml)
+noisevsl_embed(noisevsl_common noisevsl_bast_csv ${PROJECT_SOURCE_DIR}/data/bast/zst5651_2021.csv)
+noisevsl_embed(noisevsl_common noisevsl_paper_results_json ${PROJECT_SOURCE_DIR}/data/paper/paper_results.json)
+
+noisevsl_layer(acoustics DEPS noisevsl_common PRIVATE_DEPS nlohmann_json::nlohmann_json)
+noisevsl_layer(traffic DEPS noisevsl_acoustics)
+noisevsl_layer(control DEPS noisevsl_traffic)
+noisevsl_layer(demand DEPS noisevsl_control)
+noisevsl_layer(config DEPS noisevsl_demand PRIVATE_DEPS tomlplusplus::tomlplusplus)
+noisevsl_layer(live DEPS noisevsl_config)
+noisevsl_layer(results DEPS noisevsl_config PRIVATE_DEPS nlohmann_json::nlohmann_json)
+noisevsl_layer(sim DEPS noisevsl_config
+               SOURCES ${PROJECT_SOURCE_DIR}/src/sim/scripted_simulator.cc
+                       ${PROJECT_SOURCE_DIR}/src/sim/sumo_files.cc)
+noisevsl_layer(experiment DEPS noisevsl_sim noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
+noisevsl_layer(report DEPS noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+# Every SUMO-free layer, for programs that use several (fuzz targets, benchmarks).
+add_library(noisevsl_core INTERFACE)
+target_link_libraries(noisevsl_core INTERFACE noisevsl_live noisevsl_experiment noisevsl_report)
+
+# The SUMO edge: the libsumo adapter (the only code that includes libsumo).
 if(NOISEVSL_WITH_SUMO)
   find_package(SUMO REQUIRED PATHS /usr/share/sumo/cmake NO_DEFAULT_PATH)
-  file(GLOB NOISEVSL_SUMO_SOURCES CONFIGURE_DEPENDS sim/*.cc experiment/*.cc)
-  add_library(noisevsl_sumo STATIC ${NOISEVSL_SUMO_SOURCES})
-  target_include_directories(noisevsl_sumo PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(noisevsl_sumo PUBLIC noisevsl_core PRIVATE SUMO::libsumocpp nlohmann_json::nlohmann_json)
+  file(GLOB NOISEVSL_SUMO_SOURCES CONFIGURE_DEPENDS sim/sumo_*.cc)
+  list(FILTER NOISEVSL_SUMO_SOURCES EXCLUDE REGEX "/sumo_files\\.cc$")
+  noisevsl_layer(sumo DEPS noisevsl_sim SOURCES ${NOISEVSL_SUMO_SOURCES} PRIVATE_DEPS SUMO::libsumocpp)
   target_compile_definitions(noisevsl_sumo PUBLIC NOISEVSL_WITH_SUMO=1)
+  # TEMPORARY (issue #12 in progress): experiment/run.cc still starts SUMO itself, and
+  # experiment still reads results through report.
+  target_link_libraries(noisevsl_experiment PUBLIC noisevsl_sumo noisevsl_report)
 endif()
 
 file(GLOB NOISEVSL_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cc)

@@ -20,12 +20,16 @@ function(noisevsl_test_suite name label)
   gtest_discover_tests(test_${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(suite common acoustics traffic control config demand live report cli)
-  noisevsl_test_suite(${suite} fast noisevsl_core)
+# Each suite links its own layer only (src/CMakeLists.txt): a test of a layer cannot use
+# a layer above it.
+foreach(suite common acoustics traffic control config demand live report)
+  noisevsl_test_suite(${suite} fast noisevsl_${suite})
 endforeach()
+noisevsl_test_suite(cli fast noisevsl_core)
+noisevsl_test_suite(fuzz fast noisevsl_core)  # replays the fuzz corpora through every parser
 if(NOISEVSL_WITH_SUMO)
   foreach(suite sim experiment)
-    noisevsl_test_suite(${suite} sumo noisevsl_sumo)
+    noisevsl_test_suite(${suite} sumo noisevsl_experiment noisevsl_sumo)
   endforeach()
   # tests/sim reads SUMO's net.xml with pugixml.
   if(TARGET test_sim)
@@ -33,7 +37,7 @@ if(NOISEVSL_WITH_SUMO)
     target_link_libraries(test_sim PRIVATE pugixml::pugixml)
   endif()
   # Fast tests of SUMO-independent parts of the sim/experiment layers (fakes).
-  noisevsl_test_suite(sim_fast fast noisevsl_sumo)
+  noisevsl_test_suite(sim_fast fast noisevsl_experiment)
 endif()
 
 # Every public header compiles alone (libosmium rule): one translation unit per header,
@@ -49,3 +53,7 @@ foreach(h ${NOISEVSL_PUBLIC_HEADERS})
 endforeach()
 add_library(noisevsl_header_check OBJECT ${header_tus})
 target_link_libraries(noisevsl_header_check PRIVATE noisevsl_core)
+
+# The layer rule on every include (docs/conventions.md §Layers).
+add_test(NAME Layers.IncludesGoDownwardOnly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layers.IncludesGoDownwardOnly PROPERTIES LABELS fast)
