@@ -4,6 +4,12 @@ find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 
 set(NOISEVSL_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Shared fixtures (tests/testing/fixtures.h): temporary folders, file reads, DbNear.
+add_library(noisevsl_testing STATIC testing/fixtures.cc)
+target_include_directories(noisevsl_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(noisevsl_testing PUBLIC GTest::gtest GTest::gmock)
+
 function(noisevsl_test_suite name label)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cc)
   if(NOT srcs)
@@ -11,7 +17,7 @@ function(noisevsl_test_suite name label)
   endif()
   add_executable(test_${name} ${srcs})
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock rapidcheck nlohmann_json::nlohmann_json)
+  target_link_libraries(test_${name} PRIVATE ${ARGN} noisevsl_testing GTest::gtest GTest::gtest_main GTest::gmock rapidcheck nlohmann_json::nlohmann_json)
   target_compile_definitions(test_${name} PRIVATE
     NOISEVSL_TEST_DATA_DIR="${NOISEVSL_TEST_DATA_DIR}"
     NOISEVSL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
