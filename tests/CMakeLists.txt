@@ -33,10 +33,11 @@ if(NOISEVSL_WITH_SUMO)
   foreach(suite sim experiment)
     noisevsl_test_suite(${suite} sumo noisevsl_sumo)
   endforeach()
-  # tests/sim reads SUMO's net.xml with pugixml.
+  # tests/sim reads SUMO's net.xml with pugixml and checks SUMO's state through libsumo.
   if(TARGET test_sim)
     find_package(pugixml REQUIRED)
-    target_link_libraries(test_sim PRIVATE pugixml::pugixml)
+    find_package(SUMO REQUIRED PATHS /usr/share/sumo/cmake NO_DEFAULT_PATH)
+    target_link_libraries(test_sim PRIVATE pugixml::pugixml SUMO::libsumocpp)
   endif()
   # Fast tests of SUMO-independent parts of the sim/experiment layers (fakes).
   noisevsl_test_suite(sim_fast fast noisevsl_sumo)

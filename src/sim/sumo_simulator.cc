@@ -144,13 +144,14 @@ class SumoSimulator final : public Simulator {
         s.speed_mps = libsumo::Vehicle::getSpeed(id);
         out->push_back(s);
       }
-      // HGVs that left the controlled zone get their own speed factor back.
+      // HGVs that left the controlled zone for good get their own speed factor back.
       std::size_t keep = 0;
       for (int h : zone_hgv_) {
         Info& info = info_[static_cast<std::size_t>(h)];
         if (!info.alive) continue;
-        if (info.last_e1_tick != tick_ && info.last_e2_tick != e2_tick_) {
-          libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], info.sf0);
+        const std::string& name = names_[static_cast<std::size_t>(h)];
+        if (info.last_e1_tick != tick_ && info.last_e2_tick != e2_tick_ && PastTheZone(name)) {
+          libsumo::Vehicle::setSpeedFactor(name, info.sf0);
           continue;
         }
         zone_hgv_[keep++] = h;
@@ -224,6 +225,18 @@ class SumoSimulator final : public Simulator {
     return -1;
   }
   static constexpr std::size_t kHintWindow = 4;
+
+  // Whether a vehicle of the zone that is on neither E1 nor E2 has left the zone for good:
+  // it is on a normal edge other than E1 and E2, which lies downstream of E2 (it entered the
+  // zone on E1 or E2 and routes run forward). Not yet while its front is on an internal
+  // junction edge (":n2_0" between E1 and E2, 0.1 m: a sample can find it there, and its
+  // next step is on E2), nor while it teleports (no road: it reappears on its route,
+  // possibly on E2). On this corridor vehicles arrive at the end of E2, so they keep the
+  // capped factor to the end and leave zone_hgv_ at arrival.
+  [[nodiscard]] bool PastTheZone(const std::string& id) const {
+    const std::string road = libsumo::Vehicle::getRoadID(id);
+    return !road.empty() && road.front() != ':' && road != e1_ && road != e2_;
+  }
 
   // First sight of a vehicle (on E1, or on E2 without passing E1): cache what never changes.
   int NewVehicle(const std::string& id) {
