@@ -1,14 +1,15 @@
 // Unit tests of the CNOSSOS-EU model: hand-computed values, validation, levels.h.
 #include "noisevsl/acoustics/cnossos.h"
 
-#include <cmath>
-#include <vector>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "noisevsl/acoustics/coefficients.h"
 #include "noisevsl/acoustics/levels.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::acoustics {
 namespace {
@@ -55,9 +56,9 @@ TEST(Cnossos, ReferenceSpeedIsArPlusApEnergetic) {
   const EmissionModel m = Make();
   const BandLevels lw = m.VehicleLw(Category::k1, 70);
   const double expect = 10 * std::log10(std::pow(10, 7.97) + std::pow(10, 9.45));  // 63 Hz
-  EXPECT_NEAR(lw[0], expect, 1e-9);
+  EXPECT_THAT(lw[0], test::DbNear(expect, 1e-9));
   // 4a has propulsion only: LW = AP at vref.
-  EXPECT_NEAR(m.VehicleLw(Category::k4a, 70)[0], 88.0, 1e-12);
+  EXPECT_THAT(m.VehicleLw(Category::k4a, 70)[0], test::DbNear(88.0, 1e-12));
   EXPECT_EQ(m.VehicleComponents(Category::k4b, 70).rolling[3], kSilenceDb);
 }
 
@@ -67,10 +68,12 @@ TEST(Cnossos, HandComputedNinetyKmh) {
   const double r = 97.4 + 30.1 * std::log10(90.0 / 70.0);
   const double p = 98.6 + 6.5 * 20.0 / 70.0;
   const auto s = m.VehicleComponents(Category::k2, 90);
-  EXPECT_NEAR(s.rolling[4], r, 1e-9);
-  EXPECT_NEAR(s.propulsion[4], p, 1e-9);
-  EXPECT_NEAR(s.total[4], 10 * std::log10(std::pow(10, r / 10) + std::pow(10, p / 10)), 1e-9);
-  EXPECT_NEAR(m.VehicleLwA(Category::k2, 90), AWeightedTotal(m.VehicleLw(Category::k2, 90)), 1e-9);
+  EXPECT_THAT(s.rolling[4], test::DbNear(r, 1e-9));
+  EXPECT_THAT(s.propulsion[4], test::DbNear(p, 1e-9));
+  EXPECT_THAT(s.total[4],
+              test::DbNear(10 * std::log10(std::pow(10, r / 10) + std::pow(10, p / 10)), 1e-9));
+  EXPECT_THAT(m.VehicleLwA(Category::k2, 90),
+              test::DbNear(AWeightedTotal(m.VehicleLw(Category::k2, 90)), 1e-9));
 }
 
 TEST(Cnossos, TwentyKmhFloorForPowerAndFlowTerm) {
@@ -80,7 +83,8 @@ TEST(Cnossos, TwentyKmhFloorForPowerAndFlowTerm) {
     EXPECT_DOUBLE_EQ(m.VehicleLwA(c, 0), m.VehicleLwA(c, 20));
     // Flow term 10 lg(Q/(1000·max(v, 20))): finite at v = 0 and equal to the 20 km/h value.
     EXPECT_DOUBLE_EQ(m.LineLwA(c, 600, 0), m.LineLwA(c, 600, 20));
-    EXPECT_NEAR(m.LineLwA(c, 600, 20), m.VehicleLwA(c, 20) + 10 * std::log10(600.0 / 20000.0), 1e-9);
+    EXPECT_THAT(m.LineLwA(c, 600, 20),
+                test::DbNear(m.VehicleLwA(c, 20) + 10 * std::log10(600.0 / 20000.0), 1e-9));
   }
 }
 
@@ -90,7 +94,7 @@ TEST(Cnossos, ZeroFlowIsSilence) {
   EXPECT_EQ(m.LineLw(Category::k3, 0, 80)[2], kSilenceDb);
   EXPECT_EQ(m.LineLwATotal({}), kSilenceDb);
   const std::vector<CategoryFlow> flows = {{Category::k1, 0, 100}, {Category::k3, 100, 80}};
-  EXPECT_NEAR(m.LineLwATotal(flows), m.LineLwA(Category::k3, 100, 80), 1e-12);
+  EXPECT_THAT(m.LineLwATotal(flows), test::DbNear(m.LineLwA(Category::k3, 100, 80), 1e-12));
 }
 
 TEST(Cnossos, StuddedTyresHandComputed) {
@@ -102,10 +106,12 @@ TEST(Cnossos, StuddedTyresHandComputed) {
   // 100 km/h → v' = 90; 8 kHz: Δ = 9.2 − 11.4 lg(90/70).
   const double delta = 9.2 - 11.4 * std::log10(90.0 / 70.0);
   const double expect = 10 * std::log10(0.75 + 0.25 * std::pow(10, delta / 10));
-  EXPECT_NEAR(m.VehicleComponents(Category::k1, 100).rolling[7] - ref.VehicleComponents(Category::k1, 100).rolling[7], expect,
-              1e-9);
+  EXPECT_THAT(m.VehicleComponents(Category::k1, 100).rolling[7] -
+                  ref.VehicleComponents(Category::k1, 100).rolling[7],
+              test::DbNear(expect, 1e-9));
   // No effect on 63 Hz (a = b = 0), on propulsion, or on other categories.
-  EXPECT_NEAR(m.VehicleComponents(Category::k1, 100).rolling[0], ref.VehicleComponents(Category::k1, 100).rolling[0], 1e-12);
+  EXPECT_THAT(m.VehicleComponents(Category::k1, 100).rolling[0],
+              test::DbNear(ref.VehicleComponents(Category::k1, 100).rolling[0], 1e-12));
   EXPECT_DOUBLE_EQ(m.VehicleComponents(Category::k1, 100).propulsion[5], ref.VehicleComponents(Category::k1, 100).propulsion[5]);
   EXPECT_DOUBLE_EQ(m.VehicleLwA(Category::k2, 100), ref.VehicleLwA(Category::k2, 100));
 }
@@ -118,18 +124,18 @@ TEST(Cnossos, GradientHandComputed) {
   auto dprop = [&](Category c, double v) {
     return m.VehicleComponents(c, v).propulsion[3] - ref.VehicleComponents(c, v).propulsion[3];
   };
-  EXPECT_NEAR(dprop(Category::k1, 90), (12 - 2) / 1.5 * 0.9, 1e-9);
-  EXPECT_NEAR(dprop(Category::k2, 90), 12 / 1.0 * 0.9, 1e-9);
-  EXPECT_NEAR(dprop(Category::k3, 90), 12 / 0.8 * 0.9, 1e-9);
-  EXPECT_NEAR(dprop(Category::k4b, 90), 0, 1e-12);
+  EXPECT_THAT(dprop(Category::k1, 90), test::DbNear((12 - 2) / 1.5 * 0.9, 1e-9));
+  EXPECT_THAT(dprop(Category::k2, 90), test::DbNear(12 / 1.0 * 0.9, 1e-9));
+  EXPECT_THAT(dprop(Category::k3, 90), test::DbNear(12 / 0.8 * 0.9, 1e-9));
+  EXPECT_THAT(dprop(Category::k4b, 90), test::DbNear(0, 1e-12));
   road.slope_percent = -8;
   const EmissionModel down = Make(CoefficientSet::k2015, road);
   auto ddown = [&](Category c, double v) {
     return down.VehicleComponents(c, v).propulsion[3] - ref.VehicleComponents(c, v).propulsion[3];
   };
-  EXPECT_NEAR(ddown(Category::k1, 90), 2.0, 1e-9);
-  EXPECT_NEAR(ddown(Category::k2, 90), 4 / 0.7 * 0.7, 1e-9);
-  EXPECT_NEAR(ddown(Category::k3, 90), 4 / 0.5 * 0.8, 1e-9);
+  EXPECT_THAT(ddown(Category::k1, 90), test::DbNear(2.0, 1e-9));
+  EXPECT_THAT(ddown(Category::k2, 90), test::DbNear(4 / 0.7 * 0.7, 1e-9));
+  EXPECT_THAT(ddown(Category::k3, 90), test::DbNear(4 / 0.5 * 0.8, 1e-9));
 }
 
 TEST(Cnossos, TwoWayIsEnergeticMeanOfBothDirections) {
@@ -145,11 +151,14 @@ TEST(Cnossos, TwoWayIsEnergeticMeanOfBothDirections) {
       const BandLevels lu = mu.VehicleLw(c, v), ld = md.VehicleLw(c, v), lb = mb.VehicleLw(c, v);
       for (int i = 0; i < kBands; ++i) {
         const double mean = 10 * std::log10(0.5 * std::pow(10, lu[i] / 10) + 0.5 * std::pow(10, ld[i] / 10));
-        EXPECT_NEAR(lb[i], mean, 1e-9);
+        EXPECT_THAT(lb[i], test::DbNear(mean, 1e-9));
       }
       // Equivalently half the flow uphill plus half downhill.
       const std::vector<CategoryFlow> half = {{c, 500, v}};
-      EXPECT_NEAR(mb.LineLwA(c, 1000, v), EnergeticSum(std::vector<double>{mu.LineLwATotal(half), md.LineLwATotal(half)}), 1e-9);
+      EXPECT_THAT(mb.LineLwA(c, 1000, v),
+                  test::DbNear(EnergeticSum(std::vector<double>{mu.LineLwATotal(half),
+                                                                md.LineLwATotal(half)}),
+                               1e-9));
     }
   }
 }
@@ -159,8 +168,12 @@ TEST(Cnossos, TemperatureHandComputed) {
   road.temperature_c = 5;
   const EmissionModel m = Make(CoefficientSet::k2015, road);
   const EmissionModel ref = Make();
-  EXPECT_NEAR(m.VehicleComponents(Category::k1, 80).rolling[2] - ref.VehicleComponents(Category::k1, 80).rolling[2], 0.08 * 15, 1e-9);
-  EXPECT_NEAR(m.VehicleComponents(Category::k3, 80).rolling[2] - ref.VehicleComponents(Category::k3, 80).rolling[2], 0.04 * 15, 1e-9);
+  EXPECT_THAT(m.VehicleComponents(Category::k1, 80).rolling[2] -
+                  ref.VehicleComponents(Category::k1, 80).rolling[2],
+              test::DbNear(0.08 * 15, 1e-9));
+  EXPECT_THAT(m.VehicleComponents(Category::k3, 80).rolling[2] -
+                  ref.VehicleComponents(Category::k3, 80).rolling[2],
+              test::DbNear(0.04 * 15, 1e-9));
   EXPECT_DOUBLE_EQ(m.VehicleComponents(Category::k3, 80).propulsion[2], ref.VehicleComponents(Category::k3, 80).propulsion[2]);
 }
 
@@ -171,8 +184,8 @@ TEST(Cnossos, JunctionHandComputed) {
   const EmissionModel m = Make(CoefficientSet::k2015, road);
   const EmissionModel ref = Make();
   const auto a = m.VehicleComponents(Category::k3, 50), b = ref.VehicleComponents(Category::k3, 50);
-  EXPECT_NEAR(a.rolling[4] - b.rolling[4], -4.0 * 0.75, 1e-9);
-  EXPECT_NEAR(a.propulsion[4] - b.propulsion[4], 9.0 * 0.75, 1e-9);
+  EXPECT_THAT(a.rolling[4] - b.rolling[4], test::DbNear(-4.0 * 0.75, 1e-9));
+  EXPECT_THAT(a.propulsion[4] - b.propulsion[4], test::DbNear(9.0 * 0.75, 1e-9));
 }
 
 TEST(Cnossos, SurfaceRange) {

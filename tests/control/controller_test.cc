@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "testing/fixtures.h"
+
 namespace noisevsl::control {
 namespace {
 
@@ -117,7 +119,7 @@ TEST(Controller, StageIndicatorUsesGroupLimitsAndEnergeticSum) {
                      std::pow(10, m.LineLwA(Category::k2, 150, vh) / 10) +
                      std::pow(10, m.LineLwA(Category::k3, 400, vh) / 10) +
                      std::pow(10, m.LineLwA(Category::k4b, 30, vp) / 10);
-    EXPECT_NEAR(c.StageIndicatorDba(s, k), 10 * std::log10(e), 1e-9) << k;
+    EXPECT_THAT(c.StageIndicatorDba(s, k), test::DbNear(10 * std::log10(e), 1e-9)) << k;
   }
   // Stages 1 and 2 differ only in the car limit; with cars only they must differ, with
   // HGVs only they must be equal.
@@ -128,7 +130,8 @@ TEST(Controller, StageIndicatorUsesGroupLimitsAndEnergeticSum) {
   config::ControlSpec spec = PaperControl();
   spec.groups[2] = config::LimitGroup::kPassenger;
   Controller c2 = MakeController(spec);
-  EXPECT_NEAR(c2.StageIndicatorDba(State(0, 0, 400), 0), m.LineLwA(Category::k3, 400, 100), 1e-9);
+  EXPECT_THAT(c2.StageIndicatorDba(State(0, 0, 400), 0),
+              test::DbNear(m.LineLwA(Category::k3, 400, 100), 1e-9));
 }
 
 TEST(Controller, EmptyRoadIsSilentAndDesiresStageZero) {

@@ -1,14 +1,16 @@
 // Tests of the time-varying target profile L_target(t) and its calibration.
 #include "noisevsl/control/target.h"
 
-#include <algorithm>
-#include <cmath>
-#include <string>
-#include <vector>
-#include <limits>
-
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "testing/fixtures.h"
 
 namespace noisevsl::control {
 namespace {
@@ -42,19 +44,19 @@ TEST(TargetProfile, ValuesAtPeriodCentres) {
 TEST(TargetProfile, ValuesAtBoundariesAndWindowEdges) {
   TargetProfile t = Make(PaperSpec());
   const double day = 88.04, eve = 86.60, night = 78.51;
-  EXPECT_NEAR(t.TargetDba(7 * kH), (night + day) / 2, 1e-12);
-  EXPECT_NEAR(t.TargetDba(19 * kH), (day + eve) / 2, 1e-12);
-  EXPECT_NEAR(t.TargetDba(23 * kH), (eve + night) / 2, 1e-12);
+  EXPECT_THAT(t.TargetDba(7 * kH), test::DbNear((night + day) / 2, 1e-12));
+  EXPECT_THAT(t.TargetDba(19 * kH), test::DbNear((day + eve) / 2, 1e-12));
+  EXPECT_THAT(t.TargetDba(23 * kH), test::DbNear((eve + night) / 2, 1e-12));
   // Ramp ends: b ± T_smooth hold the period targets.
-  EXPECT_NEAR(t.TargetDba(6 * kH), night, 1e-12);
-  EXPECT_NEAR(t.TargetDba(8 * kH), day, 1e-12);
-  EXPECT_NEAR(t.TargetDba(18 * kH), day, 1e-12);
-  EXPECT_NEAR(t.TargetDba(20 * kH), eve, 1e-12);
-  EXPECT_NEAR(t.TargetDba(22 * kH), eve, 1e-12);
-  EXPECT_NEAR(t.TargetDba(0), night, 1e-12);  // window 22:00–24:00 ends at midnight
+  EXPECT_THAT(t.TargetDba(6 * kH), test::DbNear(night, 1e-12));
+  EXPECT_THAT(t.TargetDba(8 * kH), test::DbNear(day, 1e-12));
+  EXPECT_THAT(t.TargetDba(18 * kH), test::DbNear(day, 1e-12));
+  EXPECT_THAT(t.TargetDba(20 * kH), test::DbNear(eve, 1e-12));
+  EXPECT_THAT(t.TargetDba(22 * kH), test::DbNear(eve, 1e-12));
+  EXPECT_THAT(t.TargetDba(0), test::DbNear(night, 1e-12));  // window 22:00–24:00 ends at midnight
   // Linear inside: a quarter of the way through the 07:00 ramp.
-  EXPECT_NEAR(t.TargetDba(6.5 * kH), night + (day - night) / 4, 1e-12);
-  EXPECT_NEAR(t.TargetDba(23.5 * kH), eve + 0.75 * (night - eve), 1e-12);
+  EXPECT_THAT(t.TargetDba(6.5 * kH), test::DbNear(night + (day - night) / 4, 1e-12));
+  EXPECT_THAT(t.TargetDba(23.5 * kH), test::DbNear(eve + 0.75 * (night - eve), 1e-12));
 }
 
 TEST(TargetProfile, PeriodicAndAnyClock) {
@@ -62,7 +64,7 @@ TEST(TargetProfile, PeriodicAndAnyClock) {
   for (double c : {0.0, 1234.5, 6.5 * kH, 23.9 * kH}) {
     EXPECT_DOUBLE_EQ(t.TargetDba(c), t.TargetDba(c + kSecondsPerDay));
     EXPECT_DOUBLE_EQ(t.TargetDba(c), t.TargetDba(c + 3 * kSecondsPerDay));
-    EXPECT_NEAR(t.TargetDba(c), t.TargetDba(c - kSecondsPerDay), 1e-9);
+    EXPECT_THAT(t.TargetDba(c), test::DbNear(t.TargetDba(c - kSecondsPerDay), 1e-9));
   }
 }
 
@@ -138,7 +140,8 @@ TEST(TargetProfile, TouchingWindowsStayContinuous) {
   config::TargetSpec s = PaperSpec();
   s.smooth_half_width_s = 7200;  // evening is all ramp: 17–21 up/down, 21–01 ...
   TargetProfile t = Make(s);
-  EXPECT_NEAR(t.TargetDba(21 * kH), 86.60, 1e-12);  // where the two evening ramps meet
+  EXPECT_THAT(t.TargetDba(21 * kH),
+              test::DbNear(86.60, 1e-12));  // where the two evening ramps meet
   const double slope = t.max_slope_db_per_s();
   for (double c = 0; c < kSecondsPerDay; c += 10) {
     EXPECT_LE(std::abs(t.TargetDba(c + 10) - t.TargetDba(c)), slope * 10 + 1e-9) << c;
@@ -194,10 +197,10 @@ TEST(CalibratePeriodMeans, ArithmeticAndEnergetic) {
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   EXPECT_DOUBLE_EQ((*a)[0], 85);
   EXPECT_DOUBLE_EQ((*a)[1], 70);
-  EXPECT_NEAR((*a)[2], (60 + 100 + 60) / 3.0, 1e-12);
+  EXPECT_THAT((*a)[2], test::DbNear((60 + 100 + 60) / 3.0, 1e-12));
   auto e = CalibratePeriodMeans(s, clock, level, MeanKind::kEnergetic);
   ASSERT_TRUE(e.ok());
-  EXPECT_NEAR((*e)[0], 10 * std::log10((1e8 + 1e9) / 2), 1e-9);
+  EXPECT_THAT((*e)[0], test::DbNear(10 * std::log10((1e8 + 1e9) / 2), 1e-9));
   EXPECT_GT((*e)[2], (*a)[2]);  // energetic mean >= arithmetic mean of dB values
 }
 

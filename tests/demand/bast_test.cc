@@ -1,15 +1,16 @@
 #include "noisevsl/demand/bast.h"  // first: the header compiles alone
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/common/embedded.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::demand {
 namespace {
@@ -479,9 +480,9 @@ TEST(BastTest, CalibrationIsExact) {
   EXPECT_EQ(n[0], 12);
   EXPECT_EQ(n[1], 4);
   EXPECT_EQ(n[2], 8);
-  EXPECT_NEAR(sum[0] / n[0], 89.54, 1e-9);
-  EXPECT_NEAR(sum[1] / n[1], 88.10, 1e-9);
-  EXPECT_NEAR(sum[2] / n[2], 80.01, 1e-9);
+  EXPECT_THAT(sum[0] / n[0], test::DbNear(89.54, 1e-9));
+  EXPECT_THAT(sum[1] / n[1], test::DbNear(88.10, 1e-9));
+  EXPECT_THAT(sum[2] / n[2], test::DbNear(80.01, 1e-9));
 
   // Only the night: other hours unchanged.
   auto night = CalibrateProfile(*profile, periods, {{"night", 75.0}}, *model, s0, groups);
@@ -508,7 +509,7 @@ TEST(BastTest, CalibrationWithFakeIndicator) {
   ASSERT_TRUE(cal.ok());
   double mean = 0;
   for (int h = 7; h < 19; ++h) mean += indicator(cal->flow_vph[h]) / 12;
-  EXPECT_NEAR(mean, 70.0, 1e-9);
+  EXPECT_THAT(mean, test::DbNear(70.0, 1e-9));
 }
 
 }  // namespace

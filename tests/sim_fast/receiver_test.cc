@@ -1,11 +1,12 @@
 #include "noisevsl/experiment/receiver.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "noisevsl/acoustics/levels.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -42,11 +43,11 @@ TEST(ReceiverTest, OneVehiclePassingMatchesHandComputation) {
     const double d = std::sqrt((x - 2500) * (x - 2500) + 25.0 * 25.0 + 3.95 * 3.95);
     const double expected = lwa - 20 * std::log10(d) - 11;
     const ReceiverSample s = r->Sample(std::vector<sim::VehicleSample>{v});
-    EXPECT_NEAR(s.lp_dba, expected, 1e-9) << "x = " << x;
+    EXPECT_THAT(s.lp_dba, test::DbNear(expected, 1e-9)) << "x = " << x;
     EXPECT_EQ(s.vehicles, 1);
   }
   v.x_m = 2500;
-  EXPECT_NEAR(r->VehicleLevel(v), lwa - 28.06588 - 11, 1e-4);
+  EXPECT_THAT(r->VehicleLevel(v), test::DbNear(lwa - 28.06588 - 11, 1e-4));
 }
 
 TEST(ReceiverTest, EnergeticSumAndSilence) {
@@ -58,10 +59,11 @@ TEST(ReceiverTest, EnergeticSumAndSilence) {
   sim::VehicleSample b{1, acoustics::Category::k3, 2450, 3.5, 22, 0};
   const double la = r->VehicleLevel(a), lb = r->VehicleLevel(b);
   const ReceiverSample s = r->Sample(std::vector<sim::VehicleSample>{a, b});
-  EXPECT_NEAR(s.lp_dba, 10 * std::log10(std::pow(10, la / 10) + std::pow(10, lb / 10)), 1e-9);
+  EXPECT_THAT(s.lp_dba,
+              test::DbNear(10 * std::log10(std::pow(10, la / 10) + std::pow(10, lb / 10)), 1e-9));
   // Two identical vehicles at the same spot: +3.0103 dB.
   const ReceiverSample twice = r->Sample(std::vector<sim::VehicleSample>{a, a});
-  EXPECT_NEAR(twice.lp_dba - la, 10 * std::log10(2.0), 1e-9);
+  EXPECT_THAT(twice.lp_dba - la, test::DbNear(10 * std::log10(2.0), 1e-9));
   // Below the CNOSSOS speed floor the vehicle counts as clamped.
   a.speed_mps = 3;
   EXPECT_EQ(r->Sample(std::vector<sim::VehicleSample>{a}).clamped, 1);
@@ -78,17 +80,17 @@ TEST(SlidingLeqTest, WindowArithmetic) {
   SlidingLeq w(6);
   EXPECT_EQ(w.LeqDb(), acoustics::kSilenceDb);
   w.Add(60);
-  EXPECT_NEAR(w.LeqDb(), 60, 1e-12);  // partial window: mean over what there is
+  EXPECT_THAT(w.LeqDb(), test::DbNear(60, 1e-12));  // partial window: mean over what there is
   w.Add(70);
-  EXPECT_NEAR(w.LeqDb(), 10 * std::log10((1e6 + 1e7) / 2), 1e-9);
+  EXPECT_THAT(w.LeqDb(), test::DbNear(10 * std::log10((1e6 + 1e7) / 2), 1e-9));
   for (int i = 0; i < 4; ++i) w.Add(60);
   EXPECT_TRUE(w.full());
   // {60, 70, 60, 60, 60, 60}
-  EXPECT_NEAR(w.LeqDb(), 10 * std::log10((5e6 + 1e7) / 6), 1e-9);
+  EXPECT_THAT(w.LeqDb(), test::DbNear(10 * std::log10((5e6 + 1e7) / 6), 1e-9));
   w.Add(acoustics::kSilenceDb);  // drops the first 60: {70, 60, 60, 60, 60, -inf}
-  EXPECT_NEAR(w.LeqDb(), 10 * std::log10((4e6 + 1e7) / 6), 1e-9);
+  EXPECT_THAT(w.LeqDb(), test::DbNear(10 * std::log10((4e6 + 1e7) / 6), 1e-9));
   w.Add(acoustics::kSilenceDb);  // drops 70: {60 ×4, -inf ×2}
-  EXPECT_NEAR(w.LeqDb(), 10 * std::log10(4e6 / 6), 1e-9);
+  EXPECT_THAT(w.LeqDb(), test::DbNear(10 * std::log10(4e6 / 6), 1e-9));
   for (int i = 0; i < 4; ++i) w.Add(acoustics::kSilenceDb);
   EXPECT_EQ(w.LeqDb(), acoustics::kSilenceDb);
 }
