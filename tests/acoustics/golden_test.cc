@@ -1,15 +1,15 @@
 // Golden tests: the JRC/DGMR reference source module V1.10 (2015 set), from
 // tests/golden/cnossos_reference_vectors.json. Every value within its stated tolerance.
-#include "noisevsl/acoustics/cnossos.h"
+#include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
+#include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/acoustics/levels.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::acoustics {
 namespace {
@@ -17,11 +17,10 @@ namespace {
 using nlohmann::json;
 
 json LoadGolden() {
-  std::ifstream in(std::string(NOISEVSL_TEST_DATA_DIR) + "/golden/cnossos_reference_vectors.json");
-  EXPECT_TRUE(in.good());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return json::parse(ss.str());
+  const std::string text = test::ReadFile(std::string(NOISEVSL_TEST_DATA_DIR) +
+                                          "/golden/cnossos_reference_vectors.json");
+  EXPECT_FALSE(text.empty());  // the file was read
+  return json::parse(text);
 }
 
 const json& Vector(std::string_view id) {
@@ -63,10 +62,11 @@ TEST(CnossosGolden, JrcDllExampleLineSourcePerBand) {
   const BandLevels total = model->LineLwTotal(flows);
   const double tol = v.at("tolerance_abs_db").get<double>();
   for (int i = 0; i < kBands; ++i) {
-    EXPECT_NEAR(total[i], v.at("expected_per_band")[i].get<double>(), tol) << "band " << kBandCentresHz[i];
+    EXPECT_THAT(total[i], test::DbNear(v.at("expected_per_band")[i].get<double>(), tol))
+        << "band " << kBandCentresHz[i];
   }
   // The A-weighted total is consistent with the bands.
-  EXPECT_NEAR(model->LineLwATotal(flows), AWeightedTotal(total), 1e-9);
+  EXPECT_THAT(model->LineLwATotal(flows), test::DbNear(AWeightedTotal(total), 1e-9));
 }
 
 TEST(CnossosGolden, JrcDllExampleNeedsPropulsionSurfaceMinAlpha) {
@@ -81,8 +81,8 @@ TEST(CnossosGolden, JrcDllExampleNeedsPropulsionSurfaceMinAlpha) {
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_DOUBLE_EQ(a->VehicleComponents(Category::k1, 70).propulsion[1], b->VehicleComponents(Category::k1, 70).propulsion[1]);
   // ...but does lower it where alpha < 0 (1 kHz: -1.3).
-  EXPECT_NEAR(b->VehicleComponents(Category::k1, 70).propulsion[4], a->VehicleComponents(Category::k1, 70).propulsion[4] - 1.3,
-              1e-12);
+  EXPECT_THAT(b->VehicleComponents(Category::k1, 70).propulsion[4],
+              test::DbNear(a->VehicleComponents(Category::k1, 70).propulsion[4] - 1.3, 1e-12));
 }
 
 TEST(CnossosGolden, AnnexEPerVehicleAndLineTotal) {
@@ -101,13 +101,15 @@ TEST(CnossosGolden, AnnexEPerVehicleAndLineTotal) {
     const std::string n(CategoryName(c));
     const BandLevels lw = model->VehicleLw(c, in.at("speeds_kmh").at(n).get<double>());
     for (int i = 0; i < kBands; ++i) {
-      EXPECT_NEAR(lw[i], v.at("expected_vehicle_LW_per_band").at(n)[i].get<double>(), tol)
+      EXPECT_THAT(lw[i],
+                  test::DbNear(v.at("expected_vehicle_LW_per_band").at(n)[i].get<double>(), tol))
           << "category " << n << " band " << kBandCentresHz[i];
     }
   }
   const BandLevels total = model->LineLwTotal(Flows(in));
   for (int i = 0; i < kBands; ++i) {
-    EXPECT_NEAR(total[i], v.at("expected_line_total_per_band")[i].get<double>(), tol) << "band " << kBandCentresHz[i];
+    EXPECT_THAT(total[i], test::DbNear(v.at("expected_line_total_per_band")[i].get<double>(), tol))
+        << "band " << kBandCentresHz[i];
   }
 }
 

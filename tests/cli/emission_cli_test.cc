@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "testing/fixtures.h"
+
 extern char** environ;
 
 namespace {
@@ -28,15 +30,10 @@ struct ProcResult {
   std::string out, err;
 };
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
+// A file of this program's tests, in one temporary folder removed at exit.
 std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/emission_cli_" + std::to_string(::getpid()) + "_" + name;
+  static const noisevsl::test::TempDir dir("emission_cli");
+  return dir.File(name);
 }
 
 // Runs the binary with `args`, stdin from `stdin_text`; stdout/stderr captured in files.
@@ -63,8 +60,8 @@ ProcResult Exec(const std::vector<std::string>& args, const std::string& stdin_t
   int status = 0;
   waitpid(pid, &status, 0);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
+  r.out = noisevsl::test::ReadFile(out);
+  r.err = noisevsl::test::ReadFile(err);
   std::remove(in.c_str());
   std::remove(out.c_str());
   std::remove(err.c_str());
@@ -91,13 +88,15 @@ TEST(EmissionCli, GoodCaseFromStdin) {
     EXPECT_EQ(cat.at("lw_line_db").size(), 8u);
     // Line = vehicle + 10 lg(Q/(1000 v)).
     const double q = std::string(c) == "1" ? 1000 : 20, v = std::string(c) == "1" ? 70 : 100;
-    EXPECT_NEAR(cat.at("lw_line_dba").get<double>(),
-                cat.at("lw_vehicle_dba").get<double>() + 10 * std::log10(q / (1000 * v)), 1e-9);
+    EXPECT_THAT(
+        cat.at("lw_line_dba").get<double>(),
+        noisevsl::test::DbNear(cat.at("lw_vehicle_dba").get<double>() + 10 * std::log10(q / (1000 * v)),
+                     1e-9));
   }
   // Total is the energetic sum of the two categories.
   const double e = std::pow(10, j["categories"]["1"]["lw_line_dba"].get<double>() / 10) +
                    std::pow(10, j["categories"]["4b"]["lw_line_dba"].get<double>() / 10);
-  EXPECT_NEAR(j.at("lw_line_dba").get<double>(), 10 * std::log10(e), 1e-9);
+  EXPECT_THAT(j.at("lw_line_dba").get<double>(), noisevsl::test::DbNear(10 * std::log10(e), 1e-9));
 }
 
 TEST(EmissionCli, GoodCaseFromFileIsDeterministic) {

@@ -22,13 +22,13 @@ class UsageErrors : public ::testing::TestWithParam<BadArgs> {};
 
 TEST_P(UsageErrors, ExitTwoWithOneMessage) {
   if (GetParam().needs_sumo && !HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
-  const fs::path dir = FreshDir("args");
+  const test::TempDir dir_tmp("errors_args");
+  const fs::path dir = dir_tmp.path();
   ExecOptions o;
   o.cwd = dir.string();  // anything a bad command wrote would show up here
   const Proc r = Exec(GetParam().args, o);
   ExpectOneMessage(r, 2, GetParam().message);
   EXPECT_TRUE(fs::is_empty(dir)) << "nothing written for a usage error";
-  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -5,6 +5,7 @@
 // emptied so that an accepted file stops at the missing netconvert (exit 4) instead of
 // running a simulation: that exit proves the demand was accepted.
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,7 +43,8 @@ struct BastDay {
 
   static BastDay Load() {
     BastDay d;
-    std::istringstream in(Slurp(std::string(NOISEVSL_SOURCE_DIR) + "/data/bast/zst5651_2021.csv"));
+    std::istringstream in(
+        test::ReadFile(std::string(NOISEVSL_SOURCE_DIR) + "/data/bast/zst5651_2021.csv"));
     std::string line;
     while (std::getline(in, line)) {
       auto f = Split(line);
@@ -79,18 +81,15 @@ class BastErrors : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!HasSubcommand("run")) GTEST_SKIP() << "built without SUMO: noisevsl run is absent";
-    dir_ = FreshDir("bast");
+    dir_ = scratch_.emplace("errors_bast").path();
     day_ = BastDay::Load();
     ASSERT_EQ(day_.rows.size(), 24u);
-  }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
   }
   // Writes b.csv and a configuration naming it (relative: resolved against the config's folder).
   Proc Run(const std::string& bast_text,
            const std::string& demand_keys = "day = \"2021-06-15\"\n") {
-    WriteText(dir_ / "b.csv", bast_text);
-    WriteText(dir_ / "b.toml", "[demand]\nbast_file = \"b.csv\"\n" + demand_keys);
+    test::WriteFile(dir_ / "b.csv", bast_text);
+    test::WriteFile(dir_ / "b.toml", "[demand]\nbast_file = \"b.csv\"\n" + demand_keys);
     ExecOptions o;
     o.env = {"PATH=/nonexistent-noisevsl-path", "SUMO_HOME=/usr/share/sumo"};
     // A fresh folder per call: each damaged file is another configuration (hash), and a
@@ -113,11 +112,12 @@ class BastErrors : public ::testing::Test {
   void ExpectFailedRunFolder() {
     const fs::path run =
         dir_ / ("out" + std::to_string(runs_)) / "runs" / "S1_seed1";  // of the last Run()
-    const std::string json = Slurp(run / "run.json");
+    const std::string json = test::ReadFile(run / "run.json");
     EXPECT_THAT(json, HasSubstr("\"ok\": false"));
     for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"})
       EXPECT_FALSE(fs::exists(run / f)) << f;
   }
+  std::optional<test::TempDir> scratch_;
   fs::path dir_;
   BastDay day_;
 };
@@ -211,7 +211,7 @@ TEST_F(BastErrors, DaySelectionMatchingNothing) {
 }
 
 TEST_F(BastErrors, MissingFileIsAConfigurationError) {
-  WriteText(dir_ / "b.toml", "[demand]\nbast_file = \"gone.csv\"\n");
+  test::WriteFile(dir_ / "b.toml", "[demand]\nbast_file = \"gone.csv\"\n");
   const Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "out").string(),
                        "--config", (dir_ / "b.toml").string(), "--quiet"});
   ExpectOneMessage(r, 2, "b.toml:2: demand.bast_file: cannot read the demand file");

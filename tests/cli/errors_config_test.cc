@@ -127,35 +127,35 @@ void ExpectTerminalSafe(const std::string& err) {
 
 // `noisevsl config check FILE`: every error, one per line; here exactly one.
 TEST_P(ConfigErrors, ConfigCheckExitsTwoNamingLineAndKey) {
-  const fs::path dir = FreshDir("cfg");
-  WriteText(dir / "bad.toml", GetParam().toml);
+  const test::TempDir dir_tmp("errors_cfg");
+  const fs::path dir = dir_tmp.path();
+  test::WriteFile(dir / "bad.toml", GetParam().toml);
   const Proc r = Exec({"config", "check", (dir / "bad.toml").string()});
   ExpectOneMessage(r, 2, GetParam().message);
   ExpectTerminalSafe(r.err);
-  fs::remove_all(dir);
 }
 
 TEST_P(ConfigErrors, ControlExitsTwoBeforeReadingStdin) {
-  const fs::path dir = FreshDir("cfg");
-  WriteText(dir / "bad.toml", GetParam().toml);
+  const test::TempDir dir_tmp("errors_cfg");
+  const fs::path dir = dir_tmp.path();
+  test::WriteFile(dir / "bad.toml", GetParam().toml);
   ExecOptions o;
   o.stdin_text = "{\"time\": 100, \"category\": \"1\", \"speed_kmh\": 90}\n";
   const Proc r = Exec({"control", "--config", (dir / "bad.toml").string()}, o);
   ExpectOneMessage(r, 2, GetParam().message);
   ExpectTerminalSafe(r.err);
-  fs::remove_all(dir);
 }
 
 TEST_P(ConfigErrors, ExperimentExitsTwoAndCreatesNoOutputFolder) {
   if (!HasSubcommand("experiment")) GTEST_SKIP() << "built without SUMO";
-  const fs::path dir = FreshDir("cfg");
-  WriteText(dir / "bad.toml", GetParam().toml);
+  const test::TempDir dir_tmp("errors_cfg");
+  const fs::path dir = dir_tmp.path();
+  test::WriteFile(dir / "bad.toml", GetParam().toml);
   const Proc r = Exec(
       {"experiment", "--config", (dir / "bad.toml").string(), "--out", (dir / "out").string()});
   ExpectOneMessage(r, 2, "noisevsl experiment: ");
   EXPECT_THAT(r.err, HasSubstr(GetParam().message));
   EXPECT_FALSE(fs::exists(dir / "out")) << "no output folder for a configuration error";
-  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Errors, ConfigErrors, ::testing::ValuesIn(Cases()),
@@ -165,11 +165,12 @@ INSTANTIATE_TEST_SUITE_P(Errors, ConfigErrors, ::testing::ValuesIn(Cases()),
 
 // Several errors: all reported at once, one per line, sorted by line, exit 2.
 TEST(ConfigErrorsAtOnce, EveryErrorOnItsOwnLineSortedByLine) {
-  const fs::path dir = FreshDir("several");
-  WriteText(dir / "bad.toml",
-            "[evaluation]\nreceiver_offset_m = 1\n"
-            "[control]\nwindow_s = -1\ncolour = \"red\"\n"
-            "[corridor]\nlanes = 0\n");
+  const test::TempDir dir_tmp("errors_several");
+  const fs::path dir = dir_tmp.path();
+  test::WriteFile(dir / "bad.toml",
+                  "[evaluation]\nreceiver_offset_m = 1\n"
+                  "[control]\nwindow_s = -1\ncolour = \"red\"\n"
+                  "[corridor]\nlanes = 0\n");
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"config", "check", (dir / "bad.toml").string()},
         std::vector<std::string>{"control", "--config", (dir / "bad.toml").string()}}) {
@@ -191,7 +192,6 @@ TEST(ConfigErrorsAtOnce, EveryErrorOnItsOwnLineSortedByLine) {
     EXPECT_LT(p1, p2);
     EXPECT_LT(p2, p3);
   }
-  fs::remove_all(dir);
 }
 
 TEST(ConfigFileErrors, MissingConfigFileExitsTwoNamingIt) {
@@ -202,48 +202,49 @@ TEST(ConfigFileErrors, MissingConfigFileExitsTwoNamingIt) {
 }
 
 TEST(ConfigFileErrors, FolderGivenAsConfigFileIsAnError) {
-  const fs::path dir = FreshDir("folder");
+  const test::TempDir dir_tmp("errors_folder");
+  const fs::path dir = dir_tmp.path();
   const Proc r = Exec({"config", "check", dir.string()});
   EXPECT_NE(r.exit_code, 0) << "a folder is not an (empty) configuration: " << r.out;
   EXPECT_EQ(r.out, "");
   EXPECT_THAT(r.err, HasSubstr(dir.filename().string()));
-  fs::remove_all(dir);
 }
 
 // Issue #11 item 14: `config check` blocked forever on a FIFO named as bast_file; now
 // it is refused from its stat, without being opened (a hang here is the old defect).
 TEST(ConfigFileErrors, BastFileFifoOrDeviceIsRefusedWithoutBlocking) {
-  const fs::path dir = FreshDir("fifo");
+  const test::TempDir dir_tmp("errors_fifo");
+  const fs::path dir = dir_tmp.path();
   ASSERT_EQ(::mkfifo((dir / "b.csv").c_str(), 0600), 0);
-  WriteText(dir / "f.toml", "[demand]\nbast_file = \"b.csv\"\n");
+  test::WriteFile(dir / "f.toml", "[demand]\nbast_file = \"b.csv\"\n");
   ExpectOneMessage(Exec({"config", "check", (dir / "f.toml").string()}), 2,
                    "f.toml:2: demand.bast_file: cannot read the demand file");
   EXPECT_THAT(Exec({"config", "check", (dir / "f.toml").string()}).err,
               HasSubstr("it is a FIFO (named pipe)"));
-  WriteText(dir / "d.toml", "[demand]\nbast_file = \"/dev/zero\"\n");
+  test::WriteFile(dir / "d.toml", "[demand]\nbast_file = \"/dev/zero\"\n");
   ExpectOneMessage(Exec({"config", "check", (dir / "d.toml").string()}), 2,
                    "d.toml:2: demand.bast_file: cannot read the demand file \"/dev/zero\"");
-  fs::remove_all(dir);
 }
 
 // `config check` accepted any file as BASt data; it now reads the header line.
 TEST(ConfigFileErrors, BastFileThatIsNotBastDataIsRefusedAtCheck) {
-  const fs::path dir = FreshDir("notbast");
-  WriteText(dir / "b.csv", "name,value\nx,1\n");
-  WriteText(dir / "c.toml", "[demand]\nbast_file = \"b.csv\"\n");
+  const test::TempDir dir_tmp("errors_notbast");
+  const fs::path dir = dir_tmp.path();
+  test::WriteFile(dir / "b.csv", "name,value\nx,1\n");
+  test::WriteFile(dir / "c.toml", "[demand]\nbast_file = \"b.csv\"\n");
   ExpectOneMessage(
       Exec({"config", "check", (dir / "c.toml").string()}), 2,
       "c.toml:2: demand.bast_file: not a BASt hourly file: b.csv:1: expected a ';'-separated BASt "
       "header (found ',': wrong separator?)");
-  WriteText(dir / "b.csv", "#!/bin/sh;rm -rf /\n");
+  test::WriteFile(dir / "b.csv", "#!/bin/sh;rm -rf /\n");
   ExpectOneMessage(
       Exec({"config", "check", (dir / "c.toml").string()}), 2,
       "not a BASt hourly file: b.csv:1: missing column(s) Datum, Wotag, Fahrtzw, Stunde, Pkw_R1");
-  std::string header = Slurp(std::string(NOISEVSL_SOURCE_DIR) + "/data/bast/zst5651_2021.csv");
+  std::string header =
+      test::ReadFile(std::string(NOISEVSL_SOURCE_DIR) + "/data/bast/zst5651_2021.csv");
   header.resize(header.find('\n') + 1);
-  WriteText(dir / "b.csv", header);
+  test::WriteFile(dir / "b.csv", header);
   EXPECT_EQ(Exec({"config", "check", (dir / "c.toml").string()}).exit_code, 0);
-  fs::remove_all(dir);
 }
 
 TEST(ConfigFileErrors, GoodConfigStillPasses) {

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,8 +20,7 @@
 #include <string>
 #include <vector>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "testing/fixtures.h"
 
 extern char** environ;
 
@@ -38,32 +39,13 @@ struct ExecOptions {
   std::string cwd;                      // working directory of the child; empty: inherited
 };
 
-inline std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// A fresh, empty folder for one test, under the GoogleTest temporary directory.
-inline std::filesystem::path FreshDir(const std::string& name) {
-  static std::atomic<int> counter{0};
-  const auto d = std::filesystem::path(::testing::TempDir()) /
-                 ("noisevsl_errors_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-inline void WriteText(const std::filesystem::path& p, const std::string& text) {
-  std::filesystem::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
 inline Proc Exec(const std::vector<std::string>& args, const ExecOptions& o = {}) {
-  const auto tmp = FreshDir("exec");
+  const test::TempDir scratch("errors_exec");
+  const std::filesystem::path tmp = scratch.path();
   const std::string in = o.stdin_path.empty() ? (tmp / "in").string() : o.stdin_path;
   const std::string out = o.stdout_path.empty() ? (tmp / "out").string() : o.stdout_path;
   const std::string err = (tmp / "err").string();
-  if (o.stdin_path.empty()) WriteText(in, o.stdin_text);
+  if (o.stdin_path.empty()) test::WriteFile(in, o.stdin_text);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, in.c_str(), O_RDONLY, 0);
@@ -99,9 +81,8 @@ inline Proc Exec(const std::vector<std::string>& args, const ExecOptions& o = {}
   while (waitpid(pid, &status, 0) < 0) {
   }
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  if (o.stdout_path.empty()) r.out = Slurp(out);
-  r.err = Slurp(err);
-  std::filesystem::remove_all(tmp);
+  if (o.stdout_path.empty()) r.out = test::ReadFile(out);
+  r.err = test::ReadFile(err);
   return r;
 }
 

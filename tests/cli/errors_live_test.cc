@@ -287,7 +287,8 @@ enum class StdinMode { kFile, kWriteOnly, kClosed };
 
 Spawned RunWithStdin(const std::vector<std::string>& args, const std::string& stdin_path,
                      StdinMode mode) {
-  const auto tmp = FreshDir("spawn");
+  const test::TempDir tmp_tmp("errors_spawn");
+  const std::filesystem::path tmp = tmp_tmp.path();
   const std::string out = (tmp / "out").string(), err = (tmp / "err").string();
   std::vector<std::string> argv_s = {NOISEVSL_BINARY};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -314,9 +315,8 @@ Spawned RunWithStdin(const std::vector<std::string>& args, const std::string& st
   }
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.max_rss_kb = ru.ru_maxrss;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  std::filesystem::remove_all(tmp);
+  r.out = test::ReadFile(out);
+  r.err = test::ReadFile(err);
   return r;
 }
 
@@ -371,9 +371,10 @@ TEST(LiveStream, OverlongLinesRejectedCountedAndTheRestDecided) {
 // Item 5: memory stays bounded: a 48 MiB line costs no more than a short one (it took
 // 4 x its size before, and under a memory limit its read failure was taken for EOF).
 TEST(LiveStream, AHugeLineDoesNotGrowMemory) {
-  const auto dir = FreshDir("huge");
+  const test::TempDir dir_tmp("errors_huge");
+  const std::filesystem::path dir = dir_tmp.path();
   const std::string small = (dir / "small.jsonl").string(), huge = (dir / "huge.jsonl").string();
-  WriteText(small, Passage(25230) + Passage(25240) + Passage(25290));
+  test::WriteFile(small, Passage(25230) + Passage(25240) + Passage(25290));
   {
     std::ofstream f(huge, std::ios::binary);
     f << Passage(25230) << Passage(25240)
@@ -390,15 +391,15 @@ TEST(LiveStream, AHugeLineDoesNotGrowMemory) {
   EXPECT_THAT(b.err, HasSubstr("stdin:3: line too long"));
   EXPECT_LT(b.max_rss_kb - a.max_rss_kb, 16 * 1024)
       << "peak memory grew with the line: " << a.max_rss_kb << " kB vs " << b.max_rss_kb << " kB";
-  std::filesystem::remove_all(dir);
 }
 
 // Items 5 and 14: a read error on stdin is an I/O error (exit 3, one message naming it),
 // never the end of input (exit 0) nor malformed JSON (exit 2).
 TEST(LiveStream, ReadErrorOnStdinIsExitThreeNotEndOfInput) {
-  const auto dir = FreshDir("readerr");
+  const test::TempDir dir_tmp("errors_readerr");
+  const std::filesystem::path dir = dir_tmp.path();
   const std::string file = (dir / "in.jsonl").string();
-  WriteText(file, Passage(25230) + Passage(25290));
+  test::WriteFile(file, Passage(25230) + Passage(25290));
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{}, {"--strict"}, {"--input", "csv"}, {"--stall-timeout-s", "0"}}) {
     std::vector<std::string> args = {"control", "--config", kPaper};
@@ -416,7 +417,6 @@ TEST(LiveStream, ReadErrorOnStdinIsExitThreeNotEndOfInput) {
     EXPECT_EQ(closed.exit_code, 3) << closed.err;
     EXPECT_THAT(closed.err, HasSubstr("noisevsl control: cannot read stdin: Bad file descriptor"));
   }
-  std::filesystem::remove_all(dir);
 }
 
 // Item 14: a failed write names its real cause, also for the CSV header (was "cannot
@@ -454,10 +454,11 @@ TEST(LiveStream, LongKeysAreCutInMessages) {
 // wall-clock watchdog; a record for an interval the watchdog decided is rejected as
 // backwards, later ones are used. The test waits for the output, it does not time it.
 TEST(LiveStream, StalledStreamEngagesTheFailsafe) {
-  const auto dir = FreshDir("stall");
+  const test::TempDir dir_tmp("errors_stall");
+  const std::filesystem::path dir = dir_tmp.path();
   const std::string cfg = (dir / "fast.toml").string(), err = (dir / "err").string();
-  WriteText(cfg,
-            "[control]\ninterval_s = 1.0\nwindow_s = 1.0\n[control.outage]\ntimeout_s = 2.0\n");
+  test::WriteFile(
+      cfg, "[control]\ninterval_s = 1.0\nwindow_s = 1.0\n[control.outage]\ntimeout_s = 2.0\n");
   int in[2], out[2];
   ASSERT_EQ(::pipe(in), 0);
   ASSERT_EQ(::pipe(out), 0);
@@ -500,7 +501,7 @@ TEST(LiveStream, StalledStreamEngagesTheFailsafe) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
   }
-  const std::string e = Slurp(err);
+  const std::string e = test::ReadFile(err);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << e;
   ASSERT_TRUE(failsafe) << got << e;
   const auto d = Decisions(got);
@@ -517,7 +518,6 @@ TEST(LiveStream, StalledStreamEngagesTheFailsafe) {
       e, HasSubstr("stdin:3: time goes backwards: 25231.5 s is in an interval already decided"));
   EXPECT_THAT(e, ::testing::ContainsRegex(
                      "decisions \\([0-9]+ without data\\), [1-9][0-9]* by the stall watchdog"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(LiveStream, StallTimeoutOutOfRangeIsAUsageError) {

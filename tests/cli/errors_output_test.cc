@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -64,11 +65,9 @@ class RunOutputErrors : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
-    dir_ = FreshDir("out");
+    dir_ = scratch_.emplace("errors_out").path();
   }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
+  std::optional<test::TempDir> scratch_;
   fs::path dir_;
 };
 
@@ -78,18 +77,18 @@ TEST_F(RunOutputErrors, RunIntoProcExitsThree) {
 }
 
 TEST_F(RunOutputErrors, RunIntoAFileExitsThree) {
-  WriteText(dir_ / "plain", "not a folder\n");
+  test::WriteFile(dir_ / "plain", "not a folder\n");
   const Proc r = Exec(
       {"run", "--scenario", "S1", "--seed", "1", "--out", (dir_ / "plain").string(), "--quiet"});
   ExpectOneMessage(r, 3, "plain: cannot create directory: Not a directory");
-  EXPECT_EQ(Slurp(dir_ / "plain"), "not a folder\n");
+  EXPECT_EQ(test::ReadFile(dir_ / "plain"), "not a folder\n");
 }
 
 TEST_F(RunOutputErrors, ExperimentIntoProcOrAFileExitsThree) {
   ExpectOneMessage(Exec({"experiment", "--out", "/proc/nope", "--seeds", "1", "--scenarios", "S1",
                          "--no-report"}),
                    3, "noisevsl experiment: /proc/nope: cannot create directory");
-  WriteText(dir_ / "plain", "x");
+  test::WriteFile(dir_ / "plain", "x");
   ExpectOneMessage(Exec({"experiment", "--out", (dir_ / "plain").string(), "--seeds", "1",
                          "--scenarios", "S1", "--no-report"}),
                    3, "plain: cannot create directory: Not a directory");
@@ -112,8 +111,8 @@ TEST_F(RunOutputErrors, NetconvertNotOnPathExitsFour) {
   ExpectOneMessage(r, 4, "noisevsl run S1 seed 1: external tool failed: cannot run netconvert");
   EXPECT_THAT(r.err, HasSubstr("(is SUMO installed and on PATH?)"));
   const fs::path run = dir_ / "runs" / "S1_seed1";
-  EXPECT_THAT(Slurp(run / "run.json"), HasSubstr("\"ok\": false"));
-  EXPECT_THAT(Slurp(run / "run.json"), HasSubstr("\"exit_code\": 4"));
+  EXPECT_THAT(test::ReadFile(run / "run.json"), HasSubstr("\"ok\": false"));
+  EXPECT_THAT(test::ReadFile(run / "run.json"), HasSubstr("\"exit_code\": 4"));
   for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"})
     EXPECT_FALSE(fs::exists(run / f)) << f;
 }
@@ -143,7 +142,7 @@ TEST_F(RunOutputErrors, NetconvertOfAnotherSumoVersionExitsFour) {
       Exec({"run", "--scenario", "S1", "--seed", "1", "--out", dir_.string(), "--quiet"}, o);
   ExpectOneMessage(
       r, 4, "netconvert on PATH is SUMO 1.99.0, but noisevsl is linked against libsumo 1.15");
-  EXPECT_THAT(Slurp(dir_ / "runs" / "S1_seed1" / "run.json"), HasSubstr("\"ok\": false"));
+  EXPECT_THAT(test::ReadFile(dir_ / "runs" / "S1_seed1" / "run.json"), HasSubstr("\"ok\": false"));
 }
 
 // --- Hung tools, signals, planted symlinks, folder locks (issue #11 items 6, 7, 9) -------
@@ -151,12 +150,12 @@ TEST_F(RunOutputErrors, NetconvertOfAnotherSumoVersionExitsFour) {
 // Starts the program without waiting, for the tests that signal it.
 struct Started {
   pid_t pid = -1;
-  fs::path tmp;
+  test::TempDir scratch{"errors_async"};
+  fs::path tmp = scratch.path();
 };
 
 Started StartExec(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   Started st;
-  st.tmp = FreshDir("async");
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
@@ -193,16 +192,15 @@ Proc Finish(const Started& st) {
   while (waitpid(st.pid, &status, 0) < 0) {
   }
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = Slurp(st.tmp / "out");
-  r.err = Slurp(st.tmp / "err");
-  fs::remove_all(st.tmp);
+  r.out = test::ReadFile(st.tmp / "out");
+  r.err = test::ReadFile(st.tmp / "err");
   return r;
 }
 
 // The pid a fake tool wrote to its pid file, waiting for it (bounded); -1 if never.
 pid_t WaitForPidFile(const fs::path& pid_file) {
   for (int i = 0; i < 6000; ++i) {
-    const std::string text = Slurp(pid_file);
+    const std::string text = test::ReadFile(pid_file);
     if (!text.empty() && text.back() == '\n') return static_cast<pid_t>(std::stol(text));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -223,7 +221,7 @@ bool ProcessGone(pid_t pid) {
 }
 
 void WriteScript(const fs::path& p, const std::string& body) {
-  WriteText(p, "#!/bin/sh\n" + body);
+  test::WriteFile(p, "#!/bin/sh\n" + body);
   fs::permissions(p, fs::perms::owner_all);
 }
 
@@ -251,7 +249,7 @@ const char* kFakeNetconvert199 =
 
 // configs/paper.toml with extra keys in [experiment].
 std::string PaperWithExperimentKeys(const std::string& keys) {
-  std::string text = Slurp(fs::path(NOISEVSL_SOURCE_DIR) / "configs" / "paper.toml");
+  std::string text = test::ReadFile(fs::path(NOISEVSL_SOURCE_DIR) / "configs" / "paper.toml");
   const std::size_t at = text.find("[experiment]\n");
   if (at == std::string::npos) return text;
   text.insert(at + std::string("[experiment]\n").size(), keys);
@@ -261,14 +259,13 @@ std::string PaperWithExperimentKeys(const std::string& keys) {
 class ToolAndFolderErrors : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = FreshDir("tools");
     bin_ = dir_ / "bin";
     fs::create_directories(bin_);
     out_ = dir_ / "out";
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Path() const { return "PATH=" + bin_.string() + ":/usr/bin:/bin"; }
-  fs::path dir_, bin_, out_;
+  test::TempDir scratch_{"errors_tools"};
+  fs::path dir_ = scratch_.path(), bin_, out_;
 };
 
 // A gnuplot that hangs: stopped at --tool-timeout, exit 4 naming the tool and the limit.
@@ -287,7 +284,8 @@ TEST_F(ToolAndFolderErrors, HangingGnuplotIsStoppedAtTheToolTimeout) {
   EXPECT_EQ(w.exit_code, 4) << w.err;
   EXPECT_THAT(w.err, HasSubstr("did not finish within 1 s"));
   EXPECT_THAT(w.err, HasSubstr("figures missing; the report is incomplete"));
-  EXPECT_THAT(Slurp(out_ / "report.md"), HasSubstr("**INCOMPLETE: 6 of 6 figures were asked for but are missing**"));
+  EXPECT_THAT(test::ReadFile(out_ / "report.md"),
+              HasSubstr("**INCOMPLETE: 6 of 6 figures were asked for but are missing**"));
 }
 
 // SIGTERM to `noisevsl report` while gnuplot hangs (ignoring SIGTERM): gnuplot is ended and
@@ -334,7 +332,7 @@ TEST_F(ToolAndFolderErrors, ToolOutputInMessagesIsEscaped) {
 TEST_F(ToolAndFolderErrors, HangingNetconvertIsStoppedAtTheConfiguredLimit) {
   if (!HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
   WriteScript(bin_ / "netconvert", kHangingNetconvert);
-  WriteText(dir_ / "c.toml", PaperWithExperimentKeys("tool_timeout_s = 1\n"));
+  test::WriteFile(dir_ / "c.toml", PaperWithExperimentKeys("tool_timeout_s = 1\n"));
   ExecOptions o;
   o.env = {Path()};
   const Proc r = Exec({"run", "--config", (dir_ / "c.toml").string(), "--scenario", "S1", "--seed",
@@ -342,7 +340,7 @@ TEST_F(ToolAndFolderErrors, HangingNetconvertIsStoppedAtTheConfiguredLimit) {
                       o);
   ExpectOneMessage(
       r, 4, "netconvert did not finish within 1 s (experiment.tool_timeout_s) and was stopped");
-  EXPECT_THAT(Slurp(out_ / "runs" / "S1_seed1" / "run.json"), HasSubstr("\"ok\": false"));
+  EXPECT_THAT(test::ReadFile(out_ / "runs" / "S1_seed1" / "run.json"), HasSubstr("\"ok\": false"));
   EXPECT_TRUE(ProcessGone(WaitForPidFile(bin_ / "netconvert.pid")));
 }
 
@@ -384,7 +382,7 @@ TEST_F(ToolAndFolderErrors, PlantedSymlinksInTheOutputFolderAreNotWrittenThrough
   if (!HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
   WriteScript(bin_ / "netconvert", kFakeNetconvert199);
   const fs::path victim = dir_ / "victim";
-  WriteText(victim, "precious\n");
+  test::WriteFile(victim, "precious\n");
   ExecOptions o;
   o.env = {Path()};
   // run
@@ -394,7 +392,7 @@ TEST_F(ToolAndFolderErrors, PlantedSymlinksInTheOutputFolderAreNotWrittenThrough
   fs::create_symlink(victim, out_ / "runs" / "S1_seed1" / "sumo" / "corridor.nod.xml");
   Proc r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", out_.string(), "--quiet"}, o);
   EXPECT_EQ(r.exit_code, 4) << r.err;  // the fake's SUMO 1.99 is refused after the files are built
-  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_EQ(test::ReadFile(victim), "precious\n");
   // experiment
   const fs::path exp = dir_ / "exp";
   fs::create_directories(exp / "logs");
@@ -405,7 +403,7 @@ TEST_F(ToolAndFolderErrors, PlantedSymlinksInTheOutputFolderAreNotWrittenThrough
   r = Exec(
       {"experiment", "--out", exp.string(), "--seeds", "1", "--scenarios", "S1", "--no-report"}, o);
   EXPECT_EQ(r.exit_code, 4) << r.err;
-  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_EQ(test::ReadFile(victim), "precious\n");
   EXPECT_FALSE(fs::is_symlink(exp / "logs" / "S1_seed1.log"));  // replaced by the run's own log
 }
 
@@ -423,8 +421,8 @@ TEST_F(ToolAndFolderErrors, SecondProcessOnALockedFolderIsRefused) {
   ExpectOneMessage(Exec({"report", out_.string(), "--no-figures"}), 2, "noisevsl report: " + busy);
   EXPECT_FALSE(fs::exists(out_ / "report.md"));
   if (HasSubcommand("experiment")) {
-    WriteText(out_ / "runs" / "S1_seed1" / "receiver_10s.csv",
-              "a partial run of the other process\n");
+    test::WriteFile(out_ / "runs" / "S1_seed1" / "receiver_10s.csv",
+                    "a partial run of the other process\n");
     ExpectOneMessage(Exec({"experiment", "--out", out_.string(), "--seeds", "1", "--scenarios",
                            "S1", "--no-report"}),
                      2, "noisevsl experiment: " + busy);
@@ -461,15 +459,15 @@ TEST_F(ToolAndFolderErrors, RunsShareTheFolderButNotARunFolder) {
 // refused (exit 3) and its target untouched.
 TEST_F(ToolAndFolderErrors, StaleLockFileDoesNotBlockAndASymlinkedOneIsRefused) {
   report::testing::WriteSyntheticExperiment(out_);
-  WriteText(out_ / ".noisevsl.lock", "999999999 experiment\n");
+  test::WriteFile(out_ / ".noisevsl.lock", "999999999 experiment\n");
   Proc r = Exec({"report", out_.string(), "--no-figures"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   fs::remove(out_ / ".noisevsl.lock");
-  WriteText(dir_ / "victim", "precious\n");
+  test::WriteFile(dir_ / "victim", "precious\n");
   fs::create_symlink(dir_ / "victim", out_ / ".noisevsl.lock");
   r = Exec({"report", out_.string(), "--no-figures"});
   ExpectOneMessage(r, 3, ".noisevsl.lock: is a symbolic link; refusing to follow it");
-  EXPECT_EQ(Slurp(dir_ / "victim"), "precious\n");
+  EXPECT_EQ(test::ReadFile(dir_ / "victim"), "precious\n");
 }
 
 }  // namespace

@@ -28,18 +28,19 @@ std::string ScenarioToml(const std::string& name) {
 // wrote there). Refused when the configuration is loaded; nothing outside is touched.
 TEST(NamesToPaths, HostileScenarioNamesNeverTouchAVictim) {
   if (!HasSubcommand("experiment")) GTEST_SKIP() << "built without SUMO";
-  const fs::path dir = FreshDir("traversal");
+  const test::TempDir dir_tmp("errors_traversal");
+  const fs::path dir = dir_tmp.path();
   for (const std::string name : {"../../victim", "../victim", "/tmp/victim", "a/../../victim", "..",
                                  ".victim", "victim\\u000a", "X`id>PWN`", "a,b"}) {
-    WriteText(dir / "victim_seed1" / "keep.txt", "keep");
-    WriteText(dir / "bad.toml", ScenarioToml(name));
+    test::WriteFile(dir / "victim_seed1" / "keep.txt", "keep");
+    test::WriteFile(dir / "bad.toml", ScenarioToml(name));
     const fs::path out = dir / "a" / "b";
     const Proc r = Exec({"experiment", "--config", (dir / "bad.toml").string(), "--out",
                          out.string(), "--seeds", "1", "--no-report"});
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_THAT(r.err, HasSubstr("scenarios[0].name")) << name;
     EXPECT_EQ(Lines(r.err), 1) << r.err;
-    EXPECT_EQ(Slurp(dir / "victim_seed1" / "keep.txt"), "keep") << name;
+    EXPECT_EQ(test::ReadFile(dir / "victim_seed1" / "keep.txt"), "keep") << name;
     EXPECT_FALSE(fs::exists(out)) << name;
     const Proc check = Exec({"config", "check", (dir / "bad.toml").string()});
     EXPECT_EQ(check.exit_code, 2) << name;
@@ -55,10 +56,11 @@ TEST(NamesToPaths, HostileScenarioNamesNeverTouchAVictim) {
 // never redirects a write or a deletion.
 TEST(NamesToPaths, PlantedLinksInTheOutputFolderAreNotFollowed) {
   if (!HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
-  const fs::path dir = FreshDir("links");
+  const test::TempDir dir_tmp("errors_links");
+  const fs::path dir = dir_tmp.path();
   const fs::path victim = dir / "victim";
-  WriteText(victim / "S1_seed1" / "keep.txt", "keep");
-  WriteText(victim / "keep.txt", "keep");
+  test::WriteFile(victim / "S1_seed1" / "keep.txt", "keep");
+  test::WriteFile(victim / "keep.txt", "keep");
   ExecOptions o;
   o.env = {"PATH=/nonexistent-noisevsl-path"};  // never gets as far as netconvert
   // 1. DIR/runs is a link to the victim.
@@ -79,8 +81,8 @@ TEST(NamesToPaths, PlantedLinksInTheOutputFolderAreNotFollowed) {
   r = Exec({"experiment", "--out", (dir / "out2").string(), "--seeds", "1", "--scenarios", "S1",
             "--no-report"},
            o);
-  EXPECT_EQ(Slurp(victim / "S1_seed1" / "keep.txt"), "keep");
-  EXPECT_EQ(Slurp(victim / "keep.txt"), "keep");
+  EXPECT_EQ(test::ReadFile(victim / "S1_seed1" / "keep.txt"), "keep");
+  EXPECT_EQ(test::ReadFile(victim / "keep.txt"), "keep");
   // (It stops at the missing netconvert before the plan; the link is left or removed, never
   // followed.)
   EXPECT_TRUE(!fs::is_symlink(dir / "out2" / "runs" / "S1_seed1") ||
@@ -93,33 +95,35 @@ TEST(NamesToPaths, PlantedLinksInTheOutputFolderAreNotFollowed) {
 TEST(NamesToGnuplot, HostileTextInResultFilesRunsNothing) {
   if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "gnuplot not installed";
-  const fs::path dir = FreshDir("gnuplot");
+  const test::TempDir dir_tmp("errors_gnuplot");
+  const fs::path dir = dir_tmp.path();
   const fs::path folder = dir / "exp";
   report::testing::WriteSyntheticExperiment(folder);
   const fs::path marker = dir / "PWNED";
   const fs::path run = folder / "runs" / "S1_seed1";
-  std::string control = Slurp(run / "control_60s.csv");
+  std::string control = test::ReadFile(run / "control_60s.csv");
   const std::string hostile = "`touch " + marker.string() + "`";
   for (std::size_t at = 0; (at = control.find(",day,", at)) != std::string::npos;
        at += hostile.size()) {
     control.replace(at + 1, 3, hostile);
   }
-  WriteText(run / "control_60s.csv", control);
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(Slurp(run / "run.json"));
+  test::WriteFile(run / "control_60s.csv", control);
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(test::ReadFile(run / "run.json"));
   std::vector<std::pair<std::string, std::string>> files = {
-      {"control_60s.csv", control}, {"receiver_10s.csv", Slurp(run / "receiver_10s.csv")}};
+      {"control_60s.csv", control}, {"receiver_10s.csv", test::ReadFile(run / "receiver_10s.csv")}};
   j.erase("files");
   j.erase("digest");
-  WriteText(run / "run.json", *report::SealRunJson(j.dump(2), files));
+  test::WriteFile(run / "run.json", *report::SealRunJson(j.dump(2), files));
   Proc r = Exec({"report", folder.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(marker)) << "gnuplot ran a command from a result file";
   EXPECT_TRUE(fs::exists(folder / "figures" / "fig3_indicator.svg"));
-  EXPECT_THAT(Slurp(folder / "figures" / "data" / "fig3_indicator.gp"), Not(HasSubstr("`")));
+  EXPECT_THAT(test::ReadFile(folder / "figures" / "data" / "fig3_indicator.gp"),
+              Not(HasSubstr("`")));
 
-  std::string summary = Slurp(folder / "summary.json");
+  std::string summary = test::ReadFile(folder / "summary.json");
   summary.replace(summary.find("\"S3\""), 4, "\"S3`touch " + marker.string() + "`\"");
-  WriteText(folder / "summary.json", summary);
+  test::WriteFile(folder / "summary.json", summary);
   r = Exec({"report", folder.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("scenarios: expected a name of letters"));
@@ -130,7 +134,8 @@ TEST(NamesToGnuplot, HostileTextInResultFilesRunsNothing) {
 // A run folder changed after the run is refused by the report (was: tables written, then
 // a failure half-way, no report.md), naming the file; no report.md is left.
 TEST(ResultIntegrity, ReportRefusesAChangedRunFolderAndLeavesNoReport) {
-  const fs::path dir = FreshDir("integrity");
+  const test::TempDir dir_tmp("errors_integrity");
+  const fs::path dir = dir_tmp.path();
   const fs::path folder = dir / "exp";
   for (const std::string damage : {"truncate", "delete", "edit"}) {
     report::testing::WriteSyntheticExperiment(folder);
@@ -140,10 +145,10 @@ TEST(ResultIntegrity, ReportRefusesAChangedRunFolderAndLeavesNoReport) {
     if (damage == "truncate") fs::resize_file(run / "receiver_10s.csv", 100);
     if (damage == "delete") fs::remove(run / "control_60s.csv");
     if (damage == "edit") {
-      std::string j = Slurp(run / "run.json");
+      std::string j = test::ReadFile(run / "run.json");
       j.replace(j.find("\"ok\": true"), 10, "\"ok\":true ");
       j.replace(j.find("\"wall_time_s\": 10"), 17, "\"wall_time_s\": 90");
-      WriteText(run / "run.json", j);
+      test::WriteFile(run / "run.json", j);
     }
     const Proc r = Exec({"report", "--no-figures", folder.string()});
     EXPECT_EQ(r.exit_code, 2) << damage << ": " << r.err;
@@ -157,10 +162,11 @@ TEST(ResultIntegrity, ReportRefusesAChangedRunFolderAndLeavesNoReport) {
 // A scenario whose runs all failed appears in the report as failed (was: summary.json held
 // null where an object is documented and the report exited 2 without showing it).
 TEST(FailedScenario, AppearsInTheReportAsFailed) {
-  const fs::path dir = FreshDir("failed");
+  const test::TempDir dir_tmp("errors_failed");
+  const fs::path dir = dir_tmp.path();
   const fs::path folder = dir / "exp";
   report::testing::WriteSyntheticExperiment(folder);
-  nlohmann::ordered_json s = nlohmann::ordered_json::parse(Slurp(folder / "summary.json"));
+  nlohmann::ordered_json s = nlohmann::ordered_json::parse(test::ReadFile(folder / "summary.json"));
   auto& s3 = s["scenarios"]["S3"];
   for (auto& run : s3["runs"]) {
     run["ok"] = false;
@@ -169,17 +175,17 @@ TEST(FailedScenario, AppearsInTheReportAsFailed) {
   for (const char* k : {"leq_dba", "speed_kmh", "stability"})
     s3[k] = nlohmann::ordered_json::object();
   s3.erase("stages");
-  WriteText(folder / "summary.json", s.dump(2));
+  test::WriteFile(folder / "summary.json", s.dump(2));
   const Proc r = Exec({"report", "--no-figures", folder.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const std::string md = Slurp(folder / "report.md");
+  const std::string md = test::ReadFile(folder / "report.md");
   EXPECT_THAT(
       md,
       HasSubstr("**FAILED scenarios:** S3 (all 3 runs failed; first error: external tool failed: "
                 "teleport storm (150 > 100))"));
   // The older form (null statistics) is read the same way.
   for (const char* k : {"leq_dba", "speed_kmh", "stability"}) s3[k] = nullptr;
-  WriteText(folder / "summary.json", s.dump(2));
+  test::WriteFile(folder / "summary.json", s.dump(2));
   EXPECT_EQ(Exec({"report", "--no-figures", folder.string()}).exit_code, 0);
 }
 
@@ -188,15 +194,16 @@ TEST(FailedScenario, AppearsInTheReportAsFailed) {
 // deleted without --force). `run` writes the hash too and refuses another configuration.
 TEST(ConfigurationGuard, HoldsWithoutConfigHashTxtAndForRun) {
   if (!HasSubcommand("run")) GTEST_SKIP() << "built without SUMO";
-  const fs::path dir = FreshDir("guard");
+  const test::TempDir dir_tmp("errors_guard");
+  const fs::path dir = dir_tmp.path();
   const fs::path out = dir / "out";
-  WriteText(
-      out / "runs" / "S1_seed1" / "run.json",
-      "{\"ok\":true,\"scenario\":\"S1\",\"seed\":1,\"config_hash\":\"0123456789abcdef\"}");  // compact:
-                                                                                             // parsed,
-                                                                                             // not
-                                                                                             // searched
-  WriteText(out / "runs" / "S1_seed1" / "receiver_10s.csv", "precious\n");
+  test::WriteFile(out / "runs" / "S1_seed1" / "run.json",
+                  "{\"ok\":true,\"scenario\":\"S1\",\"seed\":1,\"config_hash\":"
+                  "\"0123456789abcdef\"}");  // compact:
+                                             // parsed,
+                                             // not
+                                             // searched
+  test::WriteFile(out / "runs" / "S1_seed1" / "receiver_10s.csv", "precious\n");
   ExecOptions o;
   o.env = {"PATH=/nonexistent-noisevsl-path"};
   Proc r = Exec(
@@ -205,17 +212,17 @@ TEST(ConfigurationGuard, HoldsWithoutConfigHashTxtAndForRun) {
   EXPECT_THAT(
       r.err,
       HasSubstr("runs/S1_seed1/run.json: this folder holds the results of another configuration"));
-  EXPECT_EQ(Slurp(out / "runs" / "S1_seed1" / "receiver_10s.csv"), "precious\n");
+  EXPECT_EQ(test::ReadFile(out / "runs" / "S1_seed1" / "receiver_10s.csv"), "precious\n");
   r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", out.string(), "--quiet"}, o);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(Slurp(out / "runs" / "S1_seed1" / "receiver_10s.csv"), "precious\n");
+  EXPECT_EQ(test::ReadFile(out / "runs" / "S1_seed1" / "receiver_10s.csv"), "precious\n");
 
   // `run` claims a new folder (config_hash.txt) and refuses another configuration on it.
   const fs::path out2 = dir / "out2";
   r = Exec({"run", "--scenario", "S1", "--seed", "1", "--out", out2.string(), "--quiet"}, o);
   EXPECT_EQ(r.exit_code, 4) << r.err;  // no netconvert: the run itself fails
   EXPECT_TRUE(fs::exists(out2 / "config_hash.txt"));
-  WriteText(dir / "other.toml", "[demand]\nscale = 1.1\n");
+  test::WriteFile(dir / "other.toml", "[demand]\nscale = 1.1\n");
   r = Exec({"run", "--config", (dir / "other.toml").string(), "--scenario", "S1", "--seed", "1",
             "--out", out2.string(), "--quiet"},
            o);
@@ -231,13 +238,14 @@ TEST(ConfigurationGuard, HoldsWithoutConfigHashTxtAndForRun) {
 // Bounded inputs: a configuration or an emission case of megabytes is refused with one
 // message (was: read whole, whatever its size).
 TEST(InputSize, HugeConfigurationAndEmissionCaseAreRefused) {
-  const fs::path dir = FreshDir("size");
-  WriteText(dir / "huge.toml", "# " + std::string(17 << 20, 'x') + "\n");
+  const test::TempDir dir_tmp("errors_size");
+  const fs::path dir = dir_tmp.path();
+  test::WriteFile(dir / "huge.toml", "# " + std::string(17 << 20, 'x') + "\n");
   Proc r = Exec({"config", "check", (dir / "huge.toml").string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("longer than 16777216 bytes: not a noisevsl configuration"));
   EXPECT_EQ(Lines(r.err), 1);
-  WriteText(dir / "huge.json", "{\"traffic\": [" + std::string(17 << 20, ' ') + "]}");
+  test::WriteFile(dir / "huge.json", "{\"traffic\": [" + std::string(17 << 20, ' ') + "]}");
   r = Exec({"emission", "--input", (dir / "huge.json").string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("longer than 16777216 bytes: not an emission case"));

@@ -4,6 +4,8 @@
 #include "noisevsl/common/env.h"  // first: the header compiles alone
 
 #include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -18,26 +20,13 @@
 #include <thread>
 #include <vector>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "testing/fixtures.h"
 
 namespace noisevsl {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("env_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 // Every entry of dir other than the names given: a leftover temporary file shows up here.
 std::vector<std::string> OtherEntries(const fs::path& dir, const std::vector<std::string>& expected) {
@@ -50,25 +39,26 @@ std::vector<std::string> OtherEntries(const fs::path& dir, const std::vector<std
 }
 
 TEST(EnvWriteFileAtomic, CreatesAndReplaces) {
-  const fs::path dir = FreshDir("replace");
+  const test::TempDir dir_tmp("env_test_replace");
+  const fs::path dir = dir_tmp.path();
   const std::string path = (dir / "a.json").string();
   Env* env = Env::Default();
   ASSERT_TRUE(env->WriteFileAtomic(path, "first\n").ok());
-  EXPECT_EQ(Slurp(path), "first\n");
+  EXPECT_EQ(test::ReadFile(path), "first\n");
   ASSERT_TRUE(env->WriteFileAtomic(path, "second, longer\n").ok());
-  EXPECT_EQ(Slurp(path), "second, longer\n");
+  EXPECT_EQ(test::ReadFile(path), "second, longer\n");
   ASSERT_TRUE(env->WriteFileAtomic(path, "").ok());
-  EXPECT_EQ(Slurp(path), "");
+  EXPECT_EQ(test::ReadFile(path), "");
   auto r = env->ReadFile(path);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(*r, "");
   EXPECT_THAT(OtherEntries(dir, {"a.json"}), ::testing::IsEmpty());
-  fs::remove_all(dir);
 }
 
 // A reader racing the writer only ever sees one complete version, never a prefix or a mix.
 TEST(EnvWriteFileAtomic, ConcurrentReaderSeesOnlyCompleteVersions) {
-  const fs::path dir = FreshDir("race");
+  const test::TempDir dir_tmp("env_test_race");
+  const fs::path dir = dir_tmp.path();
   const std::string path = (dir / "big.csv").string();
   const std::string a(256 * 1024, 'a'), b(300 * 1024, 'b');
   ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, a).ok());
@@ -76,7 +66,7 @@ TEST(EnvWriteFileAtomic, ConcurrentReaderSeesOnlyCompleteVersions) {
   std::atomic<int> bad{0}, reads{0};
   std::thread reader([&] {
     while (!stop.load()) {
-      const std::string got = Slurp(path);
+      const std::string got = test::ReadFile(path);
       if (got != a && got != b) bad.fetch_add(1);
       reads.fetch_add(1);
     }
@@ -86,7 +76,6 @@ TEST(EnvWriteFileAtomic, ConcurrentReaderSeesOnlyCompleteVersions) {
   reader.join();
   EXPECT_EQ(bad.load(), 0) << "of " << reads.load() << " reads";
   EXPECT_THAT(OtherEntries(dir, {"big.csv"}), ::testing::IsEmpty());
-  fs::remove_all(dir);
 }
 
 TEST(EnvWriteFileAtomic, UnwritableFolderIsAnIoErrorNamingThePath) {
@@ -99,23 +88,24 @@ TEST(EnvWriteFileAtomic, UnwritableFolderIsAnIoErrorNamingThePath) {
 }
 
 TEST(EnvWriteFileAtomic, FileWhereAFolderIsExpected) {
-  const fs::path dir = FreshDir("notdir");
+  const test::TempDir dir_tmp("env_test_notdir");
+  const fs::path dir = dir_tmp.path();
   std::ofstream(dir / "plain") << "I am a file\n";
   const Status s = Env::Default()->WriteFileAtomic((dir / "plain" / "run.json").string(), "x");
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.code(), StatusCode::kIoError);
   EXPECT_THAT(s.message(), HasSubstr("plain/run.json: cannot create: Not a directory"));
-  EXPECT_EQ(Slurp(dir / "plain"), "I am a file\n");
+  EXPECT_EQ(test::ReadFile(dir / "plain"), "I am a file\n");
   const Status d = Env::Default()->CreateDirs((dir / "plain" / "runs").string());
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.code(), StatusCode::kIoError);
-  fs::remove_all(dir);
 }
 
 // The rename step fails (a folder holds the name): the temporary file is removed and the
 // folder is untouched.
 TEST(EnvWriteFileAtomic, FailedRenameLeavesNoTemporaryFile) {
-  const fs::path dir = FreshDir("rename");
+  const test::TempDir dir_tmp("env_test_rename");
+  const fs::path dir = dir_tmp.path();
   fs::create_directories(dir / "target" / "inner");
   const Status s = Env::Default()->WriteFileAtomic((dir / "target").string(), "contents");
   ASSERT_FALSE(s.ok());
@@ -123,13 +113,13 @@ TEST(EnvWriteFileAtomic, FailedRenameLeavesNoTemporaryFile) {
   EXPECT_THAT(s.message(), HasSubstr("rename failed"));
   EXPECT_TRUE(fs::is_directory(dir / "target" / "inner"));
   EXPECT_THAT(OtherEntries(dir, {"target"}), ::testing::IsEmpty());
-  fs::remove_all(dir);
 }
 
 // Disk full, portable: a file-size limit makes write() fail (EFBIG) after a short write.
 // The previous file survives intact and no temporary file is left.
 TEST(EnvWriteFileAtomic, WriteFailureKeepsThePreviousFile) {
-  const fs::path dir = FreshDir("fsize");
+  const test::TempDir dir_tmp("env_test_fsize");
+  const fs::path dir = dir_tmp.path();
   const std::string path = (dir / "summary.json").string();
   ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, "old complete file\n").ok());
   rlimit old_limit{};
@@ -144,16 +134,15 @@ TEST(EnvWriteFileAtomic, WriteFailureKeepsThePreviousFile) {
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.code(), StatusCode::kIoError);
   EXPECT_THAT(s.message(), HasSubstr("summary.json: write failed"));
-  EXPECT_EQ(Slurp(path), "old complete file\n");
+  EXPECT_EQ(test::ReadFile(path), "old complete file\n");
   EXPECT_THAT(OtherEntries(dir, {"summary.json"}), ::testing::IsEmpty());
-  fs::remove_all(dir);
 }
 
 // Disk full for real (ENOSPC) on a 64 KiB tmpfs. Needs CAP_SYS_ADMIN: skipped otherwise.
 TEST(EnvWriteFileAtomic, FullDiskIsAnIoErrorAndLeavesNoTemporaryFile) {
-  const fs::path dir = FreshDir("tmpfs");
+  const test::TempDir dir_tmp("env_test_tmpfs");
+  const fs::path dir = dir_tmp.path();
   if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) {
-    fs::remove_all(dir);
     GTEST_SKIP() << "cannot mount a tmpfs here (not privileged)";
   }
   const std::string path = (dir / "receiver_10s.csv").string();
@@ -161,7 +150,7 @@ TEST(EnvWriteFileAtomic, FullDiskIsAnIoErrorAndLeavesNoTemporaryFile) {
   const Status s = Env::Default()->WriteFileAtomic(path, std::string(1024 * 1024, 'x'));
   std::string left_over;
   for (const auto& name : OtherEntries(dir, {"receiver_10s.csv"})) left_over += name + " ";
-  const std::string contents = Slurp(path);
+  const std::string contents = test::ReadFile(path);
   ::umount(dir.c_str());
   fs::remove_all(dir);
   ASSERT_TRUE(first.ok()) << first.ToString();
@@ -179,7 +168,8 @@ TEST(EnvReadFile, MissingIsNotFoundUnreadableIsIoError) {
   EXPECT_EQ(missing.status().ExitCode(), 2);
   EXPECT_THAT(missing.status().message(), HasSubstr("/nonexistent/noisevsl/x.toml"));
   // A folder cannot be read as a file.
-  const fs::path dir = FreshDir("readdir");
+  const test::TempDir dir_tmp("env_test_readdir");
+  const fs::path dir = dir_tmp.path();
   auto folder = Env::Default()->ReadFile(dir.string());
   fs::remove_all(dir);
   ASSERT_FALSE(folder.ok());
@@ -191,40 +181,41 @@ TEST(EnvReadFile, MissingIsNotFoundUnreadableIsIoError) {
 // symlink there (for every likely pid) pointing at a file of ours: the victim must stay
 // untouched and the result must be written.
 TEST(EnvWriteFileAtomic, SymlinkPlantedAtThePredictableTemporaryNameIsNotFollowed) {
-  const fs::path dir = FreshDir("tmp_symlink");
+  const test::TempDir dir_tmp("env_test_tmp_symlink");
+  const fs::path dir = dir_tmp.path();
   const fs::path victim = dir / "victim.txt";
   std::ofstream(victim) << "precious\n";
   const std::string path = (dir / "summary.json").string();
   fs::create_symlink(victim, path + ".tmp." + std::to_string(::getpid()));
   fs::create_symlink(dir / "created-through-link", path + ".tmp." + std::to_string(::getpid() + 1));
   ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, "result\n").ok());
-  EXPECT_EQ(Slurp(path), "result\n");
-  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_EQ(test::ReadFile(path), "result\n");
+  EXPECT_EQ(test::ReadFile(victim), "precious\n");
   EXPECT_FALSE(fs::exists(dir / "created-through-link"));
   EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path)));
-  fs::remove_all(dir);
 }
 
 // A symlink at the final name is replaced by the new file, never written through.
 TEST(EnvWriteFileAtomic, SymlinkAtTheFinalNameIsReplacedNotFollowed) {
-  const fs::path dir = FreshDir("final_symlink");
+  const test::TempDir dir_tmp("env_test_final_symlink");
+  const fs::path dir = dir_tmp.path();
   const fs::path victim = dir / "victim.txt";
   std::ofstream(victim) << "precious\n";
   const fs::path path = dir / "run.json";
   fs::create_symlink(victim, path);
   ASSERT_TRUE(Env::Default()->WriteFileAtomic(path.string(), "{}\n").ok());
-  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_EQ(test::ReadFile(victim), "precious\n");
   EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path)));
-  EXPECT_EQ(Slurp(path), "{}\n");
+  EXPECT_EQ(test::ReadFile(path), "{}\n");
   EXPECT_THAT(OtherEntries(dir, {"victim.txt", "run.json"}), ::testing::IsEmpty());
-  fs::remove_all(dir);
 }
 
 // Threads of one process writing the same file: each gets its own temporary (the old pid
 // suffix was shared, so they truncated each other's temporary file). Every write succeeds
 // and the file is one complete version.
 TEST(EnvWriteFileAtomic, ConcurrentWritersInOneProcessDoNotShareATemporary) {
-  const fs::path dir = FreshDir("threads");
+  const test::TempDir dir_tmp("env_test_threads");
+  const fs::path dir = dir_tmp.path();
   const std::string path = (dir / "f.txt").string();
   std::atomic<int> failures{0};
   std::vector<std::thread> threads;
@@ -238,11 +229,10 @@ TEST(EnvWriteFileAtomic, ConcurrentWritersInOneProcessDoNotShareATemporary) {
   }
   for (auto& th : threads) th.join();
   EXPECT_EQ(failures.load(), 0);
-  const std::string got = Slurp(path);
+  const std::string got = test::ReadFile(path);
   ASSERT_EQ(got.size(), 50000u);
   EXPECT_EQ(std::count(got.begin(), got.end(), got[0]), 50000);
   EXPECT_THAT(OtherEntries(dir, {"f.txt"}), ::testing::IsEmpty());
-  fs::remove_all(dir);
 }
 
 // A folder symlink planted by another user (runs -> the victim's folder) is not followed
@@ -250,7 +240,8 @@ TEST(EnvWriteFileAtomic, ConcurrentWritersInOneProcessDoNotShareATemporary) {
 // create a symlink owned by someone else.
 TEST(EnvWriteFileAtomic, SymlinkedFolderOfAnotherUserIsNotFollowed) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to make a symlink owned by another user";
-  const fs::path dir = FreshDir("foreign_dir");
+  const test::TempDir dir_tmp("env_test_foreign_dir");
+  const fs::path dir = dir_tmp.path();
   fs::permissions(dir, fs::perms::all);  // a shared output folder: everyone may write
   fs::create_directories(dir / "victim_home");
   std::ofstream(dir / "victim_home" / "run.json") << "precious\n";
@@ -264,7 +255,7 @@ TEST(EnvWriteFileAtomic, SymlinkedFolderOfAnotherUserIsNotFollowed) {
       HasSubstr(
           "is a symbolic link owned by another user (uid 65534) in a folder others can write; "
           "refusing to follow it"));
-  EXPECT_EQ(Slurp(dir / "victim_home" / "run.json"), "precious\n");
+  EXPECT_EQ(test::ReadFile(dir / "victim_home" / "run.json"), "precious\n");
   s = Env::Default()->CreateDirs((dir / "runs" / "S1_seed1").string());
   EXPECT_FALSE(s.ok());
   EXPECT_FALSE(fs::exists(dir / "victim_home" / "S1_seed1"));
@@ -274,13 +265,13 @@ TEST(EnvWriteFileAtomic, SymlinkedFolderOfAnotherUserIsNotFollowed) {
   ASSERT_EQ(::lchown((dir / "runs").c_str(), 0, 0), 0);  // our own (root's) link: followed
   EXPECT_TRUE(
       Env::Default()->WriteFileAtomic((dir / "runs" / "other2.json").string(), "{}\n").ok());
-  fs::remove_all(dir);
 }
 
 // CreateFreshFile (the experiment's per-run logs): a planted symlink or hard link at the
 // name is unlinked and replaced, its target untouched; an old file is replaced by an empty one.
 TEST(EnvCreateFreshFile, PlantedLinksAreReplacedNotWrittenThrough) {
-  const fs::path dir = FreshDir("fresh");
+  const test::TempDir dir_tmp("env_test_fresh");
+  const fs::path dir = dir_tmp.path();
   const fs::path victim = dir / "victim.txt";
   std::ofstream(victim) << "precious\n";
   for (const char* kind : {"symlink", "hardlink", "old"}) {
@@ -292,12 +283,11 @@ TEST(EnvCreateFreshFile, PlantedLinksAreReplacedNotWrittenThrough) {
     ASSERT_TRUE(fd.ok()) << kind << ": " << fd.status().ToString();
     ASSERT_EQ(::write(*fd, "new\n", 4), 4);
     ::close(*fd);
-    EXPECT_EQ(Slurp(log), "new\n") << kind;
-    EXPECT_EQ(Slurp(victim), "precious\n") << kind;
+    EXPECT_EQ(test::ReadFile(log), "new\n") << kind;
+    EXPECT_EQ(test::ReadFile(victim), "precious\n") << kind;
   }
   fs::create_directories(dir / "a_folder.log");
   EXPECT_FALSE(CreateFreshFile((dir / "a_folder.log").string()).ok());
-  fs::remove_all(dir);
 }
 
 TEST(StatusExitCode, FollowsTheConvention) {

@@ -2,6 +2,8 @@
 // or hard link followed, not inherited by exec'd tools. docs/errors.md §7.
 #include "noisevsl/common/folder_lock.h"  // first: the header compiles alone
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,10 +14,8 @@
 #include <optional>
 #include <string>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include "noisevsl/common/subprocess.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl {
 namespace {
@@ -26,27 +26,16 @@ using Mode = FolderLock::Mode;
 
 class FolderLockTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("folder_lock_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string Slurp(const fs::path& p) {
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
   std::string Dir() const { return dir_.string(); }
-  fs::path dir_;
+  test::TempDir scratch_{"folder_lock_test"};
+  fs::path dir_ = scratch_.path();
 };
 
 // flock treats two opens of one file as two owners, even in one process.
 TEST_F(FolderLockTest, SecondExclusiveIsRefusedNamingFolderAndHolderPid) {
   Result<FolderLock> first = FolderLock::Acquire(Dir(), Mode::kExclusive, "experiment");
   ASSERT_TRUE(first.ok()) << first.status().ToString();
-  EXPECT_EQ(Slurp(dir_ / ".noisevsl.lock"), std::to_string(::getpid()) + " experiment\n");
+  EXPECT_EQ(test::ReadFile(dir_ / ".noisevsl.lock"), std::to_string(::getpid()) + " experiment\n");
   const Result<FolderLock> second = FolderLock::Acquire(Dir(), Mode::kExclusive, "report");
   ASSERT_FALSE(second.ok());
   EXPECT_EQ(second.status().code(), StatusCode::kInvalidInput);
@@ -78,7 +67,7 @@ TEST_F(FolderLockTest, StaleLockFileOfADeadProcessDoesNotBlock) {
   std::ofstream(dir_ / ".noisevsl.lock") << "999999999 experiment\n";
   Result<FolderLock> a = FolderLock::Acquire(Dir(), Mode::kExclusive, "experiment");
   ASSERT_TRUE(a.ok()) << a.status().ToString();
-  EXPECT_EQ(Slurp(dir_ / ".noisevsl.lock"), std::to_string(::getpid()) + " experiment\n");
+  EXPECT_EQ(test::ReadFile(dir_ / ".noisevsl.lock"), std::to_string(::getpid()) + " experiment\n");
 }
 
 // The holder killed with SIGKILL (no cleanup at all): the kernel released the lock.
@@ -144,7 +133,7 @@ TEST_F(FolderLockTest, SymlinkAtTheLockNameIsRefused) {
   EXPECT_EQ(l.status().code(), StatusCode::kIoError);
   EXPECT_THAT(l.status().message(),
               HasSubstr(".noisevsl.lock: is a symbolic link; refusing to follow it"));
-  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_EQ(test::ReadFile(victim), "precious\n");
   fs::remove(dir_ / ".noisevsl.lock");
   fs::create_symlink(dir_ / "not-there", dir_ / ".noisevsl.lock");  // dangling: not created either
   EXPECT_FALSE(FolderLock::Acquire(Dir(), Mode::kExclusive, "experiment").ok());
@@ -158,7 +147,7 @@ TEST_F(FolderLockTest, HardLinkAtTheLockNameIsNotWritten) {
   fs::create_hard_link(victim, dir_ / ".noisevsl.lock");
   const Result<FolderLock> l = FolderLock::Acquire(Dir(), Mode::kExclusive, "experiment");
   ASSERT_TRUE(l.ok()) << l.status().ToString();
-  EXPECT_EQ(Slurp(victim), "precious\n");
+  EXPECT_EQ(test::ReadFile(victim), "precious\n");
 }
 
 TEST_F(FolderLockTest, FolderMissingOrAFileOrTheLockNameAFolder) {

@@ -2,7 +2,7 @@
 // (fuzz/regressions/<target>/) through the same entry functions as the libFuzzer targets
 // (fuzz/entries.h), without libFuzzer: each must return OK or a clear user error.
 // Runs under ASan+UBSan in CI (label fast), so a memory error or UB fails it too.
-#include "../../fuzz/entries.h"
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -13,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
+#include "../../fuzz/entries.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::fuzz {
 
@@ -37,11 +38,6 @@ std::vector<fs::path> InputsIn(const fs::path& dir) {
   return out;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 class FuzzReplay : public ::testing::TestWithParam<Target> {};
 
 TEST_P(FuzzReplay, SeedsAndRegressionsReturnOkOrAClearError) {
@@ -50,7 +46,7 @@ TEST_P(FuzzReplay, SeedsAndRegressionsReturnOkOrAClearError) {
   for (const char* kind : {"corpus", "regressions"}) {
     for (const fs::path& p : InputsIn(kFuzzDir / kind / t.name)) {
       SCOPED_TRACE(p.string());
-      const Status s = t.run(Slurp(p));
+      const Status s = t.run(test::ReadFile(p));
       EXPECT_TRUE(Acceptable(s)) << s.ToString();
       if (!s.ok()) {
         EXPECT_EQ(s.code(), StatusCode::kInvalidInput) << s.ToString();
@@ -68,7 +64,7 @@ TEST_P(FuzzReplay, CorpusHasAcceptedAndRejectedSeeds) {
   const Target& t = GetParam();
   int ok = 0, rejected = 0;
   for (const fs::path& p : InputsIn(kFuzzDir / "corpus" / t.name)) {
-    (t.run(Slurp(p)).ok() ? ok : rejected)++;
+    (t.run(test::ReadFile(p)).ok() ? ok : rejected)++;
   }
   EXPECT_GT(ok, 0) << t.name;
   EXPECT_GT(rejected, 0) << t.name;

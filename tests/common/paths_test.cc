@@ -12,19 +12,12 @@
 #include <string>
 
 #include "noisevsl/common/text.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path Scratch(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("noisevsl_paths_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 TEST(SafeName, Pattern) {
   for (const char* ok : {"S1", "S2_noise-aware", "a.b", "X", "0", "_x"})
@@ -74,8 +67,10 @@ TEST(JoinInside, RefusesTraversalAndAbsolutePaths) {
 }
 
 TEST(RemoveTreeInside, DeletesInsideAndNeverFollowsALink) {
-  const fs::path root = Scratch("rm");
-  const fs::path victim = Scratch("rm_victim");
+  const test::TempDir root_tmp("paths_rm");
+  const fs::path root = root_tmp.path();
+  const test::TempDir victim_tmp("paths_rm_victim");
+  const fs::path victim = victim_tmp.path();
   std::ofstream(victim / "precious.txt") << "keep";
   fs::create_directories(root / "runs");
   fs::create_symlink(victim, root / "runs" / "S1_seed1");  // the run folder is a link
@@ -102,8 +97,10 @@ TEST(RemoveTreeInside, DeletesInsideAndNeverFollowsALink) {
 }
 
 TEST(CreateDirsInside, RefusesAPlantedLink) {
-  const fs::path root = Scratch("mk");
-  const fs::path victim = Scratch("mk_victim");
+  const test::TempDir root_tmp("paths_mk");
+  const fs::path root = root_tmp.path();
+  const test::TempDir victim_tmp("paths_mk_victim");
+  const fs::path victim = victim_tmp.path();
   fs::create_symlink(victim, root / "runs");
   const Status st = CreateDirsInside(root.string(), "runs/S1_seed1");
   EXPECT_EQ(st.code(), StatusCode::kIoError);

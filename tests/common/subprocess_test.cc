@@ -4,6 +4,8 @@
 // docs/errors.md §7.
 #include "noisevsl/common/subprocess.h"  // first: the header compiles alone
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -15,10 +17,8 @@
 #include <string>
 #include <thread>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include "noisevsl/common/cancel.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl {
 namespace {
@@ -29,18 +29,8 @@ using ::testing::Not;
 
 class Subprocess : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ResetCancel();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("subprocess_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    ResetCancel();
-    fs::remove_all(dir_);
-  }
+  void SetUp() override { ResetCancel(); }
+  void TearDown() override { ResetCancel(); }
   // An executable script dir_/name with `body` after "#!/bin/sh".
   std::string Script(const std::string& name, const std::string& body) {
     const fs::path p = dir_ / name;
@@ -48,14 +38,10 @@ class Subprocess : public ::testing::Test {
     fs::permissions(p, fs::perms::owner_all);
     return p.string();
   }
-  std::string Slurp(const fs::path& p) {
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
   // Waits (bounded) until the fake tool wrote its pid file; returns the pid or -1.
   pid_t WaitForPid(const fs::path& pid_file) {
     for (int i = 0; i < 3000; ++i) {
-      const std::string text = Slurp(pid_file);
+      const std::string text = test::ReadFile(pid_file);
       if (!text.empty() && text.back() == '\n') return static_cast<pid_t>(std::stol(text));
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -74,7 +60,8 @@ class Subprocess : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return Gone(pid);
   }
-  fs::path dir_;
+  test::TempDir scratch_{"subprocess_test"};
+  fs::path dir_ = scratch_.path();
 };
 
 TEST_F(Subprocess, ExitCodeAndBothStreamsAreCaptured) {

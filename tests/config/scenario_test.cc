@@ -10,6 +10,7 @@
 #include <string>
 
 #include "noisevsl/common/embedded.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::config {
 namespace {
@@ -345,7 +346,8 @@ TEST(Config, MissingFileIsNotFound) {
 }
 
 TEST(Config, RelativeBastFileResolvesAgainstConfigFolder) {
-  const auto dir = std::filesystem::temp_directory_path() / "noisevsl_config_test";
+  const test::TempDir tmp("config_test");
+  const std::filesystem::path dir = tmp.path();
   std::filesystem::create_directories(dir / "data");
   const std::string header =
       std::string(embedded::BastDefaultCsv().substr(0, embedded::BastDefaultCsv().find('\n') + 1));
@@ -361,7 +363,6 @@ TEST(Config, RelativeBastFileResolvesAgainstConfigFolder) {
   auto r2 = LoadScenario((dir / "c.toml").string());
   ASSERT_TRUE(r2.ok());
   EXPECT_NE(r->hash, r2->hash);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Config, DateDayGroup) {

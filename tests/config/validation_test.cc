@@ -23,6 +23,7 @@
 #include "noisevsl/control/target.h"
 #include "noisevsl/live/live_controller.h"
 #include "noisevsl/traffic/estimator.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::config {
 namespace {
@@ -427,13 +428,6 @@ TEST(EchoedInputFile, AMillionUnknownKeysGiveABoundedMessage) {
 
 class BastFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / "noisevsl_bastfile";
-    dir_ += std::to_string(::getpid());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Load(const std::string& bast_file) {
     { std::ofstream(dir_ / "c.toml") << "[demand]\nbast_file = \"" << bast_file << "\"\n"; }
     auto r = LoadScenario((dir_ / "c.toml").string());
@@ -444,7 +438,8 @@ class BastFile : public ::testing::Test {
     const std::string_view csv = embedded::BastDefaultCsv();
     return std::string(csv.substr(0, csv.find('\n') + 1));
   }
-  fs::path dir_;
+  test::TempDir scratch_{"bastfile"};
+  fs::path dir_ = scratch_.path();
 };
 
 // A FIFO nobody writes to: opening it for reading would block forever. The loader must

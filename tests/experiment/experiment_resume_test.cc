@@ -3,6 +3,7 @@
 // again: complete runs are neither redone nor touched, and the final summary.json is
 // byte-identical to that of an uninterrupted experiment.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -14,27 +15,20 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "testing/fixtures.h"
 
 extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Starts NOISEVSL_BINARY with args, stdout/stderr to log.
 pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
@@ -75,9 +69,9 @@ std::map<std::string, FileId> Snapshot(const std::string& run_dir) {
     if (!e.is_regular_file()) continue;
     struct stat st {};
     stat(e.path().c_str(), &st);
-    out[e.path().string()] = {st.st_ino,
-                              static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec,
-                              ReadAll(e.path().string())};
+    out[e.path().string()] = {
+        st.st_ino, static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec,
+        noisevsl::test::ReadFile(e.path().string())};
   }
   return out;
 }
@@ -89,7 +83,8 @@ std::vector<std::string> CompleteRuns(const std::string& dir) {
     const std::string j = e.path().string() + "/run.json";
     if (!fs::exists(j)) continue;
     try {
-      if (nlohmann::json::parse(ReadAll(j)).value("ok", false)) out.push_back(e.path().string());
+      if (nlohmann::json::parse(noisevsl::test::ReadFile(j)).value("ok", false))
+        out.push_back(e.path().string());
     } catch (...) {
     }
   }
@@ -100,11 +95,9 @@ class ExperimentEndToEnd : public testing::Test {
  protected:
   void SetUp() override {
     setenv("SUMO_HOME", "/usr/share/sumo", 0);
-    base_ = testing::TempDir() + "/noisevsl_e2e_" + std::to_string(getpid());
-    fs::remove_all(base_);
-    fs::create_directories(base_);
     // configs/short.toml with the paper's calibration rule and a 1 h evaluation window.
-    std::string text = ReadAll(std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml");
+    std::string text =
+        noisevsl::test::ReadFile(std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml");
     ASSERT_FALSE(text.empty());
     auto replace = [&](const std::string& from, const std::string& to) {
       const size_t at = text.find(from);
@@ -116,13 +109,11 @@ class ExperimentEndToEnd : public testing::Test {
     config_ = base_ + "/e2e.toml";
     std::ofstream(config_) << text;
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(base_);
-  }
   std::vector<std::string> Args(const std::string& out) {
     return {"experiment", "--config", config_, "--out", out, "--scenarios", "S1,S2", "--jobs", "2", "--no-report"};
   }
-  std::string base_, config_;
+  noisevsl::test::TempDir scratch_{"e2e"};  // kept on failure with NOISEVSL_KEEP_TEST_DIRS=1
+  std::string base_ = scratch_.path(), config_;
 };
 
 TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
@@ -135,9 +126,10 @@ TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     seen = !CompleteRuns(dir).empty();
     int ws = 0;
-    ASSERT_EQ(waitpid(pid, &ws, WNOHANG), 0) << "experiment ended early:\n" << ReadAll(base_ + "/killed1.log");
+    ASSERT_EQ(waitpid(pid, &ws, WNOHANG), 0) << "experiment ended early:\n"
+                                             << noisevsl::test::ReadFile(base_ + "/killed1.log");
   }
-  ASSERT_TRUE(seen) << ReadAll(base_ + "/killed1.log");
+  ASSERT_TRUE(seen) << noisevsl::test::ReadFile(base_ + "/killed1.log");
   kill(pid, SIGKILL);
   EXPECT_EQ(WaitExit(pid), 128 + SIGKILL);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // children die with the parent
@@ -149,8 +141,8 @@ TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));
 
   const pid_t again = Spawn(Args(dir), base_ + "/killed2.log");
-  ASSERT_EQ(WaitExit(again), 0) << ReadAll(base_ + "/killed2.log");
-  const std::string log2 = ReadAll(base_ + "/killed2.log");
+  ASSERT_EQ(WaitExit(again), 0) << noisevsl::test::ReadFile(base_ + "/killed2.log");
+  const std::string log2 = noisevsl::test::ReadFile(base_ + "/killed2.log");
   EXPECT_NE(log2.find(std::to_string(done.size()) + " already complete"), std::string::npos) << log2;
   for (const std::string& run : done) {
     const std::string name = fs::path(run).filename().string();
@@ -168,13 +160,16 @@ TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
   // The same experiment, uninterrupted.
   const std::string clean = base_ + "/clean";
   const pid_t ref = Spawn(Args(clean), base_ + "/clean.log");
-  ASSERT_EQ(WaitExit(ref), 0) << ReadAll(base_ + "/clean.log");
-  const std::string s_resumed = ReadAll(dir + "/summary.json");
+  ASSERT_EQ(WaitExit(ref), 0) << noisevsl::test::ReadFile(base_ + "/clean.log");
+  const std::string s_resumed = noisevsl::test::ReadFile(dir + "/summary.json");
   ASSERT_FALSE(s_resumed.empty());
-  EXPECT_EQ(s_resumed, ReadAll(clean + "/summary.json"));
-  EXPECT_EQ(ReadAll(dir + "/summary_runs.csv"), ReadAll(clean + "/summary_runs.csv"));
-  EXPECT_EQ(ReadAll(dir + "/calibration.json"), ReadAll(clean + "/calibration.json"));
-  const nlohmann::json cal = nlohmann::json::parse(ReadAll(dir + "/calibration.json"));
+  EXPECT_EQ(s_resumed, noisevsl::test::ReadFile(clean + "/summary.json"));
+  EXPECT_EQ(noisevsl::test::ReadFile(dir + "/summary_runs.csv"),
+            noisevsl::test::ReadFile(clean + "/summary_runs.csv"));
+  EXPECT_EQ(noisevsl::test::ReadFile(dir + "/calibration.json"),
+            noisevsl::test::ReadFile(clean + "/calibration.json"));
+  const nlohmann::json cal =
+      nlohmann::json::parse(noisevsl::test::ReadFile(dir + "/calibration.json"));
   EXPECT_EQ(cal["method"], "baseline");
   EXPECT_EQ(cal["periods"][0]["source"], "baseline");  // day: from the S1 runs
   EXPECT_EQ(cal["source_runs"].size(), 2u);
@@ -182,9 +177,9 @@ TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
   // A different configuration is refused in the same folder (exit 2), nothing touched.
   std::ofstream(config_, std::ios::app) << "\n[corridor]\nlanes = 2\n";
   const pid_t other = Spawn(Args(dir), base_ + "/other.log");
-  EXPECT_EQ(WaitExit(other), 2) << ReadAll(base_ + "/other.log");
-  EXPECT_NE(ReadAll(base_ + "/other.log").find("--force"), std::string::npos);
-  EXPECT_EQ(ReadAll(dir + "/summary.json"), s_resumed);
+  EXPECT_EQ(WaitExit(other), 2) << noisevsl::test::ReadFile(base_ + "/other.log");
+  EXPECT_NE(noisevsl::test::ReadFile(base_ + "/other.log").find("--force"), std::string::npos);
+  EXPECT_EQ(noisevsl::test::ReadFile(dir + "/summary.json"), s_resumed);
 }
 
 // Killed (SIGKILL) several times at pseudo-random points, then allowed to finish: every run
@@ -207,7 +202,7 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
       int ws = 0;
       ended = waitpid(pid, &ws, WNOHANG) == pid;
       if (ended) {
-        ASSERT_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 0) << ReadAll(log);
+        ASSERT_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 0) << noisevsl::test::ReadFile(log);
       }
     }
     if (ended) break;  // finished before this kill
@@ -223,11 +218,11 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
     }
     for (const std::string& run : CompleteRuns(dir)) {
       for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
-        const std::string text = ReadAll(run + "/" + f);
+        const std::string text = noisevsl::test::ReadFile(run + "/" + f);
         ASSERT_FALSE(text.empty()) << run << "/" << f;
         EXPECT_EQ(text.back(), '\n') << run << "/" << f << " truncated";
       }
-      const nlohmann::json j = nlohmann::json::parse(ReadAll(run + "/run.json"));
+      const nlohmann::json j = nlohmann::json::parse(noisevsl::test::ReadFile(run + "/run.json"));
       EXPECT_EQ(fs::path(run).filename().string(), j["scenario"].get<std::string>() + "_seed" + std::to_string(j["seed"].get<int>()));
       kept.merge(Snapshot(run));
     }
@@ -235,8 +230,8 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
   EXPECT_GE(kills, 2) << "the schedule should interrupt the experiment more than once";
   // Finish it.
   const pid_t last = Spawn(Args(dir), base_ + "/multikill_final.log");
-  ASSERT_EQ(WaitExit(last), 0) << ReadAll(base_ + "/multikill_final.log");
-  const std::string final_log = ReadAll(base_ + "/multikill_final.log");
+  ASSERT_EQ(WaitExit(last), 0) << noisevsl::test::ReadFile(base_ + "/multikill_final.log");
+  const std::string final_log = noisevsl::test::ReadFile(base_ + "/multikill_final.log");
   for (const auto& [path, id] : kept) {
     const std::string name = fs::path(path).parent_path().filename().string();
     EXPECT_EQ(final_log.find("runs/" + name + " done"), std::string::npos) << name << " was redone";
@@ -244,14 +239,19 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
   }
   const std::string clean = base_ + "/clean";
   const pid_t ref = Spawn(Args(clean), base_ + "/clean.log");
-  ASSERT_EQ(WaitExit(ref), 0) << ReadAll(base_ + "/clean.log");
-  EXPECT_EQ(ReadAll(dir + "/summary.json"), ReadAll(clean + "/summary.json"));
-  EXPECT_EQ(ReadAll(dir + "/summary_runs.csv"), ReadAll(clean + "/summary_runs.csv"));
-  EXPECT_EQ(ReadAll(dir + "/calibration.json"), ReadAll(clean + "/calibration.json"));
+  ASSERT_EQ(WaitExit(ref), 0) << noisevsl::test::ReadFile(base_ + "/clean.log");
+  EXPECT_EQ(noisevsl::test::ReadFile(dir + "/summary.json"),
+            noisevsl::test::ReadFile(clean + "/summary.json"));
+  EXPECT_EQ(noisevsl::test::ReadFile(dir + "/summary_runs.csv"),
+            noisevsl::test::ReadFile(clean + "/summary_runs.csv"));
+  EXPECT_EQ(noisevsl::test::ReadFile(dir + "/calibration.json"),
+            noisevsl::test::ReadFile(clean + "/calibration.json"));
   for (const std::string& run : CompleteRuns(clean)) {
     const std::string name = fs::path(run).filename().string();
     for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
-      EXPECT_EQ(ReadAll(dir + "/runs/" + name + "/" + f), ReadAll(run + "/" + f)) << name << "/" << f;
+      EXPECT_EQ(noisevsl::test::ReadFile(dir + "/runs/" + name + "/" + f),
+                noisevsl::test::ReadFile(run + "/" + f))
+          << name << "/" << f;
     }
   }
 }

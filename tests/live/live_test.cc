@@ -20,6 +20,7 @@
 #include "noisevsl/live/line_reader.h"
 #include "noisevsl/live/live_controller.h"
 #include "noisevsl/live/records.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::live {
 namespace {
@@ -579,10 +580,10 @@ ProcResult RunShell(const std::string& cmd) {
   return r;
 }
 
+// A file of this program's tests, in one temporary folder removed at exit.
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("noisevsl_live_" + std::to_string(getpid()) + "_" + name))
-      .string();
+  static const test::TempDir dir("live");
+  return dir.File(name);
 }
 
 // A recorded day: 60 s aggregates from a diurnal shape (two peaks, HGV share higher at
@@ -813,9 +814,7 @@ TEST(Program, ClosedStdoutPipeEndsQuietlyWithExitThree) {
   ProcResult r = RunShell("bash -c '" + std::string(NOISEVSL_BINARY) + " control < " + in + " 2>" +
                           err + " | head -n 1 >/dev/null; echo ${PIPESTATUS[0]}'");
   EXPECT_EQ(r.out, "3\n");
-  std::ifstream e(err);
-  std::string err_text((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(err_text, "");
+  EXPECT_EQ(test::ReadFile(err), "");
   std::filesystem::remove(in);
   std::filesystem::remove(err);
 }

@@ -8,11 +8,6 @@
 namespace noisevsl::report {
 namespace {
 
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 TEST(Figures, ClockTicsWrapAroundMidnight) {
   EXPECT_EQ(ClockTics(7, 31, 6), "set xtics (\"07:00\" 7, \"13:00\" 13, \"19:00\" 19, \"01:00\" 25, \"07:00\" 31)");
   EXPECT_EQ(ClockTics(6.5, 8.2, 1), "set xtics (\"06:00\" 6, \"07:00\" 7, \"08:00\" 8, \"09:00\" 9)");
@@ -34,7 +29,8 @@ TEST(Figures, RepresentativeSeedIsClosestToTheMean) {
 }
 
 TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
-  const auto dir = testing::ScratchDir("figdata");
+  const test::TempDir dir_tmp("report_figdata");
+  const std::filesystem::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir);
   ReportOptions opt;
   opt.figures = false;
@@ -47,35 +43,37 @@ TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
     EXPECT_TRUE(f.has_data) << f.id;
     EXPECT_FALSE(f.rendered) << f.id;
     EXPECT_GT(std::filesystem::file_size(dir / "figures/data" / (f.id + ".csv")), 100u) << f.id;
-    const std::string gp = Slurp(dir / "figures/data" / (f.id + ".gp"));
+    const std::string gp = test::ReadFile(dir / "figures/data" / (f.id + ".gp"));
     EXPECT_NE(gp.find("set terminal pngcairo"), std::string::npos) << f.id;
     EXPECT_NE(gp.find("set terminal svg"), std::string::npos) << f.id;
   }
   // Fig. 4 bins: 5 min Leq of seed-offset levels; S3 has 2 seeds.
-  const std::string fig4 = Slurp(dir / "figures/data/fig4_receiver.csv");
+  const std::string fig4 = test::ReadFile(dir / "figures/data/fig4_receiver.csv");
   EXPECT_EQ(fig4.substr(0, fig4.find('\n')),
             "clock_h,S1_mean_dba,S1_sd_dba,S1_lo_dba,S1_hi_dba,S1_n,S2_mean_dba,S2_sd_dba,S2_lo_dba,S2_hi_dba,S2_n,"
             "S3_mean_dba,S3_sd_dba,S3_lo_dba,S3_hi_dba,S3_n");
   EXPECT_NE(fig4.find(",3,"), std::string::npos);
   // Fig. 3: the synthetic target has transition windows; they are drawn dashed.
-  const std::string fig3 = Slurp(dir / "figures/data/fig3_indicator.csv");
+  const std::string fig3 = test::ReadFile(dir / "figures/data/fig3_indicator.csv");
   EXPECT_NE(fig3.find("NaN"), std::string::npos);
-  EXPECT_NE(Slurp(dir / "figures/data/fig3_indicator.gp").find("set arrow"), std::string::npos);
+  EXPECT_NE(test::ReadFile(dir / "figures/data/fig3_indicator.gp").find("set arrow"),
+            std::string::npos);
 }
 
 TEST(Figures, GnuplotProducesPngAndSvgForEveryFigure) {
   if (!GnuplotAvailable("gnuplot")) GTEST_SKIP() << "gnuplot not installed";
-  const auto dir = testing::ScratchDir("figures");
+  const test::TempDir dir_tmp("report_figures");
+  const std::filesystem::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir);
   auto out = BuildReport(dir.string(), {});
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   EXPECT_TRUE(out->figures_status.ok()) << out->figures_status.ToString();
   for (const auto& f : out->figures.figures) {
     EXPECT_TRUE(f.rendered) << f.id << ": " << f.missing_reason;
-    const std::string png = Slurp(dir / "figures" / (f.id + ".png"));
+    const std::string png = test::ReadFile(dir / "figures" / (f.id + ".png"));
     ASSERT_GT(png.size(), 5000u) << f.id;
     EXPECT_EQ(png.substr(1, 3), "PNG") << f.id;
-    const std::string svg = Slurp(dir / "figures" / (f.id + ".svg"));
+    const std::string svg = test::ReadFile(dir / "figures" / (f.id + ".svg"));
     ASSERT_GT(svg.size(), 5000u) << f.id;
     EXPECT_NE(svg.find("<svg"), std::string::npos) << f.id;
     EXPECT_FALSE(std::filesystem::exists(dir / "figures" / (".tmp-" + f.id + ".png")));
@@ -83,7 +81,8 @@ TEST(Figures, GnuplotProducesPngAndSvgForEveryFigure) {
 }
 
 TEST(Figures, MissingGnuplotStillWritesTheReport) {
-  const auto dir = testing::ScratchDir("nognuplot");
+  const test::TempDir dir_tmp("report_nognuplot");
+  const std::filesystem::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir);
   ReportOptions opt;
   opt.gnuplot = "/nonexistent/gnuplot";
@@ -91,7 +90,7 @@ TEST(Figures, MissingGnuplotStillWritesTheReport) {
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   EXPECT_EQ(out->figures_status.code(), StatusCode::kExternal);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
-  const std::string md = Slurp(dir / "report.md");
+  const std::string md = test::ReadFile(dir / "report.md");
   EXPECT_NE(md.find("*Figure missing: gnuplot (\"/nonexistent/gnuplot\") not found"), std::string::npos);
   opt.require_figures = true;
   auto strict = BuildReport(dir.string(), opt);

@@ -21,11 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 bool Inert(const std::string& lit) { return IsInertGnuplotLiteral(lit); }
 
 RC_GTEST_PROP(GnuplotLiteral, AnyTextIsInert, (const std::string& text)) {
@@ -51,9 +46,8 @@ TEST(GnuplotLiteral, EscapesWhatTheLexerWouldInterpret) {
 TEST(GnuplotLiteral, RealGnuplotPrintsTheValueAndRunsNothing) {
   if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "gnuplot not installed";
-  const fs::path dir = testing::ScratchDir("gplit");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test::TempDir dir_tmp("report_gplit");
+  const fs::path dir = dir_tmp.path();
   const std::string marker = (dir / "PWNED").string();
   const std::vector<std::string> hostile = {"X`touch " + marker + "`",
                                             "`touch " + marker + "`@x",
@@ -67,19 +61,20 @@ TEST(GnuplotLiteral, RealGnuplotPrintsTheValueAndRunsNothing) {
   for (const auto& h : hostile) script += "print " + GpStr(h) + "\n";
   { std::ofstream(dir / "t.gp") << script; }
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot t.gp 2>err.txt";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir / "err.txt");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::ReadFile(dir / "err.txt");
   EXPECT_FALSE(fs::exists(marker));
   std::string expected;
   for (const auto& h : hostile) expected += h + "\n";
-  EXPECT_EQ(Slurp(dir / "out.txt"), expected);
+  EXPECT_EQ(test::ReadFile(dir / "out.txt"), expected);
 }
 
 // The report of a folder whose summary.json carries a hostile scenario name: refused
 // before any script exists (the name is also refused by the configuration loader).
 TEST(GnuplotLiteral, ReportRefusesAHostileScenarioNameInSummaryJson) {
-  const fs::path dir = testing::ScratchDir("gphostile");
+  const test::TempDir dir_tmp("report_gphostile");
+  const fs::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir);
-  std::string summary = Slurp(dir / "summary.json");
+  std::string summary = test::ReadFile(dir / "summary.json");
   const std::size_t at = summary.find("\"S3\"");
   ASSERT_NE(at, std::string::npos);
   summary.replace(at, 4, "\"X`id>PWN`\"");
@@ -95,9 +90,10 @@ TEST(GnuplotLiteral, ReportRefusesAHostileScenarioNameInSummaryJson) {
 }
 
 TEST(GnuplotLiteral, ReportRefusesARunDirOutsideTheFolder) {
-  const fs::path dir = testing::ScratchDir("gpdir");
+  const test::TempDir dir_tmp("report_gpdir");
+  const fs::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir);
-  std::string summary = Slurp(dir / "summary.json");
+  std::string summary = test::ReadFile(dir / "summary.json");
   const std::size_t at = summary.find("\"runs/S1_seed1\"");
   ASSERT_NE(at, std::string::npos);
   summary.replace(at, 15, "\"../../etc\"");
@@ -110,7 +106,8 @@ TEST(GnuplotLiteral, ReportRefusesARunDirOutsideTheFolder) {
 
 // Every generated script of a normal report holds only inert literals where names go.
 TEST(GnuplotLiteral, GeneratedScriptsHaveNoBackquoteOrMacro) {
-  const fs::path dir = testing::ScratchDir("gpscripts");
+  const test::TempDir dir_tmp("report_gpscripts");
+  const fs::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir);
   ReportOptions opt;
   opt.figures = false;
@@ -118,7 +115,7 @@ TEST(GnuplotLiteral, GeneratedScriptsHaveNoBackquoteOrMacro) {
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   for (const auto& e : fs::directory_iterator(dir / "figures" / "data")) {
     if (e.path().extension() != ".gp") continue;
-    const std::string gp = Slurp(e.path());
+    const std::string gp = test::ReadFile(e.path());
     EXPECT_EQ(gp.find('`'), std::string::npos) << e.path();
     EXPECT_EQ(gp.find('@'), std::string::npos) << e.path();
   }

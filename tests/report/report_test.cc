@@ -9,11 +9,6 @@
 namespace noisevsl::report {
 namespace {
 
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 int Count(const std::string& haystack, const std::string& needle) {
   int n = 0;
   for (std::size_t pos = haystack.find(needle); pos != std::string::npos; pos = haystack.find(needle, pos + 1)) ++n;
@@ -41,17 +36,20 @@ TEST(DemandSource, NamesTheBastStation) {
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = testing::ScratchDir("doc");
+    scratch_ = std::make_unique<test::TempDir>("report_doc");
+    dir_ = scratch_->path();
     testing::WriteSyntheticExperiment(dir_);
     ReportOptions opt;
     opt.figures = GnuplotAvailable("gnuplot");
     auto out = BuildReport(dir_.string(), opt);
     ASSERT_TRUE(out.ok()) << out.status().ToString();
     outcome_ = std::move(*out);
-    md_ = Slurp(dir_ / "report.md");
-    html_ = Slurp(dir_ / "report.html");
+    md_ = test::ReadFile(dir_ / "report.md");
+    html_ = test::ReadFile(dir_ / "report.html");
   }
   void SetUp() override { ASSERT_FALSE(md_.empty()) << "report was not built"; }
+  static void TearDownTestSuite() { scratch_.reset(); }
+  static inline std::unique_ptr<test::TempDir> scratch_;
   static inline std::filesystem::path dir_;
   static inline ReportOutcome outcome_;
   static inline std::string md_, html_;
@@ -107,12 +105,12 @@ TEST_F(ReportTest, HtmlIsSelfContained) {
 TEST_F(ReportTest, RebuildingGivesIdenticalFiles) {
   ReportOptions opt;
   opt.figures = GnuplotAvailable("gnuplot");
-  const std::string table3 = Slurp(dir_ / "tables/table3_overall.csv");
+  const std::string table3 = test::ReadFile(dir_ / "tables/table3_overall.csv");
   auto again = BuildReport(dir_.string(), opt);
   ASSERT_TRUE(again.ok()) << again.status().ToString();
-  EXPECT_EQ(Slurp(dir_ / "report.md"), md_);
-  EXPECT_EQ(Slurp(dir_ / "report.html"), html_);
-  EXPECT_EQ(Slurp(dir_ / "tables/table3_overall.csv"), table3);
+  EXPECT_EQ(test::ReadFile(dir_ / "report.md"), md_);
+  EXPECT_EQ(test::ReadFile(dir_ / "report.html"), html_);
+  EXPECT_EQ(test::ReadFile(dir_ / "tables/table3_overall.csv"), table3);
 }
 
 int RunCli(const std::string& args) {
@@ -122,16 +120,16 @@ int RunCli(const std::string& args) {
 }
 
 TEST(ReportCli, MissingOrMalformedSummaryExitsWith2) {
-  const auto dir = testing::ScratchDir("cli");
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir_tmp("report_cli");
+  const std::filesystem::path dir = dir_tmp.path();
   EXPECT_EQ(RunCli("report " + dir.string()), 2);
-  testing::WriteText(dir / "summary.json", "{ not json");
+  test::WriteFile(dir / "summary.json", "{ not json");
   EXPECT_EQ(RunCli("report " + dir.string()), 2);
   const std::string err_file = (dir / "stderr.txt").string();
   std::system((std::string(NOISEVSL_BINARY) + " report " + dir.string() + " 2>" + err_file).c_str());
-  EXPECT_NE(Slurp(err_file).find((dir / "summary.json").string() + ": not valid JSON"), std::string::npos)
-      << Slurp(err_file);
+  EXPECT_NE(test::ReadFile(err_file).find((dir / "summary.json").string() + ": not valid JSON"),
+            std::string::npos)
+      << test::ReadFile(err_file);
   testing::WriteSyntheticExperiment(dir, false);
   EXPECT_EQ(RunCli("report --no-figures " + dir.string()), 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
@@ -148,8 +146,10 @@ namespace {
 // these pin the file format: header, decimals, quoting, verdict words).
 TEST_F(ReportTest, TableCsvsMatchGoldenFiles) {
   const std::filesystem::path golden = std::filesystem::path(NOISEVSL_TEST_DATA_DIR) / "golden";
-  EXPECT_EQ(Slurp(dir_ / "tables/table3_overall.csv"), Slurp(golden / "report_table3_overall.csv"));
-  EXPECT_EQ(Slurp(dir_ / "tables/against_paper.csv"), Slurp(golden / "report_against_paper.csv"));
+  EXPECT_EQ(test::ReadFile(dir_ / "tables/table3_overall.csv"),
+            test::ReadFile(golden / "report_table3_overall.csv"));
+  EXPECT_EQ(test::ReadFile(dir_ / "tables/against_paper.csv"),
+            test::ReadFile(golden / "report_against_paper.csv"));
 }
 
 }  // namespace

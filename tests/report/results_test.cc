@@ -3,13 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "report/synthetic.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::report {
 namespace {
-
-std::filesystem::path TestDir(const std::string& name) {
-  return testing::ScratchDir("results_" + name);
-}
 
 TEST(MeanSd, SampleStandardDeviation) {
   const MeanSd s = ComputeMeanSd({1.0, 2.0, 3.0, 4.0});
@@ -24,7 +21,8 @@ TEST(MeanSd, SampleStandardDeviation) {
 }
 
 TEST(LoadExperiment, ReadsSummaryRunsAndCalibration) {
-  const auto dir = TestDir("load");
+  const test::TempDir dir_tmp("results_load");
+  const std::filesystem::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir, /*with_series=*/false);
   auto r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
@@ -59,9 +57,8 @@ TEST(LoadExperiment, ReadsSummaryRunsAndCalibration) {
 }
 
 TEST(LoadExperiment, MissingSummaryIsNotFoundNamingTheFile) {
-  const auto dir = TestDir("missing");
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const test::TempDir dir_tmp("results_missing");
+  const std::filesystem::path dir = dir_tmp.path();
   auto r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
@@ -69,9 +66,12 @@ TEST(LoadExperiment, MissingSummaryIsNotFoundNamingTheFile) {
 }
 
 TEST(LoadExperiment, MalformedFilesAreInvalidInputNamingFileAndKey) {
-  const auto dir = TestDir("malformed");
+  const test::TempDir dir_tmp("results_malformed");
+  const std::filesystem::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir, false);
-  testing::WriteText(dir / "summary.json", "{\"scenarios\": {\"S1\": {\"runs\": [], \"leq_dba\": {\"24h\": {\"mean\": \"loud\"}}}}}");
+  test::WriteFile(
+      dir / "summary.json",
+      "{\"scenarios\": {\"S1\": {\"runs\": [], \"leq_dba\": {\"24h\": {\"mean\": \"loud\"}}}}}");
   auto r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
@@ -79,13 +79,14 @@ TEST(LoadExperiment, MalformedFilesAreInvalidInputNamingFileAndKey) {
             std::string::npos)
       << r.status().message();
 
-  testing::WriteText(dir / "summary.json", "{\"scenarios\": [1, 2");
+  test::WriteFile(dir / "summary.json", "{\"scenarios\": [1, 2");
   r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("summary.json: not valid JSON"), std::string::npos) << r.status().message();
 
   testing::WriteSyntheticExperiment(dir, false);
-  testing::WriteText(dir / "runs/S2_seed2/run.json", "{\"leq_dba\": {\"24h\": 64.1}, \"stages\": {\"day\": {\"share\": [40, 60]}}}");
+  test::WriteFile(dir / "runs/S2_seed2/run.json",
+                  "{\"leq_dba\": {\"24h\": 64.1}, \"stages\": {\"day\": {\"share\": [40, 60]}}}");
   r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("runs/S2_seed2/run.json: stages.day.share[0]: expected a share of control "
@@ -95,7 +96,8 @@ TEST(LoadExperiment, MalformedFilesAreInvalidInputNamingFileAndKey) {
 }
 
 TEST(LoadExperiment, MissingRunJsonIsAWarning) {
-  const auto dir = TestDir("norunjson");
+  const test::TempDir dir_tmp("results_norunjson");
+  const std::filesystem::path dir = dir_tmp.path();
   testing::WriteSyntheticExperiment(dir, false);
   std::filesystem::remove(dir / "runs/S1_seed3/run.json");
   auto r = LoadExperiment(dir.string(), Env::Default());

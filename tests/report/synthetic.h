@@ -20,15 +20,9 @@
 #include <vector>
 
 #include "noisevsl/report/results.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::report::testing {
-
-// A scratch folder name unique to this process: ctest runs every test as its own process,
-// in parallel, so fixed names under /tmp would collide.
-inline std::filesystem::path ScratchDir(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         fmt::format("noisevsl_report_{}_{}", name, static_cast<long>(::getpid()));
-}
 
 inline const std::map<std::string, std::map<std::string, double>> kLeqBase = {
     {"S1", {{"24h", 67.0}, {"day", 68.5}, {"evening", 67.0}, {"night", 60.0}}},
@@ -62,11 +56,6 @@ inline const std::map<std::string, std::map<std::string, std::map<std::string, d
                    {{"speed_sd_mps", {{"S1", 0.2}, {"S2", 0.5}, {"S3", 0.9}}},
                     {"max_decel_mps2", {{"S1", 0.6}, {"S2", 1.5}, {"S3", 2.5}}},
                     {"reversals", {{"S1", 1.0}, {"S2", 1.1}, {"S3", 1.2}}}}}};
-
-inline void WriteText(const std::filesystem::path& p, const std::string& text) {
-  std::filesystem::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
 
 inline std::string PeriodAt(double clock_h) {
   const double h = std::fmod(clock_h, 24.0);
@@ -174,7 +163,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
       // run.json last, sealed with the files it lists, as RunOne writes it.
       std::vector<std::pair<std::string, std::string>> files;
       if (!with_series) {
-        WriteText(dir / "runs" / name / "run.json", *SealRunJson(run.dump(2), files));
+        test::WriteFile(dir / "runs" / name / "run.json", *SealRunJson(run.dump(2), files));
         continue;
       }
       // control_60s.csv: 07:00 .. 07:00 next day.
@@ -207,7 +196,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
             base - 3, s == "S2" ? fmt::format("{:.3f}", TargetAt(h)) : std::string(), stage, stage,
             "ok", stage_pass[stage], stage_hgv[stage]);
       }
-      WriteText(dir / "runs" / name / "control_60s.csv", control);
+      test::WriteFile(dir / "runs" / name / "control_60s.csv", control);
       std::string receiver = "time_s,clock_s,lp_dba,leq60_dba,vehicles_e2\n";
       for (int i = 1; i <= 8640; ++i) {
         const double clock_s = 7 * 3600.0 + 10.0 * i;
@@ -219,9 +208,9 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
                                 silent ? "" : fmt::format("{:.3f}", level),
                                 silent ? "" : fmt::format("{:.3f}", level), silent ? 0 : 12);
       }
-      WriteText(dir / "runs" / name / "receiver_10s.csv", receiver);
+      test::WriteFile(dir / "runs" / name / "receiver_10s.csv", receiver);
       files = {{"control_60s.csv", control}, {"receiver_10s.csv", receiver}};
-      WriteText(dir / "runs" / name / "run.json", *SealRunJson(run.dump(2), files));
+      test::WriteFile(dir / "runs" / name / "run.json", *SealRunJson(run.dump(2), files));
     }
     summary["scenarios"][s] = sj;
   }
@@ -229,7 +218,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
   summary["anomalies"] = {{"teleports", 7},       {"collisions", 0},       {"emergency_brakes", 0},
                           {"clamped_speeds", 30}, {"unmapped_classes", 0}, {"demand_gaps", 0}};
   summary["failed_runs"] = {"S3_seed3"};
-  WriteText(dir / "summary.json", summary.dump(2));
+  test::WriteFile(dir / "summary.json", summary.dump(2));
   nlohmann::ordered_json cal = {
       {"method", "mean of S1 indicator_obs_dba per period"},
       {"periods",
@@ -246,11 +235,11 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
          {"target_dba", 79.0},
          {"paper_mean_level_dba", 80.01}}}},
       {"source_runs", {"runs/S1_seed1", "runs/S1_seed2", "runs/S1_seed3"}}};
-  WriteText(dir / "calibration.json", cal.dump(2));
-  WriteText(dir / "config.toml",
-            "# synthetic test configuration\n[demand]\nbast_file = "
-            "\"builtin:zst5651_2021.csv\"\ndirection = \"R1\"\n"
-            "[control.target]\ndelta_l_db = 1.5\n");
+  test::WriteFile(dir / "calibration.json", cal.dump(2));
+  test::WriteFile(dir / "config.toml",
+                  "# synthetic test configuration\n[demand]\nbast_file = "
+                  "\"builtin:zst5651_2021.csv\"\ndirection = \"R1\"\n"
+                  "[control.target]\ndelta_l_db = 1.5\n");
   if (with_series) {
     std::string demand =
         "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_"
@@ -266,7 +255,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
       demand += fmt::format("{},{:.0f},{:.1f},{:.1f},{:.1f},0.0,{:.1f},{:.1f},{:.2f}\n", hour,
                             clock_h, total - hgv - 20, hgv * 0.3, hgv * 0.7, 20.0, total, hgv_pct);
     }
-    WriteText(dir / "demand_hourly.csv", demand);
+    test::WriteFile(dir / "demand_hourly.csv", demand);
   }
 }
 

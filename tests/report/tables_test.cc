@@ -16,7 +16,6 @@ using testing::kStability;
 class TablesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = testing::ScratchDir("tables");
     testing::WriteSyntheticExperiment(dir_, /*with_series=*/false);
     auto r = LoadExperiment(dir_.string(), Env::Default());
     ASSERT_TRUE(r.ok()) << r.status().ToString();
@@ -56,7 +55,8 @@ class TablesTest : public ::testing::Test {
     }
   }
 
-  std::filesystem::path dir_;
+  test::TempDir scratch_{"report_tables"};
+  std::filesystem::path dir_ = scratch_.path();
   ExperimentResults results_;
   PaperResults paper_;
   ReportTables tables_;

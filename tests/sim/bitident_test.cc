@@ -14,19 +14,14 @@
 #include <sstream>
 #include <string>
 
+#include "testing/fixtures.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 nlohmann::json DeterministicRunJson(const fs::path& path) {
-  nlohmann::json j = nlohmann::json::parse(Slurp(path));
+  nlohmann::json j = nlohmann::json::parse(noisevsl::test::ReadFile(path));
   // The seal ("files", "digest") is checked by the CSV comparison and the resume tests; the
   // digest covers wall_time_s, so it differs from run to run.
   for (const char* k :
@@ -41,25 +36,24 @@ class BitIdentical : public ::testing::TestWithParam<const char*> {};
 TEST_P(BitIdentical, RunShortMatchesGolden) {
   const std::string scenario = GetParam();
   const fs::path golden = fs::path(NOISEVSL_TEST_DATA_DIR) / "golden" / "run_short";
-  const fs::path out =
-      fs::temp_directory_path() / fmt::format("noisevsl_bitident_{}_{}", ::getpid(), scenario);
-  fs::remove_all(out);
+  const noisevsl::test::TempDir out_tmp("bitident_" + scenario);
+  const fs::path out = out_tmp.path() / fs::path("out");
   const std::string cmd = fmt::format(
       "SUMO_HOME=${{SUMO_HOME:-/usr/share/sumo}} '{}' run --config '{}' --scenario {} --seed 1 "
       "--out '{}' --quiet "
       ">'{}.log' 2>&1",
       NOISEVSL_BINARY, (golden / "config.toml").string(), scenario, out.string(), out.string());
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << Slurp(out.string() + ".log");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n"
+                                         << noisevsl::test::ReadFile(out.string() + ".log");
   const std::string run = scenario + "_seed1";
   for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
-    const std::string want = Slurp(golden / run / f);
+    const std::string want = noisevsl::test::ReadFile(golden / run / f);
     ASSERT_FALSE(want.empty()) << "missing golden file " << (golden / run / f);
-    EXPECT_TRUE(Slurp(out / "runs" / run / f) == want) << f << " differs from the golden copy";
+    EXPECT_TRUE(noisevsl::test::ReadFile(out / "runs" / run / f) == want)
+        << f << " differs from the golden copy";
   }
   EXPECT_EQ(DeterministicRunJson(out / "runs" / run / "run.json"),
             DeterministicRunJson(golden / run / "run.json"));
-  fs::remove_all(out);
-  fs::remove(out.string() + ".log");
 }
 
 INSTANTIATE_TEST_SUITE_P(RunShort, BitIdentical, ::testing::Values("S1", "S2"));

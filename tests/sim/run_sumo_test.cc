@@ -19,6 +19,7 @@
 
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/run.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -52,23 +53,11 @@ pass_kmh = 100.0
 hgv_kmh = 60.0
 )";
 
-std::string PidName() { return fmt::format("noisevsl_run_sumo_test_{}", ::getpid()); }
-
+// The folder of all runs of this process, removed at exit (kept on failure with
+// NOISEVSL_KEEP_TEST_DIRS=1).
 std::string Root() {
-  static const std::string root = [] {
-    const fs::path p = fs::temp_directory_path() / PidName();
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p.string();
-  }();
-  return root;
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  static const test::TempDir root("run_sumo_test");
+  return root.path();
 }
 
 // Runs (scenario, seed) in a child process into Root()/tag; returns the child's exit code.
@@ -97,7 +86,7 @@ int RunInChild(const std::string& scenario, std::uint32_t seed, const std::strin
 }
 
 nlohmann::json RunJson(const std::string& tag) {
-  return nlohmann::json::parse(Slurp(Root() + "/" + tag + "/run.json"));
+  return nlohmann::json::parse(test::ReadFile(Root() + "/" + tag + "/run.json"));
 }
 
 class RunSumoTest : public ::testing::Test {
@@ -113,9 +102,6 @@ class RunSumoTest : public ::testing::Test {
                                                                           {"SX", 1, "SX"}}) {
       codes_[tag] = RunInChild(sc, seed, tag);
     }
-  }
-  static void TearDownTestSuite() {
-    if (!::getenv("NOISEVSL_KEEP_TEST_RUNS")) fs::remove_all(Root());
   }
   static inline std::map<std::string, int> codes_;
 };
@@ -162,7 +148,8 @@ TEST_F(RunSumoTest, StaticLowIsQuieterAtTheReceiver) {
 TEST_F(RunSumoTest, SameSeedGivesIdenticalFilesOtherSeedDiffers) {
   for (const char* f :
        {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "sumo/demand.rou.xml"}) {
-    const std::string a = Slurp(Root() + "/S1_a/" + f), b = Slurp(Root() + "/S1_b/" + f);
+    const std::string a = test::ReadFile(Root() + "/S1_a/" + f),
+                      b = test::ReadFile(Root() + "/S1_b/" + f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, b) << f;
   }
@@ -173,15 +160,17 @@ TEST_F(RunSumoTest, SameSeedGivesIdenticalFilesOtherSeedDiffers) {
     jb.erase(k);
   }
   EXPECT_EQ(ja.dump(), jb.dump());
-  EXPECT_NE(Slurp(Root() + "/S1_a/receiver_10s.csv"), Slurp(Root() + "/S1_seed2/receiver_10s.csv"));
-  EXPECT_NE(Slurp(Root() + "/S1_a/stability_e1.csv"), Slurp(Root() + "/S1_seed2/stability_e1.csv"));
+  EXPECT_NE(test::ReadFile(Root() + "/S1_a/receiver_10s.csv"),
+            test::ReadFile(Root() + "/S1_seed2/receiver_10s.csv"));
+  EXPECT_NE(test::ReadFile(Root() + "/S1_a/stability_e1.csv"),
+            test::ReadFile(Root() + "/S1_seed2/stability_e1.csv"));
 }
 
 TEST_F(RunSumoTest, RunFilesHaveTheContractedShape) {
-  const std::string rec = Slurp(Root() + "/S1_a/receiver_10s.csv");
+  const std::string rec = test::ReadFile(Root() + "/S1_a/receiver_10s.csv");
   // 1.25 h evaluated at 10 s: 450 rows + header.
   EXPECT_EQ(std::count(rec.begin(), rec.end(), '\n'), 451);
-  const std::string ctl = Slurp(Root() + "/S1_a/control_60s.csv");
+  const std::string ctl = test::ReadFile(Root() + "/S1_a/control_60s.csv");
   EXPECT_EQ(std::count(ctl.begin(), ctl.end(), '\n'), 76);
   const auto j = RunJson("S1_a");
   EXPECT_GT(j["stability"]["car"]["vehicles"].get<int>(), 100);
@@ -195,9 +184,9 @@ TEST_F(RunSumoTest, RunFilesHaveTheContractedShape) {
 // while the uncontrolled corridor.sumocfg runs clearly faster. The 60/60 scenario has no
 // HGV limit below the lane limit, so the replay is complete (docs/simulation.md).
 TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
-  EXPECT_EQ(Slurp(Root() + "/S1_a/limits.csv"),
+  EXPECT_EQ(test::ReadFile(Root() + "/S1_a/limits.csv"),
             "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,0,100.0,80.0\n");
-  EXPECT_EQ(Slurp(Root() + "/S3/limits.csv"),
+  EXPECT_EQ(test::ReadFile(Root() + "/S3/limits.csv"),
             "time_s,clock_s,stage,pass_kmh,hgv_kmh\n0.0,27000.0,4,60.0,60.0\n");
   const std::string dir = Root() + "/S3/sumo";
   auto e2_speed = [&](const std::string& cfg, const std::string& additional) {
@@ -212,8 +201,8 @@ TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
         "never "
         "--additional-files {},{} > {}.log 2>&1",
         dir, cfg, additional, add, cfg);
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << Slurp(dir + "/" + cfg + ".log");
-    const std::string xml = Slurp(out);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << test::ReadFile(dir + "/" + cfg + ".log");
+    const std::string xml = test::ReadFile(out);
     const std::size_t e2 = xml.find("<edge id=\"E2\"");
     const std::size_t at = xml.find(" speed=\"", e2);
     EXPECT_NE(e2, std::string::npos) << xml;
@@ -254,8 +243,8 @@ TEST(RunSumo, CommaInTheOutputFolderRuns) {
       "--out '{}' --quiet "
       ">/dev/null 2>'{}/comma.err'",
       NOISEVSL_BINARY, NOISEVSL_SOURCE_DIR, out.string(), Root());
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(Root() + "/comma.err");
-  const auto j = nlohmann::json::parse(Slurp((out / "runs/S1_seed1/run.json").string()));
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::ReadFile(Root() + "/comma.err");
+  const auto j = nlohmann::json::parse(test::ReadFile((out / "runs/S1_seed1/run.json").string()));
   EXPECT_TRUE(j.at("ok").get<bool>());
   EXPECT_GT(fs::file_size(out / "runs/S1_seed1/receiver_10s.csv"), 1000u);
 }

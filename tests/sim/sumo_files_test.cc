@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <pugixml.hpp>
 #include <sstream>
 #include <string>
 
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/demand/bast.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::sim {
 namespace {
@@ -73,32 +75,21 @@ std::vector<std::array<double, 5>> RealFlows(const config::Scenario& s) {
   return demand::HourlyFlows(*profile, s.evaluation.start_h, s.evaluation.duration_h);
 }
 
-std::string TempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("noisevsl_sumo_files_" + std::to_string(::getpid())) / name;
-  fs::remove_all(p);
-  return p.string();
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 class SumoFilesTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { ::setenv("SUMO_HOME", "/usr/share/sumo", 0); }
-  static void TearDownTestSuite() {
-    fs::remove_all(fs::temp_directory_path() /
-                   ("noisevsl_sumo_files_" + std::to_string(::getpid())));
+  static void SetUpTestSuite() {
+    ::setenv("SUMO_HOME", "/usr/share/sumo", 0);
+    root_.emplace("sumo_files");
   }
+  static void TearDownTestSuite() { root_.reset(); }
+  // A folder name inside the suite's temporary folder (WriteSumoFiles creates it).
+  static std::string Dir(const std::string& name) { return root_->File(name); }
+  static inline std::optional<test::TempDir> root_;
 };
 
 TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
   const auto s = TestScenario();
-  auto files = WriteSumoFiles(s, RealFlows(s), TempDir("net"));
+  auto files = WriteSumoFiles(s, RealFlows(s), Dir("net"));
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   // The release named in netconvert's header comment is the one it reports itself.
   auto tool = SumoToolVersion("netconvert");
@@ -153,7 +144,7 @@ TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
 TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto files = WriteSumoFiles(s, flows, TempDir("flows"));
+  auto files = WriteSumoFiles(s, flows, Dir("flows"));
   ASSERT_TRUE(files.ok()) << files.status().ToString();
 
   pugi::xml_document vt;
@@ -207,54 +198,54 @@ TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
 TEST_F(SumoFilesTest, Deterministic) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto a = WriteSumoFiles(s, flows, TempDir("a"));
-  auto b = WriteSumoFiles(s, flows, TempDir("b"));
+  auto a = WriteSumoFiles(s, flows, Dir("a"));
+  auto b = WriteSumoFiles(s, flows, Dir("b"));
   ASSERT_TRUE(a.ok() && b.ok());
   for (const char* name : {"corridor.net.xml", "demand.rou.xml", "vtypes.add.xml",
                            "corridor.sumocfg", "corridor.nod.xml", "corridor.edg.xml"}) {
-    const std::string fa = Slurp(a->dir + "/" + name);
+    const std::string fa = test::ReadFile(a->dir + "/" + name);
     EXPECT_FALSE(fa.empty()) << name;
-    EXPECT_EQ(fa, Slurp(b->dir + "/" + name)) << name;
+    EXPECT_EQ(fa, test::ReadFile(b->dir + "/" + name)) << name;
   }
-  EXPECT_EQ(Slurp(a->net_file).find("generated on"), std::string::npos);
+  EXPECT_EQ(test::ReadFile(a->net_file).find("generated on"), std::string::npos);
 }
 
 TEST_F(SumoFilesTest, SumoRunsAndInsertsVehicles) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto files = WriteSumoFiles(s, flows, TempDir("run"));
+  auto files = WriteSumoFiles(s, flows, Dir("run"));
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   const std::string stats = files->dir + "/stats.xml";
   const std::string cmd =
       "cd '" + files->dir +
       "' && SUMO_HOME=/usr/share/sumo sumo -c corridor.sumocfg --end 600 --no-step-log "
       "--statistic-output stats.xml > sumo.log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(files->dir + "/sumo.log");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::ReadFile(files->dir + "/sumo.log");
   pugi::xml_document doc;
-  ASSERT_TRUE(doc.load_file(stats.c_str())) << Slurp(files->dir + "/sumo.log");
+  ASSERT_TRUE(doc.load_file(stats.c_str())) << test::ReadFile(files->dir + "/sumo.log");
   const auto veh = doc.child("statistics").child("vehicles");
   const int inserted = veh.attribute("inserted").as_int();
   // 06:00–06:10 demand on R1 is about 2,000 veh/h: some 300 vehicles in 600 s.
   double expected = 0;
   for (double q : flows[0]) expected += q * 600 / 3600;
-  EXPECT_GT(inserted, 0.8 * expected) << Slurp(stats);
-  EXPECT_LT(inserted, 1.2 * expected + 5) << Slurp(stats);
+  EXPECT_GT(inserted, 0.8 * expected) << test::ReadFile(stats);
+  EXPECT_LT(inserted, 1.2 * expected + 5) << test::ReadFile(stats);
   EXPECT_EQ(doc.child("statistics").child("teleports").attribute("total").as_int(), 0);
-  EXPECT_EQ(Slurp(files->dir + "/sumo.log").find("Error"), std::string::npos)
-      << Slurp(files->dir + "/sumo.log");
+  EXPECT_EQ(test::ReadFile(files->dir + "/sumo.log").find("Error"), std::string::npos)
+      << test::ReadFile(files->dir + "/sumo.log");
 }
 
 TEST_F(SumoFilesTest, Errors) {
   auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto missing = WriteSumoFiles(s, flows, TempDir("missing"), "netconvert-does-not-exist");
+  auto missing = WriteSumoFiles(s, flows, Dir("missing"), "netconvert-does-not-exist");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kExternal);
   EXPECT_NE(missing.status().message().find("netconvert-does-not-exist"), std::string::npos);
 
   auto bad = s;
   bad.corridor.lanes = 0;  // netconvert rejects a zero-lane edge: its message is passed on
-  auto failed = WriteSumoFiles(bad, flows, TempDir("fail"));
+  auto failed = WriteSumoFiles(bad, flows, Dir("fail"));
   ASSERT_FALSE(failed.ok());
   EXPECT_EQ(failed.status().code(), StatusCode::kExternal);
   EXPECT_NE(failed.status().message().find("Error"), std::string::npos)
@@ -262,7 +253,7 @@ TEST_F(SumoFilesTest, Errors) {
 
   auto no_moto = s;
   no_moto.fleet.classes.pop_back();
-  auto r = WriteSumoFiles(no_moto, flows, TempDir("moto"));
+  auto r = WriteSumoFiles(no_moto, flows, Dir("moto"));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
   EXPECT_NE(r.status().message().find("category 4b"), std::string::npos) << r.status().message();

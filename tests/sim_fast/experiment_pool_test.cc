@@ -24,27 +24,13 @@
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/pool.h"
 #include "noisevsl/report/results.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string FreshDir(const std::string& name) {
-  const std::string dir =
-      testing::TempDir() + "/noisevsl_pool_" + name + "_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // --- ProcessPool ---------------------------------------------------------------------
 
@@ -57,7 +43,8 @@ std::vector<ProcessPool::Event> DrainAll(ProcessPool& pool) {
 }
 
 TEST(ProcessPool, ReportsProgressResultsAndCrashes) {
-  const std::string dir = FreshDir("pool");
+  const test::TempDir dir_tmp("pool_pool");
+  const std::string dir = dir_tmp.path();
   ProcessPool pool;
   auto ok = pool.Start(
       [](const ProcessPool::ProgressFn& p) {
@@ -94,7 +81,7 @@ TEST(ProcessPool, ReportsProgressResultsAndCrashes) {
   EXPECT_EQ(exits[*segv].code(), StatusCode::kInternal);
   EXPECT_NE(exits[*segv].message().find("signal 11"), std::string::npos) << exits[*segv].message();
   EXPECT_NE(exits[*quit].message().find("exited with code 9 without reporting"), std::string::npos);
-  EXPECT_EQ(ReadAll(dir + "/ok.log"), "to the log\n");
+  EXPECT_EQ(test::ReadFile(dir + "/ok.log"), "to the log\n");
 }
 
 // A child that hangs (libsumo stuck in a step; SIGTERM ignored) is killed once past its
@@ -126,7 +113,8 @@ TEST(ProcessPool, ChildPastItsTimeLimitIsKilledAndReportedAsExternal) {
 // The per-run log is a fresh file: a symlink planted at its name (logs/<run>.log in a
 // shared folder) is replaced, its target untouched. Issue #11 item 7.
 TEST(ProcessPool, LogFileSymlinkIsNotFollowed) {
-  const std::string dir = FreshDir("pool_log_link");
+  const test::TempDir dir_tmp("pool_pool_log_link");
+  const std::string dir = dir_tmp.path();
   { std::ofstream(dir + "/victim") << "precious\n"; }
   fs::create_symlink(dir + "/victim", dir + "/run.log");
   ProcessPool pool;
@@ -142,10 +130,9 @@ TEST(ProcessPool, LogFileSymlinkIsNotFollowed) {
       EXPECT_TRUE(e.status.ok()) << e.status.ToString();
     }
   }
-  EXPECT_EQ(ReadAll(dir + "/victim"), "precious\n");
+  EXPECT_EQ(test::ReadFile(dir + "/victim"), "precious\n");
   EXPECT_FALSE(fs::is_symlink(dir + "/run.log"));
-  EXPECT_EQ(ReadAll(dir + "/run.log"), "child output\n");
-  fs::remove_all(dir);
+  EXPECT_EQ(test::ReadFile(dir + "/run.log"), "child output\n");
 }
 
 // --- RunWatchdog (noisevsl run: libsumo in this process) -------------------------------
@@ -322,7 +309,8 @@ ExperimentOptions Options(const std::string& dir) {
 }
 
 TEST(Experiment, RunsEverythingCalibratesS2FromS1AndSummarises) {
-  const std::string dir = FreshDir("all");
+  const test::TempDir dir_tmp("pool_all");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_all_" + std::to_string(::getpid()), {}};
   fs::remove(fake.calls);
   std::FILE* progress = std::tmpfile();
@@ -334,8 +322,8 @@ TEST(Experiment, RunsEverythingCalibratesS2FromS1AndSummarises) {
   EXPECT_EQ(r->completed, 9);
   EXPECT_EQ(r->failed, 0);
   EXPECT_FALSE(r->cancelled);
-  EXPECT_EQ(ReadAll(dir + "/config.toml"), "# config\n");
-  EXPECT_EQ(ReadAll(dir + "/config_hash.txt"), "h1\n");
+  EXPECT_EQ(test::ReadFile(dir + "/config.toml"), "# config\n");
+  EXPECT_EQ(test::ReadFile(dir + "/config_hash.txt"), "h1\n");
   // Every S1 run was started before any S2 run.
   const std::vector<std::string> calls = Lines(fake.calls);
   ASSERT_EQ(calls.size(), 9u);
@@ -345,9 +333,9 @@ TEST(Experiment, RunsEverythingCalibratesS2FromS1AndSummarises) {
     if (calls[i].rfind("S2", 0) == 0) first_s2 = std::min(first_s2, i);
   }
   EXPECT_LT(last_s1, first_s2);
-  const json cal = json::parse(ReadAll(dir + "/calibration.json"));
+  const json cal = json::parse(test::ReadFile(dir + "/calibration.json"));
   EXPECT_DOUBLE_EQ(cal["periods"][0]["mean_level_dba"].get<double>(), 82.0);  // mean of 81, 82, 83
-  const json s = json::parse(ReadAll(dir + "/summary.json"));
+  const json s = json::parse(test::ReadFile(dir + "/summary.json"));
   EXPECT_DOUBLE_EQ(s["scenarios"]["S3"]["leq_dba"]["24h"]["mean"].get<double>(), 58.0);
   EXPECT_DOUBLE_EQ(s["scenarios"]["S3"]["leq_dba"]["24h"]["sd"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(s["calibration"]["night"].get<double>(), 82.0);
@@ -376,25 +364,26 @@ FileId Id(const std::string& path) {
   struct stat st {};
   ::stat(path.c_str(), &st);
   return {st.st_ino, static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec,
-          ReadAll(path)};
+          test::ReadFile(path)};
 }
 
 TEST(Experiment, ResumeSkipsCompleteRunsAndRedoesIncompleteOnes) {
-  const std::string dir = FreshDir("resume");
+  const test::TempDir dir_tmp("pool_resume");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_resume_" + std::to_string(::getpid()), {}};
   fs::remove(fake.calls);
   ASSERT_TRUE(RunExperiment(TestScenario("h1"), "", Options(dir), fake).ok());
-  const std::string summary_before = ReadAll(dir + "/summary.json");
+  const std::string summary_before = test::ReadFile(dir + "/summary.json");
   const FileId s1_kept = Id(dir + "/runs/S1_seed1/run.json");
   const FileId s2_kept = Id(dir + "/runs/S2_seed2/run.json");
   // Damage: one run lost its run.json (left with a partial file), one says ok: false,
   // one belongs to another configuration.
   fs::remove(dir + "/runs/S3_seed2/run.json");
   std::ofstream(dir + "/runs/S3_seed2/receiver_10s.csv") << "partial";
-  json bad = json::parse(ReadAll(dir + "/runs/S1_seed3/run.json"));
+  json bad = json::parse(test::ReadFile(dir + "/runs/S1_seed3/run.json"));
   bad["ok"] = false;
   std::ofstream(dir + "/runs/S1_seed3/run.json") << bad.dump();
-  json other = json::parse(ReadAll(dir + "/runs/S2_seed1/run.json"));
+  json other = json::parse(test::ReadFile(dir + "/runs/S2_seed1/run.json"));
   other["config_hash"] = "h0";
   std::ofstream(dir + "/runs/S2_seed1/run.json") << other.dump();
   fs::remove(fake.calls);
@@ -409,7 +398,7 @@ TEST(Experiment, ResumeSkipsCompleteRunsAndRedoesIncompleteOnes) {
   EXPECT_FALSE(fs::exists(dir + "/runs/S3_seed2/receiver_10s.csv"));  // stale content removed
   EXPECT_EQ(Id(dir + "/runs/S1_seed1/run.json"), s1_kept);
   EXPECT_EQ(Id(dir + "/runs/S2_seed2/run.json"), s2_kept);
-  EXPECT_EQ(ReadAll(dir + "/summary.json"), summary_before);
+  EXPECT_EQ(test::ReadFile(dir + "/summary.json"), summary_before);
 
   // Nothing to do: a third invocation runs nothing and writes the same summary.
   fs::remove(fake.calls);
@@ -417,11 +406,12 @@ TEST(Experiment, ResumeSkipsCompleteRunsAndRedoesIncompleteOnes) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->skipped, 9);
   EXPECT_TRUE(Lines(fake.calls).empty());
-  EXPECT_EQ(ReadAll(dir + "/summary.json"), summary_before);
+  EXPECT_EQ(test::ReadFile(dir + "/summary.json"), summary_before);
 }
 
 TEST(Experiment, CrashingAndFailingRunsAreReportedAndTheOthersComplete) {
-  const std::string dir = FreshDir("crash");
+  const test::TempDir dir_tmp("pool_crash");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_crash_" + std::to_string(::getpid()),
             {{"S3_seed1", "segv"}, {"S3_seed2", "abort"}, {"S2_seed3", "fail"}}};
   std::FILE* progress = std::tmpfile();
@@ -431,7 +421,7 @@ TEST(Experiment, CrashingAndFailingRunsAreReportedAndTheOthersComplete) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(r->failed, 3);
   EXPECT_EQ(r->completed, 6);
-  const json s = json::parse(ReadAll(dir + "/summary.json"));
+  const json s = json::parse(test::ReadFile(dir + "/summary.json"));
   EXPECT_EQ(s["failed_runs"], json({"S2_seed3", "S3_seed1", "S3_seed2"}));
   const json& s3 = s["scenarios"]["S3"];
   EXPECT_EQ(s3["seeds_ok"], 1);
@@ -452,7 +442,8 @@ TEST(Experiment, CrashingAndFailingRunsAreReportedAndTheOthersComplete) {
 // A run that hangs past experiment.run_timeout_s is killed and reported as failed (not as
 // an interrupt), the other runs complete and the summary is written.
 TEST(Experiment, HungRunIsKilledAtTheRunTimeLimitAndTheOthersComplete) {
-  const std::string dir = FreshDir("hung");
+  const test::TempDir dir_tmp("pool_hung");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_hung_" + std::to_string(::getpid()), {{"S3_seed2", "hang"}}};
   fs::remove(fake.calls);
   ExperimentOptions o = Options(dir);
@@ -462,7 +453,7 @@ TEST(Experiment, HungRunIsKilledAtTheRunTimeLimitAndTheOthersComplete) {
   EXPECT_FALSE(r->cancelled);
   EXPECT_EQ(r->failed, 1);
   EXPECT_EQ(r->completed, 8);
-  const json s = json::parse(ReadAll(dir + "/summary.json"));
+  const json s = json::parse(test::ReadFile(dir + "/summary.json"));
   EXPECT_EQ(s["failed_runs"], json({"S3_seed2"}));
   EXPECT_NE(s["scenarios"]["S3"]["runs"][1]["error"].get<std::string>().find(
                 "time limit of 1 s (experiment.run_timeout_s)"),
@@ -471,14 +462,15 @@ TEST(Experiment, HungRunIsKilledAtTheRunTimeLimitAndTheOthersComplete) {
 }
 
 TEST(Experiment, FailedCalibrationRunMeansS2IsNotRun) {
-  const std::string dir = FreshDir("calfail");
+  const test::TempDir dir_tmp("pool_calfail");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_calfail_" + std::to_string(::getpid()), {{"S1_seed2", "fail"}}};
   fs::remove(fake.calls);
   Result<ExperimentResult> r = RunExperiment(TestScenario("h1"), "", Options(dir), fake);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->failed, 4);  // S1_seed2 + the three S2 runs
   for (const std::string& call : Lines(fake.calls)) EXPECT_NE(call.rfind("S2", 0), 0u) << call;
-  const json s = json::parse(ReadAll(dir + "/summary.json"));
+  const json s = json::parse(test::ReadFile(dir + "/summary.json"));
   EXPECT_NE(s["scenarios"]["S2"]["runs"][0]["error"].get<std::string>().find(
                 "not run: the calibration needs every S1 run, and runs/S1_seed2 failed"),
             std::string::npos);
@@ -486,7 +478,8 @@ TEST(Experiment, FailedCalibrationRunMeansS2IsNotRun) {
 }
 
 TEST(Experiment, SelectionOfSeedsAndScenarios) {
-  const std::string dir = FreshDir("select");
+  const test::TempDir dir_tmp("pool_select");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_select_" + std::to_string(::getpid()), {}};
   fs::remove(fake.calls);
   ExperimentOptions o = Options(dir);
@@ -510,10 +503,11 @@ TEST(Experiment, SelectionOfSeedsAndScenarios) {
 }
 
 TEST(Experiment, ConfigHashMismatchIsRefusedUnlessForced) {
-  const std::string dir = FreshDir("hash");
+  const test::TempDir dir_tmp("pool_hash");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_hash_" + std::to_string(::getpid()), {}};
   ASSERT_TRUE(RunExperiment(TestScenario("h1"), "", Options(dir), fake).ok());
-  const std::string summary = ReadAll(dir + "/summary.json");
+  const std::string summary = test::ReadFile(dir + "/summary.json");
   Result<ExperimentResult> r = RunExperiment(TestScenario("h2"), "", Options(dir), fake);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
@@ -522,8 +516,8 @@ TEST(Experiment, ConfigHashMismatchIsRefusedUnlessForced) {
   EXPECT_NE(r.status().message().find("hash h1"), std::string::npos);
   EXPECT_NE(r.status().message().find("hash h2"), std::string::npos);
   EXPECT_NE(r.status().message().find("--force"), std::string::npos);
-  EXPECT_EQ(ReadAll(dir + "/config_hash.txt"), "h1\n");  // untouched
-  EXPECT_EQ(ReadAll(dir + "/summary.json"), summary);
+  EXPECT_EQ(test::ReadFile(dir + "/config_hash.txt"), "h1\n");  // untouched
+  EXPECT_EQ(test::ReadFile(dir + "/summary.json"), summary);
 
   ExperimentOptions o = Options(dir);
   o.force = true;
@@ -532,11 +526,12 @@ TEST(Experiment, ConfigHashMismatchIsRefusedUnlessForced) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(r->completed, 9);
   EXPECT_EQ(Lines(fake.calls).size(), 9u);
-  EXPECT_EQ(ReadAll(dir + "/config_hash.txt"), "h2\n");
+  EXPECT_EQ(test::ReadFile(dir + "/config_hash.txt"), "h2\n");
 }
 
 TEST(Experiment, InterruptStopsChildrenRemovesPartialRunsAndResumes) {
-  const std::string dir = FreshDir("cancel");
+  const test::TempDir dir_tmp("pool_cancel");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_cancel_" + std::to_string(::getpid()),
             {{"S1_seed2", "wait"}, {"S1_seed3", "wait"}}};
   fs::remove(fake.calls);
@@ -587,12 +582,13 @@ namespace {
 // `--scenarios S3` after a full experiment runs S3 again only where needed and keeps S1
 // and S2 in summary.json (was: summary.json rewritten with S3 alone).
 TEST(Experiment, SelectedScenariosKeepTheOthersInTheSummary) {
-  const std::string dir = FreshDir("selected");
+  const test::TempDir dir_tmp("pool_selected");
+  const std::string dir = dir_tmp.path();
   Fake fake{dir + "/../calls_selected_" + std::to_string(::getpid()), {}};
   fs::remove(fake.calls);
   Result<ExperimentResult> r = RunExperiment(TestScenario("h1"), "", Options(dir), fake);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  const json before = json::parse(ReadAll(dir + "/summary.json"));
+  const json before = json::parse(test::ReadFile(dir + "/summary.json"));
   fs::remove_all(dir + "/runs/S3_seed2");  // one S3 run to redo
   fs::remove(fake.calls);
   ExperimentOptions o = Options(dir);
@@ -600,7 +596,7 @@ TEST(Experiment, SelectedScenariosKeepTheOthersInTheSummary) {
   r = RunExperiment(TestScenario("h1"), "", o, fake);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(Lines(fake.calls), std::vector<std::string>{"S3_seed2"});
-  const json after = json::parse(ReadAll(dir + "/summary.json"));
+  const json after = json::parse(test::ReadFile(dir + "/summary.json"));
   for (const char* s : {"S1", "S2", "S3"}) {
     ASSERT_TRUE(after["scenarios"].contains(s)) << s;
     EXPECT_EQ(after["scenarios"][s]["leq_dba"], before["scenarios"][s]["leq_dba"]) << s;

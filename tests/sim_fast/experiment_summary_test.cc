@@ -14,25 +14,13 @@
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/summary.h"
 #include "noisevsl/report/results.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string FreshDir(const std::string& name) {
-  const std::string dir =
-      testing::TempDir() + "/noisevsl_summary_" + name + "_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void Write(const std::string& path, const std::string& text) {
-  fs::create_directories(fs::path(path).parent_path());
-  std::ofstream(path) << text;
-}
 
 json RunJson(const std::string& scenario, int seed, double leq24, double car_speed, int teleports) {
   json j;
@@ -62,26 +50,27 @@ json RunJson(const std::string& scenario, int seed, double leq24, double car_spe
 }
 
 TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
-  const std::string dir = FreshDir("agg");
+  const test::TempDir dir_tmp("summary_agg");
+  const std::string dir = dir_tmp.path();
   SummaryInput in;
   in.config_hash = "h1";
   in.seeds = {1, 2, 3};
   in.scenarios = {"S1", "S2"};
   const double leq[3] = {60, 62, 64};
   for (int seed = 1; seed <= 3; ++seed) {
-    Write(dir + "/runs/S1_seed" + std::to_string(seed) + "/run.json",
-          RunJson("S1", seed, leq[seed - 1], 90 + seed, seed).dump());
+    test::WriteFile(dir + "/runs/S1_seed" + std::to_string(seed) + "/run.json",
+                    RunJson("S1", seed, leq[seed - 1], 90 + seed, seed).dump());
     in.runs.push_back(
         {"S1", static_cast<std::uint32_t>(seed), true, "runs/S1_seed" + std::to_string(seed), ""});
   }
   // S2: seeds 1 and 2 ok, seed 3 failed (its folder holds junk that must not be read).
   for (int seed = 1; seed <= 2; ++seed) {
-    Write(dir + "/runs/S2_seed" + std::to_string(seed) + "/run.json",
-          RunJson("S2", seed, 58 + seed, 70, 0).dump());
+    test::WriteFile(dir + "/runs/S2_seed" + std::to_string(seed) + "/run.json",
+                    RunJson("S2", seed, 58 + seed, 70, 0).dump());
     in.runs.push_back(
         {"S2", static_cast<std::uint32_t>(seed), true, "runs/S2_seed" + std::to_string(seed), ""});
   }
-  Write(dir + "/runs/S2_seed3/run.json", "{not json");
+  test::WriteFile(dir + "/runs/S2_seed3/run.json", "{not json");
   in.runs.push_back({"S2", 3, false, "runs/S2_seed3", "external tool: SUMO failed"});
 
   Result<std::string> text = SummaryJson(dir, in);
@@ -104,7 +93,7 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   const json& s2 = s["scenarios"]["S2"];
   EXPECT_EQ(s2["seeds_ok"], 2);
   EXPECT_DOUBLE_EQ(s2["leq_dba"]["24h"]["mean"].get<double>(), 59.5);
-  EXPECT_NEAR(s2["leq_dba"]["24h"]["sd"].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_THAT(s2["leq_dba"]["24h"]["sd"].get<double>(), test::DbNear(std::sqrt(0.5), 1e-12));
   ASSERT_EQ(s2["stages"]["day"]["share"].size(), 5u);
   EXPECT_NEAR(s2["stages"]["day"]["share"][1]["mean"].get<double>(), 0.15, 1e-12);
   EXPECT_DOUBLE_EQ(s2["stages"]["day"]["transitions"]["mean"].get<double>(), 6.0);
@@ -136,8 +125,9 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
 }
 
 TEST(ExperimentSummary, ErrorNamesTheBrokenRunJson) {
-  const std::string dir = FreshDir("broken");
-  Write(dir + "/runs/S1_seed1/run.json", "{\"ok\": tru");
+  const test::TempDir dir_tmp("summary_broken");
+  const std::string dir = dir_tmp.path();
+  test::WriteFile(dir + "/runs/S1_seed1/run.json", "{\"ok\": tru");
   SummaryInput in;
   in.scenarios = {"S1"};
   in.runs = {{"S1", 1, true, "runs/S1_seed1", ""}};
@@ -147,38 +137,40 @@ TEST(ExperimentSummary, ErrorNamesTheBrokenRunJson) {
 }
 
 TEST(ExperimentSummary, CompleteRunRule) {
-  const std::string dir = FreshDir("complete");
+  const test::TempDir dir_tmp("summary_complete");
+  const std::string dir = dir_tmp.path();
   const std::string run = dir + "/runs/S1_seed2";
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no folder
-  Write(run + "/receiver_10s.csv", "time_s\n");
+  test::WriteFile(run + "/receiver_10s.csv", "time_s\n");
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no run.json
   json j = RunJson("S1", 2, 60, 90, 0);
-  Write(run + "/run.json", j.dump());
+  test::WriteFile(run + "/run.json", j.dump());
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // not sealed (no "files", no "digest")
   EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 2).find("digest"), std::string::npos);
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", "time_s\n"}};
-  Write(run + "/run.json", *report::SealRunJson(j.dump(), files));
+  test::WriteFile(run + "/run.json", *report::SealRunJson(j.dump(), files));
   EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2)) << IncompleteRunReason(run, "h1", "S1", 2);
   EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2));  // other configuration
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3));  // other seed
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2));  // other scenario
   j["ok"] = false;
-  Write(run + "/run.json", j.dump());
+  test::WriteFile(run + "/run.json", j.dump());
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
-  Write(run + "/run.json", j.dump().substr(0, 20));  // truncated
+  test::WriteFile(run + "/run.json", j.dump().substr(0, 20));  // truncated
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
 }
 
 // A sealed run folder is complete only while every file it lists is as written.
 TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson) {
-  const std::string dir = FreshDir("seal");
+  const test::TempDir dir_tmp("summary_seal");
+  const std::string dir = dir_tmp.path();
   const std::string run = dir + "/runs/S1_seed1";
   const std::string csv = "time_s,lp_dba\n10,60.0\n20,61.0\n";
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", csv}};
   const std::string sealed = *report::SealRunJson(RunJson("S1", 1, 60, 90, 0).dump(), files);
   auto reset = [&] {
-    Write(run + "/receiver_10s.csv", csv);
-    Write(run + "/run.json", sealed);
+    test::WriteFile(run + "/receiver_10s.csv", csv);
+    test::WriteFile(run + "/run.json", sealed);
     ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1)) << IncompleteRunReason(run, "h1", "S1", 1);
   };
   reset();
@@ -186,17 +178,17 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("receiver_10s.csv: missing"),
             std::string::npos);
   reset();
-  Write(run + "/receiver_10s.csv", csv.substr(0, 20));  // truncated
+  test::WriteFile(run + "/receiver_10s.csv", csv.substr(0, 20));  // truncated
   EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("truncated"), std::string::npos);
   reset();
   std::string same_size = csv;
   same_size[same_size.size() - 3] = '9';  // replaced, same size
-  Write(run + "/receiver_10s.csv", same_size);
+  test::WriteFile(run + "/receiver_10s.csv", same_size);
   EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("contents differ"), std::string::npos);
   reset();
   json edited = json::parse(sealed);
   edited["leq_dba"]["24h"] = 50.0;  // a hand edit of a value
-  Write(run + "/run.json", edited.dump(2));
+  test::WriteFile(run + "/run.json", edited.dump(2));
   EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("edited"), std::string::npos);
   reset();
   // A listed name outside the folder is refused before it is read, digest or not.
@@ -204,7 +196,7 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   traversal.erase("digest");
   traversal["files"]["../../etc/passwd"] = {{"bytes", 1}, {"fnv1a64", "0"}};
   traversal["digest"] = fmt::format("{:016x}", config::Fnv1a64(traversal.dump()));
-  Write(run + "/run.json", traversal.dump(2));
+  test::WriteFile(run + "/run.json", traversal.dump(2));
   EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("files: expected a name of letters"),
             std::string::npos)
       << IncompleteRunReason(run, "h1", "S1", 1);
@@ -235,28 +227,29 @@ std::string ControlCsv(double base) {
 }
 
 TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
-  const std::string dir = FreshDir("cal");
-  Write(dir + "/runs/S1_seed1/control_60s.csv", ControlCsv(80));
-  Write(dir + "/runs/S1_seed2/control_60s.csv", ControlCsv(81));
+  const test::TempDir dir_tmp("summary_cal");
+  const std::string dir = dir_tmp.path();
+  test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv", ControlCsv(80));
+  test::WriteFile(dir + "/runs/S1_seed2/control_60s.csv", ControlCsv(81));
   Result<Calibration> cal =
       CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"});
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
   ASSERT_EQ(cal->mean_level_dba.size(), 3u);
-  EXPECT_NEAR(cal->mean_level_dba[0], 90.5, 1e-9);
-  EXPECT_NEAR(cal->mean_level_dba[1], 88.5, 1e-9);
-  EXPECT_NEAR(cal->mean_level_dba[2], 80.5, 1e-9);
-  EXPECT_NEAR(cal->sd_over_runs_dba[0], std::sqrt(0.5), 1e-9);
+  EXPECT_THAT(cal->mean_level_dba[0], test::DbNear(90.5, 1e-9));
+  EXPECT_THAT(cal->mean_level_dba[1], test::DbNear(88.5, 1e-9));
+  EXPECT_THAT(cal->mean_level_dba[2], test::DbNear(80.5, 1e-9));
+  EXPECT_THAT(cal->sd_over_runs_dba[0], test::DbNear(std::sqrt(0.5), 1e-9));
   EXPECT_EQ(cal->per_run_dba[2], (std::vector<double>{80, 81}));
 
   const json j = json::parse(CalibrationJson(*cal, "h1"));
   EXPECT_EQ(j["method"], "baseline");
   EXPECT_EQ(j["periods"][0]["name"], "day");
-  EXPECT_NEAR(j["periods"][0]["target_dba"].get<double>(), 89.0, 1e-9);
+  EXPECT_THAT(j["periods"][0]["target_dba"].get<double>(), test::DbNear(89.0, 1e-9));
   EXPECT_DOUBLE_EQ(j["periods"][0]["paper_mean_level_dba"].get<double>(), 89.54);
   EXPECT_EQ(j["source_runs"], json({"runs/S1_seed1", "runs/S1_seed2"}));
 
   // Round trip through calibration.json, checked against the configuration.
-  Write(dir + "/calibration.json", CalibrationJson(*cal, "h1"));
+  test::WriteFile(dir + "/calibration.json", CalibrationJson(*cal, "h1"));
   Result<std::vector<double>> back = LoadCalibration(dir, ThreePeriods(), "h1");
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(*back, cal->mean_level_dba);
@@ -266,24 +259,27 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
 }
 
 TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
-  const std::string dir = FreshDir("calbad");
-  Write(dir + "/runs/S1_seed1/control_60s.csv",
-        "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
+  const test::TempDir dir_tmp("summary_calbad");
+  const std::string dir = dir_tmp.path();
+  test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv",
+                  "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
   Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("control_60s.csv:3: column indicator_obs_dba"),
             std::string::npos)
       << cal.status().message();
-  Write(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s\n0,1\n");
+  test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s\n0,1\n");
   cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("indicator_obs_dba"), std::string::npos);
 }
 
 TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMean) {
-  const std::string dir = FreshDir("calshort");
+  const test::TempDir dir_tmp("summary_calshort");
+  const std::string dir = dir_tmp.path();
   // 07:00–08:00 only (a short study): day samples, no evening or night sample.
-  Write(dir + "/runs/S1_seed1/control_60s.csv", "clock_s,indicator_obs_dba\n25200,84\n27000,86\n");
+  test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv",
+                  "clock_s,indicator_obs_dba\n25200,84\n27000,86\n");
   config::TargetSpec t = ThreePeriods();
   Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());  // no configured mean to fall back on

@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 namespace noisevsl::test {
 namespace {
@@ -45,16 +47,43 @@ TempDir::TempDir(std::string_view tag) {
   path_ = tmpl;
 }
 
-TempDir::~TempDir() {
+TempDir::~TempDir() { Remove(); }
+
+TempDir::TempDir(TempDir&& other) noexcept : path_(std::exchange(other.path_, {})) {}
+
+TempDir& TempDir::operator=(TempDir&& other) noexcept {
+  if (this != &other) {
+    Remove();
+    path_ = std::exchange(other.path_, {});
+  }
+  return *this;
+}
+
+void TempDir::Remove() {
   if (path_.empty()) return;
   const char* keep = std::getenv("NOISEVSL_KEEP_TEST_DIRS");
-  const bool failed = ::testing::Test::HasFailure() || ::testing::UnitTest::GetInstance()->Failed();
+  // Inside a test: this test failed; outside (a suite's folder): any test failed.
+  const ::testing::UnitTest* unit = ::testing::UnitTest::GetInstance();
+  const bool failed =
+      unit->current_test_info() != nullptr ? ::testing::Test::HasFailure() : unit->Failed();
   if (failed && keep != nullptr && std::string_view(keep) == "1") {
     std::cerr << "NOISEVSL_KEEP_TEST_DIRS=1: kept " << path_ << "\n";
+    path_.clear();
     return;
   }
   std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
+  if (std::filesystem::remove_all(path_, ec) == static_cast<std::uintmax_t>(-1) || ec) {
+    // A test may leave a folder without write permission: give it back, then retry.
+    for (auto it = std::filesystem::recursive_directory_iterator(path_, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      std::error_code ignored;
+      if (it->is_directory(ignored) && !it->is_symlink(ignored))
+        std::filesystem::permissions(it->path(), std::filesystem::perms::owner_all,
+                                     std::filesystem::perm_options::add, ignored);
+    }
+    std::filesystem::remove_all(path_, ec);
+  }
+  path_.clear();
 }
 
 std::string TempDir::File(std::string_view name) const { return path_ + "/" + std::string(name); }
@@ -67,6 +96,10 @@ std::string ReadFile(const std::filesystem::path& path) {
 }
 
 void WriteFile(const std::filesystem::path& path, std::string_view content) {
+  if (path.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+  }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
   out.close();

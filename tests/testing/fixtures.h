@@ -18,11 +18,14 @@ namespace noisevsl::test {
 // "<tmp>/noisevsl_<tag>_XXXXXX" (mkdtemp, mode 0700; the tag defaults to the running
 // test's suite name). Removed with its contents on destruction, unless a test has failed
 // and NOISEVSL_KEEP_TEST_DIRS=1, in which case its path is printed to stderr.
-// A failure to create it fails the test (ADD_FAILURE) and leaves path() empty.
+// A failure to create it fails the test (ADD_FAILURE) and leaves path() empty. Movable (the
+// moved-from object owns nothing), not copyable.
 class TempDir {
  public:
   explicit TempDir(std::string_view tag = {});
   ~TempDir();
+  TempDir(TempDir&& other) noexcept;
+  TempDir& operator=(TempDir&& other) noexcept;
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
 
@@ -31,12 +34,14 @@ class TempDir {
   [[nodiscard]] std::string File(std::string_view name) const;
 
  private:
+  void Remove();
   std::string path_;
 };
 
 // The whole file, bytes as they are; "" if it cannot be read (tests assert on content).
 std::string ReadFile(const std::filesystem::path& path);
-// Creates or truncates `path` with `content` (binary); a failure fails the test.
+// Creates or truncates `path` with `content` (binary), creating missing parent folders;
+// a failure fails the test.
 void WriteFile(const std::filesystem::path& path, std::string_view content);
 
 // Matches a level in dB within `tol_db` of `expected_db` (|actual − expected| <= tol_db);
