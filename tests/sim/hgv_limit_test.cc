@@ -28,7 +28,6 @@
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/config/scenario.h"
-#include "noisevsl/experiment/receiver.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/sim/simulator.h"
@@ -118,7 +117,7 @@ class CheckingSimulator final : public Simulator {
     inner_->TakeE1Entries(out);
   }
   void TakeE1Exits(std::vector<int>* out) override { inner_->TakeE1Exits(out); }
-  void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) override {
+  void VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) override {
     if (zone == Zone::kE2) {
       for (const std::string& id : libsumo::Vehicle::getIDList()) {
         if (sf0_.count(id) != 0 && junction_edges_.count(libsumo::Vehicle::getRoadID(id)) != 0)
