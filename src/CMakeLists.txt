@@ -1,6 +1,6 @@
 # The core library: everything that does not need SUMO.
 file(GLOB NOISEVSL_CORE_SOURCES CONFIGURE_DEPENDS
-  common/*.cc acoustics/*.cc traffic/*.cc control/*.cc config/*.cc demand/*.cc live/*.cc report/*.cc)
+  common/*.cc acoustics/*.cc traffic/*.cc control/*.cc config/*.cc demand/*.cc live/*.cc results/*.cc report/*.cc)
 add_library(noisevsl_core STATIC ${NOISEVSL_CORE_SOURCES})
 target_include_directories(noisevsl_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(noisevsl_core

@@ -20,7 +20,7 @@ function(noisevsl_test_suite name label)
   gtest_discover_tests(test_${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(suite common acoustics traffic control config demand live report cli)
+foreach(suite common acoustics traffic control config demand live results report cli)
   noisevsl_test_suite(${suite} fast noisevsl_core)
 endforeach()
 if(NOISEVSL_WITH_SUMO)

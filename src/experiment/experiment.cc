@@ -17,6 +17,7 @@
 #include "noisevsl/common/text.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/pool.h"
+#include "noisevsl/results/run_summary.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -157,7 +158,7 @@ std::pair<std::string, std::string> RunsHash(const std::string& dir, const std::
     runs.push_back(it->path());
   std::sort(runs.begin(), runs.end());
   for (const fs::path& run : runs) {
-    const std::string hash = RunConfigHash(run.string());
+    const std::string hash = results::RunConfigHash(run.string(), Env::Default());
     if (hash.empty()) continue;
     const std::string where = (run / "run.json").string();
     if (hash != ours) return {hash, where};

@@ -106,11 +106,16 @@ std::string GpComment(std::string_view s) {
   return out;
 }
 
+// The control_60s.csv columns the figures read.
+const results::Columns kControlColumns = {"clock_s",      "period",        "indicator_obs_dba",
+                                          "target_dba",   "active_stage",  "desired_stage",
+                                          "pass_kmh",     "hgv_kmh"};
+
 struct RunSeries {
   std::uint32_t seed = 0;
   bool has_control = false, has_receiver = false;
-  ControlSeries control;
-  ReceiverSeries receiver;
+  results::ControlSeries control;
+  results::ReceiverSeries receiver;
 };
 
 struct PeriodSpan {
@@ -120,7 +125,7 @@ struct PeriodSpan {
 
 // Contiguous runs of the same period in one control series; each row covers the interval
 // ending at its clock_s.
-std::vector<PeriodSpan> PeriodSpans(const ControlSeries& c) {
+std::vector<PeriodSpan> PeriodSpans(const results::ControlSeries& c) {
   std::vector<PeriodSpan> out;
   if (c.clock_s.empty()) return out;
   const double dt = c.clock_s.size() > 1 ? c.clock_s[1] - c.clock_s[0] : 60;
@@ -188,7 +193,7 @@ std::string ClockAxis(double min_h, double max_h) {
                      std::floor(min_h), std::ceil(max_h), ClockTics(min_h, max_h, 2));
 }
 
-std::string StageLabel(int k, const ControlSeries& c) {
+std::string StageLabel(int k, const results::ControlSeries& c) {
   for (std::size_t i = 0; i < c.active_stage.size(); ++i) {
     if (std::llround(c.active_stage[i]) == k && std::isfinite(c.pass_kmh[i]) &&
         std::isfinite(c.hgv_kmh[i])) {
@@ -197,8 +202,6 @@ std::string StageLabel(int k, const ControlSeries& c) {
   }
   return fmt::format("{}", k);
 }
-
-MeanSd Stat(const std::vector<double>& v) { return ComputeMeanSd(v); }
 
 std::string Lo(const MeanSd& s) { return Num(std::isfinite(s.sd) ? s.mean - s.sd : s.mean); }
 std::string Hi(const MeanSd& s) { return Num(std::isfinite(s.sd) ? s.mean + s.sd : s.mean); }
@@ -235,19 +238,36 @@ std::uint32_t RepresentativeSeed(const ScenarioResults& scenario) {
   return best;
 }
 
-Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperResults& paper,
-                                  const ReportTables& tables, const std::string& figures_dir,
-                                  Env* env) {
-  FigureSet set;
-  const std::string data_dir = figures_dir + "/data";
-  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(data_dir));
-  auto write = [&](const std::string& name, const std::string& text) {
-    return env->WriteFileAtomic(data_dir + "/" + name, text);
-  };
+namespace {
 
-  // ---- load time series ----
-  std::map<std::string, std::vector<RunSeries>> series;
+// What every figure reads: the experiment, the tables, the runs' time series and the
+// shared x axis (clock time, shading of the assessment periods).
+struct FigureContext {
+  FigureContext(const ExperimentResults& r, const ReportTables& t, Env* e, std::string dir)
+      : results(r), tables(t), env(e), data_dir(std::move(dir)) {}
+  const ExperimentResults& results;
+  const ReportTables& tables;
+  Env* env;
+  std::string data_dir;
+  std::map<std::string, std::vector<RunSeries>> series;  // scenario → ok runs
   double min_h = 1e300, max_h = -1e300;
+  std::vector<PeriodSpan> spans;
+  std::string shade, clock;
+  const ScenarioResults* ctrl = nullptr;  // the controller scenario (Table V, Fig. 5)
+  const RunSeries* rep = nullptr;         // its representative seed's series
+
+  Status Write(const std::string& name, const std::string& text) const {
+    return env->WriteFileAtomic(data_dir + "/" + name, text);
+  }
+};
+
+// Reads the control and receiver series of every ok run; missing ones are warnings.
+Status LoadSeries(FigureContext& ctx, FigureSet& set) {
+  const ExperimentResults& results = ctx.results;
+  Env* env = ctx.env;
+  auto& series = ctx.series;
+  double min_h = ctx.min_h, max_h = ctx.max_h;
+
   for (const auto& s : results.scenarios) {
     for (const auto& r : s.runs) {
       if (!r.ok) continue;
@@ -258,7 +278,7 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       if (env->FileExists(cpath)) {
         auto text = env->ReadFile(cpath);
         if (!text.ok()) return text.status();
-        auto c = ParseControlCsv(*text, cpath);
+        auto c = results::ParseControlCsv(*text, cpath, kControlColumns);
         if (!c.ok()) return c.status();
         rs.control = std::move(*c);
         rs.has_control = true;
@@ -273,7 +293,7 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
       if (env->FileExists(rpath)) {
         auto text = env->ReadFile(rpath);
         if (!text.ok()) return text.status();
-        auto rc = ParseReceiverCsv(*text, rpath);
+        auto rc = results::ParseReceiverCsv(*text, rpath, {"clock_s", "lp_dba"});
         if (!rc.ok()) return rc.status();
         rs.receiver = std::move(*rc);
         rs.has_receiver = true;
@@ -287,7 +307,7 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
     min_h = 7;
     max_h = 31;
   }
-  std::vector<PeriodSpan> spans;
+  std::vector<PeriodSpan>& spans = ctx.spans;
   for (const auto& [name, runs] : series) {
     for (const auto& r : runs) {
       if (spans.empty() && r.has_control) spans = PeriodSpans(r.control);
@@ -296,480 +316,540 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
   std::string periods_csv = "period,from_h,to_h\n";
   for (const auto& p : spans)
     periods_csv += fmt::format("{},{},{}\n", p.name, Num(p.from_h), Num(p.to_h));
-  NOISEVSL_RETURN_IF_ERROR(write("periods.csv", periods_csv));
-  const std::string shade = ShadePeriods(spans, true);
-  const std::string clock = ClockAxis(min_h, max_h);
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write("periods.csv", periods_csv));
+  ctx.min_h = min_h;
+  ctx.max_h = max_h;
+  ctx.shade = ShadePeriods(spans, true);
+  ctx.clock = ClockAxis(min_h, max_h);
+  return Status::Ok();
+}
 
-  // ---- Fig. 2: demand ----
-  {
-    Figure f;
-    f.id = "fig2_demand";
-    f.title = "Fig. 2 — Diurnal traffic demand, " + DemandSourceLabel(results.config_toml);
-    std::string csv = "clock_h,total_vph,hgv_share_pct\n";
-    const std::string path = results.dir + "/demand_hourly.csv";
-    double dmin = min_h, dmax = max_h, max_total = 0, max_share = 0;
-    if (env->FileExists(path)) {
-      auto text = env->ReadFile(path);
-      if (!text.ok()) return text.status();
-      auto d = ParseDemandCsv(*text, path);
-      if (!d.ok()) return d.status();
-      for (std::size_t i = 0; i < d->clock_h.size(); ++i) {
-        csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]),
-                           Num(d->hgv_share_pct[i]));
-        dmin = std::min(dmin, d->clock_h[i]);
-        dmax = std::max(dmax, d->clock_h[i] + 1);
-        if (std::isfinite(d->total_vph[i])) max_total = std::max(max_total, d->total_vph[i]);
-        if (std::isfinite(d->hgv_share_pct[i]))
-          max_share = std::max(max_share, d->hgv_share_pct[i]);
-      }
-      f.has_data = !d->clock_h.empty();
-    } else {
-      set.warnings.push_back(path + ": missing; no Fig. 2");
-    }
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
-    f.caption =
-        "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share "
-        "(line, right "
-        "axis), per simulated hour, plotted at the hour's middle. Shading: assessment periods.";
-    std::string warmup;
-    if (!spans.empty() && spans.front().from_h > dmin + 1e-6) {
-      warmup = fmt::format(
-          "set object 99 rect from {0:.4f}, graph 0 to {1:.4f}, graph 1 behind fc rgb \"#E6E6E6\" "
-          "fs solid 1.0 "
-          "noborder\nset label 99 \"not evaluated\" at {2:.4f}, graph 0.5 center rotate by 90 font "
-          "\",9\" tc rgb "
-          "\"#555555\" front\n",
-          dmin, spans.front().from_h, 0.5 * (dmin + spans.front().from_h));
-    }
-    std::string body =
-        shade + warmup + ClockAxis(dmin, dmax) +
-        fmt::format(
-            "set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
-            "set yrange [0:{:.0f}]\nset y2range [0:{:.0f}]\n",
-            std::max(100.0, std::ceil(max_total * 1.18 / 100) * 100),
-            std::max(5.0, std::ceil(max_share * 1.3 / 5) * 5)) +
-        "set ytics nomirror\nset y2tics\n"
-        "set boxwidth 0.85\nset style fill solid 0.7 noborder\nset grid ytics lc rgb \"#DDDDDD\"\n"
-        "set key outside bottom center horizontal\nset title " +
-        GpLabel(f.title) +
-        "\nplot \"fig2_demand.csv\" using \"clock_h\":\"total_vph\" with boxes lc rgb \"#5A7FA8\" "
-        "title \"total volume (veh/h, left axis)\", \\\n     \"\" using "
-        "\"clock_h\":\"hgv_share_pct\" axes x1y2 "
-        "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%, right "
-        "axis)\"\n";
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
-    set.figures.push_back(std::move(f));
+// The representative seed of the controller scenario (Fig. 5; its target feeds Fig. 3).
+void FindRepresentative(FigureContext& ctx, FigureSet& set) {
+  ctx.ctrl = ControllerScenario(ctx.results);
+  if (ctx.ctrl == nullptr) return;
+  set.representative_seed = RepresentativeSeed(*ctx.ctrl);
+  for (const auto& r : ctx.series[ctx.ctrl->name]) {
+    if (r.seed == set.representative_seed && r.has_control) ctx.rep = &r;
   }
+}
 
-  // Representative S2 seed (Fig. 5; its target profile feeds Fig. 3).
-  const ScenarioResults* ctrl = nullptr;
-  // The controller scenario: S2 (the paper's), else the first with stage statistics
-  // (static scenarios may report stages too: 100 % at their fixed stage).
-  if (const ScenarioResults* s2c = results.Find("S2"); s2c != nullptr && s2c->has_stages)
-    ctrl = s2c;
+
+// Fig. 2: demand.
+Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
+  const ExperimentResults& results = ctx.results;
+  Env* env = ctx.env;
+  const double min_h = ctx.min_h;
+  const double max_h = ctx.max_h;
+  const std::vector<PeriodSpan>& spans = ctx.spans;
+  const std::string& shade = ctx.shade;
+  const auto write = [&ctx](const std::string& name, const std::string& text) {
+    return ctx.Write(name, text);
+  };
+  Figure f;
+  f.id = "fig2_demand";
+  f.title = "Fig. 2 — Diurnal traffic demand, " + DemandSourceLabel(results.config_toml);
+  std::string csv = "clock_h,total_vph,hgv_share_pct\n";
+  const std::string path = results.dir + "/demand_hourly.csv";
+  double dmin = min_h, dmax = max_h, max_total = 0, max_share = 0;
+  if (env->FileExists(path)) {
+    auto text = env->ReadFile(path);
+    if (!text.ok()) return text.status();
+    auto d = results::ParseDemandCsv(*text, path, {"clock_h", "total_vph", "hgv_share_pct"});
+    if (!d.ok()) return d.status();
+    for (std::size_t i = 0; i < d->clock_h.size(); ++i) {
+      csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]),
+                         Num(d->hgv_share_pct[i]));
+      dmin = std::min(dmin, d->clock_h[i]);
+      dmax = std::max(dmax, d->clock_h[i] + 1);
+      if (std::isfinite(d->total_vph[i])) max_total = std::max(max_total, d->total_vph[i]);
+      if (std::isfinite(d->hgv_share_pct[i]))
+        max_share = std::max(max_share, d->hgv_share_pct[i]);
+    }
+    f.has_data = !d->clock_h.empty();
+  } else {
+    set.warnings.push_back(path + ": missing; no Fig. 2");
+  }
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  f.caption =
+      "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share "
+      "(line, right "
+      "axis), per simulated hour, plotted at the hour's middle. Shading: assessment periods.";
+  std::string warmup;
+  if (!spans.empty() && spans.front().from_h > dmin + 1e-6) {
+    warmup = fmt::format(
+        "set object 99 rect from {0:.4f}, graph 0 to {1:.4f}, graph 1 behind fc rgb \"#E6E6E6\" "
+        "fs solid 1.0 "
+        "noborder\nset label 99 \"not evaluated\" at {2:.4f}, graph 0.5 center rotate by 90 font "
+        "\",9\" tc rgb "
+        "\"#555555\" front\n",
+        dmin, spans.front().from_h, 0.5 * (dmin + spans.front().from_h));
+  }
+  std::string body =
+      shade + warmup + ClockAxis(dmin, dmax) +
+      fmt::format(
+          "set ylabel \"Total traffic volume (veh/h)\"\nset y2label \"HGV share (%)\"\n"
+          "set yrange [0:{:.0f}]\nset y2range [0:{:.0f}]\n",
+          std::max(100.0, std::ceil(max_total * 1.18 / 100) * 100),
+          std::max(5.0, std::ceil(max_share * 1.3 / 5) * 5)) +
+      "set ytics nomirror\nset y2tics\n"
+      "set boxwidth 0.85\nset style fill solid 0.7 noborder\nset grid ytics lc rgb \"#DDDDDD\"\n"
+      "set key outside bottom center horizontal\nset title " +
+      GpLabel(f.title) +
+      "\nplot \"fig2_demand.csv\" using \"clock_h\":\"total_vph\" with boxes lc rgb \"#5A7FA8\" "
+      "title \"total volume (veh/h, left axis)\", \\\n     \"\" using "
+      "\"clock_h\":\"hgv_share_pct\" axes x1y2 "
+      "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%, right "
+      "axis)\"\n";
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
+// Fig. 3: S1 indicator ± 1σ and the target.
+Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
+  auto& series = ctx.series;
+  const std::string& shade = ctx.shade;
+  const std::string& clock = ctx.clock;
+  const RunSeries* rep = ctx.rep;
+  const auto write = [&ctx](const std::string& name, const std::string& text) {
+    return ctx.Write(name, text);
+  };
+  Figure f;
+  f.id = "fig3_indicator";
+  f.title = "Fig. 3 — S1 baseline emission indicator and the control target";
+  std::map<long long, std::vector<double>> ind;
+  int nseeds = 0;
+  for (const auto& r : series["S1"]) {
+    if (!r.has_control) continue;
+    ++nseeds;
+    for (std::size_t i = 0; i < r.control.clock_s.size(); ++i) {
+      ind[std::llround(r.control.clock_s[i])].push_back(r.control.indicator_obs_dba[i]);
+    }
+  }
+  std::map<long long, double> target;
+  if (rep != nullptr) {
+    for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+      target[std::llround(rep->control.clock_s[i])] = rep->control.target_dba[i];
+    }
+  }
+  // Transition rows: the target differs from its period's plateau (most frequent value).
+  std::map<std::string, std::map<long long, int>> counts;
+  std::map<long long, std::string> period_at;
+  if (rep != nullptr) {
+    for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+      const double t = rep->control.target_dba[i];
+      if (std::isfinite(t)) counts[rep->control.period[i]][std::llround(t * 1e4)]++;
+      period_at[std::llround(rep->control.clock_s[i])] = rep->control.period[i];
+    }
+  }
+  std::map<std::string, long long> plateau;
+  for (const auto& [p, c] : counts) {
+    plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
+                   return a.second < b.second;
+                 })->first;
+  }
+  std::vector<long long> keys;
+  for (const auto& [k, v] : ind) keys.push_back(k);
+  for (const auto& [k, v] : target) {
+    if (!ind.count(k)) keys.push_back(k);
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<char> in_transition(keys.size(), 0);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    auto t = target.find(keys[i]);
+    if (t == target.end() || !std::isfinite(t->second)) continue;
+    auto pl = plateau.find(period_at[keys[i]]);
+    in_transition[i] = pl != plateau.end() && std::llround(t->second * 1e4) != pl->second;
+  }
+  std::string csv =
+      "clock_h,indicator_mean_dba,indicator_sd_dba,indicator_lo_dba,indicator_hi_dba,n,target_"
+      "dba,"
+      "target_plateau_dba,target_transition_dba\n";
+  std::string windows;
+  double win_start = kNaN;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    MeanSd s;
+    if (auto it = ind.find(keys[i]); it != ind.end()) s = ComputeMeanSd(it->second);
+    const double t = target.count(keys[i]) ? target[keys[i]] : kNaN;
+    const bool tr = in_transition[i];
+    const bool near =
+        tr || (i > 0 && in_transition[i - 1]) || (i + 1 < keys.size() && in_transition[i + 1]);
+    csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{}\n", Num(keys[i] / 3600.0), Num(s.mean), Num(s.sd),
+                    Lo(s), Hi(s), s.n, Num(t), tr ? "NaN" : Num(t), near ? Num(t) : "NaN");
+    f.has_data = f.has_data || std::isfinite(s.mean);
+    if (tr && !std::isfinite(win_start)) win_start = keys[i] / 3600.0;
+    if (!tr && std::isfinite(win_start)) {
+      windows += fmt::format(
+          "set arrow from {0:.4f}, graph 0 to {0:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n"
+          "set arrow from {1:.4f}, graph 0 to {1:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n",
+          win_start, keys[i - 1] / 3600.0);
+      win_start = kNaN;
+    }
+  }
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  f.caption = fmt::format(
+      "Emission indicator of S1 (Eq. 2–3 with observed flows and speeds, control_60s.csv "
+      "indicator_obs_dba) per "
+      "control interval: mean (line) ± 1σ (band) over {} seed(s). Black: the control target "
+      "L_target(t) of the "
+      "S2 run with seed {} (control_60s.csv target_dba); dashed where it is interpolated between "
+      "periods, the "
+      "transition windows are marked by dotted vertical lines. Shading: assessment periods.",
+      nseeds,
+      set.representative_seed == 0 ? std::string("n/a")
+                                   : std::to_string(set.representative_seed));
+  if (rep == nullptr)
+    set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
+  std::string body =
+      shade + windows + clock +
+      "set ylabel \"Emission indicator L_{W,eq,line} (dB(A))\"\nset grid ytics lc rgb "
+      "\"#DDDDDD\"\n"
+      "set key bottom left opaque box\nset title " +
+      GpLabel(f.title) +
+      "\nplot \"fig3_indicator.csv\" using \"clock_h\":\"indicator_lo_dba\":\"indicator_hi_dba\" "
+      "with filledcurves fc rgb \"#0072B2\" fs transparent solid 0.25 noborder title \"S1 ±1σ "
+      "over "
+      "seeds\", \\\n     \"\" using \"clock_h\":\"indicator_mean_dba\" with lines lc rgb "
+      "\"#0072B2\" "
+      "lw 1.5 title \"S1 indicator (mean)\", \\\n     \"\" using "
+      "\"clock_h\":\"target_plateau_dba\" "
+      "with lines lc rgb \"black\" lw 2.5 title \"L_{target}\", \\\n     \"\" using "
+      "\"clock_h\":\"target_transition_dba\" with lines lc rgb \"black\" lw 2.5 dt 2 title "
+      "\"L_{target} (transition)\"\n";
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
+// Fig. 4: receiver level, 5 min Leq, mean ± 1σ per scenario.
+Status WriteReceiverFigure(FigureContext& ctx, FigureSet& set) {
+  const ExperimentResults& results = ctx.results;
+  auto& series = ctx.series;
+  const std::string& shade = ctx.shade;
+  const std::string& clock = ctx.clock;
+  const auto write = [&ctx](const std::string& name, const std::string& text) {
+    return ctx.Write(name, text);
+  };
+  Figure f;
+  f.id = "fig4_receiver";
+  f.title = "Fig. 4 — Receiver sound pressure level (5 min Leq)";
+  std::map<long long, std::map<std::string, std::vector<double>>>
+      bins;  // bin → scenario → per seed
+  std::map<std::string, int> nseeds;
   for (const auto& s : results.scenarios) {
-    if (s.has_stages && ctrl == nullptr) ctrl = &s;
+    for (const auto& r : series[s.name]) {
+      if (!r.has_receiver) continue;
+      ++nseeds[s.name];
+      std::map<long long, std::pair<double, int>> acc;  // bin → (energy sum, samples)
+      for (std::size_t i = 0; i < r.receiver.clock_s.size(); ++i) {
+        // A sample at clock_s covers (clock_s − Δt, clock_s]; bin by its start.
+        const long long b =
+            static_cast<long long>(std::floor((r.receiver.clock_s[i] - 1e-6) / kBinS));
+        auto& a = acc[b];
+        if (std::isfinite(r.receiver.lp_dba[i]))
+          a.first += std::pow(10.0, r.receiver.lp_dba[i] / 10);
+        a.second += 1;
+      }
+      for (const auto& [b, a] : acc) {
+        bins[b][s.name].push_back(a.first > 0 ? 10 * std::log10(a.first / a.second) : kNaN);
+      }
+    }
   }
-  const RunSeries* rep = nullptr;
-  if (ctrl != nullptr) {
-    set.representative_seed = RepresentativeSeed(*ctrl);
-    for (const auto& r : series[ctrl->name]) {
-      if (r.seed == set.representative_seed && r.has_control) rep = &r;
-    }
+  std::string header = "clock_h";
+  for (const auto& s : results.scenarios) {
+    header += fmt::format(",{0}_mean_dba,{0}_sd_dba,{0}_lo_dba,{0}_hi_dba,{0}_n", s.name);
   }
-
-  // ---- Fig. 3: S1 indicator ± 1σ and the target ----
-  {
-    Figure f;
-    f.id = "fig3_indicator";
-    f.title = "Fig. 3 — S1 baseline emission indicator and the control target";
-    std::map<long long, std::vector<double>> ind;
-    int nseeds = 0;
-    for (const auto& r : series["S1"]) {
-      if (!r.has_control) continue;
-      ++nseeds;
-      for (std::size_t i = 0; i < r.control.clock_s.size(); ++i) {
-        ind[std::llround(r.control.clock_s[i])].push_back(r.control.indicator_obs_dba[i]);
-      }
-    }
-    std::map<long long, double> target;
-    if (rep != nullptr) {
-      for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
-        target[std::llround(rep->control.clock_s[i])] = rep->control.target_dba[i];
-      }
-    }
-    // Transition rows: the target differs from its period's plateau (most frequent value).
-    std::map<std::string, std::map<long long, int>> counts;
-    std::map<long long, std::string> period_at;
-    if (rep != nullptr) {
-      for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
-        const double t = rep->control.target_dba[i];
-        if (std::isfinite(t)) counts[rep->control.period[i]][std::llround(t * 1e4)]++;
-        period_at[std::llround(rep->control.clock_s[i])] = rep->control.period[i];
-      }
-    }
-    std::map<std::string, long long> plateau;
-    for (const auto& [p, c] : counts) {
-      plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
-                     return a.second < b.second;
-                   })->first;
-    }
-    std::vector<long long> keys;
-    for (const auto& [k, v] : ind) keys.push_back(k);
-    for (const auto& [k, v] : target) {
-      if (!ind.count(k)) keys.push_back(k);
-    }
-    std::sort(keys.begin(), keys.end());
-    std::vector<char> in_transition(keys.size(), 0);
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      auto t = target.find(keys[i]);
-      if (t == target.end() || !std::isfinite(t->second)) continue;
-      auto pl = plateau.find(period_at[keys[i]]);
-      in_transition[i] = pl != plateau.end() && std::llround(t->second * 1e4) != pl->second;
-    }
-    std::string csv =
-        "clock_h,indicator_mean_dba,indicator_sd_dba,indicator_lo_dba,indicator_hi_dba,n,target_"
-        "dba,"
-        "target_plateau_dba,target_transition_dba\n";
-    std::string windows;
-    double win_start = kNaN;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      MeanSd s;
-      if (auto it = ind.find(keys[i]); it != ind.end()) s = Stat(it->second);
-      const double t = target.count(keys[i]) ? target[keys[i]] : kNaN;
-      const bool tr = in_transition[i];
-      const bool near =
-          tr || (i > 0 && in_transition[i - 1]) || (i + 1 < keys.size() && in_transition[i + 1]);
-      csv +=
-          fmt::format("{},{},{},{},{},{},{},{},{}\n", Num(keys[i] / 3600.0), Num(s.mean), Num(s.sd),
-                      Lo(s), Hi(s), s.n, Num(t), tr ? "NaN" : Num(t), near ? Num(t) : "NaN");
-      f.has_data = f.has_data || std::isfinite(s.mean);
-      if (tr && !std::isfinite(win_start)) win_start = keys[i] / 3600.0;
-      if (!tr && std::isfinite(win_start)) {
-        windows += fmt::format(
-            "set arrow from {0:.4f}, graph 0 to {0:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n"
-            "set arrow from {1:.4f}, graph 0 to {1:.4f}, graph 1 nohead dt 3 lc rgb \"#888888\"\n",
-            win_start, keys[i - 1] / 3600.0);
-        win_start = kNaN;
-      }
-    }
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
-    f.caption = fmt::format(
-        "Emission indicator of S1 (Eq. 2–3 with observed flows and speeds, control_60s.csv "
-        "indicator_obs_dba) per "
-        "control interval: mean (line) ± 1σ (band) over {} seed(s). Black: the control target "
-        "L_target(t) of the "
-        "S2 run with seed {} (control_60s.csv target_dba); dashed where it is interpolated between "
-        "periods, the "
-        "transition windows are marked by dotted vertical lines. Shading: assessment periods.",
-        nseeds,
-        set.representative_seed == 0 ? std::string("n/a")
-                                     : std::to_string(set.representative_seed));
-    if (rep == nullptr)
-      set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
-    std::string body =
-        shade + windows + clock +
-        "set ylabel \"Emission indicator L_{W,eq,line} (dB(A))\"\nset grid ytics lc rgb "
-        "\"#DDDDDD\"\n"
-        "set key bottom left opaque box\nset title " +
-        GpLabel(f.title) +
-        "\nplot \"fig3_indicator.csv\" using \"clock_h\":\"indicator_lo_dba\":\"indicator_hi_dba\" "
-        "with filledcurves fc rgb \"#0072B2\" fs transparent solid 0.25 noborder title \"S1 ±1σ "
-        "over "
-        "seeds\", \\\n     \"\" using \"clock_h\":\"indicator_mean_dba\" with lines lc rgb "
-        "\"#0072B2\" "
-        "lw 1.5 title \"S1 indicator (mean)\", \\\n     \"\" using "
-        "\"clock_h\":\"target_plateau_dba\" "
-        "with lines lc rgb \"black\" lw 2.5 title \"L_{target}\", \\\n     \"\" using "
-        "\"clock_h\":\"target_transition_dba\" with lines lc rgb \"black\" lw 2.5 dt 2 title "
-        "\"L_{target} (transition)\"\n";
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
-    set.figures.push_back(std::move(f));
-  }
-
-  // ---- Fig. 4: receiver level, 5 min Leq, mean ± 1σ per scenario ----
-  {
-    Figure f;
-    f.id = "fig4_receiver";
-    f.title = "Fig. 4 — Receiver sound pressure level (5 min Leq)";
-    std::map<long long, std::map<std::string, std::vector<double>>>
-        bins;  // bin → scenario → per seed
-    std::map<std::string, int> nseeds;
+  std::string csv = header + "\n";
+  for (const auto& [b, per] : bins) {
+    csv += Num((b + 0.5) * kBinS / 3600);
     for (const auto& s : results.scenarios) {
-      for (const auto& r : series[s.name]) {
-        if (!r.has_receiver) continue;
-        ++nseeds[s.name];
-        std::map<long long, std::pair<double, int>> acc;  // bin → (energy sum, samples)
-        for (std::size_t i = 0; i < r.receiver.clock_s.size(); ++i) {
-          // A sample at clock_s covers (clock_s − Δt, clock_s]; bin by its start.
-          const long long b =
-              static_cast<long long>(std::floor((r.receiver.clock_s[i] - 1e-6) / kBinS));
-          auto& a = acc[b];
-          if (std::isfinite(r.receiver.lp_dba[i]))
-            a.first += std::pow(10.0, r.receiver.lp_dba[i] / 10);
-          a.second += 1;
-        }
-        for (const auto& [b, a] : acc) {
-          bins[b][s.name].push_back(a.first > 0 ? 10 * std::log10(a.first / a.second) : kNaN);
-        }
-      }
+      MeanSd st;
+      if (auto it = per.find(s.name); it != per.end()) st = ComputeMeanSd(it->second);
+      csv += fmt::format(",{},{},{},{},{}", Num(st.mean), Num(st.sd), Lo(st), Hi(st), st.n);
+      f.has_data = f.has_data || std::isfinite(st.mean);
     }
-    std::string header = "clock_h";
-    for (const auto& s : results.scenarios) {
-      header += fmt::format(",{0}_mean_dba,{0}_sd_dba,{0}_lo_dba,{0}_hi_dba,{0}_n", s.name);
-    }
-    std::string csv = header + "\n";
-    for (const auto& [b, per] : bins) {
-      csv += Num((b + 0.5) * kBinS / 3600);
-      for (const auto& s : results.scenarios) {
-        MeanSd st;
-        if (auto it = per.find(s.name); it != per.end()) st = Stat(it->second);
-        csv += fmt::format(",{},{},{},{},{}", Num(st.mean), Num(st.sd), Lo(st), Hi(st), st.n);
-        f.has_data = f.has_data || std::isfinite(st.mean);
-      }
-      csv += "\n";
-    }
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
-    std::string seeds_text;
-    for (const auto& s : results.scenarios) {
-      seeds_text += fmt::format("{}{}: {}", seeds_text.empty() ? "" : ", ", s.name, nseeds[s.name]);
-    }
-    f.caption = fmt::format(
-        "Receiver level (receiver_10s.csv lp_dba, the energetic sum over vehicles on E2) smoothed "
-        "for readability "
-        "to a 5 min Leq per seed (energy mean of the 10 s samples; samples without a vehicle count "
-        "as silence), "
-        "then mean (line) ± 1σ (band) over seeds ({} seeds). The paper plots the 60 s Leq. "
-        "Shading: assessment "
-        "periods.",
-        seeds_text);
-    std::string plot = "plot ";
-    std::size_t idx = 0;
-    for (const auto& s : results.scenarios) {
-      const std::string c = ScenarioColour(s.name, idx++);
-      plot += fmt::format(
-          "{}\"fig4_receiver.csv\" using \"clock_h\":{}:{} with filledcurves fc rgb \"{}\" fs "
-          "transparent solid 0.2 noborder notitle, \\\n     \"\" using \"clock_h\":{} with lines "
-          "lc rgb "
-          "\"{}\" lw 1.5 title {}",
-          idx == 1 ? "" : ", \\\n     ", GpStr(s.name + "_lo_dba"), GpStr(s.name + "_hi_dba"), c,
-          GpStr(s.name + "_mean_dba"), c, GpLabel(s.name + " (mean ± 1σ)"));
-    }
-    std::string body =
-        shade + clock +
-        "set ylabel \"Receiver level L_{eq,5min} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
-        "set key bottom left opaque box\nset title " +
-        GpLabel(f.title) + "\n" + plot + "\n";
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
-    set.figures.push_back(std::move(f));
+    csv += "\n";
   }
-
-  // ---- Fig. 5: stage evolution of the representative controller seed ----
-  {
-    Figure f;
-    f.id = "fig5_stages";
-    f.title = "Fig. 5 — VSL stage evolution" +
-              (ctrl != nullptr ? fmt::format(" of {}, seed {}", ctrl->name, set.representative_seed)
-                               : std::string());
-    std::string csv = "clock_h,active_stage,desired_stage\n";
-    int max_stage = 4;
-    if (rep != nullptr) {
-      for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
-        csv += fmt::format("{},{},{}\n", Num(rep->control.clock_s[i] / 3600),
-                           Num(rep->control.active_stage[i]), Num(rep->control.desired_stage[i]));
-        max_stage =
-            std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
-      }
-      f.has_data = !rep->control.clock_s.empty();
-    }
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
-    f.caption = fmt::format(
-        "Active stage (solid) and the controller's desired stage (dotted) per control interval of "
-        "the "
-        "representative seed {}: the {} run whose 24 h Leq is closest to the {} mean over seeds. "
-        "Tick labels: "
-        "stage (car/HGV limit, km/h). Shading: assessment periods.",
-        set.representative_seed, ctrl != nullptr ? ctrl->name : "controller",
-        ctrl != nullptr ? ctrl->name : "");
-    std::string ytics = "set ytics (";
-    for (int k = 0; k <= max_stage; ++k) {
-      ytics +=
-          fmt::format("{}{} {}", k ? ", " : "",
-                      GpLabel(rep != nullptr ? StageLabel(k, rep->control) : std::to_string(k)), k);
-    }
-    ytics += ")\n";
-    std::string body =
-        shade + clock + ytics + fmt::format("set yrange [-0.5:{}.5]\n", max_stage) +
-        "set ylabel \"Active stage (car/HGV km/h)\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
-        "set key bottom right opaque box\nset title " +
-        GpLabel(f.title) +
-        "\nplot \"fig5_stages.csv\" using \"clock_h\":\"desired_stage\" with steps lc rgb "
-        "\"#777777\" "
-        "lw 1 dt 3 title \"desired stage\", \\\n     \"\" using \"clock_h\":\"active_stage\" with "
-        "steps lc "
-        "rgb \"#D55E00\" lw 2.5 title \"active stage\"\n";
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
-    set.figures.push_back(std::move(f));
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  std::string seeds_text;
+  for (const auto& s : results.scenarios) {
+    seeds_text += fmt::format("{}{}: {}", seeds_text.empty() ? "" : ", ", s.name, nseeds[s.name]);
   }
+  f.caption = fmt::format(
+      "Receiver level (receiver_10s.csv lp_dba, the energetic sum over vehicles on E2) smoothed "
+      "for readability "
+      "to a 5 min Leq per seed (energy mean of the 10 s samples; samples without a vehicle count "
+      "as silence), "
+      "then mean (line) ± 1σ (band) over seeds ({} seeds). The paper plots the 60 s Leq. "
+      "Shading: assessment "
+      "periods.",
+      seeds_text);
+  std::string plot = "plot ";
+  std::size_t idx = 0;
+  for (const auto& s : results.scenarios) {
+    const std::string c = ScenarioColour(s.name, idx++);
+    plot += fmt::format(
+        "{}\"fig4_receiver.csv\" using \"clock_h\":{}:{} with filledcurves fc rgb \"{}\" fs "
+        "transparent solid 0.2 noborder notitle, \\\n     \"\" using \"clock_h\":{} with lines "
+        "lc rgb "
+        "\"{}\" lw 1.5 title {}",
+        idx == 1 ? "" : ", \\\n     ", GpStr(s.name + "_lo_dba"), GpStr(s.name + "_hi_dba"), c,
+        GpStr(s.name + "_mean_dba"), c, GpLabel(s.name + " (mean ± 1σ)"));
+  }
+  std::string body =
+      shade + clock +
+      "set ylabel \"Receiver level L_{eq,5min} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+      "set key bottom left opaque box\nset title " +
+      GpLabel(f.title) + "\n" + plot + "\n";
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
 
-  // ---- Fig. 6: stability indicators ----
-  {
-    Figure f;
-    f.id = "fig6_stability";
-    f.title = "Fig. 6 — Traffic stability at E1";
-    const Table* ts = tables.Find("stability_e1");
-    std::string csv = "class,metric,scenario,x,mean,sd,paper\n";
-    const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"},
-                                                                      {"HGV", "hgv"}};
-    const std::vector<std::pair<std::string, std::string>> metrics = {
-        {"speed sd", "speed_sd_mps"},
-        {"max deceleration", "max_decel_mps2"},
-        {"reversals", "reversals"}};
-    const std::size_t ns = results.scenarios.size();
-    const double width = 0.8 / static_cast<double>(std::max<std::size_t>(ns, 1));
-    for (std::size_t ci = 0; ci < classes.size(); ++ci) {
-      for (const auto& [label, metric] : metrics) {
-        for (std::size_t si = 0; si < ns; ++si) {
-          const auto& s = results.scenarios[si];
-          const TableRow* r =
-              ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
-          const double x = static_cast<double>(ci) +
-                           (static_cast<double>(si) - (static_cast<double>(ns) - 1) / 2) * width;
-          csv += fmt::format("{},{},{},{},{},{},{}\n", classes[ci].second, metric, s.name, Num(x),
-                             Num(r ? r->ours.mean : kNaN), Num(r ? r->ours.sd : kNaN),
-                             Num(r && r->paper ? *r->paper : kNaN));
-          f.has_data = f.has_data || (r != nullptr && std::isfinite(r->ours.mean));
-        }
-      }
+// Fig. 5: stage evolution of the representative controller seed.
+Status WriteStagesFigure(FigureContext& ctx, FigureSet& set) {
+  const std::string& shade = ctx.shade;
+  const std::string& clock = ctx.clock;
+  const ScenarioResults* ctrl = ctx.ctrl;
+  const RunSeries* rep = ctx.rep;
+  const auto write = [&ctx](const std::string& name, const std::string& text) {
+    return ctx.Write(name, text);
+  };
+  Figure f;
+  f.id = "fig5_stages";
+  f.title = "Fig. 5 — VSL stage evolution" +
+            (ctrl != nullptr ? fmt::format(" of {}, seed {}", ctrl->name, set.representative_seed)
+                             : std::string());
+  std::string csv = "clock_h,active_stage,desired_stage\n";
+  int max_stage = 4;
+  if (rep != nullptr) {
+    for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+      csv += fmt::format("{},{},{}\n", Num(rep->control.clock_s[i] / 3600),
+                         Num(rep->control.active_stage[i]), Num(rep->control.desired_stage[i]));
+      max_stage =
+          std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
     }
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
-    f.caption =
-        "Stability indicators at E1 (stability_e1.csv via run.json): mean over seeds (bars) with "
-        "±1 sd error bars, "
-        "per vehicle class and scenario; black diamonds: the paper's values (§IV-C; it gives no "
-        "reversal counts).";
-    std::string body = "set multiplot layout 1,3 title " + GpLabel(f.title) + "\n" +
-                       fmt::format("set boxwidth {:.4f}\n", width * 0.95) +
-                       "set style fill solid 0.85 noborder\nset xrange [-0.6:1.6]\nset xtics "
-                       "(\"car\" 0, \"HGV\" 1)\n"
-                       "set yrange [0:*]\nset offsets 0, 0, graph 0.25, 0\nset grid ytics lc rgb "
-                       "\"#DDDDDD\"\nset bars 2\n";
-    const std::vector<std::pair<std::string, std::string>> panels = {
-        {"speed_sd_mps", "Speed standard deviation (m/s)"},
-        {"max_decel_mps2", "Maximum deceleration (m/s^2)"},
-        {"reversals", "Acceleration reversals (per vehicle)"}};
-    for (std::size_t pi = 0; pi < panels.size(); ++pi) {
-      body += fmt::format("set ylabel \"{}\"\n", panels[pi].second);  // a constant of this file
-      body += pi == 0 ? "set key top left opaque box width 1\n" : "unset key\n";
-      std::vector<std::string> boxes, bars, points;
+    f.has_data = !rep->control.clock_s.empty();
+  }
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  f.caption = fmt::format(
+      "Active stage (solid) and the controller's desired stage (dotted) per control interval of "
+      "the "
+      "representative seed {}: the {} run whose 24 h Leq is closest to the {} mean over seeds. "
+      "Tick labels: "
+      "stage (car/HGV limit, km/h). Shading: assessment periods.",
+      set.representative_seed, ctrl != nullptr ? ctrl->name : "controller",
+      ctrl != nullptr ? ctrl->name : "");
+  std::string ytics = "set ytics (";
+  for (int k = 0; k <= max_stage; ++k) {
+    ytics +=
+        fmt::format("{}{} {}", k ? ", " : "",
+                    GpLabel(rep != nullptr ? StageLabel(k, rep->control) : std::to_string(k)), k);
+  }
+  ytics += ")\n";
+  std::string body =
+      shade + clock + ytics + fmt::format("set yrange [-0.5:{}.5]\n", max_stage) +
+      "set ylabel \"Active stage (car/HGV km/h)\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
+      "set key bottom right opaque box\nset title " +
+      GpLabel(f.title) +
+      "\nplot \"fig5_stages.csv\" using \"clock_h\":\"desired_stage\" with steps lc rgb "
+      "\"#777777\" "
+      "lw 1 dt 3 title \"desired stage\", \\\n     \"\" using \"clock_h\":\"active_stage\" with "
+      "steps lc "
+      "rgb \"#D55E00\" lw 2.5 title \"active stage\"\n";
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
+// Fig. 6: stability indicators.
+Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
+  const ExperimentResults& results = ctx.results;
+  const ReportTables& tables = ctx.tables;
+  const auto write = [&ctx](const std::string& name, const std::string& text) {
+    return ctx.Write(name, text);
+  };
+  Figure f;
+  f.id = "fig6_stability";
+  f.title = "Fig. 6 — Traffic stability at E1";
+  const Table* ts = tables.Find("stability_e1");
+  std::string csv = "class,metric,scenario,x,mean,sd,paper\n";
+  const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"},
+                                                                    {"HGV", "hgv"}};
+  const std::vector<std::pair<std::string, std::string>> metrics = {
+      {"speed sd", "speed_sd_mps"},
+      {"max deceleration", "max_decel_mps2"},
+      {"reversals", "reversals"}};
+  const std::size_t ns = results.scenarios.size();
+  const double width = 0.8 / static_cast<double>(std::max<std::size_t>(ns, 1));
+  for (std::size_t ci = 0; ci < classes.size(); ++ci) {
+    for (const auto& [label, metric] : metrics) {
       for (std::size_t si = 0; si < ns; ++si) {
         const auto& s = results.scenarios[si];
-        const std::string sel = fmt::format(
-            "(strcol(\"scenario\") eq {} && strcol(\"metric\") eq {} ? "
-            "column(\"x\") : NaN)",
-            GpStr(s.name), GpStr(panels[pi].first));
-        boxes.push_back(fmt::format(
-            "\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title {}", sel,
-            ScenarioColour(s.name, si), GpLabel(s.name)));
-        bars.push_back(fmt::format(
-            "\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
-            "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",
-            sel, width * 0.3));
-        points.push_back(
-            fmt::format("\"\" using {}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}", sel,
-                        si + 1 == ns ? "title \"paper\"" : "notitle"));
+        const TableRow* r =
+            ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
+        const double x = static_cast<double>(ci) +
+                         (static_cast<double>(si) - (static_cast<double>(ns) - 1) / 2) * width;
+        csv += fmt::format("{},{},{},{},{},{},{}\n", classes[ci].second, metric, s.name, Num(x),
+                           Num(r ? r->ours.mean : kNaN), Num(r ? r->ours.sd : kNaN),
+                           Num(r && r->paper ? *r->paper : kNaN));
+        f.has_data = f.has_data || (r != nullptr && std::isfinite(r->ours.mean));
       }
-      std::vector<std::string> all = boxes;
-      all.insert(all.end(), bars.begin(), bars.end());
-      all.insert(all.end(), points.begin(), points.end());
-      std::string plot = "plot ";
-      for (std::size_t i = 0; i < all.size(); ++i) plot += (i ? ", \\\n     " : "") + all[i];
-      body += plot + "\n";
     }
-    body += "unset multiplot\n";
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body, 440)));
-    set.figures.push_back(std::move(f));
   }
-
-  // ---- Fig. 7 (beyond the paper): ΔLeq vs mean speed ----
-  {
-    Figure f;
-    f.id = "fig7_tradeoff";
-    f.title = "Mobility–noise trade-off: ΔLeq vs S1 against mean speed";
-    const Table* t3 = tables.Find("table3_overall");
-    const Table* t4 = tables.Find("table4_periods");
-    std::string csv =
-        "scenario,period,speed_mean_kmh,speed_sd_kmh,dleq_mean_db,dleq_sd_db,paper_speed_kmh,paper_"
-        "dleq_db\n";
-    std::vector<std::string> periods = {"24h"};
-    for (const auto& p : results.periods) periods.push_back(p);
-    for (const auto& s : results.scenarios) {
-      for (const auto& p : periods) {
-        const TableRow* sp = nullptr;
-        const TableRow* dl = nullptr;
-        if (p == "24h" && t3 != nullptr) {
-          sp = t3->Find({"Mean speed all", s.name});
-          dl = t3->Find({"ΔLeq vs S1", s.name});
-        } else if (t4 != nullptr) {
-          sp = t4->Find({p, "Mean speed all", s.name});
-          dl = t4->Find({p, "ΔLeq vs S1", s.name});
-        }
-        const bool is_base = s.name == "S1";
-        const double dm = is_base ? 0.0 : (dl ? dl->ours.mean : kNaN);
-        const double ds = is_base ? 0.0 : (dl ? dl->ours.sd : kNaN);
-        const double pd = is_base ? 0.0 : (dl && dl->paper ? *dl->paper : kNaN);
-        csv +=
-            fmt::format("{},{},{},{},{},{},{},{}\n", s.name, p, Num(sp ? sp->ours.mean : kNaN),
-                        Num(sp ? sp->ours.sd : kNaN), Num(dm), Num(ds),
-                        Num(sp && sp->paper ? *sp->paper : kNaN), Num(sp && sp->paper ? pd : kNaN));
-        f.has_data =
-            f.has_data || (sp != nullptr && std::isfinite(sp->ours.mean) && std::isfinite(dm));
-      }
-    }
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
-    f.caption =
-        "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of "
-        "all vehicles "
-        "(x) and ΔLeq vs S1 (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: "
-        "sd of paired "
-        "per-seed differences), open symbols: the paper's Tables III/IV. Up-right is better "
-        "mobility, down is "
-        "quieter.";
-    const std::vector<std::pair<std::string, std::pair<int, int>>> shapes = {
-        {"24h", {7, 6}}, {"day", {9, 8}}, {"evening", {5, 4}}, {"night", {13, 12}}};
-    std::string plot = "plot ";
-    bool first = true;
-    for (std::size_t si = 0; si < results.scenarios.size(); ++si) {
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  f.caption =
+      "Stability indicators at E1 (stability_e1.csv via run.json): mean over seeds (bars) with "
+      "±1 sd error bars, "
+      "per vehicle class and scenario; black diamonds: the paper's values (§IV-C; it gives no "
+      "reversal counts).";
+  std::string body = "set multiplot layout 1,3 title " + GpLabel(f.title) + "\n" +
+                     fmt::format("set boxwidth {:.4f}\n", width * 0.95) +
+                     "set style fill solid 0.85 noborder\nset xrange [-0.6:1.6]\nset xtics "
+                     "(\"car\" 0, \"HGV\" 1)\n"
+                     "set yrange [0:*]\nset offsets 0, 0, graph 0.25, 0\nset grid ytics lc rgb "
+                     "\"#DDDDDD\"\nset bars 2\n";
+  const std::vector<std::pair<std::string, std::string>> panels = {
+      {"speed_sd_mps", "Speed standard deviation (m/s)"},
+      {"max_decel_mps2", "Maximum deceleration (m/s^2)"},
+      {"reversals", "Acceleration reversals (per vehicle)"}};
+  for (std::size_t pi = 0; pi < panels.size(); ++pi) {
+    body += fmt::format("set ylabel \"{}\"\n", panels[pi].second);  // a constant of this file
+    body += pi == 0 ? "set key top left opaque box width 1\n" : "unset key\n";
+    std::vector<std::string> boxes, bars, points;
+    for (std::size_t si = 0; si < ns; ++si) {
       const auto& s = results.scenarios[si];
-      const std::string c = ScenarioColour(s.name, si);
-      for (const auto& [p, pts] : shapes) {
-        const std::string sel = fmt::format(
-            "(strcol(\"scenario\") eq {} && strcol(\"period\") eq {} ? ", GpStr(s.name), GpStr(p));
-        plot += fmt::format(
-            "{}\"fig7_tradeoff.csv\" using {}column(\"speed_mean_kmh\") : "
-            "NaN):\"dleq_mean_db\":\"speed_sd_kmh\":"
-            "\"dleq_sd_db\" with xyerrorbars pt {} ps 1.5 lc rgb \"{}\" {}, \\\n     \"\" using "
-            "{}column(\"paper_speed_kmh\") : NaN):\"paper_dleq_db\" with points pt {} ps 1.8 lw "
-            "1.5 lc rgb \"{}\" notitle",
-            first ? "" : ", \\\n     ", sel, pts.first, c,
-            p == "24h" ? "title " + GpLabel(s.name) : "notitle", sel, pts.second, c);
-        first = false;
-      }
+      const std::string sel = fmt::format(
+          "(strcol(\"scenario\") eq {} && strcol(\"metric\") eq {} ? "
+          "column(\"x\") : NaN)",
+          GpStr(s.name), GpStr(panels[pi].first));
+      boxes.push_back(fmt::format(
+          "\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title {}", sel,
+          ScenarioColour(s.name, si), GpLabel(s.name)));
+      bars.push_back(fmt::format(
+          "\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
+          "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",
+          sel, width * 0.3));
+      points.push_back(
+          fmt::format("\"\" using {}:\"paper\" with points pt 13 ps 1.4 lc rgb \"black\" {}", sel,
+                      si + 1 == ns ? "title \"paper\"" : "notitle"));
     }
-    for (const auto& [p, pts] : shapes) {
-      plot += fmt::format(", \\\n     NaN with points pt {} ps 1.5 lc rgb \"#444444\" title \"{}\"",
-                          pts.first, p == "24h" ? "24 h" : p);
-    }
-    plot += ", \\\n     NaN with points pt 6 ps 1.5 lc rgb \"#444444\" title \"paper (open)\"";
-    std::string body =
-        "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs S1 (dB)\"\n"
-        "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title " +
-        GpLabel(f.title) + "\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot +
-        "\n";
-    NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
-    set.figures.push_back(std::move(f));
+    std::vector<std::string> all = boxes;
+    all.insert(all.end(), bars.begin(), bars.end());
+    all.insert(all.end(), points.begin(), points.end());
+    std::string plot = "plot ";
+    for (std::size_t i = 0; i < all.size(); ++i) plot += (i ? ", \\\n     " : "") + all[i];
+    body += plot + "\n";
   }
+  body += "unset multiplot\n";
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body, 440)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
+// Fig. 7 (beyond the paper): ΔLeq vs mean speed.
+Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
+  const ExperimentResults& results = ctx.results;
+  const ReportTables& tables = ctx.tables;
+  const auto write = [&ctx](const std::string& name, const std::string& text) {
+    return ctx.Write(name, text);
+  };
+  Figure f;
+  f.id = "fig7_tradeoff";
+  f.title = "Mobility–noise trade-off: ΔLeq vs S1 against mean speed";
+  const Table* t3 = tables.Find("table3_overall");
+  const Table* t4 = tables.Find("table4_periods");
+  std::string csv =
+      "scenario,period,speed_mean_kmh,speed_sd_kmh,dleq_mean_db,dleq_sd_db,paper_speed_kmh,paper_"
+      "dleq_db\n";
+  std::vector<std::string> periods = {"24h"};
+  for (const auto& p : results.periods) periods.push_back(p);
+  for (const auto& s : results.scenarios) {
+    for (const auto& p : periods) {
+      const TableRow* sp = nullptr;
+      const TableRow* dl = nullptr;
+      if (p == "24h" && t3 != nullptr) {
+        sp = t3->Find({"Mean speed all", s.name});
+        dl = t3->Find({"ΔLeq vs S1", s.name});
+      } else if (t4 != nullptr) {
+        sp = t4->Find({p, "Mean speed all", s.name});
+        dl = t4->Find({p, "ΔLeq vs S1", s.name});
+      }
+      const bool is_base = s.name == "S1";
+      const double dm = is_base ? 0.0 : (dl ? dl->ours.mean : kNaN);
+      const double ds = is_base ? 0.0 : (dl ? dl->ours.sd : kNaN);
+      const double pd = is_base ? 0.0 : (dl && dl->paper ? *dl->paper : kNaN);
+      csv +=
+          fmt::format("{},{},{},{},{},{},{},{}\n", s.name, p, Num(sp ? sp->ours.mean : kNaN),
+                      Num(sp ? sp->ours.sd : kNaN), Num(dm), Num(ds),
+                      Num(sp && sp->paper ? *sp->paper : kNaN), Num(sp && sp->paper ? pd : kNaN));
+      f.has_data =
+          f.has_data || (sp != nullptr && std::isfinite(sp->ours.mean) && std::isfinite(dm));
+    }
+  }
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  f.caption =
+      "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of "
+      "all vehicles "
+      "(x) and ΔLeq vs S1 (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: "
+      "sd of paired "
+      "per-seed differences), open symbols: the paper's Tables III/IV. Up-right is better "
+      "mobility, down is "
+      "quieter.";
+  const std::vector<std::pair<std::string, std::pair<int, int>>> shapes = {
+      {"24h", {7, 6}}, {"day", {9, 8}}, {"evening", {5, 4}}, {"night", {13, 12}}};
+  std::string plot = "plot ";
+  bool first = true;
+  for (std::size_t si = 0; si < results.scenarios.size(); ++si) {
+    const auto& s = results.scenarios[si];
+    const std::string c = ScenarioColour(s.name, si);
+    for (const auto& [p, pts] : shapes) {
+      const std::string sel = fmt::format(
+          "(strcol(\"scenario\") eq {} && strcol(\"period\") eq {} ? ", GpStr(s.name), GpStr(p));
+      plot += fmt::format(
+          "{}\"fig7_tradeoff.csv\" using {}column(\"speed_mean_kmh\") : "
+          "NaN):\"dleq_mean_db\":\"speed_sd_kmh\":"
+          "\"dleq_sd_db\" with xyerrorbars pt {} ps 1.5 lc rgb \"{}\" {}, \\\n     \"\" using "
+          "{}column(\"paper_speed_kmh\") : NaN):\"paper_dleq_db\" with points pt {} ps 1.8 lw "
+          "1.5 lc rgb \"{}\" notitle",
+          first ? "" : ", \\\n     ", sel, pts.first, c,
+          p == "24h" ? "title " + GpLabel(s.name) : "notitle", sel, pts.second, c);
+      first = false;
+    }
+  }
+  for (const auto& [p, pts] : shapes) {
+    plot += fmt::format(", \\\n     NaN with points pt {} ps 1.5 lc rgb \"#444444\" title \"{}\"",
+                        pts.first, p == "24h" ? "24 h" : p);
+  }
+  plot += ", \\\n     NaN with points pt 6 ps 1.5 lc rgb \"#444444\" title \"paper (open)\"";
+  std::string body =
+      "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs S1 (dB)\"\n"
+      "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title " +
+      GpLabel(f.title) + "\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot +
+      "\n";
+  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperResults& paper,
+                                  const ReportTables& tables, const std::string& figures_dir,
+                                  Env* env) {
   (void)paper;
+  FigureSet set;
+  FigureContext ctx(results, tables, env, figures_dir + "/data");
+  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(ctx.data_dir));
+  NOISEVSL_RETURN_IF_ERROR(LoadSeries(ctx, set));
+  NOISEVSL_RETURN_IF_ERROR(WriteDemandFigure(ctx, set));
+  FindRepresentative(ctx, set);
+  for (const auto& write : {WriteIndicatorFigure, WriteReceiverFigure, WriteStagesFigure,
+                            WriteStabilityFigure, WriteTradeoffFigure}) {
+    NOISEVSL_RETURN_IF_ERROR(write(ctx, set));
+  }
   for (auto& f : set.figures) {
     if (!f.has_data) f.missing_reason = "no data for this figure in the experiment folder";
   }

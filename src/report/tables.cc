@@ -7,6 +7,8 @@
 
 #include <fmt/core.h>
 
+#include "noisevsl/results/csv.h"
+
 namespace noisevsl::report {
 namespace {
 
@@ -55,15 +57,6 @@ std::string CsvNumber(double v) {
   return s;
 }
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::string MdCell(const std::string& s) {
   std::string out;
@@ -137,14 +130,14 @@ const char* VerdictText(Verdict v) {
 
 std::string Table::ToCsv() const {
   std::string out;
-  for (const auto& k : key_columns) out += CsvField(k) + ",";
+  for (const auto& k : key_columns) out += results::CsvField(k) + ",";
   out += "unit,mean,sd,n,paper,diff,paper_ref\n";
   for (const auto& r : rows) {
-    for (const auto& k : r.keys) out += CsvField(k) + ",";
+    for (const auto& k : r.keys) out += results::CsvField(k) + ",";
     const auto diff = r.Diff();
-    out += fmt::format("{},{},{},{},{},{},{}\n", CsvField(r.unit), CsvNumber(r.ours.mean), CsvNumber(r.ours.sd),
+    out += fmt::format("{},{},{},{},{},{},{}\n", results::CsvField(r.unit), CsvNumber(r.ours.mean), CsvNumber(r.ours.sd),
                        r.ours.n, r.paper ? CsvNumber(*r.paper) : "", diff ? CsvNumber(*diff) : "",
-                       CsvField(r.paper_ref));
+                       results::CsvField(r.paper_ref));
   }
   return out;
 }
@@ -212,13 +205,24 @@ MeanSd PairedDifference(const ScenarioResults& a, const ScenarioResults& b,
   return out;
 }
 
-ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper, const Tolerances& tol,
-                         const std::string& baseline) {
-  ReportTables out;
-  const ScenarioResults* base = results.Find(baseline);
-  const std::vector<std::string> classes = {"car", "hgv", "all"};
+const ScenarioResults* ControllerScenario(const ExperimentResults& results) {
+  // S2 (the paper's), else the first with stage statistics (static scenarios may report
+  // stages too: 100 % at their fixed stage).
+  if (const ScenarioResults* s2 = results.Find("S2"); s2 != nullptr && s2->has_stages) return s2;
+  for (const auto& s : results.scenarios) {
+    if (s.has_stages) return &s;
+  }
+  return nullptr;
+}
 
-  // ---- Table III: 24 h ----
+namespace {
+
+const std::vector<std::string> kClasses = {"car", "hgv", "all"};
+
+// Table III: the 24 h evaluation period.
+Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
+                    const std::string& baseline) {
+  const ScenarioResults* base = results.Find(baseline);
   Table t3;
   t3.id = "table3_overall";
   t3.title = "Table III — overall performance, 24 h evaluation period";
@@ -241,7 +245,7 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
       t3.rows.push_back({{"ΔLeq vs " + baseline, s.name}, "dB", d, Lookup(paper.delta_leq_dba, s.name), "Table III", 2});
     }
   }
-  for (const auto& cls : classes) {
+  for (const auto& cls : kClasses) {
     for (const auto& s : results.scenarios) {
       t3.rows.push_back({{"Mean speed " + ClassLabel(cls), s.name}, "km/h", StatAt(s.speed_kmh, cls, "24h"),
                          PaperAt(paper.speed_kmh, cls, s.name), "Table III", 1});
@@ -249,17 +253,20 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
   }
   const ScenarioResults* s2 = results.Find("S2");
   const ScenarioResults* s3 = results.Find("S3");
-  MeanSd s2_minus_s3;
   if (s2 != nullptr && s3 != nullptr) {
-    s2_minus_s3 = PairedDifference(
+    const MeanSd s2_minus_s3 = PairedDifference(
         *s2, *s3, [](const RunRecord& r) { return RunAt(r.speed_kmh, "all", "24h"); },
         StatAt(s2->speed_kmh, "all", "24h").mean, StatAt(s3->speed_kmh, "all", "24h").mean);
     t3.rows.push_back({{"Mean speed all, S2 − S3", "S2−S3"}, "km/h", s2_minus_s3, paper.s2_minus_s3_speed_kmh,
                        "Abstract, §V", 1});
   }
-  out.tables.push_back(std::move(t3));
+  return t3;
+}
 
-  // ---- Table IV: per period ----
+// Table IV: per assessment period.
+Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
+                    const std::string& baseline) {
+  const ScenarioResults* base = results.Find(baseline);
   Table t4;
   t4.id = "table4_periods";
   t4.title = "Table IV — receiver Leq and mean speed per assessment period";
@@ -292,16 +299,12 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
                          PaperAt(paper.period_speed_kmh, period, s.name), "Table IV", 1});
     }
   }
-  out.tables.push_back(std::move(t4));
+  return t4;
+}
 
-  // ---- Table V: stages of the controller scenario ----
-  const ScenarioResults* ctrl = nullptr;
-  // The controller scenario: S2 (the paper's), else the first with stage statistics
-  // (static scenarios may report stages too: 100 % at their fixed stage).
-  if (const ScenarioResults* s2c = results.Find("S2"); s2c != nullptr && s2c->has_stages) ctrl = s2c;
-  for (const auto& s : results.scenarios) {
-    if (s.has_stages && ctrl == nullptr) ctrl = &s;
-  }
+// Table V: stages of the controller scenario.
+Table Table5Stages(const ExperimentResults& results, const PaperResults& paper) {
+  const ScenarioResults* ctrl = ControllerScenario(results);
   Table t5;
   t5.id = "table5_stages";
   t5.title = "Table V — stage distribution and stage transitions" +
@@ -335,9 +338,11 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
                          Lookup(paper.transitions, period), Lookup(paper.transitions, period) ? "§IV-C" : "", 1});
     }
   }
-  out.tables.push_back(std::move(t5));
+  return t5;
+}
 
-  // ---- Stability at E1 ----
+// Stability at E1 (paper Fig. 6).
+Table StabilityTable(const ExperimentResults& results, const PaperResults& paper) {
   Table ts;
   ts.id = "stability_e1";
   ts.title = "Traffic stability at E1 (paper Fig. 6)";
@@ -361,9 +366,11 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
       }
     }
   }
-  out.tables.push_back(std::move(ts));
+  return ts;
+}
 
-  // ---- Calibration ----
+// The control target calibration.
+Table CalibrationTable(const ExperimentResults& results, const PaperResults& paper) {
   Table tc;
   tc.id = "calibration";
   tc.title = "Control target calibration: baseline emission indicator L̄_p and target L̄_p − ΔL";
@@ -390,29 +397,33 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
       tc.rows.push_back({{period, "L̄_p"}, "dB(A)", MeanSd{level, kNaN, 0}, pl, pl ? "§III-C" : "", 2});
     }
   }
-  out.tables.push_back(std::move(tc));
+  return tc;
+}
 
-  // ---- Headlines ----
-  const Table& tab3 = out.tables[0];
+// The headline verdicts of "against the paper", from Table III and the stage shares.
+std::vector<Headline> Headlines(const ExperimentResults& results, const PaperResults& paper,
+                                const Tolerances& tol, const std::string& baseline,
+                                const Table& tab3) {
+  std::vector<Headline> out;
   for (const auto& s : results.scenarios) {
     if (const TableRow* r = tab3.Find({"ΔLeq vs " + baseline, s.name}); r != nullptr && r->paper) {
-      out.headlines.push_back(MakeHeadline("ΔLeq " + s.name + " vs " + baseline + " (24 h)", "dB", r->ours, r->paper, 2,
+      out.push_back(MakeHeadline("ΔLeq " + s.name + " vs " + baseline + " (24 h)", "dB", r->ours, r->paper, 2,
                                            tol.level_db, "Table III"));
     }
   }
-  for (const auto& cls : classes) {
+  for (const auto& cls : kClasses) {
     for (const auto& s : results.scenarios) {
       if (const TableRow* r = tab3.Find({"Mean speed " + ClassLabel(cls), s.name}); r != nullptr && r->paper) {
-        out.headlines.push_back(MakeHeadline("Mean speed " + ClassLabel(cls) + " " + s.name + " (24 h)", "km/h",
+        out.push_back(MakeHeadline("Mean speed " + ClassLabel(cls) + " " + s.name + " (24 h)", "km/h",
                                              r->ours, r->paper, 1, tol.speed_kmh, "Table III"));
       }
     }
   }
-  if (s2 != nullptr && s3 != nullptr) {
-    out.headlines.push_back(MakeHeadline("Mean speed all, S2 − S3 (24 h)", "km/h", s2_minus_s3,
+  if (const TableRow* r = tab3.Find({"Mean speed all, S2 − S3", "S2−S3"}); r != nullptr) {
+    out.push_back(MakeHeadline("Mean speed all, S2 − S3 (24 h)", "km/h", r->ours,
                                          paper.s2_minus_s3_speed_kmh, 1, tol.speed_kmh, "Abstract, §V"));
   }
-  if (ctrl != nullptr) {
+  if (const ScenarioResults* ctrl = ControllerScenario(results); ctrl != nullptr) {
     for (const auto& [period, pshares] : paper.stage_share_pct) {
       auto it = ctrl->stage_share.find(period);
       Headline h;
@@ -441,9 +452,23 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
           h.verdict = worst <= tol.share_pp + kVerdictEps ? Verdict::kReproduces : Verdict::kDiffers;
         }
       }
-      out.headlines.push_back(std::move(h));
+      out.push_back(std::move(h));
     }
   }
+  return out;
+}
+
+}  // namespace
+
+ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper, const Tolerances& tol,
+                         const std::string& baseline) {
+  ReportTables out;
+  out.tables.push_back(Table3Overall(results, paper, baseline));
+  out.tables.push_back(Table4Periods(results, paper, baseline));
+  out.tables.push_back(Table5Stages(results, paper));
+  out.tables.push_back(StabilityTable(results, paper));
+  out.tables.push_back(CalibrationTable(results, paper));
+  out.headlines = Headlines(results, paper, tol, baseline, out.tables[0]);
   return out;
 }
 
@@ -463,9 +488,9 @@ std::string HeadlinesMarkdown(const std::vector<Headline>& headlines) {
 std::string HeadlinesCsv(const std::vector<Headline>& headlines) {
   std::string out = "item,unit,ours,paper,diff,tolerance,verdict,paper_ref\n";
   for (const auto& h : headlines) {
-    out += fmt::format("{},{},{},{},{},{},{},{}\n", CsvField(h.item), CsvField(h.unit), CsvField(h.ours_text),
-                       CsvField(h.paper_text), CsvNumber(h.diff), CsvNumber(h.tolerance), VerdictText(h.verdict),
-                       CsvField(h.paper_ref));
+    out += fmt::format("{},{},{},{},{},{},{},{}\n", results::CsvField(h.item), results::CsvField(h.unit), results::CsvField(h.ours_text),
+                       results::CsvField(h.paper_text), CsvNumber(h.diff), CsvNumber(h.tolerance), VerdictText(h.verdict),
+                       results::CsvField(h.paper_ref));
   }
   return out;
 }

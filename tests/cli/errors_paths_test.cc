@@ -110,7 +110,7 @@ TEST(NamesToGnuplot, HostileTextInResultFilesRunsNothing) {
       {"control_60s.csv", control}, {"receiver_10s.csv", Slurp(run / "receiver_10s.csv")}};
   j.erase("files");
   j.erase("digest");
-  WriteText(run / "run.json", *report::SealRunJson(j.dump(2), files));
+  WriteText(run / "run.json", *results::SealRunJson(j.dump(2), files));
   Proc r = Exec({"report", folder.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(marker)) << "gnuplot ran a command from a result file";

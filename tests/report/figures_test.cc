@@ -100,5 +100,32 @@ TEST(Figures, MissingGnuplotStillWritesTheReport) {
   EXPECT_EQ(WriteReport(dir.string(), opt).code(), StatusCode::kExternal);
 }
 
+// What each figure shows: its series titles and axis labels appear as text of the SVG that
+// gnuplot drew from the synthetic experiment.
+TEST(Figures, SvgShowsSeriesAndAxisLabels) {
+  if (!GnuplotAvailable("gnuplot")) GTEST_SKIP() << "gnuplot not installed";
+  const auto dir = testing::ScratchDir("figlabels");
+  testing::WriteSyntheticExperiment(dir);
+  auto out = BuildReport(dir.string(), {});
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  const std::map<std::string, std::vector<std::string>> shows = {
+      {"fig2_demand",
+       {"Total traffic volume (veh/h)", "HGV share (%)", "total volume (veh/h, left axis)",
+        "Local time (hh:mm)", "08:00"}},
+      {"fig3_indicator", {"S1 indicator (mean)", "Emission indicator L", "Local time (hh:mm)"}},
+      {"fig4_receiver", {"S1 (mean", "S2 (mean", "S3 (mean", "Receiver level L"}},
+      {"fig5_stages", {"desired stage", "active stage", "Active stage (car/HGV km/h)"}},
+      {"fig6_stability",
+       {"Speed standard deviation (m/s)", "Maximum deceleration (m/s", "paper", "HGV"}},
+      {"fig7_tradeoff", {"Mean speed, all vehicles (km/h)", "paper (open)", "S2", "evening"}}};
+  for (const auto& [id, texts] : shows) {
+    const std::string svg = Slurp(dir / "figures" / (id + ".svg"));
+    ASSERT_FALSE(svg.empty()) << id;
+    for (const std::string& t : texts) {
+      EXPECT_NE(svg.find(t), std::string::npos) << id << ".svg does not show \"" << t << "\"";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace noisevsl::report

@@ -11,18 +11,6 @@ std::filesystem::path TestDir(const std::string& name) {
   return testing::ScratchDir("results_" + name);
 }
 
-TEST(MeanSd, SampleStandardDeviation) {
-  const MeanSd s = ComputeMeanSd({1.0, 2.0, 3.0, 4.0});
-  EXPECT_DOUBLE_EQ(s.mean, 2.5);
-  EXPECT_NEAR(s.sd, std::sqrt(5.0 / 3.0), 1e-12);  // n − 1
-  EXPECT_EQ(s.n, 4);
-  const MeanSd one = ComputeMeanSd({7.0, kNaN});
-  EXPECT_DOUBLE_EQ(one.mean, 7.0);
-  EXPECT_TRUE(std::isnan(one.sd));
-  EXPECT_EQ(one.n, 1);
-  EXPECT_TRUE(std::isnan(ComputeMeanSd({}).mean));
-}
-
 TEST(LoadExperiment, ReadsSummaryRunsAndCalibration) {
   const auto dir = TestDir("load");
   testing::WriteSyntheticExperiment(dir, /*with_series=*/false);
@@ -103,27 +91,6 @@ TEST(LoadExperiment, MissingRunJsonIsAWarning) {
   ASSERT_EQ(r->warnings.size(), 1u);
   EXPECT_NE(r->warnings[0].find("S1_seed3/run.json"), std::string::npos);
   EXPECT_EQ(r->Find("S1")->FindRun(3), nullptr);
-}
-
-TEST(Csv, SeriesParsersNameFileAndLine) {
-  auto c = ParseControlCsv("clock_s,period,indicator_obs_dba,target_dba,active_stage,desired_stage,pass_kmh,hgv_kmh\n"
-                           "25260,day,88.1,,2,2,80,80\n25320,day,x,,2,2,80,80\n",
-                           "c.csv");
-  ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.status().message().find("c.csv:3: indicator_obs_dba: expected a number, got \"x\""), std::string::npos)
-      << c.status().message();
-  auto r = ParseReceiverCsv("time_s,clock_s,lp_dba\n10,25210,61.5\n20,25220,\n30,25230,-inf\n", "r.csv");
-  ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ASSERT_EQ(r->lp_dba.size(), 3u);
-  EXPECT_DOUBLE_EQ(r->lp_dba[0], 61.5);
-  EXPECT_TRUE(std::isnan(r->lp_dba[1]));  // empty = no vehicle
-  EXPECT_TRUE(std::isnan(r->lp_dba[2]));
-  auto short_row = ParseReceiverCsv("time_s,clock_s,lp_dba\n10,25210\n", "s.csv");
-  ASSERT_FALSE(short_row.ok());
-  EXPECT_NE(short_row.status().message().find("s.csv:2: expected 3 fields"), std::string::npos);
-  auto missing = ParseDemandCsv("hour,clock_h\n0,6\n", "d.csv");
-  ASSERT_FALSE(missing.ok());
-  EXPECT_NE(missing.status().message().find("d.csv:1: missing column \"total_vph\""), std::string::npos);
 }
 
 }  // namespace

@@ -174,7 +174,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
       // run.json last, sealed with the files it lists, as RunOne writes it.
       std::vector<std::pair<std::string, std::string>> files;
       if (!with_series) {
-        WriteText(dir / "runs" / name / "run.json", *SealRunJson(run.dump(2), files));
+        WriteText(dir / "runs" / name / "run.json", *results::SealRunJson(run.dump(2), files));
         continue;
       }
       // control_60s.csv: 07:00 .. 07:00 next day.
@@ -221,7 +221,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
       }
       WriteText(dir / "runs" / name / "receiver_10s.csv", receiver);
       files = {{"control_60s.csv", control}, {"receiver_10s.csv", receiver}};
-      WriteText(dir / "runs" / name / "run.json", *SealRunJson(run.dump(2), files));
+      WriteText(dir / "runs" / name / "run.json", *results::SealRunJson(run.dump(2), files));
     }
     summary["scenarios"][s] = sj;
   }

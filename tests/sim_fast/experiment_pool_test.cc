@@ -23,7 +23,7 @@
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/pool.h"
-#include "noisevsl/report/results.h"
+#include "noisevsl/results/run_summary.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -308,7 +308,7 @@ struct Fake {
     j["speed_kmh"] = {{"car", {{"24h", 90.0}}}};
     j["anomalies"] = {{"teleports", 1}};
     std::ofstream(r.out_dir + "/run.json")
-        << *report::SealRunJson(j.dump(), files);  // as RunOne does
+        << *results::SealRunJson(j.dump(), files);  // as RunOne does
     return Status::Ok();
   }
 };

@@ -13,7 +13,7 @@
 #include "noisevsl/common/env.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/summary.h"
-#include "noisevsl/report/results.h"
+#include "noisevsl/results/run_summary.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -155,10 +155,10 @@ TEST(ExperimentSummary, CompleteRunRule) {
   json j = RunJson("S1", 2, 60, 90, 0);
   Write(run + "/run.json", j.dump());
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // not sealed (no "files", no "digest")
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 2).find("digest"), std::string::npos);
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default()).find("digest"), std::string::npos);
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", "time_s\n"}};
-  Write(run + "/run.json", *report::SealRunJson(j.dump(), files));
-  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2)) << IncompleteRunReason(run, "h1", "S1", 2);
+  Write(run + "/run.json", *results::SealRunJson(j.dump(), files));
+  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2)) << results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default());
   EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2));  // other configuration
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3));  // other seed
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2));  // other scenario
@@ -175,29 +175,29 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   const std::string run = dir + "/runs/S1_seed1";
   const std::string csv = "time_s,lp_dba\n10,60.0\n20,61.0\n";
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", csv}};
-  const std::string sealed = *report::SealRunJson(RunJson("S1", 1, 60, 90, 0).dump(), files);
+  const std::string sealed = *results::SealRunJson(RunJson("S1", 1, 60, 90, 0).dump(), files);
   auto reset = [&] {
     Write(run + "/receiver_10s.csv", csv);
     Write(run + "/run.json", sealed);
-    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1)) << IncompleteRunReason(run, "h1", "S1", 1);
+    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1)) << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
   };
   reset();
   fs::remove(run + "/receiver_10s.csv");  // deleted
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("receiver_10s.csv: missing"),
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("receiver_10s.csv: missing"),
             std::string::npos);
   reset();
   Write(run + "/receiver_10s.csv", csv.substr(0, 20));  // truncated
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("truncated"), std::string::npos);
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("truncated"), std::string::npos);
   reset();
   std::string same_size = csv;
   same_size[same_size.size() - 3] = '9';  // replaced, same size
   Write(run + "/receiver_10s.csv", same_size);
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("contents differ"), std::string::npos);
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("contents differ"), std::string::npos);
   reset();
   json edited = json::parse(sealed);
   edited["leq_dba"]["24h"] = 50.0;  // a hand edit of a value
   Write(run + "/run.json", edited.dump(2));
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("edited"), std::string::npos);
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("edited"), std::string::npos);
   reset();
   // A listed name outside the folder is refused before it is read, digest or not.
   nlohmann::ordered_json traversal = nlohmann::ordered_json::parse(sealed);
@@ -205,9 +205,9 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   traversal["files"]["../../etc/passwd"] = {{"bytes", 1}, {"fnv1a64", "0"}};
   traversal["digest"] = fmt::format("{:016x}", config::Fnv1a64(traversal.dump()));
   Write(run + "/run.json", traversal.dump(2));
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("files: expected a name of letters"),
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("files: expected a name of letters"),
             std::string::npos)
-      << IncompleteRunReason(run, "h1", "S1", 1);
+      << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
 }
 
 config::TargetSpec ThreePeriods() {
@@ -271,7 +271,7 @@ TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
         "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
   Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());
-  EXPECT_NE(cal.status().message().find("control_60s.csv:3: column indicator_obs_dba"),
+  EXPECT_NE(cal.status().message().find("control_60s.csv:3: indicator_obs_dba: expected a number"),
             std::string::npos)
       << cal.status().message();
   Write(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s\n0,1\n");

@@ -1,11 +1,11 @@
 // Experiment-level results, SUMO-free (docs/outputs.md "Experiment folder"):
-//  * the resume rule: is a run folder complete?
+//  * the resume rule: is a run folder complete? (results/run_summary.h)
 //  * calibration of the S2 period means L̄_p from the S1 runs (paper §III-C) and
 //    DIR/calibration.json,
 //  * aggregation over seeds: DIR/summary.json (mean and sample standard deviation, n − 1,
 //    over the successful seeds, of every number of run.json's leq_dba, speed_kmh,
 //    stability and stages; paper §III-A "averaged across all replications") and
-//    DIR/summary_runs.csv (one row per run).
+//    DIR/summary_runs.csv (one row per run), written by results/experiment_summary.h.
 // Levels are averaged arithmetically in dB over seeds, as the paper's tables do.
 #pragma once
 
@@ -16,6 +16,8 @@
 
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/results/calibration.h"
+#include "noisevsl/results/experiment_summary.h"
 
 namespace noisevsl::experiment {
 
@@ -24,17 +26,10 @@ namespace noisevsl::experiment {
 std::optional<double> PaperMeanLevelDba(const std::string& period_name);
 
 // The resume rule: run_dir/run.json exists, parses, has "ok": true and the given
-// config_hash, scenario and seed, and its seal verifies (every result file present with
-// the size and digest run.json records; report::SealRunJson).
+// config_hash, scenario and seed, and its seal verifies (results::IncompleteRunReason says
+// why not).
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed);
-// The "config_hash" of run_dir/run.json, or "" when it has none (missing, not JSON, no
-// such key).
-std::string RunConfigHash(const std::string& run_dir);
-// "" when IsCompleteRun holds, else why not (names the file): not ok, another
-// configuration, a seal that does not verify (report::RunSealProblem).
-std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
-                                const std::string& scenario, std::uint32_t seed);
 
 // The period means L̄_p the controller scenarios use, and where they came from.
 struct Calibration {
@@ -51,11 +46,6 @@ struct Calibration {
   std::vector<std::string> period_source;
 };
 
-// Reads control_60s.csv of a run folder: the clock_s and indicator_obs_dba columns
-// (empty field = -inf, a window without vehicles).
-Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* clock_s,
-                           std::vector<double>* indicator_dba);
-
 // "baseline": for every source run, control::CalibratePeriodMeans over its whole
 // indicator_obs_dba series (arithmetic mean of the dB samples per period); L̄_p is the
 // mean over runs of these per-run means (each seed weighs equally). A period without a
@@ -67,6 +57,8 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
 // "config": the periods' configured mean_level_dba (all must be given).
 Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec);
 
+// The calibration as calibration.json holds it (results/calibration.h).
+results::Calibration CalibrationFile(const Calibration& calibration, const std::string& config_hash);
 // calibration.json text (docs/outputs.md), deterministic.
 std::string CalibrationJson(const Calibration& calibration, const std::string& config_hash);
 // Reads DIR/calibration.json: L̄_p in the order of spec.periods. Errors: missing file
@@ -75,14 +67,8 @@ std::string CalibrationJson(const Calibration& calibration, const std::string& c
 Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
                                             const std::string& config_hash);
 
-// One planned run of the experiment and its outcome.
-struct RunRecord {
-  std::string scenario;
-  std::uint32_t seed = 0;
-  bool ok = false;
-  std::string dir;    // relative to the experiment folder: "runs/S1_seed1"
-  std::string error;  // when !ok
-};
+// One planned run of the experiment and its outcome (summary.json "runs").
+using RunRecord = results::RunEntry;
 
 struct SummaryInput {
   std::string config_hash;
@@ -92,7 +78,7 @@ struct SummaryInput {
   std::optional<Calibration> calibration;
 };
 
-// summary.json text: reads run.json of every ok run below `dir`. Holds no wall times, so
+// summary.json text (results::SummaryJson): reads run.json of every ok run below `dir`. Holds no wall times, so
 // the same runs give the same bytes however they were scheduled or resumed.
 Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input);
 // summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,

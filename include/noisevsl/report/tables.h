@@ -82,6 +82,10 @@ struct ReportTables {
 ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper, const Tolerances& tol,
                          const std::string& baseline = "S1");
 
+// The controller scenario of Table V and Fig. 5: S2 (the paper's), else the first with
+// stage statistics; nullptr if none.
+const ScenarioResults* ControllerScenario(const ExperimentResults& results);
+
 // Mean ± paired sd of (a − b) over seeds with run.json in both scenarios; `get` extracts the
 // per-run value (NaN = missing). Mean is the difference of the summary means if given.
 MeanSd PairedDifference(const ScenarioResults& a, const ScenarioResults& b,

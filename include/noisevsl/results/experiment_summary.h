@@ -1,0 +1,81 @@
+// The experiment summary: DIR/summary.json (docs/outputs.md "summary.json") — per scenario
+// the mean and sample sd (n − 1, results/stats.h) over the successful seeds of every number
+// of the runs' run.json leq_dba (dB(A)), speed_kmh (km/h), stability (m/s, m/s², counts)
+// and stages (fractions 0..1, counts); levels are averaged arithmetically in dB, as the
+// paper's tables do (paper §III-A). Also DIR/summary_runs.csv, one row per run.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "noisevsl/common/status.h"
+#include "noisevsl/results/calibration.h"
+#include "noisevsl/results/run_summary.h"
+#include "noisevsl/results/stats.h"
+
+namespace noisevsl::results {
+
+// One planned (scenario, seed) and its outcome: an entry of summary.json "runs".
+struct RunEntry {
+  std::string scenario;
+  std::uint32_t seed = 0;
+  bool ok = false;
+  std::string dir;    // relative to the experiment folder: "runs/S1_seed1"
+  std::string error;  // why the run failed, empty when ok
+};
+
+// summary.json's statistics of one scenario, by name (each MeanSd's n = ok runs).
+struct ScenarioStatistics {
+  std::string name;                       // "S1"
+  bool failed = false;                    // no run of the scenario succeeded: no statistics
+  std::map<std::string, MeanSd> leq_dba;  // period ("24h", ...)
+  std::map<std::string, std::map<std::string, MeanSd>> speed_kmh;  // class → period
+  std::map<std::string, std::map<std::string, MeanSd>> stability;  // class → metric
+  std::map<std::string, std::vector<MeanSd>> stage_share;          // period → per stage
+  std::map<std::string, MeanSd> transitions;                       // period
+  bool has_stages = false;                                         // summary.json has "stages"
+};
+
+struct ScenarioSummary : ScenarioStatistics {
+  std::vector<RunEntry> runs;
+  [[nodiscard]] int OkRuns() const;
+};
+
+struct ExperimentSummary {
+  std::string config_hash, noisevsl_version, sumo_version;
+  std::vector<std::uint32_t> seeds;
+  std::vector<ScenarioSummary> scenarios;     // file order
+  std::vector<std::string> periods;           // assessment periods (leq_dba keys but "24h")
+  std::map<std::string, double> calibration;  // "calibration": period → L̄_p
+  std::vector<std::pair<std::string, double>> anomalies;  // totals, file order
+  std::vector<std::string> failed_runs;
+  std::vector<std::string> warnings;  // missing optional sections (not fatal)
+};
+
+// Reads summary.json text: errors name `name` and the key path. A run's "dir" must be
+// runs/<scenario>_seed<seed> (anything else, e.g. "../..", is refused).
+Result<ExperimentSummary> ParseSummaryJson(std::string_view text, const std::string& name);
+
+// What summary.json is written from.
+struct SummaryInput {
+  std::string config_hash;
+  std::vector<std::uint32_t> seeds;
+  std::vector<std::string> scenarios;  // configuration order
+  std::vector<RunEntry> runs;
+  std::optional<Calibration> calibration;
+};
+
+// summary.json text; `run_summaries` is parallel to input.runs (the run.json of every ok
+// run; ignored for the others). Holds no wall times, so the same runs give the same bytes
+// however they were scheduled or resumed.
+std::string SummaryJson(const SummaryInput& input, const std::vector<RunSummary>& run_summaries);
+// summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,
+// speed_{car,hgv,all}_24h_kmh,teleports,dir,error (levels/speeds with 3 decimals).
+std::string SummaryRunsCsv(const SummaryInput& input, const std::vector<RunSummary>& run_summaries);
+
+}  // namespace noisevsl::results

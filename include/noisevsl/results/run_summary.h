@@ -1,0 +1,115 @@
+// The run summary: what one run folder's run.json holds (docs/outputs.md "run.json";
+// docs/results-layer.md). Levels dB(A) (receiver Leq per period and "24h"), speeds km/h
+// (space-mean speeds on E2), stability m/s, m/s² and counts (per vehicle crossing E1),
+// stage shares fractions 0..1 of a period's control intervals. NaN is JSON null (nothing
+// to average: no vehicle, no sample). Names in lists keep the file's order (period order
+// of control.target.periods, "24h" first), so writing what was read gives the same bytes.
+//
+// The seal: run.json lists every result file of the run with its size and FNV-1a 64 digest
+// under "files" and ends with "digest", the FNV-1a 64 of its own compact JSON text
+// without that key. A folder is complete only if its seal verifies, so a deleted,
+// truncated or replaced CSV, or a hand-edited run.json, makes the run incomplete (redone
+// on resume, refused by the report). The digests guard against accidents, not against
+// someone who can rewrite every file of the folder. run.json is written last.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "noisevsl/common/env.h"
+#include "noisevsl/common/status.h"
+#include "noisevsl/results/stats.h"
+
+namespace noisevsl::results {
+
+// A number per name, in file order; NaN = null.
+using NamedValues = std::vector<std::pair<std::string, double>>;
+// A count per name, in file order.
+using NamedCounts = std::vector<std::pair<std::string, std::int64_t>>;
+
+// NaN when `name` is not in `values`.
+double ValueOf(const NamedValues& values, std::string_view name);
+
+struct ClassSpeed {
+  std::string name;                     // "car", "hgv", "all"
+  NamedValues period_kmh;               // "24h", then each period
+  std::optional<std::int64_t> samples;  // vehicle samples over the 24 h
+};
+
+struct ClassStability {
+  std::string name;                                            // "car", "hgv"
+  double speed_sd_mps = 0, max_decel_mps2 = 0, reversals = 0;  // means over vehicles; NaN: none
+  std::int64_t vehicles = 0;
+};
+
+struct PeriodStages {
+  std::string period;
+  std::vector<double> share;                // per stage, fraction of the period's intervals
+  std::optional<std::int64_t> transitions;  // stage changes within the period
+  std::optional<std::int64_t> intervals;    // control intervals of the period
+};
+
+struct FileSeal {
+  std::string name;  // a safe name inside the run folder, "control_60s.csv"
+  std::uint64_t bytes = 0;
+  std::string fnv1a64;  // 16 hex digits
+};
+
+struct RunSummary {
+  bool ok = false;
+  std::string scenario;
+  std::uint32_t seed = 0;
+  std::string config_hash, sumo_version, noisevsl_version;
+  double wall_time_s = kNaN, sim_time_s = kNaN;
+  NamedValues leq_dba;  // "24h", then each period; empty when absent
+  std::vector<ClassSpeed> speed_kmh;
+  std::vector<PeriodStages> stages;
+  std::vector<ClassStability> stability;
+  std::optional<NamedValues> period_means_dba;  // L̄_p used by the run; nullopt = null
+  NamedCounts anomalies;
+  std::optional<std::int64_t> vehicles_inserted, vehicles_arrived;
+  // A failed run ("ok": false).
+  std::string error;
+  std::optional<int> exit_code;
+  // The seal as read: "files", "digest", whether the digest matches the text, and what
+  // is wrong with the seal's own shape ("" if nothing; RunSealProblem checks the files).
+  std::vector<FileSeal> files;
+  std::string digest;
+  bool digest_matches = false;
+  std::string seal_problem;
+};
+
+// run.json of a successful run without its seal, deterministic (2-space indented JSON).
+std::string RunSummaryJson(const RunSummary& run);
+// run.json of a failed run: {"ok": false, "scenario", "seed", "config_hash", "error",
+// "exit_code"}.
+std::string FailedRunJson(const std::string& scenario, std::uint32_t seed,
+                          const std::string& config_hash, const Status& error);
+// `run_json` with "files" (of `files`: name → contents) and "digest" added.
+Result<std::string> SealRunJson(std::string_view run_json,
+                                const std::vector<std::pair<std::string, std::string>>& files);
+
+// The one parser of run.json. Every section is optional; a present one must have the
+// documented shape (kInvalidInput naming `name` and the key path: "run.json:
+// stages.day.share[0]: expected a share of control intervals in [0, 1], got 40").
+Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& name);
+// Reads and parses run_dir/run.json.
+Result<RunSummary> ReadRunSummary(const std::string& run_dir, Env* env);
+
+// "" if `run` (parsed from run_dir/run.json) carries a seal that verifies against the
+// files in run_dir, else what does not hold, naming the file.
+std::string RunSealProblem(const std::string& run_dir, const RunSummary& run, Env* env);
+
+// The resume rule: "" when run_dir/run.json exists, parses, has "ok": true, the given
+// config_hash, scenario and seed, and its seal verifies; else why not (names the file).
+std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
+                                const std::string& scenario, std::uint32_t seed, Env* env);
+// The "config_hash" of run_dir/run.json, or "" when it has none (missing, not JSON, no
+// such key).
+std::string RunConfigHash(const std::string& run_dir, Env* env);
+
+}  // namespace noisevsl::results

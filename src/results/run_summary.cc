@@ -1,0 +1,343 @@
+#include "noisevsl/results/run_summary.h"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <utility>
+
+#include "noisevsl/common/text.h"
+#include "noisevsl/config/scenario.h"
+#include "results/json_read.h"
+
+namespace noisevsl::results {
+namespace {
+
+using json_read::Json;
+using json_read::K;
+using json_read::Quote;
+
+std::string Hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json ValuesJson(const NamedValues& values) {
+  Json j = Json::object();
+  for (const auto& [name, v] : values) j[name] = NumberOrNull(v);
+  return j;
+}
+
+// {"24h": 61.2, "day": null, ...} → values in file order (null → NaN).
+Status ParseValues(const Json& j, const std::string& path, NamedValues* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_null()) {
+      out->emplace_back(key, kNaN);
+    } else if (value.is_number()) {
+      out->emplace_back(key, value.get<double>());
+    } else {
+      return Status::InvalidInput(
+          fmt::format("{}.{}: expected a number, got {}", path, K(key), Quote(value)));
+    }
+  }
+  return Status::Ok();
+}
+
+Status ParseSpeeds(const Json& j, const std::string& path, std::vector<ClassSpeed>* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  for (const auto& [cls, cj] : j.items()) {
+    const std::string cp = path + "." + K(cls);
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(cj, cp));
+    ClassSpeed c;
+    c.name = cls;
+    for (const auto& [key, value] : cj.items()) {
+      if (key == "samples") {
+        NOISEVSL_RETURN_IF_ERROR(json_read::OptionalCount(cj, "samples", cp, &c.samples));
+      } else if (value.is_null() || value.is_number()) {
+        c.period_kmh.emplace_back(key, value.is_null() ? kNaN : value.get<double>());
+      } else {
+        return Status::InvalidInput(
+            fmt::format("{}.{}: expected a number, got {}", cp, K(key), Quote(value)));
+      }
+    }
+    out->push_back(std::move(c));
+  }
+  return Status::Ok();
+}
+
+Status ParseStability(const Json& j, const std::string& path, std::vector<ClassStability>* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  for (const auto& [cls, cj] : j.items()) {
+    const std::string cp = path + "." + K(cls);
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(cj, cp));
+    ClassStability c;
+    c.name = cls;
+    NOISEVSL_RETURN_IF_ERROR(json_read::Number(cj, "speed_sd_mps", cp, &c.speed_sd_mps));
+    NOISEVSL_RETURN_IF_ERROR(json_read::Number(cj, "max_decel_mps2", cp, &c.max_decel_mps2));
+    NOISEVSL_RETURN_IF_ERROR(json_read::Number(cj, "reversals", cp, &c.reversals));
+    std::optional<std::int64_t> vehicles;
+    NOISEVSL_RETURN_IF_ERROR(json_read::OptionalCount(cj, "vehicles", cp, &vehicles));
+    c.vehicles = vehicles.value_or(0);
+    out->push_back(std::move(c));
+  }
+  return Status::Ok();
+}
+
+Status ParseStages(const Json& j, const std::string& path, std::vector<PeriodStages>* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  for (const auto& [period, pj] : j.items()) {
+    const std::string pp = path + "." + K(period);
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(pj, pp));
+    PeriodStages s;
+    s.period = period;
+    if (auto sh = pj.find("share"); sh != pj.end() && !sh->is_null()) {
+      if (!sh->is_array()) {
+        return Status::InvalidInput(
+            fmt::format("{}.share: expected an array, got {}", pp, Quote(*sh)));
+      }
+      for (std::size_t k = 0; k < sh->size(); ++k) {
+        const Json& v = (*sh)[k];
+        if (!v.is_number()) {
+          return Status::InvalidInput(
+              fmt::format("{}.share[{}]: expected a number, got {}", pp, k, Quote(v)));
+        }
+        const double share = v.get<double>();
+        if (share < -1e-9 || share > 1 + 1e-9) {
+          return Status::InvalidInput(
+              fmt::format("{}.share[{}]: expected a share of control intervals in [0, 1], got {}",
+                          pp, k, share));
+        }
+        s.share.push_back(share);
+      }
+    }
+    NOISEVSL_RETURN_IF_ERROR(json_read::OptionalCount(pj, "transitions", pp, &s.transitions));
+    NOISEVSL_RETURN_IF_ERROR(json_read::OptionalCount(pj, "intervals", pp, &s.intervals));
+    out->push_back(std::move(s));
+  }
+  return Status::Ok();
+}
+
+// The seal's own shape; "" if it holds (the files are checked by RunSealProblem).
+std::string ParseSeal(Json root, RunSummary* run) {
+  auto d = root.find("digest");
+  if (d == root.end() || !d->is_string())
+    return "no \"digest\" (written by an older noisevsl, or edited)";
+  run->digest = d->get<std::string>();
+  root.erase("digest");
+  run->digest_matches = Hex64(config::Fnv1a64(root.dump())) == run->digest;
+  if (!run->digest_matches) return "digest does not match its contents (edited)";
+  auto f = root.find("files");
+  if (f == root.end() || !f->is_object()) return "no \"files\"";
+  for (const auto& [name, meta] : f->items()) {
+    if (!IsSafeName(name)) return "files: " + SafeNameProblem(name);
+    if (!meta.is_object() || !meta.contains("bytes") || !meta["bytes"].is_number_unsigned() ||
+        !meta.contains("fnv1a64") || !meta["fnv1a64"].is_string()) {
+      return "files." + name + ": expected {\"bytes\", \"fnv1a64\"}";
+    }
+    run->files.push_back(
+        {name, meta["bytes"].get<std::uint64_t>(), meta["fnv1a64"].get<std::string>()});
+  }
+  return {};
+}
+
+}  // namespace
+
+double ValueOf(const NamedValues& values, std::string_view name) {
+  for (const auto& [n, v] : values) {
+    if (n == name) return v;
+  }
+  return kNaN;
+}
+
+std::string RunSummaryJson(const RunSummary& r) {
+  Json j;
+  j["ok"] = true;
+  j["scenario"] = r.scenario;
+  j["seed"] = r.seed;
+  j["config_hash"] = r.config_hash;
+  j["sumo_version"] = r.sumo_version;
+  j["noisevsl_version"] = r.noisevsl_version;
+  j["wall_time_s"] = NumberOrNull(r.wall_time_s);
+  j["sim_time_s"] = NumberOrNull(r.sim_time_s);
+  j["leq_dba"] = ValuesJson(r.leq_dba);
+  Json speed = Json::object();
+  for (const ClassSpeed& c : r.speed_kmh) {
+    Json cj = ValuesJson(c.period_kmh);
+    if (c.samples) cj["samples"] = *c.samples;
+    speed[c.name] = std::move(cj);
+  }
+  j["speed_kmh"] = std::move(speed);
+  Json stages;  // null without periods
+  for (const PeriodStages& s : r.stages) {
+    Json sj = Json::object();
+    sj["share"] = s.share;
+    if (s.transitions) sj["transitions"] = *s.transitions;
+    if (s.intervals) sj["intervals"] = *s.intervals;
+    stages[s.period] = std::move(sj);
+  }
+  j["stages"] = std::move(stages);
+  Json stability = Json::object();
+  for (const ClassStability& c : r.stability) {
+    stability[c.name] = {{"speed_sd_mps", NumberOrNull(c.speed_sd_mps)},
+                         {"max_decel_mps2", NumberOrNull(c.max_decel_mps2)},
+                         {"reversals", NumberOrNull(c.reversals)},
+                         {"vehicles", c.vehicles}};
+  }
+  j["stability"] = std::move(stability);
+  j["period_means_dba"] = r.period_means_dba ? ValuesJson(*r.period_means_dba) : Json(nullptr);
+  Json anomalies = Json::object();
+  for (const auto& [name, count] : r.anomalies) anomalies[name] = count;
+  j["anomalies"] = std::move(anomalies);
+  j["vehicles"] = {{"inserted", r.vehicles_inserted.value_or(0)},
+                   {"arrived", r.vehicles_arrived.value_or(0)}};
+  return j.dump(2) + "\n";
+}
+
+std::string FailedRunJson(const std::string& scenario, std::uint32_t seed,
+                          const std::string& config_hash, const Status& error) {
+  Json j;
+  j["ok"] = false;
+  j["scenario"] = scenario;
+  j["seed"] = seed;
+  j["config_hash"] = config_hash;
+  j["error"] = error.ToString();
+  j["exit_code"] = error.ExitCode();
+  return j.dump(2) + "\n";
+}
+
+Result<std::string> SealRunJson(std::string_view run_json,
+                                const std::vector<std::pair<std::string, std::string>>& files) {
+  Json j;
+  try {
+    j = Json::parse(run_json);
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("SealRunJson: not JSON: ") + e.what());
+  }
+  if (!j.is_object()) return Status::Internal("SealRunJson: not a JSON object");
+  j.erase("digest");
+  Json f = Json::object();
+  for (const auto& [name, text] : files) {
+    f[name] = {{"bytes", text.size()}, {"fnv1a64", Hex64(config::Fnv1a64(text))}};
+  }
+  j["files"] = std::move(f);
+  j["digest"] = Hex64(config::Fnv1a64(j.dump()));
+  return j.dump(2) + "\n";
+}
+
+Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& name) {
+  auto parsed = json_read::Parse(text, name);
+  if (!parsed.ok()) return parsed.status();
+  const Json& root = *parsed;
+  if (!root.is_object()) {
+    return Status::InvalidInput(name + ": expected a JSON object at the top level");
+  }
+  RunSummary run;
+  if (auto it = root.find("ok"); it != root.end()) {
+    if (!it->is_boolean()) {
+      return Status::InvalidInput(
+          fmt::format("{}: ok: expected true or false, got {}", name, Quote(*it)));
+    }
+    run.ok = it->get<bool>();
+  }
+  NOISEVSL_RETURN_IF_ERROR(json_read::String(root, "scenario", name, &run.scenario));
+  if (auto it = root.find("seed"); it != root.end()) {
+    if (!it->is_number_unsigned() || it->get<std::uint64_t>() > UINT32_MAX) {
+      return Status::InvalidInput(
+          fmt::format("{}: seed: expected a non-negative integer, got {}", name, Quote(*it)));
+    }
+    run.seed = it->get<std::uint32_t>();
+  }
+  NOISEVSL_RETURN_IF_ERROR(json_read::String(root, "config_hash", name, &run.config_hash));
+  NOISEVSL_RETURN_IF_ERROR(json_read::String(root, "sumo_version", name, &run.sumo_version));
+  NOISEVSL_RETURN_IF_ERROR(
+      json_read::String(root, "noisevsl_version", name, &run.noisevsl_version));
+  NOISEVSL_RETURN_IF_ERROR(json_read::Number(root, "wall_time_s", name, &run.wall_time_s));
+  NOISEVSL_RETURN_IF_ERROR(json_read::Number(root, "sim_time_s", name, &run.sim_time_s));
+  const std::string p = name + ": ";
+  if (auto it = root.find("leq_dba"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "leq_dba", &run.leq_dba));
+  }
+  if (auto it = root.find("speed_kmh"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseSpeeds(*it, p + "speed_kmh", &run.speed_kmh));
+  }
+  if (auto it = root.find("stages"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseStages(*it, p + "stages", &run.stages));
+  }
+  if (auto it = root.find("stability"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseStability(*it, p + "stability", &run.stability));
+  }
+  if (auto it = root.find("period_means_dba"); it != root.end() && !it->is_null()) {
+    run.period_means_dba.emplace();
+    NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "period_means_dba", &*run.period_means_dba));
+  }
+  if (auto it = root.find("anomalies"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(*it, p + "anomalies"));
+    for (const auto& [key, value] : it->items()) {
+      const auto count = json_read::Count(value);
+      if (!count) {
+        return Status::InvalidInput(
+            fmt::format("{}anomalies.{}: expected a count, got {}", p, K(key), Quote(value)));
+      }
+      run.anomalies.emplace_back(key, *count);
+    }
+  }
+  if (auto it = root.find("vehicles"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(*it, p + "vehicles"));
+    NOISEVSL_RETURN_IF_ERROR(
+        json_read::OptionalCount(*it, "inserted", p + "vehicles", &run.vehicles_inserted));
+    NOISEVSL_RETURN_IF_ERROR(
+        json_read::OptionalCount(*it, "arrived", p + "vehicles", &run.vehicles_arrived));
+  }
+  NOISEVSL_RETURN_IF_ERROR(json_read::String(root, "error", name, &run.error));
+  if (auto it = root.find("exit_code"); it != root.end() && it->is_number_integer()) {
+    run.exit_code = it->get<int>();
+  }
+  run.seal_problem = ParseSeal(root, &run);
+  return run;
+}
+
+Result<RunSummary> ReadRunSummary(const std::string& run_dir, Env* env) {
+  const std::string path = run_dir + "/run.json";
+  Result<std::string> text = env->ReadFile(path);
+  if (!text.ok()) return text.status();
+  return ParseRunSummary(*text, path);
+}
+
+std::string RunSealProblem(const std::string& run_dir, const RunSummary& run, Env* env) {
+  if (!run.seal_problem.empty()) return run_dir + "/run.json: " + run.seal_problem;
+  for (const FileSeal& f : run.files) {
+    const std::string path = run_dir + "/" + f.name;
+    auto text = env->ReadFile(path);
+    if (!text.ok()) {
+      return path + ": " +
+             (text.status().code() == StatusCode::kNotFound ? "missing" : text.status().message());
+    }
+    if (text->size() != f.bytes) {
+      return fmt::format("{}: {} bytes, run.json records {} (truncated or replaced after the run)",
+                         path, text->size(), f.bytes);
+    }
+    if (Hex64(config::Fnv1a64(*text)) != f.fnv1a64) {
+      return path + ": contents differ from the digest in run.json (changed after the run)";
+    }
+  }
+  return {};
+}
+
+std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
+                                const std::string& scenario, std::uint32_t seed, Env* env) {
+  Result<RunSummary> run = ReadRunSummary(run_dir, env);
+  if (!run.ok()) return run.status().message();
+  const std::string path = run_dir + "/run.json";
+  if (!run->ok) return path + ": not ok";
+  if (run->config_hash != config_hash) return path + ": of another configuration";
+  if (run->scenario != scenario || run->seed != seed) {
+    return path + ": of another scenario or seed";
+  }
+  return RunSealProblem(run_dir, *run, env);
+}
+
+std::string RunConfigHash(const std::string& run_dir, Env* env) {
+  Result<RunSummary> run = ReadRunSummary(run_dir, env);
+  return run.ok() ? run->config_hash : std::string();
+}
+
+}  // namespace noisevsl::results
