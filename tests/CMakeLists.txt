@@ -28,7 +28,7 @@ endfunction()
 
 # Each suite links its own layer only (src/CMakeLists.txt): a test of a layer cannot use
 # a layer above it.
-foreach(suite common acoustics traffic control config demand live report)
+foreach(suite common acoustics traffic control config demand live results report)
   noisevsl_test_suite(${suite} fast noisevsl_${suite})
 endforeach()
 noisevsl_test_suite(cli fast noisevsl_core)
