@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "noisevsl/sim/backend.h"
+
 namespace noisevsl::cli {
 
 using Action = std::function<int()>;
@@ -15,9 +17,10 @@ Action AddEmissionCommand(CLI::App& root);    // emission_cmd.cc
 Action AddControlCommand(CLI::App& root);     // control_cmd.cc
 Action AddReportCommand(CLI::App& root);      // report_cmd.cc
 Action AddConfigCommand(CLI::App& root);      // config_cmd.cc: check / print the default
-#ifdef NOISEVSL_WITH_SUMO
+// Without SUMO (NOISEVSL_WITH_SUMO off) these two exit 2: built without SUMO.
 Action AddRunCommand(CLI::App& root);         // run_cmd.cc: one (scenario, seed)
 Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in parallel
-#endif
+// The libsumo backend (sim/sumo_backend.h), or nullptr when built without SUMO (run_cmd.cc).
+sim::SimulatorBackend* SumoBackendOrNull();
 
 }  // namespace noisevsl::cli

@@ -2,7 +2,7 @@
 //                     [--force] [--no-report]
 // Every (scenario, seed) of the configuration, each in its own process, resumable
 // (docs/running.md). Exit: 0 all runs ok, 2 user error, 3 I/O, 4 a run failed, 130 interrupted.
-#ifdef NOISEVSL_WITH_SUMO
+// Built without SUMO (NOISEVSL_WITH_SUMO off): exit 2, "this noisevsl was built without SUMO".
 #include <fmt/core.h>
 
 #include <cstdio>
@@ -52,13 +52,16 @@ std::string ShellQuote(const std::string& s) {
 }
 
 int Run(const ExperimentArgs& a) {
+  sim::SimulatorBackend* backend = SumoBackendOrNull();
+  if (backend == nullptr) return Fail(Status::InvalidInput("this noisevsl was built without SUMO"));
+  Env* env = Env::Default();  // the one place that picks the process's Env
   Result<config::Scenario> scenario = config::LoadScenario(a.config);
   if (!scenario.ok()) return Fail(scenario.status());
   std::string text;
   if (a.config.empty()) {
     text = std::string(embedded::PaperConfigToml());
   } else {
-    Result<std::string> r = Env::Default()->ReadFile(a.config);
+    Result<std::string> r = env->ReadFile(a.config);
     if (!r.ok()) return Fail(r.status());
     text = std::move(*r);
   }
@@ -83,8 +86,8 @@ int Run(const ExperimentArgs& a) {
     resume += " --scenarios " + list;
   }
   o.resume_command = resume;
-  const config::Scenario* sc = &scenario.value();
-  o.prepare = [sc](const std::string& dir) { return experiment::WriteExperimentInputs(*sc, dir); };
+  o.env = env;
+  o.backend = backend;
   // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
   // on the same --out is refused until this process (and its run children) ends. Taken
   // once the options are valid (a usage error writes nothing), held through the report.
@@ -102,7 +105,9 @@ int Run(const ExperimentArgs& a) {
   if (r->cancelled) return 130;
 
   if (!a.no_report) {
-    Status rs = report::WriteReport(a.out);
+    report::ReportOptions ro;
+    ro.env = env;
+    Status rs = report::WriteReport(a.out, ro);
     if (!rs.ok()) {
       fmt::print(stderr, "noisevsl experiment: report: {}\n", TerminalSafe(rs.message()));
       if (r->failed == 0) return rs.ExitCode();
@@ -141,4 +146,3 @@ Action AddExperimentCommand(CLI::App& root) {
 }
 
 }  // namespace noisevsl::cli
-#endif  // NOISEVSL_WITH_SUMO

@@ -27,10 +27,8 @@ int main(int argc, char** argv) {
   add(noisevsl::cli::AddControlCommand(app));
   add(noisevsl::cli::AddReportCommand(app));
   add(noisevsl::cli::AddConfigCommand(app));
-#ifdef NOISEVSL_WITH_SUMO
   add(noisevsl::cli::AddRunCommand(app));
   add(noisevsl::cli::AddExperimentCommand(app));
-#endif
 
   try {
     app.parse(argc, argv);

@@ -1,8 +1,8 @@
-#ifdef NOISEVSL_WITH_SUMO
 // noisevsl run --scenario S2 --seed 3 --out DIR [--config FILE] [--period-means day=..,...]
 // One (scenario, seed) into DIR/runs/<scenario>_seed<seed>/, so a cluster scheduler can
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
+// Built without SUMO (NOISEVSL_WITH_SUMO off): exit 2, "this noisevsl was built without SUMO".
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -26,6 +26,9 @@
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
+#if NOISEVSL_WITH_SUMO
+#include "noisevsl/sim/sumo_backend.h"
+#endif
 
 namespace noisevsl::cli {
 
@@ -104,6 +107,14 @@ bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
 
 }  // namespace
 
+sim::SimulatorBackend* SumoBackendOrNull() {
+#if NOISEVSL_WITH_SUMO
+  return &sim::SumoBackend();
+#else
+  return nullptr;
+#endif
+}
+
 Action AddRunCommand(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
@@ -129,6 +140,12 @@ Action AddRunCommand(CLI::App& root) {
                 "DIR holds another configuration's results: delete them and start anew");
 
   return [o]() -> int {
+    sim::SimulatorBackend* backend = SumoBackendOrNull();
+    if (backend == nullptr) {
+      fmt::print(stderr, "noisevsl run: this noisevsl was built without SUMO\n");
+      return 2;
+    }
+    Env* env = Env::Default();  // the one place that picks the process's Env
     auto scenario = config::LoadScenario(o->config);
     if (!scenario.ok()) {
       fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(scenario.status().message()));
@@ -149,6 +166,8 @@ Action AddRunCommand(CLI::App& root) {
     req.scenario_name = o->scenario;
     req.seed = o->seed;
     req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
+    req.backend = backend;
+    req.env = env;
     SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
     const config::TargetSpec& target = scenario->control.target;
     std::string means_source = "configuration";
@@ -160,8 +179,8 @@ Action AddRunCommand(CLI::App& root) {
       }
       req.period_means_dba = m.value();
       means_source = "--period-means";
-    } else if (Env::Default()->FileExists(o->out + "/calibration.json")) {
-      auto m = experiment::LoadCalibration(o->out, target, scenario->hash);
+    } else if (env->FileExists(o->out + "/calibration.json")) {
+      auto m = experiment::LoadCalibration(o->out, target, scenario->hash, env);
       if (!m.ok()) {
         fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(m.status().message()));
         return m.status().ExitCode();
@@ -197,16 +216,16 @@ Action AddRunCommand(CLI::App& root) {
                    TerminalSafe(st.ToString()));
         return st.ExitCode();
       };
-      if (Status st = Env::Default()->CreateDirs(o->out); !st.ok()) return fail(st);
+      if (Status st = env->CreateDirs(o->out); !st.ok()) return fail(st);
       Result<FolderLock> l = FolderLock::Acquire(o->out, FolderLock::Mode::kShared, "run");
       if (!l.ok()) return fail(l.status());
       dir_lock.emplace(std::move(*l));
       // The folder's configuration guard, as for `experiment` (config_hash.txt, the runs).
       Result<std::string> text = o->config.empty()
                                      ? Result<std::string>(std::string(embedded::PaperConfigToml()))
-                                     : Env::Default()->ReadFile(o->config);
+                                     : env->ReadFile(o->config);
       if (!text.ok()) return fail(text.status());
-      if (Status st = experiment::ClaimFolder(o->out, *scenario, *text, o->force); !st.ok()) {
+      if (Status st = experiment::ClaimFolder(o->out, *scenario, *text, o->force, env); !st.ok()) {
         fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(st.message()));
         return st.ExitCode();
       }
@@ -247,4 +266,3 @@ Action AddRunCommand(CLI::App& root) {
 }
 
 }  // namespace noisevsl::cli
-#endif  // NOISEVSL_WITH_SUMO

@@ -17,6 +17,8 @@
 
 #include <fmt/core.h>
 
+#include "noisevsl/common/fault_env.h"
+
 namespace noisevsl {
 namespace {
 
@@ -37,6 +39,9 @@ std::string RandomSuffix() {
 
 class PosixEnv final : public Env {
  public:
+  PosixEnv() = default;
+  PosixEnv(EnvFaultHook hook, void* context) : hook_(hook), context_(context) {}
+
   Result<std::string> ReadFile(const std::string& path) override {
     // An ifstream opens a folder and reads it as empty, and a device such as /dev/zero
     // never ends: accept regular files and pipes only.
@@ -94,7 +99,8 @@ class PosixEnv final : public Env {
     const char* p = contents.data();
     size_t left = contents.size();
     while (left > 0) {
-      const ssize_t n = ::write(fd, p, left);
+      const int fault = Fault(EnvOp::kWrite);
+      const ssize_t n = fault != 0 ? (errno = fault, -1) : ::write(fd, p, left);
       if (n < 0) {
         if (errno == EINTR) continue;
         const int err = errno;
@@ -104,13 +110,15 @@ class PosixEnv final : public Env {
       p += n;
       left -= static_cast<size_t>(n);
     }
-    if (::fsync(fd) != 0) {
+    if (const int fault = Fault(EnvOp::kFsync);
+        fault != 0 ? (errno = fault, true) : ::fsync(fd) != 0) {
       const int err = errno;
       ::close(fd);
       return fail("flush failed", err);
     }
     if (::close(fd) != 0) return fail("flush failed", errno);
     // rename replaces a symlink at the final name; it never writes through it.
+    if (const int fault = Fault(EnvOp::kRename); fault != 0) return fail("rename failed", fault);
     if (::renameat(dir_fd, tmp.c_str(), dir_fd, name.c_str()) != 0)
       return fail("rename failed", errno);
     // Make the rename itself durable (a power cut right after must not lose the file).
@@ -121,6 +129,8 @@ class PosixEnv final : public Env {
 
   Status CreateDirs(const std::string& path) override {
     NOISEVSL_RETURN_IF_ERROR(CheckNoForeignSymlinks(path));
+    if (const int fault = Fault(EnvOp::kCreateDirs); fault != 0)
+      return Status::IoError(path + ": cannot create directory: " + ErrnoText(fault));
     std::error_code ec;
     std::filesystem::create_directories(path, ec);
     if (ec) return Status::IoError(path + ": cannot create directory: " + ec.message());
@@ -130,8 +140,19 @@ class PosixEnv final : public Env {
   bool FileExists(const std::string& path) override { return std::filesystem::exists(path); }
 
   Status RemoveFile(const std::string& path) override {
+    if (const int fault = Fault(EnvOp::kRemove); fault != 0)
+      return Status::IoError(path + ": cannot remove: " + ErrnoText(fault));
     std::error_code ec;
     std::filesystem::remove(path, ec);
+    if (ec) return Status::IoError(path + ": cannot remove: " + ec.message());
+    return Status::Ok();
+  }
+
+  Status RemoveTree(const std::string& path) override {
+    if (const int fault = Fault(EnvOp::kRemove); fault != 0)
+      return Status::IoError(path + ": cannot remove: " + ErrnoText(fault));
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
     if (ec) return Status::IoError(path + ": cannot remove: " + ec.message());
     return Status::Ok();
   }
@@ -140,6 +161,13 @@ class PosixEnv final : public Env {
     using Clock = std::chrono::steady_clock;
     return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
   }
+
+ private:
+  // The errno an injected fault makes the next `op` fail with; 0 = none (common/fault_env.h).
+  int Fault(EnvOp op) { return hook_ == nullptr ? 0 : hook_(op, context_); }
+
+  EnvFaultHook hook_ = nullptr;
+  void* context_ = nullptr;
 };
 
 }  // namespace
@@ -184,6 +212,10 @@ Result<int> CreateFreshFile(const std::string& path) {
     }
   }
   return Status::IoError(path + ": cannot create: the name keeps reappearing");
+}
+
+std::unique_ptr<Env> NewPosixEnv(EnvFaultHook hook, void* context) {
+  return std::make_unique<PosixEnv>(hook, context);
 }
 
 Env* Env::Default() {

@@ -102,7 +102,7 @@ Status CreateDirsInside(const std::string& root, std::string_view rel) {
   return Status::Ok();
 }
 
-Status RemoveTreeInside(const std::string& root, std::string_view rel) {
+Status RemoveTreeInside(const std::string& root, std::string_view rel, Env* env) {
   auto joined = JoinInside(root, rel);
   if (!joined.ok()) return joined.status();
   const std::vector<std::string_view> parts = Components(rel);
@@ -118,10 +118,7 @@ Status RemoveTreeInside(const std::string& root, std::string_view rel) {
       return Status::IoError(path + ": is a symbolic link; noisevsl does not delete through links");
     }
   }
-  std::error_code ec;
-  std::filesystem::remove_all(*joined, ec);
-  if (ec) return Status::IoError(*joined + ": cannot remove: " + ec.message());
-  return Status::Ok();
+  return env->RemoveTree(*joined);
 }
 
 }  // namespace noisevsl

@@ -247,12 +247,12 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   return table;
 }
 
-Result<BastTable> LoadBast(const std::string& path_or_builtin) {
+Result<BastTable> LoadBast(const std::string& path_or_builtin, Env* env) {
   if (path_or_builtin == embedded::kBastDefaultName) {
     return ParseBastCsv(embedded::BastDefaultCsv(),
                         std::string(embedded::kBastDefaultName.substr(8)));
   }
-  auto contents = Env::Default()->ReadFile(path_or_builtin);
+  auto contents = env->ReadFile(path_or_builtin);
   if (!contents.ok()) return contents.status();
   return ParseBastCsv(*contents, path_or_builtin);
 }

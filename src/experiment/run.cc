@@ -1,26 +1,24 @@
-// RunOne: one (scenario, seed) with SUMO through libsumo — demand → SUMO files → libsumo →
-// RunLoop → run folder (docs/outputs.md). On failure the CSV files are removed and a
-// run.json with "ok": false is written, so nothing looks complete.
+// RunOne: one (scenario, seed) — inputs (demand, simulator files; built once per
+// experiment, or here) → the backend's simulator → RunLoop → run folder (docs/outputs.md).
+// SUMO-free: the simulator comes from RunRequest::backend. On failure the CSV files are
+// removed and a run.json with "ok": false is written, so nothing looks complete.
 #include "noisevsl/experiment/run.h"
 
 #include <fmt/core.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/acoustics/receiver.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast.h"
-#include "noisevsl/acoustics/receiver.h"
 #include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"
-#include "noisevsl/sim/sumo_info.h"
-#include "noisevsl/sim/sumo_simulator.h"
 
 namespace noisevsl::experiment {
 
@@ -34,8 +32,9 @@ struct Demand {
   demand::DemandAnomalies anomalies;
 };
 
-Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::EmissionModel& model) {
-  auto table = demand::LoadBast(sc.demand.bast_file);
+Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::EmissionModel& model,
+                           Env* env) {
+  auto table = demand::LoadBast(sc.demand.bast_file, env);
   if (!table.ok()) return table.status();
   Demand d;
   auto profile = demand::SelectProfile(table.value(), sc.demand, &d.anomalies);
@@ -53,53 +52,25 @@ Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::Emission
   return d;
 }
 
-// libsumo (linked in) and netconvert (a child process) must be the same SUMO release, and
-// at least 1.15 (the version the adapter is written and measured against). `netconvert`:
-// the version the network file names (asked with `netconvert --version` if empty).
-Status CheckSumoVersions(const std::string& netconvert) {
-  const std::string linked = sim::LinkedSumoVersion();  // "SUMO 1.15.0"
-  const std::string linked_number = linked.substr(
-      linked.find_first_of("0123456789") == std::string::npos ? linked.size()
-                                                              : linked.find_first_of("0123456789"));
-  int major = 0, minor = 0;
-  if (std::sscanf(linked_number.c_str(), "%d.%d", &major, &minor) != 2 || major < 1 ||
-      (major == 1 && minor < 15)) {
-    return Status::External(
-        fmt::format("noisevsl needs SUMO 1.15 or newer, but is linked against {}", linked));
-  }
-  auto tool =
-      netconvert.empty() ? sim::SumoToolVersion("netconvert") : Result<std::string>(netconvert);
-  if (!tool.ok()) return tool.status();
-  if (tool.value() != linked_number) {
-    return Status::External(
-        fmt::format("netconvert on PATH is SUMO {}, but noisevsl is linked against libsumo {}: "
-                    "install one SUMO release "
-                    "(Debian: apt-get install sumo) or put the matching netconvert first on PATH",
-                    tool.value(), linked_number));
-  }
-  return Status::Ok();
-}
-
 Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, double wall_start) {
   const config::Scenario& sc = *req.scenario;
   auto model = acoustics::EmissionModel::Create(sc.acoustics.coefficients, sc.acoustics.road);
   if (!model.ok()) return model.status();
-  auto demand = BuildDemand(sc, model.value());
-  if (!demand.ok()) return demand.status();
-  const std::string sumo_dir = req.out_dir + "/sumo";
-  auto files = sim::WriteSumoFiles(sc, demand->hourly, sumo_dir);
-  if (!files.ok()) return files.status();
-  NOISEVSL_RETURN_IF_ERROR(CheckSumoVersions(files->netconvert_version));
+  const std::string sim_dir = req.out_dir + "/sumo";
+  std::optional<RunInputs> own;
+  if (req.inputs == nullptr) {  // `noisevsl run`: its own inputs, into the run folder
+    Result<RunInputs> built = BuildRunInputs(sc, *req.backend, sim_dir, env);
+    if (!built.ok()) return built.status();
+    own = std::move(built).value();
+  }
+  const RunInputs& inputs = req.inputs != nullptr ? *req.inputs : *own;
+  const sim::SumoFiles& files = inputs.files;
 
-  sim::SumoStartOptions opts;
-  opts.config_file = files->config_file;
-  opts.e1_edge = files->ids.e1_edge;
-  opts.e2_edge = files->ids.e2_edge;
-  opts.seed = req.seed;
-  opts.step_length_s = sc.evaluation.step_length_s;
-  opts.groups = sc.control.groups;
-  opts.category_of = [](std::string_view id) { return sim::CategoryFromTypeId(id); };
-  auto simulator = sim::StartSumo(opts);
+  sim::StartRequest start;
+  start.scenario = &sc;
+  start.files = &files;
+  start.seed = req.seed;
+  auto simulator = req.backend->Start(start);
   if (!simulator.ok()) return simulator.status();
 
   LoopSpec loop;
@@ -107,8 +78,8 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   loop.run = &spec;
   loop.model = &model.value();
   loop.period_means_dba = req.period_means_dba;
-  const sim::CorridorGeometry geo{files->e1_start_m, files->e2_start_m, files->e2_end_m,
-                                  files->centreline_y_m};
+  const sim::CorridorGeometry geo{files.e1_start_m, files.e2_start_m, files.e2_end_m,
+                                  files.centreline_y_m};
   loop.receiver =
       ReceiverAtE2Midpoint(geo, sc.evaluation.receiver_offset_m, sc.evaluation.receiver_height_m);
   loop.progress = req.progress;
@@ -118,16 +89,16 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   std::vector<sim::LaneLimitStep> replay;
   replay.reserve(record->limit_changes.size());
   for (const LimitChange& c : record->limit_changes) replay.push_back({c.time_s, c.pass_kmh});
-  auto replay_config = sim::WriteReplayFiles(files.value(), replay);
+  auto replay_config = sim::WriteReplayFiles(files, replay, sim_dir, env);
   if (!replay_config.ok()) return replay_config.status();
 
   RunMeta meta;
   meta.seed = req.seed;
   meta.config_hash = sc.hash;
-  meta.sumo_version = sim::LinkedSumoVersion();
+  meta.sumo_version = req.backend->Version();
   meta.noisevsl_version = NOISEVSL_VERSION;
   meta.wall_time_s = env->NowSeconds() - wall_start;
-  const demand::DemandAnomalies& a = demand->anomalies;
+  const demand::DemandAnomalies& a = inputs.demand_anomalies;
   meta.demand_gaps = a.skipped_hours;
   meta.extra_anomalies = {{"demand_flagged_values", a.flagged_values},
                           {"demand_unmapped_classes", a.unmapped_classes},
@@ -138,22 +109,40 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
 
 }  // namespace
 
-Result<std::vector<std::array<double, 5>>> SimulatedHourlyDemand(const config::Scenario& sc) {
+Result<RunInputs> BuildRunInputs(const config::Scenario& sc, sim::SimulatorBackend& backend,
+                                 const std::string& sim_dir, Env* env) {
   auto model = acoustics::EmissionModel::Create(sc.acoustics.coefficients, sc.acoustics.road);
   if (!model.ok()) return model.status();
-  auto demand = BuildDemand(sc, model.value());
+  auto demand = BuildDemand(sc, model.value(), env);
+  if (!demand.ok()) return demand.status();
+  RunInputs in;
+  in.hourly_vph = std::move(demand->hourly);
+  in.demand_anomalies = demand->anomalies;
+  auto files = backend.WriteInputs(sc, in.hourly_vph, sim_dir, env);
+  if (!files.ok()) return files.status();
+  in.files = std::move(files).value();
+  NOISEVSL_RETURN_IF_ERROR(backend.CheckTools(in.files));
+  return in;
+}
+
+Result<std::vector<std::array<double, 5>>> SimulatedHourlyDemand(const config::Scenario& sc,
+                                                                 Env* env) {
+  auto model = acoustics::EmissionModel::Create(sc.acoustics.coefficients, sc.acoustics.road);
+  if (!model.ok()) return model.status();
+  auto demand = BuildDemand(sc, model.value(), env);
   if (!demand.ok()) return demand.status();
   return std::move(demand.value().hourly);
 }
 
-Status WriteExperimentInputs(const config::Scenario& sc, const std::string& dir) {
-  auto hourly = SimulatedHourlyDemand(sc);
-  if (!hourly.ok()) return hourly.status();
+namespace {
+
+std::string DemandHourlyCsv(const config::Scenario& sc,
+                            const std::vector<std::array<double, 5>>& hourly) {
   std::string csv =
       "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_"
       "pct\n";
-  for (std::size_t h = 0; h < hourly->size(); ++h) {
-    const auto& f = (*hourly)[h];
+  for (std::size_t h = 0; h < hourly.size(); ++h) {
+    const auto& f = hourly[h];
     double total = 0;
     for (double x : f) total += x;
     const double hgv =
@@ -162,9 +151,18 @@ Status WriteExperimentInputs(const config::Scenario& sc, const std::string& dir)
     csv += fmt::format("{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", h, clock_h,
                        f[0], f[1], f[2], f[3], f[4], total, total > 0 ? 100.0 * hgv / total : 0.0);
   }
-  NOISEVSL_RETURN_IF_ERROR(Env::Default()->WriteFileAtomic(dir + "/demand_hourly.csv", csv));
-  auto files = sim::WriteSumoFiles(sc, hourly.value(), dir + "/sumo");
-  return files.ok() ? Status::Ok() : files.status();
+  return csv;
+}
+
+}  // namespace
+
+Result<RunInputs> WriteExperimentInputs(const config::Scenario& sc, const std::string& dir,
+                                        sim::SimulatorBackend& backend, Env* env) {
+  auto inputs = BuildRunInputs(sc, backend, dir + "/sumo", env);
+  if (!inputs.ok()) return inputs.status();
+  NOISEVSL_RETURN_IF_ERROR(
+      env->WriteFileAtomic(dir + "/demand_hourly.csv", DemandHourlyCsv(sc, inputs->hourly_vph)));
+  return inputs;
 }
 
 std::string RunDirName(const std::string& scenario_name, std::uint32_t seed) {
@@ -184,9 +182,11 @@ Status RunOne(const RunRequest& req) {
                                             req.scenario_name, names));
   }
   if (req.out_dir.empty()) return Status::InvalidInput("RunOne: empty output folder");
+  if (req.backend == nullptr || req.env == nullptr)
+    return Status::Internal("RunOne: no simulator backend or no Env");
   if (!IsSafeName(req.scenario_name))
     return Status::InvalidInput("scenario name: " + SafeNameProblem(req.scenario_name));
-  Env* env = Env::Default();
+  Env* env = req.env;
   const double wall_start = env->NowSeconds();
   {  // The run folder itself must be a real folder, not a link planted in a shared folder.
     const std::filesystem::path run_path(req.out_dir);

@@ -18,8 +18,8 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-Result<Json> ReadJson(const std::string& path) {
-  Result<std::string> text = Env::Default()->ReadFile(path);
+Result<Json> ReadJson(const std::string& path, Env* env) {
+  Result<std::string> text = env->ReadFile(path);
   if (!text.ok()) return text.status();
   try {
     return Json::parse(*text);
@@ -170,20 +170,19 @@ std::optional<double> PaperMeanLevelDba(const std::string& period_name) {
 }
 
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
-                   const std::string& scenario, std::uint32_t seed) {
-  return IncompleteRunReason(run_dir, config_hash, scenario, seed).empty();
+                   const std::string& scenario, std::uint32_t seed, Env* env) {
+  return IncompleteRunReason(run_dir, config_hash, scenario, seed, env).empty();
 }
 
-std::string RunConfigHash(const std::string& run_dir) {
-  Result<Json> run = ReadJson(run_dir + "/run.json");
+std::string RunConfigHash(const std::string& run_dir, Env* env) {
+  Result<Json> run = ReadJson(run_dir + "/run.json", env);
   if (!run.ok() || !run->is_object()) return {};
   auto it = run->find("config_hash");
   return it != run->end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
-                                const std::string& scenario, std::uint32_t seed) {
-  Env* env = Env::Default();
+                                const std::string& scenario, std::uint32_t seed, Env* env) {
   Result<std::string> text = env->ReadFile(run_dir + "/run.json");
   if (!text.ok()) return text.status().message();
   Json j;
@@ -207,9 +206,9 @@ std::string IncompleteRunReason(const std::string& run_dir, const std::string& c
 }
 
 Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* clock_s,
-                           std::vector<double>* indicator_dba) {
+                           std::vector<double>* indicator_dba, Env* env) {
   const std::string path = run_dir + "/control_60s.csv";
-  Result<std::string> text = Env::Default()->ReadFile(path);
+  Result<std::string> text = env->ReadFile(path);
   if (!text.ok()) return text.status();
   std::string_view rest = *text;
   int line_no = 0;
@@ -258,7 +257,7 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
 }
 
 Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
-                                      const std::vector<std::string>& source_runs) {
+                                      const std::vector<std::string>& source_runs, Env* env) {
   if (source_runs.empty()) return Status::InvalidInput("calibration: no source runs");
   Calibration cal;
   cal.method = "baseline";
@@ -270,7 +269,7 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   cal.period_source.assign(np, "baseline");
   std::vector<double> clock, ind;
   for (const std::string& run : source_runs) {
-    NOISEVSL_RETURN_IF_ERROR(ReadIndicatorSeries(dir + "/" + run, &clock, &ind));
+    NOISEVSL_RETURN_IF_ERROR(ReadIndicatorSeries(dir + "/" + run, &clock, &ind, env));
     // Periods the series never reaches keep their configured mean: one placeholder sample
     // at the period start makes CalibratePeriodMeans accept the series, and that period's
     // result is replaced by the configured value below.
@@ -360,9 +359,9 @@ std::string CalibrationJson(const Calibration& cal, const std::string& config_ha
 }
 
 Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
-                                            const std::string& config_hash) {
+                                            const std::string& config_hash, Env* env) {
   const std::string path = dir + "/calibration.json";
-  Result<Json> j = ReadJson(path);
+  Result<Json> j = ReadJson(path, env);
   if (!j.ok()) return j.status();
   try {
     if (j->at("config_hash").get<std::string>() != config_hash) {
@@ -390,12 +389,12 @@ Result<std::vector<double>> LoadCalibration(const std::string& dir, const config
   }
 }
 
-Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input) {
+Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input, Env* env) {
   // run.json of every ok run, in input order.
   std::vector<Json> docs(input.runs.size());
   for (size_t i = 0; i < input.runs.size(); ++i) {
     if (!input.runs[i].ok) continue;
-    Result<Json> j = ReadJson(dir + "/" + input.runs[i].dir + "/run.json");
+    Result<Json> j = ReadJson(dir + "/" + input.runs[i].dir + "/run.json", env);
     if (!j.ok()) return j.status();
     docs[i] = std::move(*j);
   }
@@ -489,14 +488,14 @@ Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& inpu
   return s.dump(2) + "\n";
 }
 
-Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input) {
+Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input, Env* env) {
   std::string out =
       "scenario,seed,ok,leq_24h_dba,leq_day_dba,leq_evening_dba,leq_night_dba,"
       "speed_car_24h_kmh,speed_hgv_24h_kmh,speed_all_24h_kmh,teleports,dir,error\n";
   for (const RunRecord& r : input.runs) {
     Json run = Json::object();
     if (r.ok) {
-      Result<Json> j = ReadJson(dir + "/" + r.dir + "/run.json");
+      Result<Json> j = ReadJson(dir + "/" + r.dir + "/run.json", env);
       if (!j.ok()) return j.status();
       run = std::move(*j);
     }
@@ -514,13 +513,13 @@ Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& i
   return out;
 }
 
-Status WriteSummary(const std::string& dir, const SummaryInput& input) {
-  Result<std::string> json = SummaryJson(dir, input);
+Status WriteSummary(const std::string& dir, const SummaryInput& input, Env* env) {
+  Result<std::string> json = SummaryJson(dir, input, env);
   if (!json.ok()) return json.status();
-  Result<std::string> csv = SummaryRunsCsv(dir, input);
+  Result<std::string> csv = SummaryRunsCsv(dir, input, env);
   if (!csv.ok()) return csv.status();
-  NOISEVSL_RETURN_IF_ERROR(Env::Default()->WriteFileAtomic(dir + "/summary.json", *json));
-  return Env::Default()->WriteFileAtomic(dir + "/summary_runs.csv", *csv);
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/summary.json", *json));
+  return env->WriteFileAtomic(dir + "/summary_runs.csv", *csv);
 }
 
 }  // namespace noisevsl::experiment

@@ -31,8 +31,10 @@ std::string Join(const std::string& dir, const char* name) {
 }
 
 // corridor.sumocfg and replay.sumocfg: file names relative to the folder.
-std::string ConfigXml(const char* name, const std::string& additional_files, double end_s,
-                      double step_length_s) {
+// `inputs`: where the network, routes and fleet are, relative to the folder of the .sumocfg
+// ("" = the same folder, "../../../sumo/" for a run's replay of an experiment's files).
+std::string ConfigXml(const char* name, const std::string& inputs,
+                      const std::string& additional_files, double end_s, double step_length_s) {
   return fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<!-- noisevsl corridor; view with: sumo-gui -c {} (SUMO_HOME=/usr/share/sumo) -->\n"
@@ -48,7 +50,7 @@ std::string ConfigXml(const char* name, const std::string& additional_files, dou
       "        <step-length value=\"{}\"/>\n"
       "    </time>\n"
       "</configuration>\n",
-      name, kNet, additional_files, kRoutes, end_s, step_length_s);
+      name, inputs + kNet, additional_files, inputs + kRoutes, end_s, step_length_s);
 }
 
 bool ValidId(std::string_view s) {
@@ -88,10 +90,7 @@ Result<std::string> PrivateTempDir(const std::string& dir) {
   return tmpl;
 }
 
-void RemoveTempDir(const std::string& tmp_dir) {
-  std::error_code ec;
-  std::filesystem::remove_all(tmp_dir, ec);
-}
+void RemoveTempDir(Env* env, const std::string& tmp_dir) { (void)env->RemoveTree(tmp_dir); }
 
 // Removes netconvert's "<!-- generated on <date> ... -->" header (date and paths).
 // "1.15.0" from "... Eclipse SUMO netconvert Version 1.15.0 ..."; empty if absent.
@@ -104,6 +103,23 @@ std::string VersionIn(std::string_view text) {
          (std::isdigit(static_cast<unsigned char>(text[end])) != 0 || text[end] == '.'))
     ++end;
   return std::string(text.substr(at + key.size(), end - at - key.size()));
+}
+
+// The folder `files_dir` as a prefix of file names in a .sumocfg in `dir`: "" when they are
+// the same, else the relative path with a trailing '/' (an absolute one if none exists).
+std::string InputsSeenFrom(const std::string& files_dir, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto norm = [&ec](const std::string& p) {
+    fs::path n = fs::absolute(p, ec).lexically_normal();
+    return n.has_filename() ? n : n.parent_path();  // "a/b/" → "a/b"
+  };
+  const fs::path from = norm(dir), to = norm(files_dir);
+  if (ec || from == to) return "";
+  fs::path rel = to.lexically_relative(from);
+  std::string out = rel.empty() ? to.string() : rel.string();
+  if (!out.empty() && out.back() != '/') out += '/';
+  return out;
 }
 
 std::string StripGeneratedComment(std::string net) {
@@ -142,7 +158,8 @@ std::string TypeId(acoustics::Category category, std::string_view profile) {
 
 Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                                  const std::vector<std::array<double, 5>>& hourly_flows_vph,
-                                 const std::string& dir, const std::string& netconvert_program) {
+                                 const std::string& dir, Env* env,
+                                 const std::string& netconvert_program) {
   const config::CorridorSpec& c = scenario.corridor;
   const config::FleetSpec& fleet = scenario.fleet;
   const config::EvaluationSpec& ev = scenario.evaluation;
@@ -190,7 +207,6 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
     }
   }
 
-  Env* env = Env::Default();
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
   SumoFiles out;
   out.dir = dir;
@@ -243,16 +259,16 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                   "--no-turnarounds", "true", "--offset.disable-normalization", "true"},
                  log, dir);
   if (!rc.ok()) {
-    RemoveTempDir(*tmp_dir);
+    RemoveTempDir(env, *tmp_dir);
     return rc.status();
   }
   if (*rc != 0) {
-    RemoveTempDir(*tmp_dir);
+    RemoveTempDir(env, *tmp_dir);
     return Status::External(fmt::format("{} failed (exit {}) building {}: {}", netconvert_program,
                                         *rc, out.net_file, ToolOutputForMessage(log)));
   }
   auto net = env->ReadFile(tmp_net);
-  RemoveTempDir(*tmp_dir);
+  RemoveTempDir(env, *tmp_dir);
   if (!net.ok()) return net.status();
   {  // The header comment names the netconvert release: no extra `netconvert --version` spawn.
     const std::size_t c = net->find("<!-- generated on");
@@ -323,14 +339,14 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.route_file, rou));
 
   out.step_length_s = ev.step_length_s;
-  const std::string cfg = ConfigXml(kConfig, kVtypes, end_s, ev.step_length_s);
+  const std::string cfg = ConfigXml(kConfig, "", kVtypes, end_s, ev.step_length_s);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.config_file, cfg));
   return out;
 }
 
 Result<std::string> WriteReplayFiles(const SumoFiles& files,
-                                     const std::vector<LaneLimitStep>& steps) {
-  Env* env = Env::Default();
+                                     const std::vector<LaneLimitStep>& steps,
+                                     const std::string& dir, Env* env) {
   if (steps.empty())
     return Status::InvalidInput("WriteReplayFiles: no limit steps (t = 0 at least)");
   std::string lanes;
@@ -354,11 +370,13 @@ Result<std::string> WriteReplayFiles(const SumoFiles& files,
                        st.speed_kmh / 3.6);
   }
   add += "    </variableSpeedSign>\n</additional>\n";
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(files.dir, kReplayVss), add));
-  const std::string config = Join(files.dir, kReplayConfig);
+  const std::string inputs = InputsSeenFrom(files.dir, dir);
+  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kReplayVss), add));
+  const std::string config = Join(dir, kReplayConfig);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-      config, ConfigXml(kReplayConfig, fmt::format("{},{}", kVtypes, kReplayVss), files.end_s,
-                        files.step_length_s)));
+      config, ConfigXml(kReplayConfig, inputs, fmt::format("{}{},{}", inputs, kVtypes, kReplayVss),
+                        files.end_s, files.step_length_s)));
   return config;
 }
 

@@ -79,26 +79,26 @@ TEST(RemoveTreeInside, DeletesInsideAndNeverFollowsALink) {
   std::ofstream(victim / "precious.txt") << "keep";
   fs::create_directories(root / "runs");
   fs::create_symlink(victim, root / "runs" / "S1_seed1");  // the run folder is a link
-  ASSERT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1").ok());
+  ASSERT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default()).ok());
   EXPECT_FALSE(fs::exists(fs::symlink_status(root / "runs" / "S1_seed1")));  // the link went
   EXPECT_TRUE(fs::exists(victim / "precious.txt"));                          // not what it named
 
   fs::remove_all(root / "runs");
   fs::create_symlink(victim, root / "runs");  // a folder above the run is a link
   std::ofstream(victim / "S1_seed1") << "keep too";
-  const Status st = RemoveTreeInside(root.string(), "runs/S1_seed1");
+  const Status st = RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default());
   EXPECT_EQ(st.code(), StatusCode::kIoError);
   EXPECT_NE(st.message().find("symbolic link"), std::string::npos) << st.message();
   EXPECT_TRUE(fs::exists(victim / "S1_seed1"));
-  EXPECT_FALSE(RemoveTreeInside(root.string(), "../" + victim.filename().string()).ok());
+  EXPECT_FALSE(RemoveTreeInside(root.string(), "../" + victim.filename().string(), Env::Default()).ok());
   EXPECT_TRUE(fs::exists(victim / "precious.txt"));
 
   fs::remove(root / "runs");
   fs::create_directories(root / "runs" / "S1_seed1" / "sub");
   std::ofstream(root / "runs" / "S1_seed1" / "sub" / "f") << "x";
-  EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1").ok());
+  EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default()).ok());
   EXPECT_FALSE(fs::exists(root / "runs" / "S1_seed1"));
-  EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1").ok());  // absent: nothing to do
+  EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default()).ok());  // absent: nothing to do
 }
 
 TEST(CreateDirsInside, RefusesAPlantedLink) {

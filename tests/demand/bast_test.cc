@@ -124,7 +124,7 @@ double Total(const std::array<double, acoustics::kCategories>& q) {
 }
 
 TEST(BastTest, RealFileParses) {
-  auto t = LoadBast(std::string(embedded::kBastDefaultName));
+  auto t = LoadBast(std::string(embedded::kBastDefaultName), Env::Default());
   ASSERT_TRUE(t.ok()) << t.status().ToString();
   EXPECT_EQ(t->rows.size(), 8760u);
   EXPECT_EQ(t->identity_failures, 0);
@@ -152,7 +152,7 @@ TEST(BastTest, TueThuProfileMatchesRawData) {
     lzg_r1 += std::stod(r.at("Lzg_R1"));
   }
   const double n = static_cast<double>(days.size());
-  auto table = LoadBast(std::string(embedded::kBastDefaultName));
+  auto table = LoadBast(std::string(embedded::kBastDefaultName), Env::Default());
   ASSERT_TRUE(table.ok());
   DemandAnomalies an;
   auto r1 = SelectProfile(*table, Spec(), &an);
@@ -197,7 +197,7 @@ TEST(BastTest, DayGroupsOnRealFile) {
     if (r.at("Fahrtzw") == "s") sun.insert(r.at("Datum"));
     if (r.at("Wotag") == "6" && r.at("Fahrtzw") != "s") sat.insert(r.at("Datum"));
   }
-  auto table = LoadBast(std::string(embedded::kBastDefaultName));
+  auto table = LoadBast(std::string(embedded::kBastDefaultName), Env::Default());
   ASSERT_TRUE(table.ok());
   DemandAnomalies an;
   auto a = SelectProfile(*table, Spec(config::DayGroup::kAllDays), &an);
@@ -292,7 +292,7 @@ TEST(BastTest, ErrorPaths) {
   EXPECT_FALSE(ParseBastCsv("", "x.csv").ok());
   EXPECT_FALSE(ParseBastCsv(header + "\n", "x.csv").ok());
   // Missing file.
-  auto missing = LoadBast("/nonexistent/zst.csv");
+  auto missing = LoadBast("/nonexistent/zst.csv", Env::Default());
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
 }
@@ -450,7 +450,7 @@ TEST(BastTest, PeriodOfHour) {
 }
 
 TEST(BastTest, CalibrationIsExact) {
-  auto table = LoadBast(std::string(embedded::kBastDefaultName));
+  auto table = LoadBast(std::string(embedded::kBastDefaultName), Env::Default());
   ASSERT_TRUE(table.ok());
   auto profile = SelectProfile(*table, Spec(), nullptr);
   ASSERT_TRUE(profile.ok());

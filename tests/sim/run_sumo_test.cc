@@ -19,6 +19,7 @@
 
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/run.h"
+#include "noisevsl/sim/sumo_backend.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -86,6 +87,8 @@ int RunInChild(const std::string& scenario, std::uint32_t seed, const std::strin
     req.scenario_name = scenario;
     req.seed = seed;
     req.out_dir = Root() + "/" + tag;
+    req.backend = &sim::SumoBackend();
+    req.env = Env::Default();
     const Status st = RunOne(req);
     if (!st.ok()) std::fprintf(stderr, "%s\n", st.ToString().c_str());
     std::fflush(nullptr);
@@ -234,6 +237,8 @@ TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
   req.scenario = &sc.value();
   req.scenario_name = "S9";
   req.out_dir = "/tmp/unused";
+  req.backend = &sim::SumoBackend();
+  req.env = Env::Default();
   const Status st = RunOne(req);
   EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
   EXPECT_NE(st.message().find("S1"), std::string::npos);

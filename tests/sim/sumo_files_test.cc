@@ -66,7 +66,7 @@ config::Scenario TestScenario() {
 }
 
 std::vector<std::array<double, 5>> RealFlows(const config::Scenario& s) {
-  auto table = demand::LoadBast(std::string(embedded::kBastDefaultName));
+  auto table = demand::LoadBast(std::string(embedded::kBastDefaultName), Env::Default());
   EXPECT_TRUE(table.ok());
   auto profile = demand::SelectProfile(*table, s.demand, nullptr);
   EXPECT_TRUE(profile.ok());
@@ -98,7 +98,7 @@ class SumoFilesTest : public ::testing::Test {
 
 TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
   const auto s = TestScenario();
-  auto files = WriteSumoFiles(s, RealFlows(s), TempDir("net"));
+  auto files = WriteSumoFiles(s, RealFlows(s), TempDir("net"), Env::Default());
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   // The release named in netconvert's header comment is the one it reports itself.
   auto tool = SumoToolVersion("netconvert");
@@ -153,7 +153,7 @@ TEST_F(SumoFilesTest, NetworkHasThreeEdges) {
 TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto files = WriteSumoFiles(s, flows, TempDir("flows"));
+  auto files = WriteSumoFiles(s, flows, TempDir("flows"), Env::Default());
   ASSERT_TRUE(files.ok()) << files.status().ToString();
 
   pugi::xml_document vt;
@@ -207,8 +207,8 @@ TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
 TEST_F(SumoFilesTest, Deterministic) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto a = WriteSumoFiles(s, flows, TempDir("a"));
-  auto b = WriteSumoFiles(s, flows, TempDir("b"));
+  auto a = WriteSumoFiles(s, flows, TempDir("a"), Env::Default());
+  auto b = WriteSumoFiles(s, flows, TempDir("b"), Env::Default());
   ASSERT_TRUE(a.ok() && b.ok());
   for (const char* name : {"corridor.net.xml", "demand.rou.xml", "vtypes.add.xml",
                            "corridor.sumocfg", "corridor.nod.xml", "corridor.edg.xml"}) {
@@ -222,7 +222,7 @@ TEST_F(SumoFilesTest, Deterministic) {
 TEST_F(SumoFilesTest, SumoRunsAndInsertsVehicles) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto files = WriteSumoFiles(s, flows, TempDir("run"));
+  auto files = WriteSumoFiles(s, flows, TempDir("run"), Env::Default());
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   const std::string stats = files->dir + "/stats.xml";
   const std::string cmd =
@@ -247,14 +247,14 @@ TEST_F(SumoFilesTest, SumoRunsAndInsertsVehicles) {
 TEST_F(SumoFilesTest, Errors) {
   auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto missing = WriteSumoFiles(s, flows, TempDir("missing"), "netconvert-does-not-exist");
+  auto missing = WriteSumoFiles(s, flows, TempDir("missing"), Env::Default(), "netconvert-does-not-exist");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kExternal);
   EXPECT_NE(missing.status().message().find("netconvert-does-not-exist"), std::string::npos);
 
   auto bad = s;
   bad.corridor.lanes = 0;  // netconvert rejects a zero-lane edge: its message is passed on
-  auto failed = WriteSumoFiles(bad, flows, TempDir("fail"));
+  auto failed = WriteSumoFiles(bad, flows, TempDir("fail"), Env::Default());
   ASSERT_FALSE(failed.ok());
   EXPECT_EQ(failed.status().code(), StatusCode::kExternal);
   EXPECT_NE(failed.status().message().find("Error"), std::string::npos)
@@ -262,7 +262,7 @@ TEST_F(SumoFilesTest, Errors) {
 
   auto no_moto = s;
   no_moto.fleet.classes.pop_back();
-  auto r = WriteSumoFiles(no_moto, flows, TempDir("moto"));
+  auto r = WriteSumoFiles(no_moto, flows, TempDir("moto"), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
   EXPECT_NE(r.status().message().find("category 4b"), std::string::npos) << r.status().message();

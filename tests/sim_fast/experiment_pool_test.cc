@@ -318,6 +318,7 @@ ExperimentOptions Options(const std::string& dir) {
   o.out_dir = dir;
   o.jobs = 2;
   o.progress = nullptr;
+  o.env = Env::Default();
   return o;
 }
 
@@ -553,7 +554,7 @@ TEST(Experiment, InterruptStopsChildrenRemovesPartialRunsAndResumes) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->cancelled);
   EXPECT_EQ(r->completed, 1);
-  EXPECT_TRUE(IsCompleteRun(dir + "/runs/S1_seed1", "h1", "S1", 1));
+  EXPECT_TRUE(IsCompleteRun(dir + "/runs/S1_seed1", "h1", "S1", 1, Env::Default()));
   EXPECT_FALSE(fs::exists(dir + "/runs/S1_seed2"));  // partial folders removed
   EXPECT_FALSE(fs::exists(dir + "/runs/S1_seed3"));
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));

@@ -84,7 +84,7 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   Write(dir + "/runs/S2_seed3/run.json", "{not json");
   in.runs.push_back({"S2", 3, false, "runs/S2_seed3", "external tool: SUMO failed"});
 
-  Result<std::string> text = SummaryJson(dir, in);
+  Result<std::string> text = SummaryJson(dir, in, Env::Default());
   ASSERT_TRUE(text.ok()) << text.status().ToString();
   const json s = json::parse(*text);
   EXPECT_EQ(s["config_hash"], "h1");
@@ -119,12 +119,12 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   SummaryInput one = in;
   one.runs = {in.runs[0]};
   one.scenarios = {"S1"};
-  const json s_one = json::parse(*SummaryJson(dir, one));
+  const json s_one = json::parse(*SummaryJson(dir, one, Env::Default()));
   EXPECT_DOUBLE_EQ(s_one["scenarios"]["S1"]["leq_dba"]["24h"]["mean"].get<double>(), 60.0);
   EXPECT_TRUE(s_one["scenarios"]["S1"]["leq_dba"]["24h"]["sd"].is_null());
 
   // The per-run CSV.
-  Result<std::string> csv = SummaryRunsCsv(dir, in);
+  Result<std::string> csv = SummaryRunsCsv(dir, in, Env::Default());
   ASSERT_TRUE(csv.ok());
   EXPECT_NE(
       csv->find("S1,2,true,62.000,63.000,62.000,57.000,92.000,80.000,91.000,2,runs/S1_seed2,\n"),
@@ -141,7 +141,7 @@ TEST(ExperimentSummary, ErrorNamesTheBrokenRunJson) {
   SummaryInput in;
   in.scenarios = {"S1"};
   in.runs = {{"S1", 1, true, "runs/S1_seed1", ""}};
-  Result<std::string> text = SummaryJson(dir, in);
+  Result<std::string> text = SummaryJson(dir, in, Env::Default());
   ASSERT_FALSE(text.ok());
   EXPECT_NE(text.status().message().find("runs/S1_seed1/run.json"), std::string::npos);
 }
@@ -149,24 +149,24 @@ TEST(ExperimentSummary, ErrorNamesTheBrokenRunJson) {
 TEST(ExperimentSummary, CompleteRunRule) {
   const std::string dir = FreshDir("complete");
   const std::string run = dir + "/runs/S1_seed2";
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no folder
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // no folder
   Write(run + "/receiver_10s.csv", "time_s\n");
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no run.json
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // no run.json
   json j = RunJson("S1", 2, 60, 90, 0);
   Write(run + "/run.json", j.dump());
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // not sealed (no "files", no "digest")
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 2).find("digest"), std::string::npos);
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // not sealed (no "files", no "digest")
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 2, Env::Default()).find("digest"), std::string::npos);
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", "time_s\n"}};
   Write(run + "/run.json", *report::SealRunJson(j.dump(), files));
-  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2)) << IncompleteRunReason(run, "h1", "S1", 2);
-  EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2));  // other configuration
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3));  // other seed
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2));  // other scenario
+  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2, Env::Default())) << IncompleteRunReason(run, "h1", "S1", 2, Env::Default());
+  EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2, Env::Default()));  // other configuration
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3, Env::Default()));  // other seed
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2, Env::Default()));  // other scenario
   j["ok"] = false;
   Write(run + "/run.json", j.dump());
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));
   Write(run + "/run.json", j.dump().substr(0, 20));  // truncated
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));
 }
 
 // A sealed run folder is complete only while every file it lists is as written.
@@ -179,25 +179,25 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   auto reset = [&] {
     Write(run + "/receiver_10s.csv", csv);
     Write(run + "/run.json", sealed);
-    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1)) << IncompleteRunReason(run, "h1", "S1", 1);
+    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1, Env::Default())) << IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
   };
   reset();
   fs::remove(run + "/receiver_10s.csv");  // deleted
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("receiver_10s.csv: missing"),
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("receiver_10s.csv: missing"),
             std::string::npos);
   reset();
   Write(run + "/receiver_10s.csv", csv.substr(0, 20));  // truncated
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("truncated"), std::string::npos);
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("truncated"), std::string::npos);
   reset();
   std::string same_size = csv;
   same_size[same_size.size() - 3] = '9';  // replaced, same size
   Write(run + "/receiver_10s.csv", same_size);
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("contents differ"), std::string::npos);
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("contents differ"), std::string::npos);
   reset();
   json edited = json::parse(sealed);
   edited["leq_dba"]["24h"] = 50.0;  // a hand edit of a value
   Write(run + "/run.json", edited.dump(2));
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("edited"), std::string::npos);
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("edited"), std::string::npos);
   reset();
   // A listed name outside the folder is refused before it is read, digest or not.
   nlohmann::ordered_json traversal = nlohmann::ordered_json::parse(sealed);
@@ -205,9 +205,9 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   traversal["files"]["../../etc/passwd"] = {{"bytes", 1}, {"fnv1a64", "0"}};
   traversal["digest"] = fmt::format("{:016x}", config::Fnv1a64(traversal.dump()));
   Write(run + "/run.json", traversal.dump(2));
-  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1).find("files: expected a name of letters"),
+  EXPECT_NE(IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("files: expected a name of letters"),
             std::string::npos)
-      << IncompleteRunReason(run, "h1", "S1", 1);
+      << IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
 }
 
 config::TargetSpec ThreePeriods() {
@@ -239,7 +239,7 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
   Write(dir + "/runs/S1_seed1/control_60s.csv", ControlCsv(80));
   Write(dir + "/runs/S1_seed2/control_60s.csv", ControlCsv(81));
   Result<Calibration> cal =
-      CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"});
+      CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"}, Env::Default());
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
   ASSERT_EQ(cal->mean_level_dba.size(), 3u);
   EXPECT_NEAR(cal->mean_level_dba[0], 90.5, 1e-9);
@@ -257,10 +257,10 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
 
   // Round trip through calibration.json, checked against the configuration.
   Write(dir + "/calibration.json", CalibrationJson(*cal, "h1"));
-  Result<std::vector<double>> back = LoadCalibration(dir, ThreePeriods(), "h1");
+  Result<std::vector<double>> back = LoadCalibration(dir, ThreePeriods(), "h1", Env::Default());
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(*back, cal->mean_level_dba);
-  Result<std::vector<double>> other = LoadCalibration(dir, ThreePeriods(), "h2");
+  Result<std::vector<double>> other = LoadCalibration(dir, ThreePeriods(), "h2", Env::Default());
   ASSERT_FALSE(other.ok());
   EXPECT_NE(other.status().message().find("config_hash"), std::string::npos);
 }
@@ -269,13 +269,13 @@ TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
   const std::string dir = FreshDir("calbad");
   Write(dir + "/runs/S1_seed1/control_60s.csv",
         "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
-  Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
+  Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("control_60s.csv:3: column indicator_obs_dba"),
             std::string::npos)
       << cal.status().message();
   Write(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s\n0,1\n");
-  cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
+  cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("indicator_obs_dba"), std::string::npos);
 }
@@ -285,14 +285,14 @@ TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMea
   // 07:00–08:00 only (a short study): day samples, no evening or night sample.
   Write(dir + "/runs/S1_seed1/control_60s.csv", "clock_s,indicator_obs_dba\n25200,84\n27000,86\n");
   config::TargetSpec t = ThreePeriods();
-  Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
+  Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());  // no configured mean to fall back on
   EXPECT_NE(cal.status().message().find("no indicator sample in period \"evening\""),
             std::string::npos)
       << cal.status().message();
   t.periods[1].mean_level_dba = 88.10;
   t.periods[2].mean_level_dba = 80.01;
-  cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
+  cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
   EXPECT_DOUBLE_EQ(cal->mean_level_dba[0], 85.0);
   EXPECT_DOUBLE_EQ(cal->mean_level_dba[1], 88.10);

@@ -25,6 +25,9 @@ class Env {
   virtual Status CreateDirs(const std::string& path) = 0;
   virtual bool FileExists(const std::string& path) = 0;
   virtual Status RemoveFile(const std::string& path) = 0;
+  // Deletes `path` and everything below it; absent is fine. Symbolic links inside are
+  // removed, never followed (common/paths.h RemoveTreeInside checks the path above).
+  virtual Status RemoveTree(const std::string& path) = 0;
   // Wall-clock seconds since an arbitrary epoch (monotonic), for progress and ETA only.
   virtual double NowSeconds() = 0;
 

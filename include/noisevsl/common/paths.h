@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 
 namespace noisevsl {
@@ -28,8 +29,8 @@ Status CreateDirsInside(const std::string& root, std::string_view rel);
 
 // Deletes root/rel and everything below it, if it exists. Refuses (IoError) when a
 // component above the last one is a symbolic link; a link as the last component is
-// removed itself, never followed (std::filesystem::remove_all does not follow links
+// removed itself, never followed (Env::RemoveTree does not follow links
 // inside the tree).
-Status RemoveTreeInside(const std::string& root, std::string_view rel);
+Status RemoveTreeInside(const std::string& root, std::string_view rel, Env* env);
 
 }  // namespace noisevsl

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 
@@ -62,7 +63,7 @@ struct BastTable {
 // line and column: "zst5651_2021.csv:1234: column Lzg_R1: expected an integer count, got \"x1\"".
 Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& source_name);
 // Reads a file, or the embedded station 5651 file for embedded::kBastDefaultName.
-Result<BastTable> LoadBast(const std::string& path_or_builtin);
+Result<BastTable> LoadBast(const std::string& path_or_builtin, Env* env);
 
 // The default BASt class → CNOSSOS mapping (Pkw, Lfw, PmA → "1"; LoA, Bus → "2";
 // Lzg → "3"; Mot → "4b"; Son → "share"). Used when DemandSpec::class_map is empty.

@@ -13,15 +13,20 @@
 // run folders are deleted; a second signal, or cancel_grace_s, kills the children.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/experiment/pool.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 
@@ -30,6 +35,8 @@ namespace noisevsl::experiment {
 // What runs one (scenario, seed), in the child process: RunOne, or a fake in tests.
 using RunFn = std::function<Status(const RunRequest&)>;
 
+class ExperimentObserver;
+
 struct ExperimentOptions {
   std::string out_dir;                 // DIR
   int seeds = 0;                       // the first N of experiment.seeds; 0 = all
@@ -37,11 +44,17 @@ struct ExperimentOptions {
                                        // under "baseline" pulls in the calibration scenario.
   int jobs = 0;                        // parallel processes; 0 = hardware_concurrency
   bool force = false;                  // discard a DIR holding another configuration
-  // Progress display: a '\r'-refreshed line when `progress` is a terminal, otherwise a
-  // line every progress_interval_s. nullptr = silent.
+  Env* env = nullptr;                  // required: every file of the experiment goes through it
+  // The simulator of the runs (sim/sumo_backend.h in the CLI). Its input files are built
+  // once, into DIR/sumo/ with DIR/demand_hourly.csv, before any run; the runs use them.
+  // nullptr = no inputs (a fake run_fn that needs none).
+  sim::SimulatorBackend* backend = nullptr;
+  // Progress display (NewStreamObserver): a '\r'-refreshed line when `progress` is a
+  // terminal, otherwise a line every progress_interval_s. nullptr = silent.
   std::FILE* progress = stderr;
   double progress_interval_s = 30;
-  std::string resume_command;  // printed after an interrupt
+  std::string resume_command;              // printed after an interrupt
+  ExperimentObserver* observer = nullptr;  // another observer (tests); may be nullptr
   // After an interrupt, children still running this long after the signal are killed
   // (SIGKILL); their partial folders are deleted either way.
   double cancel_grace_s = 10;
@@ -54,9 +67,6 @@ struct ExperimentOptions {
   // is read or changed; an error ends the experiment. The CLI takes the folder lock here
   // (common/folder_lock.h) and keeps it until the report is written. Empty = nothing.
   std::function<Status(const std::string& dir)> lock_folder;
-  // Called once after the folder is checked (same configuration) and before any run, to
-  // write experiment-level inputs (demand_hourly.csv, sumo/). Empty = nothing.
-  std::function<Status(const std::string& dir)> prepare;
 };
 
 struct ExperimentResult {
@@ -67,6 +77,84 @@ struct ExperimentResult {
   bool cancelled = false;  // interrupted; summary not written
 };
 
+// ---- The plan (pure: no files written, no process started) ---------------------------
+
+// One run of the plan. A plain data structure (a later manifest / cluster plan reuses it).
+struct PlannedRun {
+  std::string scenario;
+  std::uint32_t seed = 0;
+  std::string dir;                  // relative to the experiment folder: "runs/S1_seed1"
+  bool complete = false;            // sealed run.json of this configuration: not run again
+  bool calibration_source = false;  // the calibration (summary.h) reads its results
+  // Waits for DIR/calibration.json, written once every calibration_source run of the plan
+  // is complete (a controller scenario under control.target.calibrate = "baseline").
+  bool needs_calibration = false;
+};
+
+struct Plan {
+  std::vector<std::uint32_t> seeds;    // the selected seeds
+  std::vector<std::string> scenarios;  // scenarios with runs in the plan, configuration order
+  std::vector<PlannedRun> runs;        // configuration order (scenario, then seed)
+  // Indices into runs, in the order the scheduler starts them when they may start:
+  // calibration sources, then the runs waiting for the calibration, then the rest.
+  std::vector<std::size_t> start_order;
+  bool calibrate_from_runs = false;  // "baseline" and some run needs the calibration
+  bool any_controller = false;       // some run of the plan is a controller scenario
+  std::string calibration_scenario;  // experiment.calibration_scenario
+};
+
+// Whether a run of the plan is complete already (the resume rule).
+using CompleteFn = std::function<bool(const PlannedRun& run)>;
+// The resume rule in DIR: IsCompleteRun (run.json ok, this configuration, seal verifies).
+CompleteFn CompleteRunsIn(const std::string& dir, const config::Scenario& scenario, Env* env);
+
+// Which runs (options.seeds, options.scenarios; a controller scenario under "baseline"
+// pulls in the calibration scenario), which are complete (`complete`; runs of scenarios
+// not selected are kept only when complete, so the summary still describes them), in which
+// order they start and what each waits for. Errors (kInvalidInput): bad seeds, unknown
+// scenarios, an unusable calibration scenario, unsafe scenario names.
+Result<Plan> PlanExperiment(const config::Scenario& scenario, const ExperimentOptions& options,
+                            const CompleteFn& complete);
+
+// ---- Progress ------------------------------------------------------------------------
+
+struct ProgressSnapshot {
+  double done_h = 0, total_h = 0;  // simulated hours over the runs to do
+  int done = 0, failed = 0, running = 0, waiting = 0, skipped = 0;
+  double elapsed_s = 0;
+  double eta_s = -1;  // estimated time left; < 0 = unknown
+};
+
+// Receives the experiment's progress (in the parent process). Every method has an empty
+// default. The CLI's progress lines on stderr are one observer (NewStreamObserver).
+class ExperimentObserver {
+ public:
+  virtual ~ExperimentObserver() = default;
+  virtual void RunStarted(const PlannedRun& /*run*/) {}
+  virtual void RunDone(const PlannedRun& /*run*/, double /*wall_s*/) {}
+  // A run that failed; wall_s < 0 for one never started (its calibration failed).
+  virtual void RunFailed(const PlannedRun& /*run*/, const std::string& /*error*/, double /*wall_s*/,
+                         const std::string& /*log_path*/) {}
+  virtual void RunEnded(const RunRecord& /*record*/) {}  // done, failed or cancelled
+  // calibration.json written at `path` from `sources` runs of `scenario`.
+  virtual void Calibrated(const Calibration& /*calibration*/, const std::string& /*scenario*/,
+                          std::size_t /*sources*/, const std::string& /*path*/) {}
+  // `force`: the first and last snapshot; otherwise called about every 0.25 s.
+  virtual void Progress(const ProgressSnapshot& /*snapshot*/, bool /*force*/) {}
+  virtual void Interrupting(int /*running*/, double /*grace_s*/) {}
+  // The end: interrupted (complete runs listed), or summarised.
+  virtual void Interrupted(const std::vector<std::string>& /*complete_runs*/,
+                           std::size_t /*planned*/) {}
+  virtual void Summarised(const ExperimentResult& /*result*/, std::size_t /*planned*/,
+                          const std::string& /*dir*/) {}
+};
+
+// Progress on a stream: a '\r'-refreshed line on a terminal, else a line every
+// interval_s; event lines (a run ended, the calibration) in full; the resume command
+// after an interrupt.
+std::unique_ptr<ExperimentObserver> NewStreamObserver(std::FILE* out, double interval_s,
+                                                      std::string resume_command);
+
 // The configuration guard of an experiment folder, used by `experiment` and `run` alike.
 // The folder belongs to the configuration whose hash is in DIR/config_hash.txt; when that
 // file is missing (a folder filled by `run` on a cluster, or by an older noisevsl), to the
@@ -76,7 +164,53 @@ struct ExperimentResult {
 // or one of the same configuration, is claimed: config.toml and config_hash.txt are
 // (re)written.
 Status ClaimFolder(const std::string& dir, const config::Scenario& scenario,
-                   std::string_view config_text, bool force);
+                   std::string_view config_text, bool force, Env* env);
+
+// ---- The steps of RunExperiment ----------------------------------------------------------
+
+// The folder: created, locked (options.lock_folder), claimed (ClaimFolder), runs/ and
+// logs/, and the runs' inputs built once (WriteExperimentInputs with options.backend;
+// nullopt without a backend).
+Result<std::optional<RunInputs>> PrepareFolder(const config::Scenario& scenario,
+                                               std::string_view config_text,
+                                               const ExperimentOptions& options);
+
+enum class RunState { kPending, kSkipped, kRunning, kDone, kFailed, kCancelled };
+
+struct ScheduleResult {
+  std::vector<RunState> states;    // per plan.runs
+  std::vector<RunRecord> records;  // per plan.runs
+  std::optional<Calibration> calibration;
+  bool cancelled = false;
+  Status error;  // the I/O or fork error that stopped the schedule (the runs were cancelled)
+};
+
+// Everything the scheduler needs besides the plan.
+struct ScheduleContext {
+  const config::Scenario* scenario = nullptr;
+  const ExperimentOptions* options = nullptr;
+  const RunFn* run_fn = nullptr;
+  const RunInputs* inputs = nullptr;  // passed to every run (may be nullptr)
+  // Known before any run (calibrate = "config"); else calibrated from the runs.
+  std::optional<Calibration> calibration;
+};
+
+// Starts the plan's pending runs in `pool`, options.jobs at a time, in plan.start_order;
+// calibrates (DIR/calibration.json) when the calibration sources are complete and only
+// then starts the runs waiting for it (a failed source fails them); forwards SIGINT /
+// SIGTERM to the children and kills them after options.cancel_grace_s. Reports to
+// `observer`. An I/O (calibration.json) or fork error cancels the runs and is returned in
+// ScheduleResult::error; failed runs are no error.
+Result<ScheduleResult> Schedule(const Plan& plan, ProcessPool& pool, ExperimentObserver& observer,
+                                const ScheduleContext& context);
+
+// The end: after an interrupt (or a schedule error, then returned), deletes the partial
+// run folders; otherwise writes
+// summary.json and summary_runs.csv (removed again if either cannot be written, so no
+// summary claims a state it does not describe).
+Result<ExperimentResult> Finish(const config::Scenario& scenario, const Plan& plan,
+                                const ScheduleResult& schedule, const ExperimentOptions& options,
+                                ExperimentObserver& observer);
 
 // Runs the experiment into options.out_dir, writing config.toml (= config_text),
 // config_hash.txt, calibration.json, runs/*, logs/<run>.log (each child's stdout/stderr),

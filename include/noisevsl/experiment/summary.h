@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 
@@ -27,14 +28,14 @@ std::optional<double> PaperMeanLevelDba(const std::string& period_name);
 // config_hash, scenario and seed, and its seal verifies (every result file present with
 // the size and digest run.json records; report::SealRunJson).
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
-                   const std::string& scenario, std::uint32_t seed);
+                   const std::string& scenario, std::uint32_t seed, Env* env);
 // The "config_hash" of run_dir/run.json, or "" when it has none (missing, not JSON, no
 // such key).
-std::string RunConfigHash(const std::string& run_dir);
+std::string RunConfigHash(const std::string& run_dir, Env* env);
 // "" when IsCompleteRun holds, else why not (names the file): not ok, another
 // configuration, a seal that does not verify (report::RunSealProblem).
 std::string IncompleteRunReason(const std::string& run_dir, const std::string& config_hash,
-                                const std::string& scenario, std::uint32_t seed);
+                                const std::string& scenario, std::uint32_t seed, Env* env);
 
 // The period means L̄_p the controller scenarios use, and where they came from.
 struct Calibration {
@@ -54,7 +55,7 @@ struct Calibration {
 // Reads control_60s.csv of a run folder: the clock_s and indicator_obs_dba columns
 // (empty field = -inf, a window without vehicles).
 Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* clock_s,
-                           std::vector<double>* indicator_dba);
+                           std::vector<double>* indicator_dba, Env* env);
 
 // "baseline": for every source run, control::CalibratePeriodMeans over its whole
 // indicator_obs_dba series (arithmetic mean of the dB samples per period); L̄_p is the
@@ -63,7 +64,7 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
 // mean_level_dba (period_source "config"); without one it is an error. `dir` is the
 // experiment folder, `source_runs` are relative to it.
 Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
-                                      const std::vector<std::string>& source_runs);
+                                      const std::vector<std::string>& source_runs, Env* env);
 // "config": the periods' configured mean_level_dba (all must be given).
 Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec);
 
@@ -73,7 +74,7 @@ std::string CalibrationJson(const Calibration& calibration, const std::string& c
 // (kNotFound), other config hash or period names (kInvalidInput). For `noisevsl run` of a
 // controller scenario in a cluster workflow.
 Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
-                                            const std::string& config_hash);
+                                            const std::string& config_hash, Env* env);
 
 // One planned run of the experiment and its outcome.
 struct RunRecord {
@@ -94,11 +95,11 @@ struct SummaryInput {
 
 // summary.json text: reads run.json of every ok run below `dir`. Holds no wall times, so
 // the same runs give the same bytes however they were scheduled or resumed.
-Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input);
+Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input, Env* env);
 // summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,
 // speed_{car,hgv,all}_24h_kmh,teleports,dir,error (levels/speeds with 3 decimals).
-Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input);
+Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input, Env* env);
 // Writes both atomically.
-Status WriteSummary(const std::string& dir, const SummaryInput& input);
+Status WriteSummary(const std::string& dir, const SummaryInput& input, Env* env);
 
 }  // namespace noisevsl::experiment

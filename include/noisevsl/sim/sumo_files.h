@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 
@@ -53,7 +54,7 @@ struct SumoFiles {
 // netconvert is missing or fails (message includes its output), kIoError for files.
 Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                                  const std::vector<std::array<double, 5>>& hourly_flows_vph,
-                                 const std::string& dir,
+                                 const std::string& dir, Env* env,
                                  const std::string& netconvert_program = "netconvert");
 
 // One lane limit of a replay: from time_s (simulation seconds) on, speed_kmh on every
@@ -64,11 +65,13 @@ struct LaneLimitStep {
 
 // Writes replay_vss.add.xml (a variableSpeedSign on every lane of E1 and E2 with these
 // steps, SUMO's §"Variable Speed Signs") and replay.sumocfg (corridor.sumocfg plus that
-// file) into files.dir, so bare `sumo`/`sumo-gui -c replay.sumocfg` re-drives a run's lane
-// limits without noisevsl. Returns the path of replay.sumocfg. HGV limits below the lane
-// limit are not replayed (no per-class speed sign in SUMO 1.15). kInvalidInput for no steps,
-// kIoError for files.
-Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<LaneLimitStep>& steps);
+// file) into `dir` (files.dir, or a run's own folder: replay.sumocfg then names the files
+// of files.dir by a relative path), so bare `sumo`/`sumo-gui -c replay.sumocfg` re-drives a
+// run's lane limits without noisevsl. Returns the path of replay.sumocfg. HGV limits below
+// the lane limit are not replayed (no per-class speed sign in SUMO 1.15). kInvalidInput for
+// no steps, kIoError for files.
+Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<LaneLimitStep>& steps,
+                                     const std::string& dir, Env* env);
 
 // "c1_normal" → Category::k1, "c4b_aggressive" → k4b, also "c3" (a distribution id) and
 // "c2_normal@veh12" (a type renamed by SUMO). nullopt for anything else. No allocation.

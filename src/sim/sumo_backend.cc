@@ -1,0 +1,74 @@
+// The libsumo SimulatorBackend (sim/sumo_backend.h).
+#include "noisevsl/sim/sumo_backend.h"
+
+#include <fmt/core.h>
+
+#include <cstdio>
+
+#include "noisevsl/sim/sumo_files.h"
+#include "noisevsl/sim/sumo_info.h"
+#include "noisevsl/sim/sumo_simulator.h"
+
+namespace noisevsl::sim {
+namespace {
+
+class SumoBackendImpl final : public SimulatorBackend {
+ public:
+  std::string Version() override { return LinkedSumoVersion(); }
+
+  Result<SumoFiles> WriteInputs(const config::Scenario& scenario,
+                                const std::vector<std::array<double, 5>>& hourly_vph,
+                                const std::string& dir, Env* env) override {
+    return WriteSumoFiles(scenario, hourly_vph, dir, env);
+  }
+
+  // libsumo (linked in) and netconvert (a child process) must be the same SUMO release,
+  // and at least 1.15 (the version the adapter is written and measured against). The
+  // netconvert release is the one the network file names (`netconvert --version` if none).
+  Status CheckTools(const SumoFiles& files) override {
+    const std::string linked = LinkedSumoVersion();  // "SUMO 1.15.0"
+    const std::size_t digit = linked.find_first_of("0123456789");
+    const std::string linked_number =
+        linked.substr(digit == std::string::npos ? linked.size() : digit);
+    int major = 0, minor = 0;
+    if (std::sscanf(linked_number.c_str(), "%d.%d", &major, &minor) != 2 || major < 1 ||
+        (major == 1 && minor < 15)) {
+      return Status::External(
+          fmt::format("noisevsl needs SUMO 1.15 or newer, but is linked against {}", linked));
+    }
+    auto tool = files.netconvert_version.empty() ? SumoToolVersion("netconvert")
+                                                 : Result<std::string>(files.netconvert_version);
+    if (!tool.ok()) return tool.status();
+    if (tool.value() != linked_number) {
+      return Status::External(fmt::format(
+          "netconvert on PATH is SUMO {}, but noisevsl is linked against libsumo {}: install one "
+          "SUMO release (Debian: apt-get install sumo) or put the matching netconvert first on "
+          "PATH",
+          tool.value(), linked_number));
+    }
+    return Status::Ok();
+  }
+
+  Result<std::unique_ptr<Simulator>> Start(const StartRequest& request) override {
+    if (request.scenario == nullptr || request.files == nullptr)
+      return Status::Internal("SumoBackend::Start: no scenario or no SUMO files");
+    SumoStartOptions opts;
+    opts.config_file = request.files->config_file;
+    opts.e1_edge = request.files->ids.e1_edge;
+    opts.e2_edge = request.files->ids.e2_edge;
+    opts.seed = request.seed;
+    opts.step_length_s = request.scenario->evaluation.step_length_s;
+    opts.groups = request.scenario->control.groups;
+    opts.category_of = [](std::string_view id) { return CategoryFromTypeId(id); };
+    return StartSumo(opts);
+  }
+};
+
+}  // namespace
+
+SimulatorBackend& SumoBackend() {
+  static SumoBackendImpl backend;
+  return backend;
+}
+
+}  // namespace noisevsl::sim
