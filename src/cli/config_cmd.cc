@@ -32,7 +32,7 @@ Action AddConfigCommand(CLI::App& root) {
 
   return [=]() -> int {
     if (check->parsed()) {
-      auto s = config::LoadScenario(*file);
+      auto s = config::LoadScenario(*file, Env::Default());
       if (!s.ok()) {
         std::fflush(stdout);
         fmt::print(stderr, "{}\n", TerminalSafe(s.status().message()));
@@ -46,7 +46,7 @@ Action AddConfigCommand(CLI::App& root) {
       return 0;
     }
     const std::string& path = show->parsed() ? *show_file : *canon_file;
-    auto s = config::LoadScenario(path);
+    auto s = config::LoadScenario(path, Env::Default());
     if (!s.ok()) {
       fmt::print(stderr, "{}\n", TerminalSafe(s.status().message()));
       return s.status().ExitCode();

@@ -54,7 +54,7 @@ WriteState WriteLine(const std::string& line, int* err) {
 using Clock = std::chrono::steady_clock;
 
 int Run(const Options& opt) {
-  auto scenario = config::LoadScenario(opt.config);
+  auto scenario = config::LoadScenario(opt.config, Env::Default());
   if (!scenario.ok()) {
     fmt::print(stderr, "{}\n", TerminalSafe(scenario.status().message()));
     return scenario.status().ExitCode();

@@ -55,7 +55,7 @@ int Run(const ExperimentArgs& a) {
   sim::SimulatorBackend* backend = SumoBackendOrNull();
   if (backend == nullptr) return Fail(Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
-  Result<config::Scenario> scenario = config::LoadScenario(a.config);
+  Result<config::Scenario> scenario = config::LoadScenario(a.config, env);
   if (!scenario.ok()) return Fail(scenario.status());
   std::string text;
   if (a.config.empty()) {

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "noisevsl/common/cancel.h"
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/folder_lock.h"
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
@@ -55,6 +56,7 @@ Action AddReportCommand(CLI::App& root) {
     SetToolTimeout(args->tool_timeout_s, "--tool-timeout");
     InstallCancelSignalHandlers();  // a signal ends gnuplot and the report exits 130
     report::ReportOptions options;
+    options.env = Env::Default();  // the one place that picks the process's Env
     options.figures = !args->no_figures;
     options.require_figures = args->require_figures;
     options.gnuplot = args->gnuplot;

@@ -146,7 +146,7 @@ Action AddRunCommand(CLI::App& root) {
       return 2;
     }
     Env* env = Env::Default();  // the one place that picks the process's Env
-    auto scenario = config::LoadScenario(o->config);
+    auto scenario = config::LoadScenario(o->config, env);
     if (!scenario.ok()) {
       fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(scenario.status().message()));
       return scenario.status().ExitCode();

@@ -361,7 +361,7 @@ void ReadCorridor(TableReader r, CorridorSpec* c) {
   r.Finish();
 }
 
-void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
+void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* env) {
   d->bast_file = std::string(embedded::kBastDefaultName);
   std::string file;
   if (r.String("bast_file", &file, true)) d->bast_file = file;
@@ -482,7 +482,7 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
                 shown, size, kMaxBastFileBytes >> 20));
     return;
   }
-  auto contents = Env::Default()->ReadFile(d->bast_file);
+  auto contents = env->ReadFile(d->bast_file);
   if (!contents.ok()) {
     r.Error("bast_file",
             fmt::format("cannot read the demand file {}: {}", shown,
@@ -836,7 +836,7 @@ std::uint64_t Fnv1a64(std::string_view bytes) {
 }
 
 Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& source_name,
-                               const std::string& base_dir) {
+                               const std::string& base_dir, Env* env) {
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
@@ -853,7 +853,7 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   ReadAcoustics(r.Sub("acoustics"), &s.acoustics);
   ReadControl(r.Sub("control"), &s.control);
   ReadCorridor(r.Sub("corridor"), &s.corridor);
-  ReadDemand(r.Sub("demand"), &s.demand, base_dir);
+  ReadDemand(r.Sub("demand"), &s.demand, base_dir, env);
   ReadFleet(r.Sub("fleet"), &s.fleet);
   ReadEvaluation(r.Sub("evaluation"), &s.evaluation, s.corridor);
   ReadScenarios(r, &s.scenarios);
@@ -866,11 +866,11 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   return s;
 }
 
-Result<Scenario> LoadScenario(const std::string& path) {
+Result<Scenario> LoadScenario(const std::string& path, Env* env) {
   if (path.empty()) {
     std::error_code ec;
     const std::string cwd = std::filesystem::current_path(ec).string();
-    return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd);
+    return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd, env);
   }
   {  // Bounded: a configuration is a few kB; a huge file is refused unread.
     constexpr std::uintmax_t kMaxConfigBytes = 16 << 20;
@@ -880,7 +880,7 @@ Result<Scenario> LoadScenario(const std::string& path) {
                                               EscapeInput(path, internal::kMaxPathChars), kMaxConfigBytes));
     }
   }
-  auto text = Env::Default()->ReadFile(path);
+  auto text = env->ReadFile(path);
   if (!text.ok()) {  // the message repeats the path as given: escape it
     return WithMessage(text.status(),
                        EscapeInput(text.status().message(), internal::kMaxPathChars + 100));
@@ -888,7 +888,7 @@ Result<Scenario> LoadScenario(const std::string& path) {
   std::filesystem::path p(path);
   std::error_code ec;
   std::filesystem::path dir = std::filesystem::absolute(p, ec).parent_path();
-  return ParseScenario(*text, path, dir.string());
+  return ParseScenario(*text, path, dir.string(), env);
 }
 
 }  // namespace noisevsl::config

@@ -558,8 +558,12 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
   NOISEVSL_RETURN_IF_ERROR(write(
       "report.md",
       RenderMarkdown(results, *paper, out.tables, out.figures, options.tolerances, out.warnings)));
-  NOISEVSL_RETURN_IF_ERROR(write("report.html", RenderHtml(results, *paper, out.tables, out.figures,
-                                                           png, options.tolerances, out.warnings)));
+  if (Status st = write("report.html", RenderHtml(results, *paper, out.tables, out.figures, png,
+                                                  options.tolerances, out.warnings));
+      !st.ok()) {
+    (void)env->RemoveFile(dir + "/report.md");  // all or nothing (see above)
+    return st;
+  }
   if (options.require_figures && !out.figures_status.ok()) return out.figures_status;
   return out;
 }

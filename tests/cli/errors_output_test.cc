@@ -404,9 +404,11 @@ TEST_F(ToolAndFolderErrors, PlantedSymlinksInTheOutputFolderAreNotWrittenThrough
   fs::create_symlink(victim, exp / "config_hash.txt.tmp.1");
   r = Exec(
       {"experiment", "--out", exp.string(), "--seeds", "1", "--scenarios", "S1", "--no-report"}, o);
+  // The SUMO files are built once, before any run: the fake's SUMO 1.99 stops the experiment
+  // there (exit 4), so no run (and no run log) is started.
   EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("netconvert on PATH is SUMO 1.99.0"));
   EXPECT_EQ(Slurp(victim), "precious\n");
-  EXPECT_FALSE(fs::is_symlink(exp / "logs" / "S1_seed1.log"));  // replaced by the run's own log
 }
 
 // Two processes on one folder (issue #11 item 9). The test holds the lock as the other

@@ -1,11 +1,11 @@
 // Env::WriteFileAtomic of the POSIX Env: atomic replace, errors on an unwritable folder,
-// a file where a folder is expected, a full disk (RLIMIT_FSIZE, and a 64 KiB tmpfs when
-// the test may mount one), and never a temporary file left behind. docs/errors.md.
+// a file where a folder is expected, a full disk (RLIMIT_FSIZE, and ENOSPC injected by
+// FaultEnv), and never a temporary file left behind. docs/errors.md.
 #include "noisevsl/common/env.h"  // first: the header compiles alone
 
 #include <fcntl.h>
-#include <sys/mount.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,6 +20,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "noisevsl/common/fault_env.h"
 
 namespace noisevsl {
 namespace {
@@ -149,27 +151,57 @@ TEST(EnvWriteFileAtomic, WriteFailureKeepsThePreviousFile) {
   fs::remove_all(dir);
 }
 
-// Disk full for real (ENOSPC) on a 64 KiB tmpfs. Needs CAP_SYS_ADMIN: skipped otherwise.
+// A full disk (ENOSPC) in the middle of a write, injected by FaultEnv (common/fault_env.h)
+// on the real file system: an I/O error naming the cause, the previous file intact and no
+// temporary file left. The same for a failing fsync and rename (a full disk or an I/O error
+// can hit either); a disk that stays full fails every later write too.
 TEST(EnvWriteFileAtomic, FullDiskIsAnIoErrorAndLeavesNoTemporaryFile) {
-  const fs::path dir = FreshDir("tmpfs");
-  if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) {
+  for (const EnvOp op : {EnvOp::kWrite, EnvOp::kFsync, EnvOp::kRename}) {
+    SCOPED_TRACE(static_cast<int>(op));
+    const fs::path dir = FreshDir("full");
+    const std::string path = (dir / "receiver_10s.csv").string();
+    FaultEnv env({op, 2, ENOSPC, /*sticky=*/true});
+    const Status first = env.WriteFileAtomic(path, "old\n");
+    const Status s = env.WriteFileAtomic(path, std::string(1024 * 1024, 'x'));
+    const Status again = env.WriteFileAtomic(path, "new\n");
+    std::string left_over;
+    for (const auto& name : OtherEntries(dir, {"receiver_10s.csv"})) left_over += name + " ";
+    const std::string contents = Slurp(path);
     fs::remove_all(dir);
-    GTEST_SKIP() << "cannot mount a tmpfs here (not privileged)";
+    ASSERT_TRUE(first.ok()) << first.ToString();
+    ASSERT_FALSE(s.ok());
+    EXPECT_TRUE(env.fired());
+    EXPECT_EQ(s.code(), StatusCode::kIoError);
+    EXPECT_THAT(s.message(), HasSubstr("No space left on device"));
+    EXPECT_THAT(s.message(), HasSubstr("receiver_10s.csv"));
+    EXPECT_FALSE(again.ok());
+    EXPECT_EQ(contents, "old\n");
+    EXPECT_EQ(left_over, "");
   }
-  const std::string path = (dir / "receiver_10s.csv").string();
-  Status first = Env::Default()->WriteFileAtomic(path, "old\n");
-  const Status s = Env::Default()->WriteFileAtomic(path, std::string(1024 * 1024, 'x'));
-  std::string left_over;
-  for (const auto& name : OtherEntries(dir, {"receiver_10s.csv"})) left_over += name + " ";
-  const std::string contents = Slurp(path);
-  ::umount(dir.c_str());
+}
+
+// FaultEnv fails exactly the Nth operation (not sticky), counts across fork(), and
+// CreateDirs / RemoveFile faults are I/O errors too.
+TEST(FaultEnv, FailsTheNthOperationAndCountsInChildren) {
+  const fs::path dir = FreshDir("nth");
+  FaultEnv env({EnvOp::kWrite, 3, EIO});
+  EXPECT_TRUE(env.WriteFileAtomic((dir / "a").string(), "a").ok());
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(env.WriteFileAtomic((dir / "b").string(), "b").ok() ? 0 : 1);
+  int ws = 0;
+  ::waitpid(pid, &ws, 0);
+  EXPECT_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 0);
+  EXPECT_EQ(env.count(EnvOp::kWrite), 2);  // the child's write counted here
+  const Status third = env.WriteFileAtomic((dir / "c").string(), "c");
+  EXPECT_THAT(third.message(), HasSubstr("Input/output error"));
+  EXPECT_TRUE(env.WriteFileAtomic((dir / "d").string(), "d").ok());
+  FaultEnv mkdir({EnvOp::kCreateDirs, 1, EACCES});
+  EXPECT_EQ(mkdir.CreateDirs((dir / "x").string()).code(), StatusCode::kIoError);
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  FaultEnv rm({EnvOp::kRemove, 1, EBUSY});
+  EXPECT_EQ(rm.RemoveTree(dir.string()).code(), StatusCode::kIoError);
+  EXPECT_TRUE(fs::exists(dir / "a"));
   fs::remove_all(dir);
-  ASSERT_TRUE(first.ok()) << first.ToString();
-  ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.code(), StatusCode::kIoError);
-  EXPECT_THAT(s.message(), HasSubstr("No space left on device"));
-  EXPECT_EQ(contents, "old\n");
-  EXPECT_EQ(left_over, "");
 }
 
 TEST(EnvReadFile, MissingIsNotFoundUnreadableIsIoError) {

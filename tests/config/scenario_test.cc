@@ -19,7 +19,7 @@ using ::testing::Not;
 
 std::string PaperPath() { return std::string(NOISEVSL_SOURCE_DIR) + "/configs/paper.toml"; }
 
-Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp"); }
+Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp", Env::Default()); }
 
 // Parses and expects failure; returns the message.
 std::string Errors(const std::string& text) {
@@ -42,7 +42,7 @@ std::string PaperWith(const std::string& from, const std::string& to) {
 }
 
 TEST(PaperConfig, LoadsWithThePapersValues) {
-  auto r = LoadScenario(PaperPath());
+  auto r = LoadScenario(PaperPath(), Env::Default());
   ASSERT_TRUE(r.ok()) << r.status().message();
   const Scenario& s = *r;
   // Table II
@@ -106,8 +106,8 @@ TEST(PaperConfig, LoadsWithThePapersValues) {
 }
 
 TEST(PaperConfig, EmbeddedEqualsFileAndEmptyPathLoadsIt) {
-  auto file = LoadScenario(PaperPath());
-  auto builtin = LoadScenario("");
+  auto file = LoadScenario(PaperPath(), Env::Default());
+  auto builtin = LoadScenario("", Env::Default());
   ASSERT_TRUE(file.ok() && builtin.ok());
   EXPECT_EQ(builtin->source_name, "builtin:paper.toml");
   EXPECT_EQ(file->hash, builtin->hash);
@@ -115,14 +115,14 @@ TEST(PaperConfig, EmbeddedEqualsFileAndEmptyPathLoadsIt) {
 
 TEST(PaperConfig, EmptyFileGivesThePaperDefaults) {
   auto empty = Parse("");
-  auto paper = LoadScenario("");
+  auto paper = LoadScenario("", Env::Default());
   ASSERT_TRUE(empty.ok()) << empty.status().message();
   EXPECT_EQ(CanonicalText(*empty), CanonicalText(*paper));
   EXPECT_EQ(empty->hash, paper->hash);
 }
 
 TEST(ShortConfig, Loads) {
-  auto r = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml");
+  auto r = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/short.toml", Env::Default());
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_EQ(r->experiment.seeds.size(), 2u);
   EXPECT_LT(r->evaluation.duration_h, 3);
@@ -338,7 +338,7 @@ TEST(Config, SyntaxErrorHasLineAndColumn) {
 }
 
 TEST(Config, MissingFileIsNotFound) {
-  auto r = LoadScenario("/nonexistent/x.toml");
+  auto r = LoadScenario("/nonexistent/x.toml", Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().ExitCode(), 2);
   EXPECT_THAT(r.status().message(), HasSubstr("/nonexistent/x.toml"));
@@ -351,14 +351,14 @@ TEST(Config, RelativeBastFileResolvesAgainstConfigFolder) {
       std::string(embedded::BastDefaultCsv().substr(0, embedded::BastDefaultCsv().find('\n') + 1));
   { std::ofstream(dir / "data" / "b.csv") << header; }
   { std::ofstream(dir / "c.toml") << "[demand]\nbast_file = \"data/b.csv\"\n"; }
-  auto r = LoadScenario((dir / "c.toml").string());
+  auto r = LoadScenario((dir / "c.toml").string(), Env::Default());
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_EQ(r->demand.bast_file, (dir / "data" / "b.csv").string());
   // The file's bytes enter the hash, its path does not.
-  auto paper = LoadScenario("");
+  auto paper = LoadScenario("", Env::Default());
   EXPECT_NE(r->hash, paper->hash);
   { std::ofstream(dir / "data" / "b.csv") << header << "changed\n"; }
-  auto r2 = LoadScenario((dir / "c.toml").string());
+  auto r2 = LoadScenario((dir / "c.toml").string(), Env::Default());
   ASSERT_TRUE(r2.ok());
   EXPECT_NE(r->hash, r2->hash);
   std::filesystem::remove_all(dir);
@@ -394,11 +394,11 @@ TEST(Hash, StableUnderCommentsWhitespaceAndReordering) {
   }
   auto rs = Parse(stripped);
   ASSERT_TRUE(rs.ok()) << rs.status().message();
-  EXPECT_EQ(rs->hash, LoadScenario("")->hash);
+  EXPECT_EQ(rs->hash, LoadScenario("", Env::Default())->hash);
 }
 
 TEST(Hash, ChangesWithAnyValue) {
-  const std::string base = LoadScenario("")->hash;
+  const std::string base = LoadScenario("", Env::Default())->hash;
   const std::pair<const char*, const char*> edits[] = {
       {"delta_l_db = 1.5", "delta_l_db = 1.6"},
       {"seeds = [1, 2, 3, 4, 5]", "seeds = [1, 2, 3, 4, 6]"},

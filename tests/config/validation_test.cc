@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp"); }
+Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp", Env::Default()); }
 
 std::string Errors(const std::string& text) {
   auto r = Parse(text);
@@ -402,10 +402,10 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<EchoCase>& info) { return std::string(info.param.name); });
 
 TEST(EchoedInputFile, SourceNameIsEscaped) {
-  auto r = ParseScenario("x = 1\n", "evil\n\x1b[31m.toml", "/tmp");
+  auto r = ParseScenario("x = 1\n", "evil\n\x1b[31m.toml", "/tmp", Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().message(), "evil\\n\\x1B[31m.toml:1: x: unknown key");
-  auto syntax = ParseScenario("x = = 1\n", "evil\n.toml", "/tmp");
+  auto syntax = ParseScenario("x = = 1\n", "evil\n.toml", "/tmp", Env::Default());
   ASSERT_FALSE(syntax.ok());
   EXPECT_THAT(syntax.status().message(), HasSubstr("evil\\n.toml:1:"));
   ExpectTerminalSafe(syntax.status().message());
@@ -436,7 +436,7 @@ class BastFile : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
   std::string Load(const std::string& bast_file) {
     { std::ofstream(dir_ / "c.toml") << "[demand]\nbast_file = \"" << bast_file << "\"\n"; }
-    auto r = LoadScenario((dir_ / "c.toml").string());
+    auto r = LoadScenario((dir_ / "c.toml").string(), Env::Default());
     EXPECT_FALSE(r.ok()) << bast_file;
     return r.ok() ? "" : r.status().message();
   }
@@ -491,7 +491,7 @@ TEST_F(BastFile, AFileThatIsNotBastDataIsRefusedAtCheckTime) {
 TEST_F(BastFile, ABastHeaderIsAccepted) {
   { std::ofstream(dir_ / "b.csv") << "\xEF\xBB\xBF" << Header(); }  // with a UTF-8 BOM
   { std::ofstream(dir_ / "c.toml") << "[demand]\nbast_file = \"b.csv\"\n"; }
-  auto r = LoadScenario((dir_ / "c.toml").string());
+  auto r = LoadScenario((dir_ / "c.toml").string(), Env::Default());
   EXPECT_TRUE(r.ok()) << r.status().message();
 }
 

@@ -205,7 +205,7 @@ TEST(Records, EchoedInputIsEscapedAndTruncated) {
 
 // ---------------------------------------------------------------- LiveController
 config::Scenario Paper() {
-  auto s = config::LoadScenario("");
+  auto s = config::LoadScenario("", Env::Default());
   EXPECT_TRUE(s.ok()) << s.status().message();
   return *s;
 }
@@ -653,7 +653,7 @@ TEST(Replay, ProgramDecisionsEqualTheLibrarysLineByLine) {
   ASSERT_EQ(pr.exit_code, 0);
 
   // The library, driven directly with the same states.
-  auto scenario = config::LoadScenario(cfg);
+  auto scenario = config::LoadScenario(cfg, Env::Default());
   ASSERT_TRUE(scenario.ok());
   auto model =
       acoustics::EmissionModel::Create(scenario->acoustics.coefficients, scenario->acoustics.road);

@@ -77,7 +77,7 @@ int RunInChild(const std::string& scenario, std::uint32_t seed, const std::strin
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
-    auto sc = config::ParseScenario(kToml, "test.toml", NOISEVSL_SOURCE_DIR);
+    auto sc = config::ParseScenario(kToml, "test.toml", NOISEVSL_SOURCE_DIR, Env::Default());
     if (!sc.ok()) {
       std::fprintf(stderr, "%s\n", sc.status().ToString().c_str());
       ::_exit(90);
@@ -231,7 +231,7 @@ TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
 }
 
 TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
-  auto sc = config::ParseScenario("", "empty.toml", NOISEVSL_SOURCE_DIR);
+  auto sc = config::ParseScenario("", "empty.toml", NOISEVSL_SOURCE_DIR, Env::Default());
   ASSERT_TRUE(sc.ok()) << sc.status().ToString();
   RunRequest req;
   req.scenario = &sc.value();

@@ -39,7 +39,7 @@ std::string FreshDir(const std::string& tag) {
 
 const config::Scenario& Scenario() {
   static const config::Scenario sc = [] {
-    auto r = config::ParseScenario(testing::kScriptedToml, "scripted.toml", NOISEVSL_SOURCE_DIR);
+    auto r = config::ParseScenario(testing::kScriptedToml, "scripted.toml", NOISEVSL_SOURCE_DIR, Env::Default());
     EXPECT_TRUE(r.ok()) << r.status().ToString();
     return *r;
   }();

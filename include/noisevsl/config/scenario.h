@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/traffic/vehicle.h"
 
@@ -186,10 +187,12 @@ struct Scenario {
 //   "paper.toml: control.stages[2].hgv_kmh: must be <= stages[1].hgv_kmh (80), got 90"
 // Unknown keys are errors. `source_name` prefixes messages; relative file paths in the
 // configuration are resolved against `base_dir`.
+// The demand file (demand.bast_file) is read through `env`.
 Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& source_name,
-                               const std::string& base_dir);
-// Reads a file (or, for an empty path, the embedded configs/paper.toml) and parses it.
-Result<Scenario> LoadScenario(const std::string& path);
+                               const std::string& base_dir, Env* env);
+// Reads a file (or, for an empty path, the embedded configs/paper.toml) through `env` and
+// parses it.
+Result<Scenario> LoadScenario(const std::string& path, Env* env);
 
 // The canonical serialisation Scenario::hash is computed from: one "key.path=value"
 // line per parsed value in a fixed order, numbers as {:.17g}, the demand file as the
