@@ -54,8 +54,6 @@ if(NOISEVSL_WITH_SUMO)
   list(FILTER NOISEVSL_SUMO_SOURCES EXCLUDE REGEX "/sumo_files\\.cc$")
   noisevsl_layer(sumo DEPS noisevsl_sim SOURCES ${NOISEVSL_SUMO_SOURCES} PRIVATE_DEPS SUMO::libsumocpp)
   target_compile_definitions(noisevsl_sumo PUBLIC NOISEVSL_WITH_SUMO=1)
-  # TEMPORARY (issue #12 in progress): experiment/run.cc still starts SUMO itself.
-  target_link_libraries(noisevsl_experiment PUBLIC noisevsl_sumo)
 endif()
 
 file(GLOB NOISEVSL_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cc)

@@ -19,12 +19,12 @@ namespace {
 
 // The run.json of every ok run of `input`, parallel to input.runs.
 Result<std::vector<results::RunSummary>> ReadRunSummaries(const std::string& dir,
-                                                          const SummaryInput& input) {
+                                                          const SummaryInput& input, Env* env) {
   std::vector<results::RunSummary> out(input.runs.size());
   for (std::size_t i = 0; i < input.runs.size(); ++i) {
     if (!input.runs[i].ok) continue;
     Result<results::RunSummary> run =
-        results::ReadRunSummary(dir + "/" + input.runs[i].dir, Env::Default());
+        results::ReadRunSummary(dir + "/" + input.runs[i].dir, env);
     if (!run.ok()) return run.status();
     out[i] = std::move(*run);
   }
@@ -44,9 +44,9 @@ results::SummaryInput ResultsInput(const SummaryInput& input) {
 // control_60s.csv of a run folder: clock_s and indicator_obs_dba (an empty field is -inf,
 // a window without vehicles).
 Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* clock_s,
-                           std::vector<double>* indicator_dba) {
+                           std::vector<double>* indicator_dba, Env* env) {
   const std::string path = run_dir + "/control_60s.csv";
-  Result<std::string> text = Env::Default()->ReadFile(path);
+  Result<std::string> text = env->ReadFile(path);
   if (!text.ok()) return text.status();
   auto series = results::ParseControlCsv(*text, path, {"clock_s", "indicator_obs_dba"});
   if (!series.ok()) return series.status();
@@ -69,13 +69,13 @@ std::optional<double> PaperMeanLevelDba(const std::string& period_name) {
 }
 
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
-                   const std::string& scenario, std::uint32_t seed) {
-  return results::IncompleteRunReason(run_dir, config_hash, scenario, seed, Env::Default())
+                   const std::string& scenario, std::uint32_t seed, Env* env) {
+  return results::IncompleteRunReason(run_dir, config_hash, scenario, seed, env)
       .empty();
 }
 
 Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
-                                      const std::vector<std::string>& source_runs) {
+                                      const std::vector<std::string>& source_runs, Env* env) {
   if (source_runs.empty()) return Status::InvalidInput("calibration: no source runs");
   Calibration cal;
   cal.method = "baseline";
@@ -87,7 +87,7 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   cal.period_source.assign(np, "baseline");
   std::vector<double> clock, ind;
   for (const std::string& run : source_runs) {
-    NOISEVSL_RETURN_IF_ERROR(ReadIndicatorSeries(dir + "/" + run, &clock, &ind));
+    NOISEVSL_RETURN_IF_ERROR(ReadIndicatorSeries(dir + "/" + run, &clock, &ind, env));
     // Periods the series never reaches keep their configured mean: one placeholder sample
     // at the period start makes CalibratePeriodMeans accept the series, and that period's
     // result is replaced by the configured value below.
@@ -169,9 +169,9 @@ std::string CalibrationJson(const Calibration& cal, const std::string& config_ha
 }
 
 Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
-                                            const std::string& config_hash) {
+                                            const std::string& config_hash, Env* env) {
   const std::string path = dir + "/calibration.json";
-  Result<std::string> text = Env::Default()->ReadFile(path);
+  Result<std::string> text = env->ReadFile(path);
   if (!text.ok()) return text.status();
   Result<results::Calibration> cal = results::ParseCalibration(*text, path);
   if (!cal.ok()) return cal.status();
@@ -195,26 +195,25 @@ Result<std::vector<double>> LoadCalibration(const std::string& dir, const config
   return means;
 }
 
-Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input) {
-  auto runs = ReadRunSummaries(dir, input);
+Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input, Env* env) {
+  auto runs = ReadRunSummaries(dir, input, env);
   if (!runs.ok()) return runs.status();
   return results::SummaryJson(ResultsInput(input), *runs);
 }
 
-Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input) {
-  auto runs = ReadRunSummaries(dir, input);
+Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input, Env* env) {
+  auto runs = ReadRunSummaries(dir, input, env);
   if (!runs.ok()) return runs.status();
   return results::SummaryRunsCsv(ResultsInput(input), *runs);
 }
 
-Status WriteSummary(const std::string& dir, const SummaryInput& input) {
-  auto runs = ReadRunSummaries(dir, input);
+Status WriteSummary(const std::string& dir, const SummaryInput& input, Env* env) {
+  auto runs = ReadRunSummaries(dir, input, env);
   if (!runs.ok()) return runs.status();
   const results::SummaryInput in = ResultsInput(input);
   NOISEVSL_RETURN_IF_ERROR(
-      Env::Default()->WriteFileAtomic(dir + "/summary.json", results::SummaryJson(in, *runs)));
-  return Env::Default()->WriteFileAtomic(dir + "/summary_runs.csv",
-                                         results::SummaryRunsCsv(in, *runs));
+      env->WriteFileAtomic(dir + "/summary.json", results::SummaryJson(in, *runs)));
+  return env->WriteFileAtomic(dir + "/summary_runs.csv", results::SummaryRunsCsv(in, *runs));
 }
 
 }  // namespace noisevsl::experiment

@@ -1,13 +1,13 @@
 // Env::WriteFileAtomic of the POSIX Env: atomic replace, errors on an unwritable folder,
-// a file where a folder is expected, a full disk (RLIMIT_FSIZE, and a 64 KiB tmpfs when
-// the test may mount one), and never a temporary file left behind. docs/errors.md.
+// a file where a folder is expected, a full disk (RLIMIT_FSIZE, and ENOSPC injected by
+// FaultEnv), and never a temporary file left behind. docs/errors.md.
 #include "noisevsl/common/env.h"  // first: the header compiles alone
 
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/mount.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "testing/fixtures.h"
+
+#include "noisevsl/common/fault_env.h"
 
 namespace noisevsl {
 namespace {
@@ -138,27 +140,58 @@ TEST(EnvWriteFileAtomic, WriteFailureKeepsThePreviousFile) {
   EXPECT_THAT(OtherEntries(dir, {"summary.json"}), ::testing::IsEmpty());
 }
 
-// Disk full for real (ENOSPC) on a 64 KiB tmpfs. Needs CAP_SYS_ADMIN: skipped otherwise.
+// A full disk (ENOSPC) in the middle of a write, injected by FaultEnv (common/fault_env.h)
+// on the real file system: an I/O error naming the cause, the previous file intact and no
+// temporary file left. The same for a failing fsync and rename (a full disk or an I/O error
+// can hit either); a disk that stays full fails every later write too.
 TEST(EnvWriteFileAtomic, FullDiskIsAnIoErrorAndLeavesNoTemporaryFile) {
-  const test::TempDir dir_tmp("env_test_tmpfs");
-  const fs::path dir = dir_tmp.path();
-  if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) {
-    GTEST_SKIP() << "cannot mount a tmpfs here (not privileged)";
+  for (const EnvOp op : {EnvOp::kWrite, EnvOp::kFsync, EnvOp::kRename}) {
+    SCOPED_TRACE(static_cast<int>(op));
+    const test::TempDir dir_tmp("env_full");
+    const fs::path dir = dir_tmp.path();
+    const std::string path = (dir / "receiver_10s.csv").string();
+    FaultEnv env({op, 2, ENOSPC, /*sticky=*/true});
+    const Status first = env.WriteFileAtomic(path, "old\n");
+    const Status s = env.WriteFileAtomic(path, std::string(1024 * 1024, 'x'));
+    const Status again = env.WriteFileAtomic(path, "new\n");
+    std::string left_over;
+    for (const auto& name : OtherEntries(dir, {"receiver_10s.csv"})) left_over += name + " ";
+    const std::string contents = test::ReadFile(path);
+    ASSERT_TRUE(first.ok()) << first.ToString();
+    ASSERT_FALSE(s.ok());
+    EXPECT_TRUE(env.fired());
+    EXPECT_EQ(s.code(), StatusCode::kIoError);
+    EXPECT_THAT(s.message(), HasSubstr("No space left on device"));
+    EXPECT_THAT(s.message(), HasSubstr("receiver_10s.csv"));
+    EXPECT_FALSE(again.ok());
+    EXPECT_EQ(contents, "old\n");
+    EXPECT_EQ(left_over, "");
   }
-  const std::string path = (dir / "receiver_10s.csv").string();
-  Status first = Env::Default()->WriteFileAtomic(path, "old\n");
-  const Status s = Env::Default()->WriteFileAtomic(path, std::string(1024 * 1024, 'x'));
-  std::string left_over;
-  for (const auto& name : OtherEntries(dir, {"receiver_10s.csv"})) left_over += name + " ";
-  const std::string contents = test::ReadFile(path);
-  ::umount(dir.c_str());
+}
+
+// FaultEnv fails exactly the Nth operation (not sticky), counts across fork(), and
+// CreateDirs / RemoveFile faults are I/O errors too.
+TEST(FaultEnv, FailsTheNthOperationAndCountsInChildren) {
+  const test::TempDir dir_tmp("env_nth");
+  const fs::path dir = dir_tmp.path();
+  FaultEnv env({EnvOp::kWrite, 3, EIO});
+  EXPECT_TRUE(env.WriteFileAtomic((dir / "a").string(), "a").ok());
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(env.WriteFileAtomic((dir / "b").string(), "b").ok() ? 0 : 1);
+  int ws = 0;
+  ::waitpid(pid, &ws, 0);
+  EXPECT_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 0);
+  EXPECT_EQ(env.count(EnvOp::kWrite), 2);  // the child's write counted here
+  const Status third = env.WriteFileAtomic((dir / "c").string(), "c");
+  EXPECT_THAT(third.message(), HasSubstr("Input/output error"));
+  EXPECT_TRUE(env.WriteFileAtomic((dir / "d").string(), "d").ok());
+  FaultEnv mkdir({EnvOp::kCreateDirs, 1, EACCES});
+  EXPECT_EQ(mkdir.CreateDirs((dir / "x").string()).code(), StatusCode::kIoError);
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  FaultEnv rm({EnvOp::kRemove, 1, EBUSY});
+  EXPECT_EQ(rm.RemoveTree(dir.string()).code(), StatusCode::kIoError);
+  EXPECT_TRUE(fs::exists(dir / "a"));
   fs::remove_all(dir);
-  ASSERT_TRUE(first.ok()) << first.ToString();
-  ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.code(), StatusCode::kIoError);
-  EXPECT_THAT(s.message(), HasSubstr("No space left on device"));
-  EXPECT_EQ(contents, "old\n");
-  EXPECT_EQ(left_over, "");
 }
 
 TEST(EnvReadFile, MissingIsNotFoundUnreadableIsIoError) {

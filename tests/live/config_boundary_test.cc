@@ -14,7 +14,7 @@ namespace noisevsl::live {
 namespace {
 
 Result<config::Scenario> Parse(const std::string& text) {
-  return config::ParseScenario(text, "t.toml", "/tmp");
+  return config::ParseScenario(text, "t.toml", "/tmp", Env::Default());
 }
 
 // The shortest accepted control interval and window: the controller and the estimator

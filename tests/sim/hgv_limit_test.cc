@@ -154,13 +154,13 @@ class CheckingSimulator final : public Simulator {
 
 // What RunOne does (src/experiment/run.cc), with the checking wrapper around the adapter.
 Status CheckedRun(const std::string& dir, const std::string& result_file) {
-  auto sc = config::ParseScenario(kToml, "hgv_limit_test.toml", NOISEVSL_SOURCE_DIR);
+  auto sc = config::ParseScenario(kToml, "hgv_limit_test.toml", NOISEVSL_SOURCE_DIR, Env::Default());
   if (!sc.ok()) return sc.status();
   auto model = acoustics::EmissionModel::Create(sc->acoustics.coefficients, sc->acoustics.road);
   if (!model.ok()) return model.status();
-  auto hourly = experiment::SimulatedHourlyDemand(sc.value());
+  auto hourly = experiment::SimulatedHourlyDemand(sc.value(), Env::Default());
   if (!hourly.ok()) return hourly.status();
-  auto files = WriteSumoFiles(sc.value(), hourly.value(), dir + "/sumo");
+  auto files = WriteSumoFiles(sc.value(), hourly.value(), dir + "/sumo", Env::Default());
   if (!files.ok()) return files.status();
   SumoStartOptions opts;
   opts.config_file = files->config_file;

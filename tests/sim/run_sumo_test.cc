@@ -19,6 +19,7 @@
 
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/run.h"
+#include "noisevsl/sim/sumo_backend.h"
 #include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
@@ -65,7 +66,7 @@ int RunInChild(const std::string& scenario, std::uint32_t seed, const std::strin
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
-    auto sc = config::ParseScenario(kToml, "test.toml", NOISEVSL_SOURCE_DIR);
+    auto sc = config::ParseScenario(kToml, "test.toml", NOISEVSL_SOURCE_DIR, Env::Default());
     if (!sc.ok()) {
       std::fprintf(stderr, "%s\n", sc.status().ToString().c_str());
       ::_exit(90);
@@ -75,6 +76,8 @@ int RunInChild(const std::string& scenario, std::uint32_t seed, const std::strin
     req.scenario_name = scenario;
     req.seed = seed;
     req.out_dir = Root() + "/" + tag;
+    req.backend = &sim::SumoBackend();
+    req.env = Env::Default();
     const Status st = RunOne(req);
     if (!st.ok()) std::fprintf(stderr, "%s\n", st.ToString().c_str());
     std::fflush(nullptr);
@@ -217,12 +220,14 @@ TEST_F(RunSumoTest, ReplayInBareSumoReproducesTheRun) {
 }
 
 TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
-  auto sc = config::ParseScenario("", "empty.toml", NOISEVSL_SOURCE_DIR);
+  auto sc = config::ParseScenario("", "empty.toml", NOISEVSL_SOURCE_DIR, Env::Default());
   ASSERT_TRUE(sc.ok()) << sc.status().ToString();
   RunRequest req;
   req.scenario = &sc.value();
   req.scenario_name = "S9";
   req.out_dir = "/tmp/unused";
+  req.backend = &sim::SumoBackend();
+  req.env = Env::Default();
   const Status st = RunOne(req);
   EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
   EXPECT_NE(st.message().find("S1"), std::string::npos);

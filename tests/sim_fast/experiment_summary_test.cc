@@ -73,7 +73,7 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   test::WriteFile(dir + "/runs/S2_seed3/run.json", "{not json");
   in.runs.push_back({"S2", 3, false, "runs/S2_seed3", "external tool: SUMO failed"});
 
-  Result<std::string> text = SummaryJson(dir, in);
+  Result<std::string> text = SummaryJson(dir, in, Env::Default());
   ASSERT_TRUE(text.ok()) << text.status().ToString();
   const json s = json::parse(*text);
   EXPECT_EQ(s["config_hash"], "h1");
@@ -108,12 +108,12 @@ TEST(ExperimentSummary, MeanAndSampleSdOverSuccessfulSeeds) {
   SummaryInput one = in;
   one.runs = {in.runs[0]};
   one.scenarios = {"S1"};
-  const json s_one = json::parse(*SummaryJson(dir, one));
+  const json s_one = json::parse(*SummaryJson(dir, one, Env::Default()));
   EXPECT_DOUBLE_EQ(s_one["scenarios"]["S1"]["leq_dba"]["24h"]["mean"].get<double>(), 60.0);
   EXPECT_TRUE(s_one["scenarios"]["S1"]["leq_dba"]["24h"]["sd"].is_null());
 
   // The per-run CSV.
-  Result<std::string> csv = SummaryRunsCsv(dir, in);
+  Result<std::string> csv = SummaryRunsCsv(dir, in, Env::Default());
   ASSERT_TRUE(csv.ok());
   EXPECT_NE(
       csv->find("S1,2,true,62.000,63.000,62.000,57.000,92.000,80.000,91.000,2,runs/S1_seed2,\n"),
@@ -131,7 +131,7 @@ TEST(ExperimentSummary, ErrorNamesTheBrokenRunJson) {
   SummaryInput in;
   in.scenarios = {"S1"};
   in.runs = {{"S1", 1, true, "runs/S1_seed1", ""}};
-  Result<std::string> text = SummaryJson(dir, in);
+  Result<std::string> text = SummaryJson(dir, in, Env::Default());
   ASSERT_FALSE(text.ok());
   EXPECT_NE(text.status().message().find("runs/S1_seed1/run.json"), std::string::npos);
 }
@@ -140,24 +140,24 @@ TEST(ExperimentSummary, CompleteRunRule) {
   const test::TempDir dir_tmp("summary_complete");
   const std::string dir = dir_tmp.path();
   const std::string run = dir + "/runs/S1_seed2";
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no folder
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // no folder
   test::WriteFile(run + "/receiver_10s.csv", "time_s\n");
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // no run.json
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // no run.json
   json j = RunJson("S1", 2, 60, 90, 0);
   test::WriteFile(run + "/run.json", j.dump());
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));  // not sealed (no "files", no "digest")
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // not sealed (no "files", no "digest")
   EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default()).find("digest"), std::string::npos);
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", "time_s\n"}};
   test::WriteFile(run + "/run.json", *results::SealRunJson(j.dump(), files));
-  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2)) << results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default());
-  EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2));  // other configuration
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3));  // other seed
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2));  // other scenario
+  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2, Env::Default())) << results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default());
+  EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2, Env::Default()));  // other configuration
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3, Env::Default()));  // other seed
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2, Env::Default()));  // other scenario
   j["ok"] = false;
   test::WriteFile(run + "/run.json", j.dump());
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));
   test::WriteFile(run + "/run.json", j.dump().substr(0, 20));  // truncated
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2));
+  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));
 }
 
 // A sealed run folder is complete only while every file it lists is as written.
@@ -171,7 +171,7 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   auto reset = [&] {
     test::WriteFile(run + "/receiver_10s.csv", csv);
     test::WriteFile(run + "/run.json", sealed);
-    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1)) << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
+    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1, Env::Default())) << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
   };
   reset();
   fs::remove(run + "/receiver_10s.csv");  // deleted
@@ -232,7 +232,7 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
   test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv", ControlCsv(80));
   test::WriteFile(dir + "/runs/S1_seed2/control_60s.csv", ControlCsv(81));
   Result<Calibration> cal =
-      CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"});
+      CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1", "runs/S1_seed2"}, Env::Default());
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
   ASSERT_EQ(cal->mean_level_dba.size(), 3u);
   EXPECT_THAT(cal->mean_level_dba[0], test::DbNear(90.5, 1e-9));
@@ -250,10 +250,10 @@ TEST(ExperimentCalibration, MeanOverRunsOfPerRunPeriodMeans) {
 
   // Round trip through calibration.json, checked against the configuration.
   test::WriteFile(dir + "/calibration.json", CalibrationJson(*cal, "h1"));
-  Result<std::vector<double>> back = LoadCalibration(dir, ThreePeriods(), "h1");
+  Result<std::vector<double>> back = LoadCalibration(dir, ThreePeriods(), "h1", Env::Default());
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(*back, cal->mean_level_dba);
-  Result<std::vector<double>> other = LoadCalibration(dir, ThreePeriods(), "h2");
+  Result<std::vector<double>> other = LoadCalibration(dir, ThreePeriods(), "h2", Env::Default());
   ASSERT_FALSE(other.ok());
   EXPECT_NE(other.status().message().find("config_hash"), std::string::npos);
 }
@@ -263,13 +263,13 @@ TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
   const std::string dir = dir_tmp.path();
   test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv",
                   "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
-  Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
+  Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("control_60s.csv:3: indicator_obs_dba: expected a number"),
             std::string::npos)
       << cal.status().message();
   test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv", "time_s,clock_s\n0,1\n");
-  cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"});
+  cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("indicator_obs_dba"), std::string::npos);
 }
@@ -281,14 +281,14 @@ TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMea
   test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv",
                   "clock_s,indicator_obs_dba\n25200,84\n27000,86\n");
   config::TargetSpec t = ThreePeriods();
-  Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
+  Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());  // no configured mean to fall back on
   EXPECT_NE(cal.status().message().find("no indicator sample in period \"evening\""),
             std::string::npos)
       << cal.status().message();
   t.periods[1].mean_level_dba = 88.10;
   t.periods[2].mean_level_dba = 80.01;
-  cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
+  cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
   EXPECT_DOUBLE_EQ(cal->mean_level_dba[0], 85.0);
   EXPECT_DOUBLE_EQ(cal->mean_level_dba[1], 88.10);

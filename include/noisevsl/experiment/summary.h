@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/results/calibration.h"
@@ -29,7 +30,7 @@ std::optional<double> PaperMeanLevelDba(const std::string& period_name);
 // config_hash, scenario and seed, and its seal verifies (results::IncompleteRunReason says
 // why not).
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
-                   const std::string& scenario, std::uint32_t seed);
+                   const std::string& scenario, std::uint32_t seed, Env* env);
 
 // The period means L̄_p the controller scenarios use, and where they came from.
 struct Calibration {
@@ -53,7 +54,7 @@ struct Calibration {
 // mean_level_dba (period_source "config"); without one it is an error. `dir` is the
 // experiment folder, `source_runs` are relative to it.
 Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
-                                      const std::vector<std::string>& source_runs);
+                                      const std::vector<std::string>& source_runs, Env* env);
 // "config": the periods' configured mean_level_dba (all must be given).
 Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec);
 
@@ -65,7 +66,7 @@ std::string CalibrationJson(const Calibration& calibration, const std::string& c
 // (kNotFound), other config hash or period names (kInvalidInput). For `noisevsl run` of a
 // controller scenario in a cluster workflow.
 Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
-                                            const std::string& config_hash);
+                                            const std::string& config_hash, Env* env);
 
 // One planned run of the experiment and its outcome (summary.json "runs").
 using RunRecord = results::RunEntry;
@@ -80,11 +81,11 @@ struct SummaryInput {
 
 // summary.json text (results::SummaryJson): reads run.json of every ok run below `dir`. Holds no wall times, so
 // the same runs give the same bytes however they were scheduled or resumed.
-Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input);
+Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input, Env* env);
 // summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,
 // speed_{car,hgv,all}_24h_kmh,teleports,dir,error (levels/speeds with 3 decimals).
-Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input);
+Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input, Env* env);
 // Writes both atomically.
-Status WriteSummary(const std::string& dir, const SummaryInput& input);
+Status WriteSummary(const std::string& dir, const SummaryInput& input, Env* env);
 
 }  // namespace noisevsl::experiment
