@@ -136,7 +136,7 @@ int Run(const Options& opt) {
   // stdin is read with read(2) in chunks (never stdio: a read error must not look like
   // the end of input) and, with the stall watchdog on, poll(2) with a wall-clock timeout.
   live::LineSplitter splitter;
-  std::vector<char> buf(64 * 1024);
+  std::vector<char> buf(std::size_t{64} * 1024);
   int read_errno = 0;
   bool eof = false;
   double accepted_time_s = lc->last_time_s();

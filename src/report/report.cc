@@ -97,7 +97,7 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
     std::replace(label.begin(), label.end(), '_', ' ');
     header.push_back(label);
   }
-  header.push_back("Error");
+  header.emplace_back("Error");
   std::vector<std::vector<std::string>> rows;
   for (const auto& s : r.scenarios) {
     for (const auto& run : s.runs) {

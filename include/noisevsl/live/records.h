@@ -50,7 +50,7 @@ inline constexpr double kMaxAggregateLengthS = 86400.0;
 inline constexpr std::int64_t kMaxAggregateCount = 1000000;
 // Longest input line (JSON or CSV, without its line end): 64 KiB. A longer line is
 // rejected without being buffered (docs/live.md §5).
-inline constexpr std::size_t kMaxLineBytes = 64 * 1024;
+inline constexpr std::size_t kMaxLineBytes = std::size_t{64} * 1024;
 // Deepest JSON nesting accepted in a record line (a record needs 2 levels).
 inline constexpr int kMaxRecordJsonDepth = 16;
 
