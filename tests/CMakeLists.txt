@@ -10,41 +10,50 @@ add_library(noisevsl_testing STATIC testing/fixtures.cc)
 target_include_directories(noisevsl_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(noisevsl_testing PUBLIC GTest::gtest GTest::gmock)
 
-function(noisevsl_test_suite name label)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cc)
-  if(NOT srcs)
-    return()
-  endif()
-  add_executable(test_${name} ${srcs})
-  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(test_${name} PRIVATE ${ARGN} noisevsl_testing GTest::gtest GTest::gtest_main GTest::gmock rapidcheck nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_${name} PRIVATE
+# tests/<layer>/ mirrors src/<layer>/. Labelled by cost: `*_sumo_test.cc` need SUMO
+# (libsumo, netconvert) and form test_<layer>_sumo, label `sumo`; every other `*_test.cc`
+# forms test_<layer>, label `fast` (no SUMO; runs under ASan+UBSan in CI).
+function(noisevsl_test_program target label srcs)
+  add_executable(${target} ${srcs})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE ${ARGN} noisevsl_testing GTest::gtest GTest::gtest_main GTest::gmock rapidcheck nlohmann_json::nlohmann_json)
+  target_compile_definitions(${target} PRIVATE
     NOISEVSL_TEST_DATA_DIR="${NOISEVSL_TEST_DATA_DIR}"
     NOISEVSL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    NOISEVSL_BINARY="$<TARGET_FILE:noisevsl>")
-  add_dependencies(test_${name} noisevsl)
-  gtest_discover_tests(test_${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    NOISEVSL_BINARY="$<TARGET_FILE:noisevsl>"
+    NOISEVSL_TEST_WITH_SUMO=$<BOOL:${NOISEVSL_WITH_SUMO}>)
+  add_dependencies(${target} noisevsl)
+  gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Each suite links its own layer only (src/CMakeLists.txt): a test of a layer cannot use
-# a layer above it.
-foreach(suite common acoustics traffic control config demand live results report)
-  noisevsl_test_suite(${suite} fast noisevsl_${suite})
-endforeach()
-noisevsl_test_suite(cli fast noisevsl_core)
-noisevsl_test_suite(fuzz fast noisevsl_core)  # replays the fuzz corpora through every parser
-if(NOISEVSL_WITH_SUMO)
-  foreach(suite sim experiment)
-    noisevsl_test_suite(${suite} sumo noisevsl_experiment noisevsl_sumo)
-  endforeach()
-  # tests/sim reads SUMO's net.xml with pugixml and checks SUMO's state through libsumo.
-  if(TARGET test_sim)
-    find_package(pugixml REQUIRED)
-    find_package(SUMO REQUIRED PATHS /usr/share/sumo/cmake NO_DEFAULT_PATH)
-    target_link_libraries(test_sim PRIVATE pugixml::pugixml SUMO::libsumocpp)
+# noisevsl_test_suite(<folder> <libraries>...): the fast program links <libraries> only
+# (a layer's tests link that layer alone: a test of a layer cannot use a layer above it).
+function(noisevsl_test_suite name)
+  file(GLOB all CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cc)
+  set(fast ${all})
+  list(FILTER fast EXCLUDE REGEX "_sumo_test\\.cc$")
+  set(sumo ${all})
+  list(FILTER sumo INCLUDE REGEX "_sumo_test\\.cc$")
+  if(fast)
+    noisevsl_test_program(test_${name} fast "${fast}" ${ARGN})
   endif()
-  # Fast tests of SUMO-independent parts of the sim/experiment layers (fakes).
-  noisevsl_test_suite(sim_fast fast noisevsl_experiment)
+  if(sumo AND NOISEVSL_WITH_SUMO)
+    noisevsl_test_program(test_${name}_sumo sumo "${sumo}" ${ARGN} noisevsl_sumo)
+  endif()
+endfunction()
+
+foreach(suite common acoustics traffic control demand config live results sim experiment report)
+  noisevsl_test_suite(${suite} noisevsl_${suite})
+endforeach()
+noisevsl_test_suite(cli noisevsl_core)
+noisevsl_test_suite(fuzz noisevsl_core)  # replays the fuzz corpora through every parser
+if(NOISEVSL_WITH_SUMO)
+  # tests/sim reads SUMO's net.xml with pugixml; tests/experiment checks SUMO's state
+  # through libsumo around the adapter (hgv_limit_sumo_test.cc).
+  find_package(pugixml REQUIRED)
+  find_package(SUMO REQUIRED PATHS /usr/share/sumo/cmake NO_DEFAULT_PATH)
+  target_link_libraries(test_sim_sumo PRIVATE pugixml::pugixml)
+  target_link_libraries(test_experiment_sumo PRIVATE SUMO::libsumocpp)
 endif()
 
 # Every public header compiles alone (libosmium rule): one translation unit per header,

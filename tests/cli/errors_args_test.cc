@@ -156,5 +156,15 @@ TEST(UsageErrors, HelpAndVersionExitZero) {
   EXPECT_THAT(v.out, ::testing::StartsWith("noisevsl "));
 }
 
+// Built without SUMO (-DNOISEVSL_WITH_SUMO=OFF), `experiment` and `run` say so: exit 2.
+TEST(BuiltWithoutSumo, ExperimentAndRunSaySoWithExit2) {
+  if (NOISEVSL_TEST_WITH_SUMO != 0) GTEST_SKIP() << "built with SUMO";
+  for (const char* cmd : {"experiment", "run"}) {
+    const Proc r = Exec({cmd, "--out", (fs::temp_directory_path() / "noisevsl_nosumo").string()});
+    EXPECT_EQ(r.exit_code, 2) << cmd;
+    EXPECT_THAT(r.err, ::testing::HasSubstr("built without SUMO")) << cmd;
+  }
+}
+
 }  // namespace
 }  // namespace noisevsl::errors_test

@@ -97,6 +97,11 @@ inline void ExpectOneMessage(const Proc& r, int exit_code, const std::string& me
 }
 
 // Subcommands built only with SUMO (run, experiment) are absent from a SUMO-less build.
-inline bool HasSubcommand(const std::string& name) { return Exec({name, "--help"}).exit_code == 0; }
+// Whether `noisevsl NAME` works in this build: `experiment` and `run` exist without SUMO
+// too, but only say that they were built without it (exit 2).
+inline bool HasSubcommand(const std::string& name) {
+  if ((name == "experiment" || name == "run") && NOISEVSL_TEST_WITH_SUMO == 0) return false;
+  return Exec({name, "--help"}).exit_code == 0;
+}
 
 }  // namespace noisevsl::errors_test

@@ -1,5 +1,5 @@
 // RunOne and RunExperiment end to end without SUMO: the scripted backend
-// (sim_fast/scripted_backend.h) through the whole folder, calibration and summary path, and
+// (experiment/scripted_backend.h) through the whole folder, calibration and summary path, and
 // the same under FaultEnv (common/fault_env.h): the Nth write, fsync, rename or folder
 // creation fails, and the experiment either succeeds (failed runs listed) or fails with a
 // clear kIoError, never leaving a result that looks complete but is not.
@@ -17,7 +17,7 @@
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 #include "noisevsl/results/run_summary.h"
-#include "sim_fast/scripted_backend.h"
+#include "experiment/scripted_backend.h"
 
 namespace noisevsl::experiment {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim_fast/test_scenario.h"
+#include "experiment/test_scenario.h"
 
 namespace noisevsl::experiment {
 namespace {
