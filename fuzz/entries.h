@@ -30,6 +30,7 @@
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/demand/bast.h"
+#include "noisevsl/demand/profile.h"
 #include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/records.h"
 #include "noisevsl/report/figures.h"

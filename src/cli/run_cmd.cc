@@ -22,6 +22,7 @@
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
@@ -121,9 +122,13 @@ Action AddRunCommand(CLI::App& root) {
   cmd->add_option("--out", o->out, "experiment folder DIR")->required();
   cmd->add_option("--config", o->config,
                   "configuration TOML (default: the embedded configs/paper.toml)");
-  cmd->add_option(
-      "--period-means", o->period_means,
-      "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
+  std::string paper_means;  // the paper's L̄_p (control::PaperPeriods) as the example
+  for (const control::PeriodSpec& p : control::PaperPeriods()) {
+    paper_means += fmt::format("{}{}={:.2f}", paper_means.empty() ? "" : ",", p.name,
+                               p.mean_level_dba.value_or(0));
+  }
+  cmd->add_option("--period-means", o->period_means,
+                  "L̄_p per period for controller scenarios, e.g. " + paper_means);
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   cmd->add_flag("--force", o->force,
                 "DIR holds another configuration's results: delete them and start anew");

@@ -28,10 +28,8 @@ using internal::TableReader;
 // Ranges (docs/configuration.md gives each with its reason). Rule: every value accepted
 // here runs (SUMO, the run loop, the live controller, the emission model), or it is
 // rejected here naming the key and the range.
-constexpr double kMaxSpeedKmh = 200;
-// Below 5 km/h a motorway limit is a standstill: every vehicle waits, then teleports.
-constexpr double kMinSpeedKmh = 5;
-const Range kSpeedRange = Range::Closed(kMinSpeedKmh, kMaxSpeedKmh);
+// Speed limits: the control layer's range (control/params.h: below 5 km/h a standstill).
+const Range kSpeedRange = Range::Closed(control::kMinLimitKmh, control::kMaxLimitKmh);
 // SUMO's smallest step is 1 ms and its clock counts whole milliseconds
 // (sim/sumo_simulator.cc rounds the step to 1 ms): steps are multiples of 1 ms up to 1 s.
 constexpr double kStepQuantumS = 0.001;
@@ -61,34 +59,6 @@ constexpr std::array<std::string_view, 18> kRoadVClasses = {
     "passenger", "private", "taxi",       "bus",   "coach",    "delivery",
     "truck",     "trailer", "motorcycle", "moped", "evehicle", "emergency",
     "authority", "army",    "vip",        "hov",   "custom1",  "custom2"};
-
-std::vector<StageSpec> PaperStages() {  // paper Table II
-  return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
-}
-
-std::vector<PeriodSpec> PaperPeriods() {  // paper §III-C
-  return {{"day", 7, 89.54}, {"evening", 19, 88.10}, {"night", 23, 80.01}};
-}
-
-std::map<std::string, std::string> DefaultClassMap() {
-  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"},  {"LoA", "2"},
-          {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
-}
-
-std::vector<VehicleClassSpec> PaperClasses() {
-  using acoustics::Category;
-  return {{Category::k1, "passenger", 4.5, 200, 1, 1},
-          {Category::k2, "truck", 8.0, 80, 1, 1},
-          {Category::k3, "trailer", 16.5, 80, 1, 1},
-          {Category::k4b, "motorcycle", 2.2, 200, 1, 1}};
-}
-
-std::vector<DriverProfile> PaperProfiles() {  // assumptions: docs/demand.md (driver profiles)
-  DriverProfile c{"conservative", 0.3, 0.95, 0.05, 1.6, 3.0, 2.0, 4.0, 0.6, 0.5, 2, 1, 0.8};
-  DriverProfile n{"normal", 0.5, 1.02, 0.07, 1.2, 2.5, 2.6, 4.5, 0.5, 1, 1, 0.8, 1};
-  DriverProfile a{"aggressive", 0.2, 1.12, 0.07, 1.0, 1.5, 3.2, 5.0, 0.3, 2, 0.3, 0.3, 1.5};
-  return {c, n, a};
-}
 
 std::vector<ScenarioSpec> PaperScenarios() {
   return {{"S1", "baseline, static 100/80 km/h", ScenarioKind::kStatic, {100, 80}},
@@ -142,6 +112,50 @@ std::optional<acoustics::Category> ReadCategory(const toml::node& n) {
   return std::nullopt;
 }
 
+// Adds a layer's problems (keys relative to the section `r` reads) to the error list, with
+// the line of the array element's table (Problem::element, `element_lines`) or of the key.
+// A problem on a key in `reported` (or inside a reported element "stages[3]") is dropped:
+// the reader already reported that key (wrong type, missing) and left a placeholder value.
+void AddProblems(const TableReader& r, const Problems& problems,
+                 const std::vector<int>& element_lines, const std::set<std::string>& reported) {
+  for (const Problem& p : problems) {
+    bool dropped = false;
+    for (const std::string& k : reported) {
+      if (p.key == k || (p.key.size() > k.size() && p.key.compare(0, k.size(), k) == 0 &&
+                         p.key[k.size()] == '.')) {
+        dropped = true;
+      }
+    }
+    if (dropped) continue;
+    const std::size_t element = static_cast<std::size_t>(p.element);
+    if (p.element >= 0 && element < element_lines.size()) {
+      r.errors()->Add(element_lines[element], r.path().empty() ? p.key : r.path() + "." + p.key,
+                      p.message);
+    } else {
+      r.Error(p.key, p.message);
+    }
+  }
+}
+
+// The elements of an array of tables `key` that are not tables (the reader reported them:
+// "expected a table"), as "key[i]", and their count; `lines` gets one line per element.
+std::size_t ArrayElements(const TableReader& r, std::string_view key, std::vector<int>* lines,
+                          std::set<std::string>* reported) {
+  const toml::node* n = r.table() != nullptr ? r.table()->get(key) : nullptr;
+  const toml::array* arr = n != nullptr ? n->as_array() : nullptr;
+  if (arr == nullptr) {
+    reported->insert(std::string(key));  // absent is handled by the caller; else a type error
+    return 0;
+  }
+  lines->clear();
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& el = (*arr)[i];
+    lines->push_back(internal::LineOf(&el));
+    if (!el.is_table()) reported->insert(fmt::format("{}[{}]", key, i));
+  }
+  return arr->size();
+}
+
 void ReadAcoustics(TableReader r, AcousticsSpec* a) {
   static constexpr std::array<std::string_view, 2> kSets = {"2015", "2021"};
   std::string set;
@@ -184,45 +198,24 @@ void ReadAcoustics(TableReader r, AcousticsSpec* a) {
 
 void ReadStages(TableReader& r, std::vector<StageSpec>* stages) {
   if (!r.Has("stages")) {
-    *stages = PaperStages();
+    *stages = control::PaperStages();
     return;
   }
-  stages->clear();
   std::vector<int> lines;
-  std::size_t count = 0;
-  const bool present = r.Tables(
-      "stages",
-      [&](TableReader& s, int) {
-        StageSpec st{-1, -1};  // -1: invalid, monotonicity not checked for that limit
-        s.RequiredNumber("pass_kmh", &st.pass_kmh, kSpeedRange);
-        s.RequiredNumber("hgv_kmh", &st.hgv_kmh, kSpeedRange);
-        stages->push_back(st);
-        lines.push_back(s.Line());
-      },
-      &count);
-  if (!present) return;
-  if (count == 0 || count > static_cast<std::size_t>(kMaxStages)) {
-    r.Error("stages",
-            fmt::format("expected 1 to {} [[control.stages]] tables, got {}", kMaxStages, count));
-  }
-  for (std::size_t k = 1; k < stages->size(); ++k) {
-    const StageSpec& prev = (*stages)[k - 1];
-    const StageSpec& cur = (*stages)[k];
-    const std::string path = fmt::format("{}[{}]", r.KeyPath("stages"), k);
-    if (prev.pass_kmh > 0 && cur.pass_kmh > prev.pass_kmh) {
-      r.errors()->Add(
-          lines[k], path + ".pass_kmh",
-          fmt::format(
-              "must be <= stages[{}].pass_kmh ({}), got {} (limits are non-increasing in k)", k - 1,
-              prev.pass_kmh, cur.pass_kmh));
+  std::set<std::string> reported;
+  // -1: not read (reported), out of the layer's range, so not compared with neighbours.
+  stages->assign(ArrayElements(r, "stages", &lines, &reported), StageSpec{-1, -1});
+  r.Tables("stages", [&](TableReader& s, int i) {
+    StageSpec& st = (*stages)[static_cast<std::size_t>(i)];
+    if (!s.RequiredNumber("pass_kmh", &st.pass_kmh, kSpeedRange)) {
+      reported.insert(fmt::format("stages[{}].pass_kmh", i));
     }
-    if (prev.hgv_kmh > 0 && cur.hgv_kmh > prev.hgv_kmh) {
-      r.errors()->Add(
-          lines[k], path + ".hgv_kmh",
-          fmt::format("must be <= stages[{}].hgv_kmh ({}), got {} (limits are non-increasing in k)",
-                      k - 1, prev.hgv_kmh, cur.hgv_kmh));
+    if (!s.RequiredNumber("hgv_kmh", &st.hgv_kmh, kSpeedRange)) {
+      reported.insert(fmt::format("stages[{}].hgv_kmh", i));
     }
-  }
+    lines[static_cast<std::size_t>(i)] = s.Line();
+  });
+  AddProblems(r, control::ValidateStages(*stages), lines, reported);
 }
 
 void ReadTarget(TableReader r, TargetSpec* t) {
@@ -236,84 +229,33 @@ void ReadTarget(TableReader r, TargetSpec* t) {
     t->calibrate = cal == "config" ? TargetCalibration::kConfig : TargetCalibration::kBaseline;
   }
   std::vector<int> lines;
+  std::set<std::string> reported;
   if (r.Has("periods")) {
-    t->periods.clear();
-    std::size_t count = 0;
-    if (r.Tables(
-            "periods",
-            [&](TableReader& p, int) {
-              PeriodSpec ps;
-              if (p.RequiredString("name", &ps.name)) {
-                CheckName(p, "name", ps.name);
-                if (std::find(kReservedPeriodNames.begin(), kReservedPeriodNames.end(), ps.name) !=
-                    kReservedPeriodNames.end()) {
-                  p.Error("name",
-                          fmt::format(
-                              "\"{}\" is reserved (a fixed key of run.json): choose another name",
+    // Placeholders for what the reader rejects: no name, start_h -1 (not compared).
+    t->periods.assign(ArrayElements(r, "periods", &lines, &reported), PeriodSpec{"", -1, {}});
+    r.Tables("periods", [&](TableReader& p, int i) {
+      PeriodSpec& ps = t->periods[static_cast<std::size_t>(i)];
+      if (p.RequiredString("name", &ps.name)) {
+        CheckName(p, "name", ps.name);
+        if (std::find(kReservedPeriodNames.begin(), kReservedPeriodNames.end(), ps.name) !=
+            kReservedPeriodNames.end()) {
+          p.Error("name",
+                  fmt::format("\"{}\" is reserved (a fixed key of run.json): choose another name",
                               ps.name));
-                }
-              }
-              ps.start_h = -1;
-              p.RequiredNumber("start_h", &ps.start_h, Range::ClosedOpen(0, 24));
-              double mean = 0;
-              if (p.Number("mean_level_dba", &mean, Range::Closed(0, 200)))
-                ps.mean_level_dba = mean;
-              t->periods.push_back(ps);
-              lines.push_back(p.Line());
-            },
-            &count) &&
-        count < 2) {
-      r.Error("periods", fmt::format("expected at least 2 [[{}]] tables, got {}",
-                                     r.KeyPath("periods"), count));
-    }
+        }
+      }
+      if (!p.RequiredNumber("start_h", &ps.start_h, Range::ClosedOpen(0, 24))) {
+        reported.insert(fmt::format("periods[{}].start_h", i));
+      }
+      double mean = 0;
+      if (p.Number("mean_level_dba", &mean, Range::Closed(0, 200))) ps.mean_level_dba = mean;
+      lines[static_cast<std::size_t>(i)] = p.Line();
+    });
   } else {
-    t->periods = PaperPeriods();
+    t->periods = control::PaperPeriods();
     lines.assign(t->periods.size(), r.Line());
   }
-  const std::string ppath = r.KeyPath("periods");
-  std::set<std::string> names;
-  bool starts_ok = true;
-  for (std::size_t i = 0; i < t->periods.size(); ++i) {
-    const PeriodSpec& p = t->periods[i];
-    if (p.start_h < 0) starts_ok = false;
-    if (!p.name.empty() && !names.insert(p.name).second) {
-      r.errors()->Add(lines[i], fmt::format("{}[{}].name", ppath, i),
-                      fmt::format("duplicate period name {}", QuoteInput(p.name)));
-    }
-    if (i > 0 && p.start_h >= 0 && t->periods[i - 1].start_h >= 0 &&
-        p.start_h <= t->periods[i - 1].start_h) {
-      starts_ok = false;
-      r.errors()->Add(
-          lines[i], fmt::format("{}[{}].start_h", ppath, i),
-          fmt::format(
-              "must be > periods[{}].start_h ({}), got {} (start hours strictly increasing)", i - 1,
-              t->periods[i - 1].start_h, p.start_h));
-    }
-    if (t->calibrate == TargetCalibration::kConfig && !p.mean_level_dba) {
-      r.errors()->Add(
-          lines[i], fmt::format("{}[{}].mean_level_dba", ppath, i),
-          "required when control.target.calibrate = \"config\": expected a number in [0, 200]");
-    }
-  }
-  if (names.find(t->night_period) == names.end() && !t->periods.empty()) {
-    r.Error("night_period",
-            fmt::format("expected the name of one of control.target.periods, got {}",
-                        QuoteInput(t->night_period)));
-  }
-  if (starts_ok && t->periods.size() >= 2) {
-    for (std::size_t i = 0; i < t->periods.size(); ++i) {
-      const double start = t->periods[i].start_h;
-      const double end =
-          i + 1 < t->periods.size() ? t->periods[i + 1].start_h : t->periods[0].start_h + 24;
-      const double length_s = (end - start) * 3600;
-      if (2 * t->smooth_half_width_s > length_s) {
-        r.Error(
-            "smooth_half_width_s",
-            fmt::format("2 x smooth_half_width_s ({} s) must be <= the length of period {} ({} s)",
-                        2 * t->smooth_half_width_s, QuoteInput(t->periods[i].name), length_s));
-      }
-    }
-  }
+  AddProblems(r, control::ValidateTarget(*t), lines, reported);
   r.Finish();
 }
 
@@ -400,7 +342,7 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir) {
   // ≥ 0.01: a smaller scale empties the road (every level null); ≤ 10: ten times the
   // measured demand already exceeds any corridor's capacity (8 lanes) many times over.
   r.Number("scale", &d->scale, Range::Closed(0.01, 10));
-  d->class_map = DefaultClassMap();
+  d->class_map = demand::DefaultClassMap();
   if (r.Has("class_map")) {
     TableReader m = r.Sub("class_map");
     if (m.table() != nullptr) {
@@ -538,7 +480,7 @@ void ReadFleet(TableReader r, FleetSpec* f) {
                 }
               }
               t.Number("length_m", &v.length_m, Range::Closed(0.5, 30));
-              t.Number("max_speed_kmh", &v.max_speed_kmh, Range::Closed(kMinSpeedKmh, 300));
+              t.Number("max_speed_kmh", &v.max_speed_kmh, Range::Closed(control::kMinLimitKmh, 300));
               t.Number("accel_scale", &v.accel_scale, Range::Closed(0.1, 10));
               t.Number("decel_scale", &v.decel_scale, Range::Closed(0.1, 10));
               f->classes.push_back(v);
@@ -548,7 +490,7 @@ void ReadFleet(TableReader r, FleetSpec* f) {
       r.Error("classes", "expected at least one [[fleet.classes]] table");
     }
   } else {
-    f->classes = PaperClasses();
+    f->classes = traffic::PaperClasses();
   }
   if (r.Has("profiles")) {
     f->profiles.clear();
@@ -596,7 +538,7 @@ void ReadFleet(TableReader r, FleetSpec* f) {
       }
     }
   } else {
-    f->profiles = PaperProfiles();
+    f->profiles = traffic::PaperProfiles();
   }
   r.Finish();
 }

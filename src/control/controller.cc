@@ -28,39 +28,10 @@ std::string_view ReasonName(Reason r) {
   return "unknown";
 }
 
-Status ValidateStages(const std::vector<config::StageSpec>& stages) {
-  if (stages.empty()) return Status::InvalidInput("control.stages: expected at least one stage");
-  std::string errors;
-  auto add = [&errors](const std::string& e) {
-    if (!errors.empty()) errors += '\n';
-    errors += e;
-  };
-  if (stages.size() > static_cast<std::size_t>(kMaxStages)) {
-    add(fmt::format("control.stages: at most {} stages supported, got {}", kMaxStages, stages.size()));
-  }
-  for (std::size_t k = 0; k < stages.size(); ++k) {
-    const double lim[2] = {stages[k].pass_kmh, stages[k].hgv_kmh};
-    const char* key[2] = {"pass_kmh", "hgv_kmh"};
-    for (int j = 0; j < 2; ++j) {
-      if (!std::isfinite(lim[j]) || lim[j] <= 0) {
-        add(fmt::format("control.stages[{}].{}: expected a finite speed > 0, got {}", k, key[j], lim[j]));
-      } else if (k > 0) {
-        const double prev = j == 0 ? stages[k - 1].pass_kmh : stages[k - 1].hgv_kmh;
-        if (std::isfinite(prev) && lim[j] > prev) {
-          add(fmt::format("control.stages[{}].{}: must be <= stages[{}].{} ({}), got {}", k, key[j],
-                          k - 1, key[j], prev, lim[j]));
-        }
-      }
-    }
-  }
-  if (!errors.empty()) return Status::InvalidInput(errors);
-  return Status::Ok();
-}
-
-Result<Controller> Controller::Create(const config::ControlSpec& spec,
+Result<Controller> Controller::Create(const ControlSpec& spec,
                                       const acoustics::EmissionModel& model, TargetProfile target,
                                       int initial_stage) {
-  NOISEVSL_RETURN_IF_ERROR(ValidateStages(spec.stages));
+  NOISEVSL_RETURN_IF_ERROR(ProblemsStatus(ValidateStages(spec.stages), "control."));
   const int n = static_cast<int>(spec.stages.size());
   if (spec.persist_intervals < 1) {
     return Status::InvalidInput(fmt::format(
@@ -85,12 +56,7 @@ Result<Controller> Controller::Create(const config::ControlSpec& spec,
   }
   Controller c(model, std::move(target));
   c.stages_ = spec.stages;
-  for (int k = 0; k < n; ++k) {
-    for (int m = 0; m < acoustics::kCategories; ++m) {
-      c.speed_kmh_[k][m] = spec.groups[m] == config::LimitGroup::kHgv ? spec.stages[k].hgv_kmh
-                                                                     : spec.stages[k].pass_kmh;
-    }
-  }
+  c.groups_ = spec.groups;
   c.persist_ = spec.persist_intervals;
   c.interval_s_ = spec.interval_s;
   c.timeout_s_ = spec.outage.timeout_s;
@@ -99,7 +65,8 @@ Result<Controller> Controller::Create(const config::ControlSpec& spec,
   return c;
 }
 
-double Controller::StageIndicatorDba(const traffic::TrafficState& state, int k) const {
+double StageIndicatorDba(const acoustics::EmissionModel& model, const StageSpec& stage,
+                         const traffic::LimitGroups& groups, const traffic::TrafficState& state) {
   double energy = 0;
   for (int m = 0; m < acoustics::kCategories; ++m) {
     const double q = state.categories[m].flow_vph;
@@ -107,10 +74,15 @@ double Controller::StageIndicatorDba(const traffic::TrafficState& state, int k) 
     // stage meets the target and the most restrictive one is chosen (issue #11 item 13).
     if (!(q >= 0) || std::isinf(q)) return std::numeric_limits<double>::infinity();
     if (q == 0) continue;  // zero flow: silence
-    const double l = model_.LineLwA(acoustics::kAllCategories[m], q, speed_kmh_[k][m]);
+    const double v_kmh = groups[m] == traffic::LimitGroup::kHgv ? stage.hgv_kmh : stage.pass_kmh;
+    const double l = model.LineLwA(acoustics::kAllCategories[m], q, v_kmh);
     energy += std::pow(10.0, l / 10.0);
   }
   return energy > 0 ? 10.0 * std::log10(energy) : kNegInf;
+}
+
+double Controller::StageIndicatorDba(const traffic::TrafficState& state, int k) const {
+  return control::StageIndicatorDba(model_, stages_[k], groups_, state);
 }
 
 int Controller::DesiredStage(const std::array<double, kMaxStages>& indicator_dba,

@@ -20,7 +20,7 @@ double WrapDay(double clock_s) {
 }
 
 // Period structure shared by TargetProfile and CalibratePeriodMeans.
-Status ValidatePeriods(const config::TargetSpec& spec, std::vector<double>* start_s) {
+Status ValidatePeriods(const TargetSpec& spec, std::vector<double>* start_s) {
   if (spec.periods.empty()) {
     return Status::InvalidInput("control.target.periods: expected at least one period");
   }
@@ -57,7 +57,7 @@ double PeriodLength(const std::vector<double>& start_s, int p) {
 
 }  // namespace
 
-Result<TargetProfile> TargetProfile::Create(const config::TargetSpec& spec,
+Result<TargetProfile> TargetProfile::Create(const TargetSpec& spec,
                                             const std::vector<double>& period_means_dba) {
   TargetProfile tp;
   NOISEVSL_RETURN_IF_ERROR(ValidatePeriods(spec, &tp.start_s_));
@@ -120,6 +120,16 @@ Result<TargetProfile> TargetProfile::Create(const config::TargetSpec& spec,
 
 int TargetProfile::PeriodIndex(double clock_s) const { return PeriodOf(start_s_, WrapDay(clock_s)); }
 
+int PeriodIndex(const TargetSpec& spec, double clock_s) {
+  // PeriodOf's rule on the starts (strictly increasing), without building them.
+  const double t = WrapDay(clock_s);
+  int found = static_cast<int>(spec.periods.size()) - 1;  // before the first start: the last
+  for (std::size_t p = 0; p < spec.periods.size(); ++p) {
+    if (spec.periods[p].start_h * 3600.0 <= t) found = static_cast<int>(p);
+  }
+  return found;
+}
+
 double TargetProfile::TargetDba(double clock_s) const {
   const double t = WrapDay(clock_s);
   const int n = num_periods();
@@ -158,7 +168,7 @@ double TargetProfile::max_slope_db_per_s() const {
   return m;
 }
 
-Result<std::vector<double>> CalibratePeriodMeans(const config::TargetSpec& spec,
+Result<std::vector<double>> CalibratePeriodMeans(const TargetSpec& spec,
                                                  std::span<const double> clock_s,
                                                  std::span<const double> indicator_dba,
                                                  MeanKind kind) {

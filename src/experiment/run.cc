@@ -15,6 +15,7 @@
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast.h"
+#include "noisevsl/demand/profile.h"
 #include "noisevsl/experiment/receiver.h"
 #include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/sim/simulator.h"

@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/core.h>
 
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/control/controller.h"
 #include "noisevsl/control/target.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/traffic/estimator.h"
@@ -69,7 +71,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   const double clock0_s = ev.start_h * 3600.0;
 
   // --- Target, controller, estimator -------------------------------------------------
-  config::ControlSpec control = sc.control;
+  control::ControlSpec control = sc.control;
   const std::size_t num_periods = control.target.periods.size();
   bool has_target = true;
   if (!spec.period_means_dba.empty()) {
@@ -81,25 +83,29 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   } else {
     for (const auto& p : control.target.periods) has_target = has_target && p.mean_level_dba.has_value();
   }
-  if (!has_target) {
-    if (is_controller) {
-      return Status::InvalidInput(fmt::format(
-          "scenario {}: the controller needs a mean level L̄_p for every period of control.target.periods "
-          "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
-          run.name));
-    }
-    for (auto& p : control.target.periods) {
-      if (!p.mean_level_dba) p.mean_level_dba = 0.0;  // placeholder: periods only
-    }
+  if (!has_target && is_controller) {
+    return Status::InvalidInput(fmt::format(
+        "scenario {}: the controller needs a mean level L̄_p for every period of control.target.periods "
+        "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
+        run.name));
   }
+  // The target only with every L̄_p; a static scenario without them still has the periods
+  // (control::PeriodIndex) and its stage indicators (control::StageIndicatorDba).
   std::vector<double> means;
-  for (const auto& p : control.target.periods) means.push_back(*p.mean_level_dba);
-  auto profile = control::TargetProfile::Create(control.target, means);
-  if (!profile.ok()) return profile.status();
-  const control::TargetProfile target = profile.value();
-  auto ctl = control::Controller::Create(control, *spec.model, target, 0);
-  if (!ctl.ok()) return ctl.status();
-  control::Controller controller = std::move(ctl).value();
+  std::optional<control::TargetProfile> target;
+  if (has_target) {
+    for (const auto& p : control.target.periods) means.push_back(*p.mean_level_dba);
+    auto profile = control::TargetProfile::Create(control.target, means);
+    if (!profile.ok()) return profile.status();
+    target = std::move(profile).value();
+  }
+  std::optional<control::Controller> controller;
+  if (is_controller) {
+    auto ctl = control::Controller::Create(control, *spec.model, *target, 0);
+    if (!ctl.ok()) return ctl.status();
+    controller = std::move(ctl).value();
+  }
+  auto period_of = [&control](double clock_s) { return control::PeriodIndex(control.target, clock_s); };
   auto est = traffic::WindowEstimator::Create(control.window_s);
   if (!est.ok()) return est.status();
   traffic::WindowEstimator estimator = std::move(est).value();
@@ -110,7 +116,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   RunResult rec;
   rec.scenario_name = run.name;
   rec.controller = is_controller;
-  rec.num_stages = controller.num_stages();
+  rec.num_stages = static_cast<int>(control.stages.size());
   for (const auto& p : control.target.periods) rec.period_names.push_back(p.name);
   if (has_target) rec.period_means_dba = means;
   const std::size_t P = num_periods;
@@ -133,12 +139,12 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   std::array<MeanAcc, 3> interval_speed{};
 
   // --- Initial limits (t = 0) -----------------------------------------------------------
-  config::StageSpec limits = is_controller ? controller.stage(controller.active_stage()) : run.limits;
+  control::StageSpec limits = is_controller ? controller->stage(controller->active_stage()) : run.limits;
   const int static_stage = is_controller ? -1 : StageOf(control.stages, run.limits);
   NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
-  rec.limit_changes.push_back({0.0, clock0_s, is_controller ? controller.active_stage() : static_stage,
+  rec.limit_changes.push_back({0.0, clock0_s, is_controller ? controller->active_stage() : static_stage,
                                limits.pass_kmh, limits.hgv_kmh});
-  int prev_active = is_controller ? controller.active_stage() : static_stage;
+  int prev_active = is_controller ? controller->active_stage() : static_stage;
 
   for (std::int64_t n = 1; n <= end_steps; ++n) {
     // step
@@ -170,7 +176,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       leq60.Add(s.lp_dba);
       if (evaluated) {
         const double clock = clock0_s + t;
-        const std::size_t p = static_cast<std::size_t>(target.PeriodIndex(clock));
+        const std::size_t p = static_cast<std::size_t>(period_of(clock));
         rec.receiver.push_back({t, clock, s.lp_dba, leq60.LeqDb(), s.vehicles});
         rec.leq[p].Add(s.lp_dba);
         rec.leq[P].Add(s.lp_dba);
@@ -195,7 +201,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       ControlRow row{};
       row.time_s = t;
       row.clock_s = clock;
-      row.period = target.PeriodIndex(clock);
+      row.period = period_of(clock);
       std::array<acoustics::CategoryFlow, acoustics::kCategories> flows{};
       std::size_t nf = 0;
       for (acoustics::Category c : acoustics::kAllCategories) {
@@ -204,9 +210,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         if (cs.count > 0) flows[nf++] = {c, cs.flow_vph, cs.mean_speed_kmh};
       }
       row.indicator_obs_dba = spec.model->LineLwATotal(std::span(flows.data(), nf));
-      row.target_dba = has_target ? target.TargetDba(clock) : kNaN;
+      row.target_dba = target ? target->TargetDba(clock) : kNaN;
       if (is_controller) {
-        const control::Decision d = controller.Decide(state, clock);
+        const control::Decision d = controller->Decide(state, clock);
         row.indicator_dba = d.indicator_dba;
         row.desired_stage = d.desired_stage;
         row.active_stage = d.active_stage;
@@ -214,7 +220,10 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         row.reason = control::ReasonName(d.reason);
         limits = d.limits;
       } else {
-        for (int k = 0; k < rec.num_stages; ++k) row.indicator_dba[k] = controller.StageIndicatorDba(state, k);
+        for (int k = 0; k < rec.num_stages; ++k) {
+          row.indicator_dba[k] = control::StageIndicatorDba(*spec.model, control.stages[static_cast<std::size_t>(k)],
+                                                            control.groups, state);
+        }
         row.desired_stage = row.active_stage = static_stage;
         row.persistence_count = 0;
         row.reason = "static";

@@ -161,14 +161,6 @@ size_t PeriodOfClock(const config::TargetSpec& spec, double clock_s) {
 
 }  // namespace
 
-std::optional<double> PaperMeanLevelDba(const std::string& period_name) {
-  // Paper §III-C (also data/paper/paper_results.json "calibration").
-  if (period_name == "day") return 89.54;
-  if (period_name == "evening") return 88.10;
-  if (period_name == "night") return 80.01;
-  return std::nullopt;
-}
-
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed) {
   return IncompleteRunReason(run_dir, config_hash, scenario, seed).empty();

@@ -19,12 +19,12 @@ using acoustics::Category;
 constexpr double kH = 3600.0;
 constexpr double kNoon = 12 * kH;  // day period, far from ramps: target 88.04
 
-std::vector<config::StageSpec> TableII() {
+std::vector<StageSpec> TableII() {
   return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
 }
 
-config::ControlSpec PaperControl() {
-  config::ControlSpec c;
+ControlSpec PaperControl() {
+  ControlSpec c;
   c.stages = TableII();
   c.target.periods = {{"day", 7, 89.54}, {"evening", 19, 88.10}, {"night", 23, 80.01}};
   return c;  // window 60 s, interval 60 s, N_persist 5, outage 600 s → stage 2
@@ -39,7 +39,7 @@ const acoustics::EmissionModel& Model() {
   return m;
 }
 
-Controller MakeController(const config::ControlSpec& c, int initial = 0) {
+Controller MakeController(const ControlSpec& c, int initial = 0) {
   auto t = TargetProfile::Create(c.target, {});
   EXPECT_TRUE(t.ok()) << t.status().ToString();
   auto r = Controller::Create(c, Model(), std::move(t).value(), initial);
@@ -55,33 +55,42 @@ std::vector<double> Want(int desired, double target, int n = 5) {
 }
 
 // --- stage table and creation ----------------------------------------------------------
+// The one stage-table check (control/params.h), used by config and Controller::Create.
+std::string StageErrors(const std::vector<StageSpec>& stages) {
+  const Status s = ProblemsStatus(ValidateStages(stages), "control.");
+  return s.ok() ? std::string("OK") : s.message();
+}
+
 TEST(ValidateStages, AcceptsTableIIAndNamesEveryError) {
-  EXPECT_TRUE(ValidateStages(TableII()).ok());
-  EXPECT_FALSE(ValidateStages({}).ok());
-  Status s = ValidateStages({{100, 80}, {90, 90}, {0, 70}, {95, 60}});
-  ASSERT_FALSE(s.ok());
-  const std::string& m = s.message();
+  EXPECT_EQ(StageErrors(TableII()), "OK");
+  EXPECT_EQ(StageErrors(PaperStages()), "OK");
+  EXPECT_EQ(StageErrors({}), "control.stages: expected 1 to 16 [[control.stages]] tables, got 0");
+  const std::string m = StageErrors({{100, 80}, {90, 90}, {0, 70}, {95, 60}});
   EXPECT_NE(m.find("control.stages[1].hgv_kmh: must be <= stages[0].hgv_kmh (80), got 90"),
             std::string::npos)
       << m;
-  EXPECT_NE(m.find("control.stages[2].pass_kmh: expected a finite speed > 0, got 0"),
+  EXPECT_NE(m.find("control.stages[2].pass_kmh: expected a number in [5, 200], got 0"),
             std::string::npos)
       << m;
-  EXPECT_NE(m.find("control.stages[3].pass_kmh: must be <= stages[2].pass_kmh (0), got 95"),
-            std::string::npos)
-      << m;
-  std::vector<config::StageSpec> many(kMaxStages + 1, {80, 80});
-  EXPECT_NE(ValidateStages(many).message().find("at most 16"), std::string::npos);
+  // A limit out of range is not compared with its neighbours (95 after the invalid 0).
+  EXPECT_EQ(m.find("stages[3].pass_kmh"), std::string::npos) << m;
+  const Problems p = ValidateStages(std::vector<StageSpec>{{100, 80}, {90, 90}});
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].key, "stages[1].hgv_kmh");
+  EXPECT_EQ(p[0].element, 1);
+  std::vector<StageSpec> many(kMaxStages + 1, {80, 80});
+  EXPECT_NE(StageErrors(many).find("expected 1 to 16"), std::string::npos);
+  EXPECT_EQ(StageErrors(std::vector<StageSpec>(kMaxStages, {80, 80})), "OK");
 }
 
 TEST(Controller, CreateValidates) {
   auto t = TargetProfile::Create(PaperControl().target, {});
   ASSERT_TRUE(t.ok());
-  auto err = [&](config::ControlSpec c, int initial = 0) {
+  auto err = [&](ControlSpec c, int initial = 0) {
     auto r = Controller::Create(c, Model(), t.value(), initial);
     return r.ok() ? std::string("OK") : r.status().message();
   };
-  config::ControlSpec c = PaperControl();
+  ControlSpec c = PaperControl();
   EXPECT_EQ(err(c), "OK");
   EXPECT_NE(err(c, 5).find("initial stage"), std::string::npos);
   c.outage.failsafe_stage = 5;
@@ -125,8 +134,8 @@ TEST(Controller, StageIndicatorUsesGroupLimitsAndEnergeticSum) {
   EXPECT_DOUBLE_EQ(c.StageIndicatorDba(State(0, 100, 300), 2),
                    c.StageIndicatorDba(State(0, 100, 300), 0));
   // Groups are configurable: put category 3 on the car limit.
-  config::ControlSpec spec = PaperControl();
-  spec.groups[2] = config::LimitGroup::kPassenger;
+  ControlSpec spec = PaperControl();
+  spec.groups[2] = traffic::LimitGroup::kPassenger;
   Controller c2 = MakeController(spec);
   EXPECT_NEAR(c2.StageIndicatorDba(State(0, 0, 400), 0), m.LineLwA(Category::k3, 400, 100), 1e-9);
 }
@@ -252,7 +261,7 @@ TEST(Persistence, DirectionFlipRestartsAtOne) {
 }
 
 TEST(Persistence, NPersistOneMovesEveryInterval) {
-  config::ControlSpec spec = PaperControl();
+  ControlSpec spec = PaperControl();
   spec.persist_intervals = 1;
   Controller c = MakeController(spec);
   for (int i = 1; i <= 4; ++i)
@@ -296,7 +305,7 @@ TEST(CoreNight, EntryJumpsToLastStageAndExitResumesPersistence) {
 }
 
 TEST(CoreNight, NotEnforcedWhenDisabled) {
-  config::ControlSpec spec = PaperControl();
+  ControlSpec spec = PaperControl();
   spec.target.enforce_core_night = false;
   Controller c = MakeController(spec, 1);
   Decision d = c.DecideWithIndicators(std::vector<double>(5, -100), 3 * kH);
@@ -373,7 +382,7 @@ TEST(Reason, Names) {
 // A day of 1440 one-minute intervals from 06:00, flows held for random spells (1–30
 // intervals) with random per-category levels, occasional outages.
 RC_GTEST_PROP(ControllerProp, StageBoundsAndPersistence, ()) {
-  config::ControlSpec spec = PaperControl();
+  ControlSpec spec = PaperControl();
   spec.persist_intervals = *rc::gen::inRange(1, 8);
   const int n_persist = spec.persist_intervals;
   const int initial = *rc::gen::inRange(0, 5);

@@ -15,19 +15,19 @@ namespace {
 
 constexpr double kH = 3600.0;
 
-config::TargetSpec PaperSpec() {
-  config::TargetSpec s;
+TargetSpec PaperSpec() {
+  TargetSpec s;
   s.periods = {{"day", 7, 89.54}, {"evening", 19, 88.10}, {"night", 23, 80.01}};
   return s;  // ΔL 1.5 dB, T_smooth 3600 s, night "night" (defaults)
 }
 
-TargetProfile Make(const config::TargetSpec& s, const std::vector<double>& means = {}) {
+TargetProfile Make(const TargetSpec& s, const std::vector<double>& means = {}) {
   auto r = TargetProfile::Create(s, means);
   EXPECT_TRUE(r.ok()) << r.status().ToString();
   return std::move(r).value();
 }
 
-std::string ErrorOf(const config::TargetSpec& s, const std::vector<double>& means = {}) {
+std::string ErrorOf(const TargetSpec& s, const std::vector<double>& means = {}) {
   auto r = TargetProfile::Create(s, means);
   return r.ok() ? std::string("OK") : r.status().message();
 }
@@ -85,7 +85,7 @@ TEST(TargetProfile, PeriodIndexAndCoreNight) {
 }
 
 TEST(TargetProfile, CoreNightCanBeDisabledAndZeroSmoothIsAStep) {
-  config::TargetSpec s = PaperSpec();
+  TargetSpec s = PaperSpec();
   s.enforce_core_night = false;
   EXPECT_FALSE(Make(s).InCoreNight(3 * kH));
   s = PaperSpec();
@@ -99,7 +99,7 @@ TEST(TargetProfile, CoreNightCanBeDisabledAndZeroSmoothIsAStep) {
 }
 
 TEST(TargetProfile, MeansFromCalibrationWhereConfigGivesNone) {
-  config::TargetSpec s = PaperSpec();
+  TargetSpec s = PaperSpec();
   s.periods[1].mean_level_dba.reset();
   EXPECT_NE(ErrorOf(s).find("control.target.periods[1].mean_level_dba"), std::string::npos);
   TargetProfile t = Make(s, {0, 85.0, 0});  // entries 0 and 2 are ignored: config wins
@@ -111,7 +111,7 @@ TEST(TargetProfile, MeansFromCalibrationWhereConfigGivesNone) {
 }
 
 TEST(TargetProfile, ValidationErrors) {
-  config::TargetSpec s = PaperSpec();
+  TargetSpec s = PaperSpec();
   s.smooth_half_width_s = 7200.5;  // evening lasts 4 h: 2·T_smooth must be <= 14400 s
   EXPECT_NE(ErrorOf(s).find("control.target.smooth_half_width_s"), std::string::npos);
   EXPECT_NE(ErrorOf(s).find("evening"), std::string::npos);
@@ -135,7 +135,7 @@ TEST(TargetProfile, ValidationErrors) {
 }
 
 TEST(TargetProfile, TouchingWindowsStayContinuous) {
-  config::TargetSpec s = PaperSpec();
+  TargetSpec s = PaperSpec();
   s.smooth_half_width_s = 7200;  // evening is all ramp: 17–21 up/down, 21–01 ...
   TargetProfile t = Make(s);
   EXPECT_NEAR(t.TargetDba(21 * kH), 86.60, 1e-12);  // where the two evening ramps meet
@@ -154,7 +154,7 @@ RC_GTEST_PROP(TargetProfileProp, ContinuousPeriodicPiecewiseLinear, ()) {
   const int n = *rc::gen::inRange(1, 6);
   auto starts = *rc::gen::unique<std::vector<int>>(n, rc::gen::inRange(0, 24));
   std::sort(starts.begin(), starts.end());
-  config::TargetSpec s;
+  TargetSpec s;
   for (int p = 0; p < n; ++p) {
     std::string name = "p";
     name += std::to_string(p);
@@ -186,7 +186,7 @@ RC_GTEST_PROP(TargetProfileProp, ContinuousPeriodicPiecewiseLinear, ()) {
 }
 
 TEST(CalibratePeriodMeans, ArithmeticAndEnergetic) {
-  config::TargetSpec s = PaperSpec();
+  TargetSpec s = PaperSpec();
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> clock = {8 * kH, 9 * kH, 10 * kH, 20 * kH, 2 * kH, 30 * kH, 3 * kH};
   std::vector<double> level = {80, 90, -inf, 70, 60, 100, 60};  // 30 h = 06:00 day 2: night
@@ -202,7 +202,7 @@ TEST(CalibratePeriodMeans, ArithmeticAndEnergetic) {
 }
 
 TEST(CalibratePeriodMeans, Errors) {
-  config::TargetSpec s = PaperSpec();
+  TargetSpec s = PaperSpec();
   std::vector<double> clock = {8 * kH, 20 * kH};
   std::vector<double> level = {80, 70};
   auto r = CalibratePeriodMeans(s, clock, level);

@@ -1,4 +1,5 @@
 #include "noisevsl/demand/bast.h"  // first: the header compiles alone
+#include "noisevsl/demand/profile.h"
 
 #include <cmath>
 #include <map>
@@ -111,8 +112,8 @@ std::string Day(const std::string& datum, const std::string& wotag, const std::s
   return out;
 }
 
-config::DemandSpec Spec(config::DayGroup g = config::DayGroup::kTueThu) {
-  config::DemandSpec s;
+DemandSpec Spec(DayGroup g = DayGroup::kTueThu) {
+  DemandSpec s;
   s.day_group = g;
   return s;
 }
@@ -200,21 +201,21 @@ TEST(BastTest, DayGroupsOnRealFile) {
   auto table = LoadBast(std::string(embedded::kBastDefaultName));
   ASSERT_TRUE(table.ok());
   DemandAnomalies an;
-  auto a = SelectProfile(*table, Spec(config::DayGroup::kAllDays), &an);
+  auto a = SelectProfile(*table, Spec(DayGroup::kAllDays), &an);
   ASSERT_TRUE(a.ok());
   EXPECT_EQ(a->days_used, static_cast<int>(all.size()));
   // 28 March and 31 October hour 03, flag 'z' on every value.
   EXPECT_EQ(an.clock_change_hours, z_rows);
   EXPECT_EQ(an.flagged_values, z_values);
   EXPECT_EQ(z_rows, 2);
-  auto s = SelectProfile(*table, Spec(config::DayGroup::kSaturday), nullptr);
+  auto s = SelectProfile(*table, Spec(DayGroup::kSaturday), nullptr);
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->days_used, static_cast<int>(sat.size()));
-  auto su = SelectProfile(*table, Spec(config::DayGroup::kSundayHoliday), nullptr);
+  auto su = SelectProfile(*table, Spec(DayGroup::kSundayHoliday), nullptr);
   ASSERT_TRUE(su.ok());
   EXPECT_EQ(su->days_used, static_cast<int>(sun.size()));
 
-  auto d = Spec(config::DayGroup::kDate);
+  auto d = Spec(DayGroup::kDate);
   d.date = "2021-06-15";
   auto one = SelectProfile(*table, d, nullptr);
   ASSERT_TRUE(one.ok());
@@ -353,23 +354,23 @@ TEST(BastTest, FlagPolicies) {
   EXPECT_EQ(an.clock_change_hours, 1);
   EXPECT_EQ(an.skipped_hours, 0);
 
-  spec.flagged = config::FlaggedPolicy::kSkip;
+  spec.flagged = FlaggedPolicy::kSkip;
   auto skip = SelectProfile(*table, spec, &an);
   ASSERT_TRUE(skip.ok());
   EXPECT_DOUBLE_EQ(skip->flow_vph[2][0], 100);  // only day 1 for that hour
   EXPECT_DOUBLE_EQ(skip->flow_vph[3][0], 150);
   EXPECT_EQ(an.skipped_hours, 1);
 
-  spec.flagged = config::FlaggedPolicy::kFail;
+  spec.flagged = FlaggedPolicy::kFail;
   auto fail = SelectProfile(*table, spec, &an);
   ASSERT_FALSE(fail.ok());
   EXPECT_NE(fail.status().message().find("f.csv:28: column K_Pkw_R1: flagged value 'z'"), std::string::npos)
       << fail.status().message();
 
   // Skipping every instance of an hour leaves it empty: an error, not a zero.
-  auto only2 = Spec(config::DayGroup::kDate);
+  auto only2 = Spec(DayGroup::kDate);
   only2.date = "2021-06-16";
-  only2.flagged = config::FlaggedPolicy::kSkip;
+  only2.flagged = FlaggedPolicy::kSkip;
   auto empty_hour = SelectProfile(*table, only2, nullptr);
   ASSERT_FALSE(empty_hour.ok());
   EXPECT_NE(empty_hour.status().message().find("hour 03"), std::string::npos) << empty_hour.status().message();
@@ -432,8 +433,8 @@ TEST(BastTest, HourlyFlowsWrap) {
   EXPECT_TRUE(HourlyFlows(p, 0, 0).empty());
 }
 
-config::TargetSpec Periods() {
-  config::TargetSpec t;
+control::TargetSpec Periods() {
+  control::TargetSpec t;
   t.periods = {{"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   return t;
 }
@@ -456,10 +457,10 @@ TEST(BastTest, CalibrationIsExact) {
   ASSERT_TRUE(profile.ok());
   auto model = acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015, {});
   ASSERT_TRUE(model.ok()) << model.status().ToString();
-  const config::StageSpec s0{100, 80};
-  const std::array<config::LimitGroup, acoustics::kCategories> groups = {
-      config::LimitGroup::kPassenger, config::LimitGroup::kHgv, config::LimitGroup::kHgv,
-      config::LimitGroup::kPassenger, config::LimitGroup::kPassenger};
+  const control::StageSpec s0{100, 80};
+  const std::array<traffic::LimitGroup, acoustics::kCategories> groups = {
+      traffic::LimitGroup::kPassenger, traffic::LimitGroup::kHgv, traffic::LimitGroup::kHgv,
+      traffic::LimitGroup::kPassenger, traffic::LimitGroup::kPassenger};
   const std::map<std::string, double> targets = {{"day", 89.54}, {"evening", 88.10}, {"night", 80.01}};
   const auto periods = Periods();
   auto cal = CalibrateProfile(*profile, periods, targets, *model, s0, groups);

@@ -14,6 +14,7 @@
 
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/demand/bast.h"
+#include "noisevsl/demand/profile.h"
 
 namespace noisevsl::sim {
 namespace {

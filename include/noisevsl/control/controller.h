@@ -16,7 +16,7 @@
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/common/status.h"
-#include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 #include "noisevsl/control/target.h"
 #include "noisevsl/traffic/estimator.h"
 
@@ -37,8 +37,6 @@ enum class Reason {
 // "no_data_hold", "failsafe", "recovered".
 std::string_view ReasonName(Reason r);
 
-inline constexpr int kMaxStages = 16;
-
 struct Decision {
   double time_s = 0;  // clock time of the decision (s since local midnight of day 1)
   int num_stages = 0;
@@ -52,14 +50,14 @@ struct Decision {
   bool core_night = false;
   int no_data_intervals = 0;  // consecutive intervals without data, including this one
   Reason reason = Reason::kHold;
-  config::StageSpec limits;  // of the active stage
+  StageSpec limits;  // of the active stage
 };
 
 class Controller {
  public:
-  // Validates spec.stages (ValidateStages), persist_intervals >= 1, interval_s > 0,
+  // Validates spec.stages (ValidateStages, control/params.h), persist_intervals >= 1, interval_s > 0,
   // outage.timeout_s > 0, outage.failsafe_stage and initial_stage in [0, N−1].
-  static Result<Controller> Create(const config::ControlSpec& spec,
+  static Result<Controller> Create(const ControlSpec& spec,
                                    const acoustics::EmissionModel& model, TargetProfile target,
                                    int initial_stage = 0);
 
@@ -71,7 +69,7 @@ class Controller {
   // One control interval without data (detector outage).
   Decision DecideNoData(double clock_s);
 
-  // L'W,eq,line (dB(A)) at stage k for the given state; -inf if every flow is zero.
+  // L'W,eq,line (dB(A)) at stage k for the given state (control::StageIndicatorDba).
   [[nodiscard]] double StageIndicatorDba(const traffic::TrafficState& state, int k) const;
   // Least restrictive stage whose indicator <= target_dba, else N−1 (paper Eq. 4).
   [[nodiscard]] int DesiredStage(const std::array<double, kMaxStages>& indicator_dba,
@@ -79,7 +77,7 @@ class Controller {
 
   [[nodiscard]] int active_stage() const { return active_; }
   [[nodiscard]] int num_stages() const { return static_cast<int>(stages_.size()); }
-  [[nodiscard]] const config::StageSpec& stage(int k) const { return stages_[k]; }
+  [[nodiscard]] const StageSpec& stage(int k) const { return stages_[k]; }
   [[nodiscard]] const TargetProfile& target() const { return target_; }
 
  private:
@@ -90,9 +88,8 @@ class Controller {
 
   acoustics::EmissionModel model_;
   TargetProfile target_;
-  std::vector<config::StageSpec> stages_;
-  // speed_kmh_[k][m]: speed of category m at stage k (its group's limit).
-  std::array<std::array<double, acoustics::kCategories>, kMaxStages> speed_kmh_{};
+  std::vector<StageSpec> stages_;
+  traffic::LimitGroups groups_{};
   int persist_ = 5;
   double interval_s_ = 60;
   double timeout_s_ = 600;
@@ -104,9 +101,11 @@ class Controller {
   bool was_core_night_ = false;
 };
 
-// Validates a stage table: non-empty, at most kMaxStages, both limits finite and > 0,
-// both non-increasing in k. All errors, one per line, each naming
-// "control.stages[k].pass_kmh" / "control.stages[k].hgv_kmh".
-Status ValidateStages(const std::vector<config::StageSpec>& stages);
+// L'W,eq,line (dB(A), paper Eq. 2–3) of `stage` for the estimated flows: each category at
+// the limit of its group. -inf if every flow is zero (silence); +inf if a flow is not a
+// finite number >= 0 (no stage meets a target). What the controller compares with the
+// target, and what a static scenario logs per stage (no Controller, no target needed).
+double StageIndicatorDba(const acoustics::EmissionModel& model, const StageSpec& stage,
+                         const traffic::LimitGroups& groups, const traffic::TrafficState& state);
 
 }  // namespace noisevsl::control

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "noisevsl/common/status.h"
-#include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 
 namespace noisevsl::control {
 
@@ -24,7 +24,7 @@ class TargetProfile {
   // in [0, 24) strictly increasing, finite means, delta_l_db finite, T_smooth finite
   // >= 0 and 2·T_smooth <= every period's length, night_period names a period when
   // enforce_core_night. Errors name "control.target.<key>".
-  static Result<TargetProfile> Create(const config::TargetSpec& spec,
+  static Result<TargetProfile> Create(const TargetSpec& spec,
                                       const std::vector<double>& period_means_dba);
 
   // clock_s = seconds since local midnight (any value; taken mod 86400).
@@ -50,6 +50,11 @@ class TargetProfile {
   int night_ = -1;                  // index of the core-night period, or -1
 };
 
+// The period of spec.periods containing clock_s: TargetProfile::PeriodIndex without the
+// means (a static scenario's periods need no L̄_p). spec.periods non-empty, start_h
+// strictly increasing (ValidateTarget).
+int PeriodIndex(const TargetSpec& spec, double clock_s);
+
 // How CalibratePeriodMeans averages the samples of one period.
 enum class MeanKind {
   kArithmetic,  // mean of the dB values (default; the paper's "mean emission indicator")
@@ -60,7 +65,7 @@ enum class MeanKind {
 // assigned to periods by PeriodIndex(clock_s[i] mod 86400); -inf samples (empty
 // windows) are skipped. Errors: size mismatch, NaN or +inf sample, invalid periods, a
 // period with no finite sample. Returns one mean per spec.periods entry.
-Result<std::vector<double>> CalibratePeriodMeans(const config::TargetSpec& spec,
+Result<std::vector<double>> CalibratePeriodMeans(const TargetSpec& spec,
                                                  std::span<const double> clock_s,
                                                  std::span<const double> indicator_dba,
                                                  MeanKind kind = MeanKind::kArithmetic);

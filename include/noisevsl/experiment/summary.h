@@ -16,12 +16,13 @@
 
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 
 namespace noisevsl::experiment {
 
 // L̄_p published in the paper §III-C (for calibration.json's comparison column); nullopt
-// for a period name the paper does not have.
-std::optional<double> PaperMeanLevelDba(const std::string& period_name);
+// for a period name the paper does not have. Defined once, with the paper's periods.
+using control::PaperMeanLevelDba;
 
 // The resume rule: run_dir/run.json exists, parses, has "ok": true and the given
 // config_hash, scenario and seed, and its seal verifies (every result file present with

@@ -1,0 +1,36 @@
+// [demand]: the demand layer's parameters (which BASt file, direction, days, class mapping,
+// scale, optional calibration) and the one default BASt class → CNOSSOS mapping.
+// config reads the TOML section into DemandSpec (and resolves bast_file); demand builds
+// the profile from it (demand/profile.h).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace noisevsl::demand {
+
+enum class DayGroup : std::uint8_t { kDate, kAllDays, kTueThu, kSaturday, kSundayHoliday };
+enum class FlaggedPolicy : std::uint8_t { kUse, kSkip, kFail };
+
+struct DemandSpec {
+  std::string bast_file;            // resolved (absolute) path, or embedded::kBastDefaultName
+  std::uint64_t bast_file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
+  std::string direction = "R1";     // "R1" or "R2"
+  DayGroup day_group = DayGroup::kTueThu;
+  std::string date;  // "2021-06-15" when day_group == kDate
+  // BASt class ("Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son") → CNOSSOS category
+  // name, or "share" (distributed over 1..3 in proportion). Empty = DefaultClassMap().
+  std::map<std::string, std::string> class_map;
+  FlaggedPolicy flagged = FlaggedPolicy::kUse;  // for K_* flags other than '-'
+  double scale = 1.0;                           // multiplies every hourly volume
+  // Optional calibration: rescale volumes per period so the S1 indicator means equal
+  // these values (dB(A)); empty = off.
+  std::map<std::string, double> calibrate_to_dba;
+};
+
+// The default BASt class → CNOSSOS mapping (paper §III-A, docs/demand.md): Pkw, Lfw, PmA →
+// "1"; LoA, Bus → "2"; Lzg → "3"; Mot → "4b"; Son → "share".
+std::map<std::string, std::string> DefaultClassMap();
+
+}  // namespace noisevsl::demand

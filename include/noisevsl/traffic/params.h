@@ -1,0 +1,55 @@
+// Traffic-layer parameters: which speed limit each CNOSSOS category follows (read by
+// control, demand, sim, experiment) and [fleet], the vehicles and drivers of the simulated
+// traffic (written into SUMO's vType files by sim). Ranges: config (docs/configuration.md).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "noisevsl/acoustics/cnossos.h"
+
+namespace noisevsl::traffic {
+
+// Which speed limit a CNOSSOS category follows.
+enum class LimitGroup : std::uint8_t { kPassenger, kHgv };
+
+// Per CNOSSOS category (index acoustics::Index): its limit group.
+using LimitGroups = std::array<LimitGroup, acoustics::kCategories>;
+
+// Paper: categories 2 and 3 follow the HGV limit, 1, 4a, 4b the passenger-car limit.
+inline constexpr LimitGroups kPaperLimitGroups = {LimitGroup::kPassenger, LimitGroup::kHgv,
+                                                  LimitGroup::kHgv, LimitGroup::kPassenger,
+                                                  LimitGroup::kPassenger};
+
+// One driver profile of the vTypeDistribution (paper §III-A; values are assumptions).
+struct DriverProfile {
+  std::string name;  // "conservative", "normal", "aggressive"
+  double probability = 0;
+  double speed_factor_mean = 1, speed_factor_dev = 0.1;
+  double tau_s = 1, min_gap_m = 2.5, accel_mps2 = 2.6, decel_mps2 = 4.5, sigma = 0.5;
+  double lc_speed_gain = 1, lc_keep_right = 1, lc_cooperative = 1, lc_assertive = 1;
+};
+
+// Vehicle type per CNOSSOS category present in the simulation.
+struct VehicleClassSpec {
+  acoustics::Category category = acoustics::Category::k1;
+  std::string vclass = "passenger";  // SUMO vClass
+  double length_m = 4.5;
+  double max_speed_kmh = 200;               // vehicle's own cap (HGVs: 80)
+  double accel_scale = 1, decel_scale = 1;  // multiplies the profile's accel/decel
+};
+
+// [fleet]
+struct FleetSpec {
+  std::vector<VehicleClassSpec> classes;  // categories 1, 2, 3, 4b by default
+  std::vector<DriverProfile> profiles;    // probabilities sum to 1
+};
+
+// The defaults (configs/paper.toml): vehicle classes per category and the three driver
+// profiles (assumptions: docs/demand.md, driver profiles).
+std::vector<VehicleClassSpec> PaperClasses();
+std::vector<DriverProfile> PaperProfiles();
+
+}  // namespace noisevsl::traffic
