@@ -108,7 +108,7 @@ inline Status RunConfig(std::string_view input) {
   if (!r.ok()) return CheckedError(r.status(), "fuzz.toml");
   const config::Scenario& s = *r;
   const auto& stages = s.control.stages;
-  if (stages.empty() || stages.size() > static_cast<std::size_t>(config::kMaxStages)) {
+  if (stages.empty() || stages.size() > static_cast<std::size_t>(control::kMaxStages)) {
     return Invariant("control.stages: count outside [1, kMaxStages]");
   }
   for (std::size_t i = 1; i < stages.size(); ++i) {
@@ -162,15 +162,15 @@ inline Status RunBast(std::string_view input) {
   }
   const demand::BastRow& first = t.rows.front();
   for (int variant = 0; variant < 6; ++variant) {
-    config::DemandSpec spec;
+    demand::DemandSpec spec;
     spec.direction = variant % 2 == 0 ? "R1" : "R2";
-    spec.day_group = variant < 2   ? config::DayGroup::kAllDays
-                     : variant < 4 ? config::DayGroup::kTueThu
-                                   : config::DayGroup::kDate;
+    spec.day_group = variant < 2   ? demand::DayGroup::kAllDays
+                     : variant < 4 ? demand::DayGroup::kTueThu
+                                   : demand::DayGroup::kDate;
     spec.date = fmt::format("{:04d}-{:02d}-{:02d}", first.year, first.month, first.day);
-    spec.flagged = variant == 1   ? config::FlaggedPolicy::kSkip
-                   : variant == 5 ? config::FlaggedPolicy::kFail
-                                  : config::FlaggedPolicy::kUse;
+    spec.flagged = variant == 1   ? demand::FlaggedPolicy::kSkip
+                   : variant == 5 ? demand::FlaggedPolicy::kFail
+                                  : demand::FlaggedPolicy::kUse;
     if (variant == 3)
       spec.class_map = {{"Pkw", "1"}, {"Lzg", "3"}, {"Son", "none"}, {"Bus", "share"}};
     demand::DemandAnomalies an;
