@@ -59,7 +59,7 @@ int Run(const Options& opt) {
     fmt::print(stderr, "{}\n", TerminalSafe(scenario.status().message()));
     return scenario.status().ExitCode();
   }
-  const config::ControlSpec& spec = scenario->control;
+  const control::ControlSpec& spec = scenario->control;
   const bool csv = opt.format == "csv";
   WriteState write_state = WriteState::kOk;
   int write_errno = 0;

@@ -40,7 +40,7 @@ constexpr std::uint32_t kMaxSeed = 2147483647;
 // Each value a level in [0, 200] dB(A) (as control.target.periods[].mean_level_dba), each
 // period given once.
 Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
-                                             const config::TargetSpec& target) {
+                                             const control::TargetSpec& target) {
   std::map<std::string, double> given;
   std::size_t pos = 0;
   while (pos <= text.size()) {
@@ -155,7 +155,7 @@ Action AddRunCommand(CLI::App& root) {
     req.seed = o->seed;
     req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
     SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
-    const config::TargetSpec& target = scenario->control.target;
+    const control::TargetSpec& target = scenario->control.target;
     std::string means_source = "configuration";
     if (!o->period_means.empty()) {
       auto m = ParsePeriodMeans(o->period_means, target);
@@ -173,7 +173,7 @@ Action AddRunCommand(CLI::App& root) {
       }
       req.period_means_dba = m.value();
       means_source = o->out + "/calibration.json";
-    } else if (target.calibrate == config::TargetCalibration::kBaseline &&
+    } else if (target.calibrate == control::TargetCalibration::kBaseline &&
                IsControllerScenario(*scenario, o->scenario)) {
       // The paper calibrates the S2 targets from the S1 runs: refuse to guess.
       fmt::print(stderr,

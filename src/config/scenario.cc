@@ -15,10 +15,27 @@
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/text.h"
+#include "noisevsl/common/time_grid.h"
+#include "noisevsl/control/target.h"
 #include "noisevsl/demand/bast_header.h"
 
 namespace noisevsl::config {
 namespace {
+
+// The sections' parameter types, owned by their layers.
+using acoustics::AcousticsSpec;
+using control::ControlSpec;
+using control::PeriodSpec;
+using control::StageSpec;
+using control::TargetCalibration;
+using control::TargetSpec;
+using demand::DayGroup;
+using demand::DemandSpec;
+using demand::FlaggedPolicy;
+using traffic::DriverProfile;
+using traffic::FleetSpec;
+using traffic::LimitGroup;
+using traffic::VehicleClassSpec;
 
 using internal::ErrorList;
 using internal::KeyText;
@@ -66,13 +83,9 @@ std::vector<ScenarioSpec> PaperScenarios() {
           {"S3", "static low, 60/60 km/h", ScenarioKind::kStatic, {60, 60}}};
 }
 
-// True if `k` is a whole multiple (≥ 1) of `unit`, with the run loop's tolerance
-// (experiment/run_loop.cc StepsIn: relative 1e-9).
-bool WholeMultiple(double k_value, double unit) {
-  const double k = k_value / unit;
-  const double r = std::round(k);
-  return r >= 1 && std::fabs(k - r) <= 1e-9 * r;
-}
+// True if `k_value` is a whole multiple (≥ 1) of `unit` (common/time_grid.h: the run
+// loop's rule and tolerance).
+bool WholeMultiple(double k_value, double unit) { return WholeSteps(k_value, unit) > 0; }
 
 // Adds an error if `name` is not a safe name (common/text.h): it becomes a folder name,
 // an XML id or plot text.
@@ -480,7 +493,8 @@ void ReadFleet(TableReader r, FleetSpec* f) {
                 }
               }
               t.Number("length_m", &v.length_m, Range::Closed(0.5, 30));
-              t.Number("max_speed_kmh", &v.max_speed_kmh, Range::Closed(control::kMinLimitKmh, 300));
+              t.Number("max_speed_kmh", &v.max_speed_kmh,
+                       Range::Closed(control::kMinLimitKmh, 300));
               t.Number("accel_scale", &v.accel_scale, Range::Closed(0.1, 10));
               t.Number("decel_scale", &v.decel_scale, Range::Closed(0.1, 10));
               f->classes.push_back(v);
@@ -748,6 +762,44 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
               "expected the name of a static scenario (control.target.calibrate = \"baseline\"), "
               "got {}",
               QuoteInput(s.experiment.calibration_scenario)));
+    }
+  }
+
+  // Calibration from the baseline runs: a period without mean_level_dba needs an evaluated
+  // control interval in it, or every calibration run is made for nothing (the calibration
+  // fails once they are done). Control rows fall at t = m · interval_s in (discard, end].
+  if (has_controller && s.control.target.calibrate == TargetCalibration::kBaseline) {
+    const control::TargetSpec& target = s.control.target;
+    const EvaluationSpec& e = s.evaluation;
+    std::vector<bool> reached(target.periods.size(), false);
+    std::size_t missing = 0;
+    for (const auto& p : target.periods) missing += p.mean_level_dba ? 0 : 1;
+    // The run loop's instants (experiment/run_loop.cc): steps n = k · control_steps up to
+    // end_steps, t = n · dt, evaluated when t > discard + 1e-9 s.
+    const double dt = e.step_length_s;
+    const double discard_s = e.discard_h * 3600.0;
+    const std::int64_t end_steps = std::llround(e.duration_h * 3600.0 / dt);
+    const std::int64_t control_steps = WholeSteps(s.control.interval_s, dt);
+    for (std::int64_t n = control_steps; control_steps > 0 && missing > 0 && n <= end_steps;
+         n += control_steps) {
+      const double t = static_cast<double>(n) * dt;
+      if (t <= discard_s + 1e-9) continue;
+      const auto p = static_cast<std::size_t>(control::PeriodIndex(target, e.start_h * 3600.0 + t));
+      if (!reached[p] && !target.periods[p].mean_level_dba) --missing;
+      reached[p] = true;
+    }
+    for (std::size_t p = 0; p < target.periods.size(); ++p) {
+      if (reached[p] || target.periods[p].mean_level_dba) continue;
+      const toml::node* n =
+          root.table()->at_path(fmt::format("control.target.periods[{}]", p)).node();
+      errors->Add(
+          n != nullptr ? internal::LineOf(n) : root.LineOfKey("control"),
+          fmt::format("control.target.periods[{}].mean_level_dba", p),
+          fmt::format("required: no evaluated control interval falls in period {} "
+                      "(evaluation.start_h = {}, discard_h = {}, duration_h = {}), so the "
+                      "calibration runs (control.target.calibrate = \"baseline\") cannot "
+                      "give its mean level",
+                      QuoteInput(target.periods[p].name), e.start_h, e.discard_h, e.duration_h));
     }
   }
 }

@@ -60,8 +60,9 @@ Problems ValidateStages(std::span<const StageSpec> stages) {
 Problems ValidateTarget(const TargetSpec& t) {
   Problems out;
   if (t.periods.size() < 2) {
-    out.push_back({"periods", fmt::format("expected at least 2 [[control.target.periods]] tables, got {}",
-                                          t.periods.size())});
+    out.push_back(
+        {"periods", fmt::format("expected at least 2 [[control.target.periods]] tables, got {}",
+                                t.periods.size())});
   }
   auto start_ok = [](double h) { return h >= 0 && h < 24; };
   std::set<std::string> names;
@@ -96,9 +97,9 @@ Problems ValidateTarget(const TargetSpec& t) {
     }
   }
   if (names.find(t.night_period) == names.end() && !t.periods.empty()) {
-    out.push_back({"night_period",
-                   fmt::format("expected the name of one of control.target.periods, got {}",
-                               QuoteInput(t.night_period))});
+    out.push_back(
+        {"night_period", fmt::format("expected the name of one of control.target.periods, got {}",
+                                     QuoteInput(t.night_period))});
   }
   if (starts_ok && t.periods.size() >= 2) {
     for (std::size_t i = 0; i < t.periods.size(); ++i) {

@@ -301,11 +301,12 @@ Result<DailyProfile> CalibrateProfileWith(const DailyProfile& profile,
   return out;
 }
 
-Result<DailyProfile> CalibrateProfile(
-    const DailyProfile& profile, const control::TargetSpec& periods,
-    const std::map<std::string, double>& targets_dba, const acoustics::EmissionModel& model,
-    const control::StageSpec& baseline,
-    const traffic::LimitGroups& groups) {
+Result<DailyProfile> CalibrateProfile(const DailyProfile& profile,
+                                      const control::TargetSpec& periods,
+                                      const std::map<std::string, double>& targets_dba,
+                                      const acoustics::EmissionModel& model,
+                                      const control::StageSpec& baseline,
+                                      const traffic::LimitGroups& groups) {
   return CalibrateProfileWith(profile, periods, targets_dba,
                               [&](const std::array<double, acoustics::kCategories>& q) {
                                 return HourIndicatorDba(q, model, baseline, groups);

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/common/time_grid.h"
 #include "noisevsl/control/controller.h"
 #include "noisevsl/control/target.h"
 #include "noisevsl/experiment/cancel.h"
@@ -20,15 +21,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kProgressEveryS = 600;
 
-// Number of steps in `interval_s`, or 0 if not a positive whole multiple of dt.
-std::int64_t StepsIn(double interval_s, double dt) {
-  const double k = interval_s / dt;
-  const double r = std::round(k);
-  if (!(r >= 1) || std::fabs(k - r) > 1e-9 * r) return 0;
-  return static_cast<std::int64_t>(r);
-}
-
-int StageOf(const std::vector<config::StageSpec>& stages, const config::StageSpec& s) {
+int StageOf(const std::vector<control::StageSpec>& stages, const control::StageSpec& s) {
   for (std::size_t k = 0; k < stages.size(); ++k) {
     if (stages[k].pass_kmh == s.pass_kmh && stages[k].hgv_kmh == s.hgv_kmh) return static_cast<int>(k);
   }
@@ -46,25 +39,16 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   const bool is_controller = run.kind == config::ScenarioKind::kController;
   const double dt = ev.step_length_s;
 
-  // --- Validate the time grid --------------------------------------------------------
-  const std::int64_t sample_steps = StepsIn(ev.sample_interval_s, dt);
-  const std::int64_t control_steps = StepsIn(sc.control.interval_s, dt);
-  const std::int64_t progress_steps = std::max<std::int64_t>(1, StepsIn(kProgressEveryS, dt));
-  if (sample_steps == 0) {
-    return Status::InvalidInput(fmt::format(
-        "evaluation.sample_interval_s: expected a whole multiple of step_length_s ({}), got {}", dt,
-        ev.sample_interval_s));
-  }
-  if (control_steps == 0) {
-    return Status::InvalidInput(fmt::format(
-        "control.interval_s: expected a whole multiple of evaluation.step_length_s ({}), got {}", dt,
-        sc.control.interval_s));
-  }
-  const std::int64_t window_samples = StepsIn(ev.leq_window_s, ev.sample_interval_s);
-  if (window_samples == 0) {
-    return Status::InvalidInput(fmt::format(
-        "evaluation.leq_window_s: expected a whole multiple of sample_interval_s ({}), got {}",
-        ev.sample_interval_s, ev.leq_window_s));
+  // --- The time grid (checked at load: config's time-grid check, common/time_grid.h) ---
+  const std::int64_t sample_steps = WholeSteps(ev.sample_interval_s, dt);
+  const std::int64_t control_steps = WholeSteps(sc.control.interval_s, dt);
+  const std::int64_t progress_steps = std::max<std::int64_t>(1, WholeSteps(kProgressEveryS, dt));
+  const std::int64_t window_samples = WholeSteps(ev.leq_window_s, ev.sample_interval_s);
+  if (sample_steps == 0 || control_steps == 0 || window_samples == 0) {
+    return Status::Internal(fmt::format(
+        "RunLoop: a time grid LoadScenario refuses (evaluation.step_length_s = {}, "
+        "evaluation.sample_interval_s = {}, control.interval_s = {}, evaluation.leq_window_s = {})",
+        dt, ev.sample_interval_s, sc.control.interval_s, ev.leq_window_s));
   }
   const std::int64_t end_steps = static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / dt));
   const double discard_s = ev.discard_h * 3600.0;
@@ -105,7 +89,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
     if (!ctl.ok()) return ctl.status();
     controller = std::move(ctl).value();
   }
-  auto period_of = [&control](double clock_s) { return control::PeriodIndex(control.target, clock_s); };
+  auto period_of = [&control](double clock_s) {
+    return control::PeriodIndex(control.target, clock_s);
+  };
   auto est = traffic::WindowEstimator::Create(control.window_s);
   if (!est.ok()) return est.status();
   traffic::WindowEstimator estimator = std::move(est).value();
@@ -183,7 +169,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         rec.clamped_speeds += s.clamped;
         for (const sim::VehicleSample& v : on_e2) {
           const double kmh = v.speed_mps * 3.6;
-          const int g = control.groups[acoustics::Index(v.category)] == config::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
+          const int g = control.groups[acoustics::Index(v.category)] == traffic::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
           rec.speed_kmh[p][g].Add(kmh);
           rec.speed_kmh[p][kGroupAll].Add(kmh);
           rec.speed_kmh[P][g].Add(kmh);
@@ -221,8 +207,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         limits = d.limits;
       } else {
         for (int k = 0; k < rec.num_stages; ++k) {
-          row.indicator_dba[k] = control::StageIndicatorDba(*spec.model, control.stages[static_cast<std::size_t>(k)],
-                                                            control.groups, state);
+          const control::StageSpec& stage = control.stages[static_cast<std::size_t>(k)];
+          row.indicator_dba[k] = control::StageIndicatorDba(*spec.model, stage, control.groups, state);
         }
         row.desired_stage = row.active_stage = static_stage;
         row.persistence_count = 0;
@@ -265,8 +251,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   rec.stability = stability.records();
   rec.stability_names.reserve(rec.stability.size());
   for (const VehicleStability& v : rec.stability) rec.stability_names.push_back(simulator.VehicleName(v.handle));
-  rec.stability_car = stability.Summary(config::LimitGroup::kPassenger);
-  rec.stability_hgv = stability.Summary(config::LimitGroup::kHgv);
+  rec.stability_car = stability.Summary(traffic::LimitGroup::kPassenger);
+  rec.stability_hgv = stability.Summary(traffic::LimitGroup::kHgv);
   rec.sim_time_s = static_cast<double>(end_steps) * dt;
   return rec;
 }

@@ -23,8 +23,8 @@ void AppendLevel(std::string* out, double v, int decimals = 4) {
 
 Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-std::string_view GroupName(config::LimitGroup g) {
-  return g == config::LimitGroup::kHgv ? "hgv" : "car";
+std::string_view GroupName(traffic::LimitGroup g) {
+  return g == traffic::LimitGroup::kHgv ? "hgv" : "car";
 }
 
 Json StabilityJson(const ClassStability& s) {

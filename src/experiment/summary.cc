@@ -149,7 +149,7 @@ std::vector<std::string_view> SplitCsv(std::string_view line) {
 
 // Index of the period containing clock_s (mod 24 h): the last period whose start is <=
 // the hour, cyclically (the same rule as control::TargetProfile::PeriodIndex).
-size_t PeriodOfClock(const config::TargetSpec& spec, double clock_s) {
+size_t PeriodOfClock(const control::TargetSpec& spec, double clock_s) {
   double h = std::fmod(clock_s / 3600.0, 24.0);
   if (h < 0) h += 24.0;
   size_t best = spec.periods.size() - 1;  // before the first start: the last period
@@ -249,7 +249,7 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
   return Status::Ok();
 }
 
-Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
+Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std::string& dir,
                                       const std::vector<std::string>& source_runs) {
   if (source_runs.empty()) return Status::InvalidInput("calibration: no source runs");
   Calibration cal;
@@ -257,7 +257,7 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   cal.delta_l_db = spec.delta_l_db;
   cal.source_runs = source_runs;
   const size_t np = spec.periods.size();
-  for (const config::PeriodSpec& p : spec.periods) cal.period_names.push_back(p.name);
+  for (const control::PeriodSpec& p : spec.periods) cal.period_names.push_back(p.name);
   cal.per_run_dba.assign(np, {});
   cal.period_source.assign(np, "baseline");
   std::vector<double> clock, ind;
@@ -303,12 +303,12 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   return cal;
 }
 
-Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec) {
+Result<Calibration> CalibrationFromConfig(const control::TargetSpec& spec) {
   Calibration cal;
   cal.method = "config";
   cal.delta_l_db = spec.delta_l_db;
   for (size_t p = 0; p < spec.periods.size(); ++p) {
-    const config::PeriodSpec& period = spec.periods[p];
+    const control::PeriodSpec& period = spec.periods[p];
     if (!period.mean_level_dba) {
       return Status::InvalidInput(fmt::format(
           "control.target.periods[{}].mean_level_dba: required when control.target.calibrate = "
@@ -351,7 +351,7 @@ std::string CalibrationJson(const Calibration& cal, const std::string& config_ha
   return j.dump(2) + "\n";
 }
 
-Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
+Result<std::vector<double>> LoadCalibration(const std::string& dir, const control::TargetSpec& spec,
                                             const std::string& config_hash) {
   const std::string path = dir + "/calibration.json";
   Result<Json> j = ReadJson(path);

@@ -8,8 +8,8 @@
 
 namespace noisevsl::live {
 
-Result<LiveController> LiveController::Create(const config::AcousticsSpec& acoustics,
-                                              const config::ControlSpec& control, Sink sink,
+Result<LiveController> LiveController::Create(const acoustics::AcousticsSpec& acoustics,
+                                              const control::ControlSpec& control, Sink sink,
                                               LiveOptions options) {
   std::string missing;
   for (std::size_t p = 0; p < control.target.periods.size(); ++p) {
@@ -362,7 +362,7 @@ std::string ClockText(double time_s) {
   return fmt::format("{:02d}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
 }
 
-std::string IntervalJson(const IntervalResult& r, const config::ControlSpec& spec) {
+std::string IntervalJson(const IntervalResult& r, const control::ControlSpec& spec) {
   const control::Decision& d = r.decision;
   std::string out =
       fmt::format("{{\"time\": {}, \"day\": {}, \"clock\": \"{}\", \"period\": \"{}\", ",
@@ -389,7 +389,7 @@ std::string IntervalJson(const IntervalResult& r, const config::ControlSpec& spe
   return out;
 }
 
-std::string IntervalCsvHeader(const config::ControlSpec& spec) {
+std::string IntervalCsvHeader(const control::ControlSpec& spec) {
   std::string out =
       "time,day,clock,period,data,reason,desired_stage,active_stage,previous_stage,persistence_"
       "count,"
@@ -399,7 +399,7 @@ std::string IntervalCsvHeader(const config::ControlSpec& spec) {
   return out;
 }
 
-std::string IntervalCsv(const IntervalResult& r, const config::ControlSpec& spec) {
+std::string IntervalCsv(const IntervalResult& r, const control::ControlSpec& spec) {
   const control::Decision& d = r.decision;
   std::string out = fmt::format(
       "{},{},{},{},{},{},{},{},{},{},{},{},{}", CsvNum(d.time_s), DayOf(d.time_s),

@@ -144,7 +144,7 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                                  const std::vector<std::array<double, 5>>& hourly_flows_vph,
                                  const std::string& dir, const std::string& netconvert_program) {
   const config::CorridorSpec& c = scenario.corridor;
-  const config::FleetSpec& fleet = scenario.fleet;
+  const traffic::FleetSpec& fleet = scenario.fleet;
   const config::EvaluationSpec& ev = scenario.evaluation;
 
   // Checks the few things the SUMO files need beyond the config loader's invariants.
@@ -157,7 +157,7 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                       i, fleet.profiles[i].name));
     }
   }
-  std::array<const config::VehicleClassSpec*, acoustics::kCategories> by_cat{};
+  std::array<const traffic::VehicleClassSpec*, acoustics::kCategories> by_cat{};
   for (std::size_t i = 0; i < fleet.classes.size(); ++i) {
     const auto k = static_cast<std::size_t>(acoustics::Index(fleet.classes[i].category));
     if (by_cat[k] != nullptr) {
@@ -272,7 +272,7 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
     const auto* cls = by_cat[static_cast<std::size_t>(acoustics::Index(cat))];
     if (cls == nullptr) continue;
     vt += fmt::format("    <vTypeDistribution id=\"{}\">\n", DistributionId(cat));
-    for (const config::DriverProfile& p : fleet.profiles) {
+    for (const traffic::DriverProfile& p : fleet.profiles) {
       vt += fmt::format(
           "        <vType id=\"{}\" probability=\"{}\" vClass=\"{}\" length=\"{}\" maxSpeed=\"{}\" "
           "carFollowModel=\"Krauss\" speedFactor=\"normc({},{},0.2,2)\" tau=\"{}\" minGap=\"{}\" "

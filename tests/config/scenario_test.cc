@@ -58,7 +58,7 @@ TEST(PaperConfig, LoadsWithThePapersValues) {
   EXPECT_EQ(s.control.persist_intervals, 5);
   EXPECT_EQ(s.control.target.smooth_half_width_s, 3600);
   EXPECT_EQ(s.control.target.delta_l_db, 1.5);
-  EXPECT_EQ(s.control.target.calibrate, TargetCalibration::kBaseline);
+  EXPECT_EQ(s.control.target.calibrate, control::TargetCalibration::kBaseline);
   // §III-C
   ASSERT_EQ(s.control.target.periods.size(), 3u);
   EXPECT_EQ(s.control.target.periods[0].name, "day");
@@ -69,8 +69,8 @@ TEST(PaperConfig, LoadsWithThePapersValues) {
   EXPECT_EQ(s.control.target.periods[2].name, "night");
   EXPECT_EQ(s.control.target.periods[2].start_h, 23);
   EXPECT_EQ(*s.control.target.periods[2].mean_level_dba, 80.01);
-  EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k2)], LimitGroup::kHgv);
-  EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k4b)], LimitGroup::kPassenger);
+  EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k2)], traffic::LimitGroup::kHgv);
+  EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k4b)], traffic::LimitGroup::kPassenger);
   // §III-A
   EXPECT_EQ(s.corridor.warmup_m, 1000);
   EXPECT_EQ(s.corridor.e1_m, 1000);
@@ -78,7 +78,7 @@ TEST(PaperConfig, LoadsWithThePapersValues) {
   EXPECT_EQ(s.corridor.lanes, 3);
   EXPECT_EQ(s.demand.bast_file, embedded::kBastDefaultName);
   EXPECT_EQ(s.demand.direction, "R1");
-  EXPECT_EQ(s.demand.day_group, DayGroup::kTueThu);
+  EXPECT_EQ(s.demand.day_group, demand::DayGroup::kTueThu);
   EXPECT_EQ(s.demand.class_map.at("Lzg"), "3");
   EXPECT_EQ(s.demand.class_map.at("Son"), "share");
   EXPECT_EQ(s.demand.class_map.size(), 8u);
@@ -367,7 +367,7 @@ TEST(Config, RelativeBastFileResolvesAgainstConfigFolder) {
 TEST(Config, DateDayGroup) {
   auto r = Parse("[demand]\nday = \"2021-06-15\"\n");
   ASSERT_TRUE(r.ok()) << r.status().message();
-  EXPECT_EQ(r->demand.day_group, DayGroup::kDate);
+  EXPECT_EQ(r->demand.day_group, demand::DayGroup::kDate);
   EXPECT_EQ(r->demand.date, "2021-06-15");
 }
 

@@ -27,7 +27,7 @@ config::Scenario TestScenario() {
   s.evaluation.start_h = 6;
   s.evaluation.duration_h = 25;
   auto cls = [](Category c, const char* vclass, double len, double vmax, double acc, double dec) {
-    config::VehicleClassSpec v;
+    traffic::VehicleClassSpec v;
     v.category = c;
     v.vclass = vclass;
     v.length_m = len;
@@ -43,7 +43,7 @@ config::Scenario TestScenario() {
   auto prof = [](const char* name, double p, double sf, double dev, double tau, double gap,
                  double acc, double dec, double sigma, double lsg, double lkr, double lco,
                  double las) {
-    config::DriverProfile d;
+    traffic::DriverProfile d;
     d.name = name;
     d.probability = p;
     d.speed_factor_mean = sf;

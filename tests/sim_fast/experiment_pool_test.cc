@@ -222,7 +222,7 @@ config::Scenario TestScenario(const std::string& hash) {
   s.control.target.periods = {
       {"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   s.control.target.smooth_half_width_s = 0;
-  s.control.target.calibrate = config::TargetCalibration::kBaseline;
+  s.control.target.calibrate = control::TargetCalibration::kBaseline;
   config::ScenarioSpec s1{"S1", "baseline", config::ScenarioKind::kStatic, {100, 80}};
   config::ScenarioSpec s2{"S2", "vsl", config::ScenarioKind::kController, {}};
   config::ScenarioSpec s3{"S3", "low", config::ScenarioKind::kStatic, {60, 60}};

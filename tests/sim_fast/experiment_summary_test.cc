@@ -210,8 +210,8 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
       << IncompleteRunReason(run, "h1", "S1", 1);
 }
 
-config::TargetSpec ThreePeriods() {
-  config::TargetSpec t;
+control::TargetSpec ThreePeriods() {
+  control::TargetSpec t;
   t.periods = {
       {"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   t.delta_l_db = 1.5;
@@ -284,7 +284,7 @@ TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMea
   const std::string dir = FreshDir("calshort");
   // 07:00–08:00 only (a short study): day samples, no evening or night sample.
   Write(dir + "/runs/S1_seed1/control_60s.csv", "clock_s,indicator_obs_dba\n25200,84\n27000,86\n");
-  config::TargetSpec t = ThreePeriods();
+  control::TargetSpec t = ThreePeriods();
   Result<Calibration> cal = CalibrateFromRuns(t, dir, {"runs/S1_seed1"});
   ASSERT_FALSE(cal.ok());  // no configured mean to fall back on
   EXPECT_NE(cal.status().message().find("no indicator sample in period \"evening\""),
@@ -301,7 +301,7 @@ TEST(ExperimentCalibration, PeriodOutsideTheSimulatedWindowKeepsItsConfiguredMea
 }
 
 TEST(ExperimentCalibration, FromConfigNeedsEveryMean) {
-  config::TargetSpec t = ThreePeriods();
+  control::TargetSpec t = ThreePeriods();
   EXPECT_FALSE(CalibrationFromConfig(t).ok());
   t.periods[0].mean_level_dba = 89.54;
   t.periods[1].mean_level_dba = 88.10;

@@ -190,13 +190,17 @@ TEST(RunLoopTest, SameInputsGiveIdenticalFiles) {
   EXPECT_EQ(StabilityCsv(*ra), StabilityCsv(*rb));
 }
 
+// The time grid is checked at load (config); a hand-made scenario off the grid is a bug.
 TEST(RunLoopTest, RejectsIntervalsOffTheStepGrid) {
   Fixture f;
   f.scenario.evaluation.sample_interval_s = 2.5;
   sim::ScriptedSimulator sim(f.geo, f.Traffic(), f.scenario.control.groups, 1.0);
   auto r = f.Run("S1", &sim);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("sample_interval_s"), std::string::npos);
+  EXPECT_EQ(r.status().code(), StatusCode::kInternal);
+  EXPECT_NE(r.status().message().find("evaluation.sample_interval_s = 2.5"), std::string::npos);
+  EXPECT_FALSE(
+      config::ParseScenario("[evaluation]\nsample_interval_s = 2.5\n", "t.toml", "/tmp").ok());
 }
 
 }  // namespace

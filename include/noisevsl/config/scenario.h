@@ -17,26 +17,16 @@
 
 namespace noisevsl::config {
 
-// The layers own their sections' parameter structs, defaults and checks between their
-// own keys (acoustics/params.h, traffic/params.h, control/params.h, demand/params.h);
-// this file composes them with the study-level sections (corridor, evaluation,
-// scenarios, experiment). The aliases below keep the short names the SUMO edge and the
-// experiment code use (config::LimitGroup etc. in sim/, experiment/, live/, report/
-// files owned by other changes); new code uses the owning layer's name.
-using acoustics::AcousticsSpec;
+// The layers own their sections' parameter structs, defaults and the checks between
+// their own keys: acoustics/params.h ([acoustics]), traffic/params.h (limit groups,
+// [fleet]), control/params.h ([control]), demand/params.h ([demand]). This file composes
+// them with the study-level sections (corridor, evaluation, scenarios, experiment), read
+// and cross-checked here. Aliases, only to avoid churn in files other changes own
+// (experiment/stability, sim/simulator and sumo_simulator, experiment.cc, bench/): new
+// code uses the owning layer's name.
 using control::ControlSpec;
-using control::OutageSpec;
-using control::PeriodSpec;
-using control::StageSpec;
 using control::TargetCalibration;
-using control::TargetSpec;
-using demand::DayGroup;
-using demand::DemandSpec;
-using demand::FlaggedPolicy;
-using traffic::DriverProfile;
-using traffic::FleetSpec;
 using traffic::LimitGroup;
-using traffic::VehicleClassSpec;
 
 // [corridor]: a straight one-direction motorway: warm-up, E1, E2.
 struct CorridorSpec {
@@ -68,7 +58,7 @@ struct ScenarioSpec {
   std::string name;  // "S1"
   std::string description;
   ScenarioKind kind = ScenarioKind::kStatic;
-  StageSpec limits;  // for kStatic
+  control::StageSpec limits;  // for kStatic
 };
 
 // [experiment]
@@ -83,11 +73,11 @@ struct ExperimentSpec {
 };
 
 struct Scenario {
-  AcousticsSpec acoustics;
-  ControlSpec control;
+  acoustics::AcousticsSpec acoustics;
+  control::ControlSpec control;
   CorridorSpec corridor;
-  DemandSpec demand;
-  FleetSpec fleet;
+  demand::DemandSpec demand;
+  traffic::FleetSpec fleet;
   EvaluationSpec evaluation;
   std::vector<ScenarioSpec> scenarios;
   ExperimentSpec experiment;

@@ -55,11 +55,10 @@ struct Decision {
 
 class Controller {
  public:
-  // Validates spec.stages (ValidateStages, control/params.h), persist_intervals >= 1, interval_s > 0,
-  // outage.timeout_s > 0, outage.failsafe_stage and initial_stage in [0, N−1].
-  static Result<Controller> Create(const ControlSpec& spec,
-                                   const acoustics::EmissionModel& model, TargetProfile target,
-                                   int initial_stage = 0);
+  // Validates spec.stages (ValidateStages, control/params.h), persist_intervals >= 1,
+  // interval_s > 0, outage.timeout_s > 0, outage.failsafe_stage and initial_stage in [0, N−1].
+  static Result<Controller> Create(const ControlSpec& spec, const acoustics::EmissionModel& model,
+                                   TargetProfile target, int initial_stage = 0);
 
   // One control interval with data. Flows that are not finite and > 0 count as zero.
   Decision Decide(const traffic::TrafficState& state, double clock_s);

@@ -28,12 +28,12 @@ struct DailyProfile {
 
 // Counted, not logged (docs/conventions.md). Over the selected rows of the chosen direction.
 struct DemandAnomalies {
-  int flagged_values = 0;      // used class values with a flag other than '-', 's', 'u'
-  int skipped_hours = 0;       // rows left out under FlaggedPolicy::kSkip
-  int unmapped_classes = 0;    // classes with vehicles but no class_map entry (vehicles dropped)
-  int clock_change_hours = 0;  // rows with a 'z' flag (daylight-saving change)
-  int identity_failures = 0;   // selected rows failing an aggregate identity
-  double dropped_vehicles = 0; // vehicles of unmapped classes (or mapped to "none")
+  int flagged_values = 0;       // used class values with a flag other than '-', 's', 'u'
+  int skipped_hours = 0;        // rows left out under FlaggedPolicy::kSkip
+  int unmapped_classes = 0;     // classes with vehicles but no class_map entry (vehicles dropped)
+  int clock_change_hours = 0;   // rows with a 'z' flag (daylight-saving change)
+  int identity_failures = 0;    // selected rows failing an aggregate identity
+  double dropped_vehicles = 0;  // vehicles of unmapped classes (or mapped to "none")
 };
 
 // Mean 24-hour profile of the selected days (DemandSpec::day_group/date) and direction,
@@ -62,7 +62,8 @@ int PeriodOfHour(const control::TargetSpec& periods, int hour);
 // hours of HourIndicatorDba with the baseline stage equals the target. Exact because a
 // uniform scale shifts every hour's indicator by 10 lg s. Periods without a target are
 // unchanged; a target naming no period, or a period whose hours carry no traffic, is an error.
-Result<DailyProfile> CalibrateProfile(const DailyProfile& profile, const control::TargetSpec& periods,
+Result<DailyProfile> CalibrateProfile(const DailyProfile& profile,
+                                      const control::TargetSpec& periods,
                                       const std::map<std::string, double>& targets_dba,
                                       const acoustics::EmissionModel& model,
                                       const control::StageSpec& baseline,

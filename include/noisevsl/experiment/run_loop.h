@@ -99,9 +99,10 @@ struct RunResult {
   double sim_time_s = 0;
 };
 
-// Runs the loop to scenario.evaluation.duration_h. Errors: kInvalidInput (intervals that
-// are not multiples of the step length, missing period means), kExternal (simulator
-// step failed; teleport storm: more than experiment.max_teleports teleports).
+// Runs the loop to scenario.evaluation.duration_h. Errors: kInvalidInput (missing period
+// means), kInternal (a time grid LoadScenario did not check: intervals are whole multiples
+// of the step there), kExternal (simulator step failed; teleport storm: more than
+// experiment.max_teleports teleports).
 Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec);
 
 // What run.json records besides the RunResult.

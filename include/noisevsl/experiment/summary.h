@@ -63,17 +63,17 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
 // finite sample in a run (a simulated window shorter than 24 h) keeps its configured
 // mean_level_dba (period_source "config"); without one it is an error. `dir` is the
 // experiment folder, `source_runs` are relative to it.
-Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
+Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std::string& dir,
                                       const std::vector<std::string>& source_runs);
 // "config": the periods' configured mean_level_dba (all must be given).
-Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec);
+Result<Calibration> CalibrationFromConfig(const control::TargetSpec& spec);
 
 // calibration.json text (docs/outputs.md), deterministic.
 std::string CalibrationJson(const Calibration& calibration, const std::string& config_hash);
 // Reads DIR/calibration.json: L̄_p in the order of spec.periods. Errors: missing file
 // (kNotFound), other config hash or period names (kInvalidInput). For `noisevsl run` of a
 // controller scenario in a cluster workflow.
-Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
+Result<std::vector<double>> LoadCalibration(const std::string& dir, const control::TargetSpec& spec,
                                             const std::string& config_hash);
 
 // One planned run of the experiment and its outcome.

@@ -66,8 +66,8 @@ class LiveController {
 
   // Period means from spec.target.periods[].mean_level_dba (all required). Builds the
   // emission model, the target profile and the controller; errors name the config key.
-  static Result<LiveController> Create(const config::AcousticsSpec& acoustics,
-                                       const config::ControlSpec& control, Sink sink,
+  static Result<LiveController> Create(const acoustics::AcousticsSpec& acoustics,
+                                       const control::ControlSpec& control, Sink sink,
                                        LiveOptions options = {});
 
   // Feeds one parsed record read from input line `line`. Decides (and emits) every
@@ -108,7 +108,7 @@ class LiveController {
   void CountLine() { ++stats_.lines; }
   [[nodiscard]] const LiveStats& stats() const { return stats_; }
   [[nodiscard]] const control::Controller& controller() const { return controller_; }
-  [[nodiscard]] const config::ControlSpec& spec() const { return spec_; }
+  [[nodiscard]] const control::ControlSpec& spec() const { return spec_; }
   [[nodiscard]] bool started() const { return started_; }
   // Order time of the last accepted record (s since midnight of day 1); 0 before start.
   [[nodiscard]] double last_time_s() const { return last_time_s_; }
@@ -120,7 +120,7 @@ class LiveController {
     Record record;
     std::int64_t line = 0;
   };
-  LiveController(config::ControlSpec spec, control::Controller controller,
+  LiveController(control::ControlSpec spec, control::Controller controller,
                  traffic::WindowEstimator estimator, Sink sink, LiveOptions options)
       : spec_(std::move(spec)),
         controller_(std::move(controller)),
@@ -149,7 +149,7 @@ class LiveController {
   // Add's logic once the stream has started and nothing is held.
   void AddToRunningStream(const Record& record, std::int64_t line, std::vector<Rejection>* out);
 
-  config::ControlSpec spec_;
+  control::ControlSpec spec_;
   control::Controller controller_;
   traffic::WindowEstimator estimator_;
   Sink sink_;
@@ -176,9 +176,9 @@ class LiveController {
 
 // Output lines (docs/live.md §4). Numbers are written in their shortest round-trip
 // form; indicators of -inf (no vehicle) or NaN (no data) are written as null.
-std::string IntervalJson(const IntervalResult& r, const config::ControlSpec& spec);
-std::string IntervalCsvHeader(const config::ControlSpec& spec);
-std::string IntervalCsv(const IntervalResult& r, const config::ControlSpec& spec);
+std::string IntervalJson(const IntervalResult& r, const control::ControlSpec& spec);
+std::string IntervalCsvHeader(const control::ControlSpec& spec);
+std::string IntervalCsv(const IntervalResult& r, const control::ControlSpec& spec);
 // "HH:MM:SS" of a time in s since midnight of day 1 (taken mod 86400; fractions truncated).
 std::string ClockText(double time_s);
 
