@@ -14,11 +14,6 @@
 
 namespace noisevsl::demand {
 
-std::map<std::string, std::string> DefaultClassMap() {
-  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"},  {"LoA", "2"},
-          {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
-}
-
 namespace {
 
 constexpr int Col(BastColumn c) { return static_cast<int>(c); }

@@ -1,0 +1,11 @@
+// The demand layer's parameter defaults (demand/params.h).
+#include "noisevsl/demand/params.h"
+
+namespace noisevsl::demand {
+
+std::map<std::string, std::string> DefaultClassMap() {
+  return {{"Pkw", "1"}, {"Lfw", "1"}, {"PmA", "1"},  {"LoA", "2"},
+          {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
+}
+
+}  // namespace noisevsl::demand
