@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "noisevsl/control/controller.h"
+#include "noisevsl/control/params.h"
 #include "noisevsl/traffic/estimator.h"
 
 namespace {
@@ -13,7 +14,7 @@ namespace {
 using namespace noisevsl;
 
 control::Controller MakeBenchController() {
-  config::ControlSpec c;
+  control::ControlSpec c;
   c.stages = {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
   c.target.periods = {{"day", 7, 89.54}, {"evening", 19, 88.10}, {"night", 23, 80.01}};
   auto model = acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015, {});

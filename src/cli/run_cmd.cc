@@ -22,6 +22,7 @@
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
@@ -42,7 +43,7 @@ constexpr std::uint32_t kMaxSeed = 2147483647;
 // Each value a level in [0, 200] dB(A) (as control.target.periods[].mean_level_dba), each
 // period given once.
 Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
-                                             const config::TargetSpec& target) {
+                                             const control::TargetSpec& target) {
   std::map<std::string, double> given;
   std::size_t pos = 0;
   while (pos <= text.size()) {
@@ -132,9 +133,13 @@ Action AddRunCommand(CLI::App& root) {
   cmd->add_option("--out", o->out, "experiment folder DIR")->required();
   cmd->add_option("--config", o->config,
                   "configuration TOML (default: the embedded configs/paper.toml)");
-  cmd->add_option(
-      "--period-means", o->period_means,
-      "L̄_p per period for controller scenarios, e.g. day=89.54,evening=88.10,night=80.01");
+  std::string paper_means;  // the paper's L̄_p (control::PaperPeriods) as the example
+  for (const control::PeriodSpec& p : control::PaperPeriods()) {
+    paper_means += fmt::format("{}{}={:.2f}", paper_means.empty() ? "" : ",", p.name,
+                               p.mean_level_dba.value_or(0));
+  }
+  cmd->add_option("--period-means", o->period_means,
+                  "L̄_p per period for controller scenarios, e.g. " + paper_means);
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   cmd->add_flag("--force", o->force,
                 "DIR holds another configuration's results: delete them and start anew");
@@ -169,7 +174,7 @@ Action AddRunCommand(CLI::App& root) {
     req.backend = backend;
     req.env = env;
     SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
-    const config::TargetSpec& target = scenario->control.target;
+    const control::TargetSpec& target = scenario->control.target;
     std::string means_source = "configuration";
     if (!o->period_means.empty()) {
       auto m = ParsePeriodMeans(o->period_means, target);
@@ -187,7 +192,7 @@ Action AddRunCommand(CLI::App& root) {
       }
       req.period_means_dba = m.value();
       means_source = o->out + "/calibration.json";
-    } else if (target.calibrate == config::TargetCalibration::kBaseline &&
+    } else if (target.calibrate == control::TargetCalibration::kBaseline &&
                IsControllerScenario(*scenario, o->scenario)) {
       // The paper calibrates the S2 targets from the S1 runs: refuse to guess.
       fmt::print(stderr,

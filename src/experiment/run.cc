@@ -16,6 +16,7 @@
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast.h"
+#include "noisevsl/demand/profile.h"
 #include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"

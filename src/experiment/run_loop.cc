@@ -3,10 +3,13 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/core.h>
 
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/common/time_grid.h"
+#include "noisevsl/control/controller.h"
 #include "noisevsl/control/target.h"
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/traffic/estimator.h"
@@ -24,15 +27,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kProgressEveryS = 600;
 
-// Number of steps in `interval_s`, or 0 if not a positive whole multiple of dt.
-std::int64_t StepsIn(double interval_s, double dt) {
-  const double k = interval_s / dt;
-  const double r = std::round(k);
-  if (!(r >= 1) || std::fabs(k - r) > 1e-9 * r) return 0;
-  return static_cast<std::int64_t>(r);
-}
-
-int StageOf(const std::vector<config::StageSpec>& stages, const config::StageSpec& s) {
+int StageOf(const std::vector<control::StageSpec>& stages, const control::StageSpec& s) {
   for (std::size_t k = 0; k < stages.size(); ++k) {
     if (stages[k].pass_kmh == s.pass_kmh && stages[k].hgv_kmh == s.hgv_kmh) return static_cast<int>(k);
   }
@@ -50,32 +45,23 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   const bool is_controller = run.kind == config::ScenarioKind::kController;
   const double dt = ev.step_length_s;
 
-  // --- Validate the time grid --------------------------------------------------------
-  const std::int64_t sample_steps = StepsIn(ev.sample_interval_s, dt);
-  const std::int64_t control_steps = StepsIn(sc.control.interval_s, dt);
-  const std::int64_t progress_steps = std::max<std::int64_t>(1, StepsIn(kProgressEveryS, dt));
-  if (sample_steps == 0) {
-    return Status::InvalidInput(fmt::format(
-        "evaluation.sample_interval_s: expected a whole multiple of step_length_s ({}), got {}", dt,
-        ev.sample_interval_s));
-  }
-  if (control_steps == 0) {
-    return Status::InvalidInput(fmt::format(
-        "control.interval_s: expected a whole multiple of evaluation.step_length_s ({}), got {}", dt,
-        sc.control.interval_s));
-  }
-  const std::int64_t window_samples = StepsIn(ev.leq_window_s, ev.sample_interval_s);
-  if (window_samples == 0) {
-    return Status::InvalidInput(fmt::format(
-        "evaluation.leq_window_s: expected a whole multiple of sample_interval_s ({}), got {}",
-        ev.sample_interval_s, ev.leq_window_s));
+  // --- The time grid (checked at load: config's time-grid check, common/time_grid.h) ---
+  const std::int64_t sample_steps = WholeSteps(ev.sample_interval_s, dt);
+  const std::int64_t control_steps = WholeSteps(sc.control.interval_s, dt);
+  const std::int64_t progress_steps = std::max<std::int64_t>(1, WholeSteps(kProgressEveryS, dt));
+  const std::int64_t window_samples = WholeSteps(ev.leq_window_s, ev.sample_interval_s);
+  if (sample_steps == 0 || control_steps == 0 || window_samples == 0) {
+    return Status::Internal(fmt::format(
+        "RunLoop: a time grid LoadScenario refuses (evaluation.step_length_s = {}, "
+        "evaluation.sample_interval_s = {}, control.interval_s = {}, evaluation.leq_window_s = {})",
+        dt, ev.sample_interval_s, sc.control.interval_s, ev.leq_window_s));
   }
   const std::int64_t end_steps = static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / dt));
   const double discard_s = ev.discard_h * 3600.0;
   const double clock0_s = ev.start_h * 3600.0;
 
   // --- Target, controller, estimator -------------------------------------------------
-  config::ControlSpec control = sc.control;
+  control::ControlSpec control = sc.control;
   const std::size_t num_periods = control.target.periods.size();
   bool has_target = true;
   if (!spec.period_means_dba.empty()) {
@@ -87,25 +73,31 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   } else {
     for (const auto& p : control.target.periods) has_target = has_target && p.mean_level_dba.has_value();
   }
-  if (!has_target) {
-    if (is_controller) {
-      return Status::InvalidInput(fmt::format(
-          "scenario {}: the controller needs a mean level L̄_p for every period of control.target.periods "
-          "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
-          run.name));
-    }
-    for (auto& p : control.target.periods) {
-      if (!p.mean_level_dba) p.mean_level_dba = 0.0;  // placeholder: periods only
-    }
+  if (!has_target && is_controller) {
+    return Status::InvalidInput(fmt::format(
+        "scenario {}: the controller needs a mean level L̄_p for every period of control.target.periods "
+        "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
+        run.name));
   }
+  // The target only with every L̄_p; a static scenario without them still has the periods
+  // (control::PeriodIndex) and its stage indicators (control::StageIndicatorDba).
   std::vector<double> means;
-  for (const auto& p : control.target.periods) means.push_back(*p.mean_level_dba);
-  auto profile = control::TargetProfile::Create(control.target, means);
-  if (!profile.ok()) return profile.status();
-  const control::TargetProfile target = profile.value();
-  auto ctl = control::Controller::Create(control, *spec.model, target, 0);
-  if (!ctl.ok()) return ctl.status();
-  control::Controller controller = std::move(ctl).value();
+  std::optional<control::TargetProfile> target;
+  if (has_target) {
+    for (const auto& p : control.target.periods) means.push_back(*p.mean_level_dba);
+    auto profile = control::TargetProfile::Create(control.target, means);
+    if (!profile.ok()) return profile.status();
+    target = std::move(profile).value();
+  }
+  std::optional<control::Controller> controller;
+  if (is_controller) {
+    auto ctl = control::Controller::Create(control, *spec.model, *target, 0);
+    if (!ctl.ok()) return ctl.status();
+    controller = std::move(ctl).value();
+  }
+  auto period_of = [&control](double clock_s) {
+    return control::PeriodIndex(control.target, clock_s);
+  };
   auto est = traffic::WindowEstimator::Create(control.window_s);
   if (!est.ok()) return est.status();
   traffic::WindowEstimator estimator = std::move(est).value();
@@ -116,7 +108,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   RunResult rec;
   rec.scenario_name = run.name;
   rec.controller = is_controller;
-  rec.num_stages = controller.num_stages();
+  rec.num_stages = static_cast<int>(control.stages.size());
   for (const auto& p : control.target.periods) rec.period_names.push_back(p.name);
   if (has_target) rec.period_means_dba = means;
   const std::size_t P = num_periods;
@@ -141,12 +133,12 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   std::array<MeanAcc, 3> interval_speed{};
 
   // --- Initial limits (t = 0) -----------------------------------------------------------
-  config::StageSpec limits = is_controller ? controller.stage(controller.active_stage()) : run.limits;
+  control::StageSpec limits = is_controller ? controller->stage(controller->active_stage()) : run.limits;
   const int static_stage = is_controller ? -1 : StageOf(control.stages, run.limits);
   NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
-  rec.limit_changes.push_back({0.0, clock0_s, is_controller ? controller.active_stage() : static_stage,
+  rec.limit_changes.push_back({0.0, clock0_s, is_controller ? controller->active_stage() : static_stage,
                                limits.pass_kmh, limits.hgv_kmh});
-  int prev_active = is_controller ? controller.active_stage() : static_stage;
+  int prev_active = is_controller ? controller->active_stage() : static_stage;
 
   for (std::int64_t n = 1; n <= end_steps; ++n) {
     // step
@@ -180,14 +172,14 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       leq60.Add(s.lp_dba);
       if (evaluated) {
         const double clock = clock0_s + t;
-        const std::size_t p = static_cast<std::size_t>(target.PeriodIndex(clock));
+        const std::size_t p = static_cast<std::size_t>(period_of(clock));
         rec.receiver.push_back({t, clock, s.lp_dba, leq60.LeqDb(), s.vehicles});
         rec.leq[p].Add(s.lp_dba);
         rec.leq[P].Add(s.lp_dba);
         rec.clamped_speeds += s.clamped;
         for (const traffic::VehicleSample& v : on_e2) {
           const double kmh = v.speed_mps * 3.6;
-          const int g = control.groups[acoustics::Index(v.category)] == config::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
+          const int g = control.groups[acoustics::Index(v.category)] == traffic::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
           rec.speed_kmh[p][g].Add(kmh);
           rec.speed_kmh[p][kGroupAll].Add(kmh);
           rec.speed_kmh[P][g].Add(kmh);
@@ -205,7 +197,7 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       ControlRow row{};
       row.time_s = t;
       row.clock_s = clock;
-      row.period = target.PeriodIndex(clock);
+      row.period = period_of(clock);
       std::array<acoustics::CategoryFlow, acoustics::kCategories> flows{};
       std::size_t nf = 0;
       for (acoustics::Category c : acoustics::kAllCategories) {
@@ -214,9 +206,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         if (cs.count > 0) flows[nf++] = {c, cs.flow_vph, cs.mean_speed_kmh};
       }
       row.indicator_obs_dba = spec.model->LineLwATotal(std::span(flows.data(), nf));
-      row.target_dba = has_target ? target.TargetDba(clock) : kNaN;
+      row.target_dba = target ? target->TargetDba(clock) : kNaN;
       if (is_controller) {
-        const control::Decision d = controller.Decide(state, clock);
+        const control::Decision d = controller->Decide(state, clock);
         row.indicator_dba = d.indicator_dba;
         row.desired_stage = d.desired_stage;
         row.active_stage = d.active_stage;
@@ -224,7 +216,10 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         row.reason = control::ReasonName(d.reason);
         limits = d.limits;
       } else {
-        for (int k = 0; k < rec.num_stages; ++k) row.indicator_dba[k] = controller.StageIndicatorDba(state, k);
+        for (int k = 0; k < rec.num_stages; ++k) {
+          const control::StageSpec& stage = control.stages[static_cast<std::size_t>(k)];
+          row.indicator_dba[k] = control::StageIndicatorDba(*spec.model, stage, control.groups, state);
+        }
         row.desired_stage = row.active_stage = static_stage;
         row.persistence_count = 0;
         row.reason = "static";

@@ -13,8 +13,8 @@ namespace noisevsl::experiment {
 
 namespace {
 
-std::string_view GroupName(config::LimitGroup g) {
-  return g == config::LimitGroup::kHgv ? "hgv" : "car";
+std::string_view GroupName(traffic::LimitGroup g) {
+  return g == traffic::LimitGroup::kHgv ? "hgv" : "car";
 }
 
 double StageOrNaN(int stage) { return stage >= 0 ? stage : results::kNaN; }

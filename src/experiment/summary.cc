@@ -60,21 +60,13 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
 
 }  // namespace
 
-std::optional<double> PaperMeanLevelDba(const std::string& period_name) {
-  // Paper §III-C (also data/paper/paper_results.json "calibration").
-  if (period_name == "day") return 89.54;
-  if (period_name == "evening") return 88.10;
-  if (period_name == "night") return 80.01;
-  return std::nullopt;
-}
-
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed, Env* env) {
   return results::IncompleteRunReason(run_dir, config_hash, scenario, seed, env)
       .empty();
 }
 
-Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
+Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std::string& dir,
                                       const std::vector<std::string>& source_runs, Env* env) {
   if (source_runs.empty()) return Status::InvalidInput("calibration: no source runs");
   Calibration cal;
@@ -82,7 +74,7 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   cal.delta_l_db = spec.delta_l_db;
   cal.source_runs = source_runs;
   const size_t np = spec.periods.size();
-  for (const config::PeriodSpec& p : spec.periods) cal.period_names.push_back(p.name);
+  for (const control::PeriodSpec& p : spec.periods) cal.period_names.push_back(p.name);
   cal.per_run_dba.assign(np, {});
   cal.period_source.assign(np, "baseline");
   std::vector<double> clock, ind;
@@ -122,12 +114,12 @@ Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std:
   return cal;
 }
 
-Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec) {
+Result<Calibration> CalibrationFromConfig(const control::TargetSpec& spec) {
   Calibration cal;
   cal.method = "config";
   cal.delta_l_db = spec.delta_l_db;
   for (size_t p = 0; p < spec.periods.size(); ++p) {
-    const config::PeriodSpec& period = spec.periods[p];
+    const control::PeriodSpec& period = spec.periods[p];
     if (!period.mean_level_dba) {
       return Status::InvalidInput(fmt::format(
           "control.target.periods[{}].mean_level_dba: required when control.target.calibrate = "
@@ -168,7 +160,7 @@ std::string CalibrationJson(const Calibration& cal, const std::string& config_ha
   return results::CalibrationJson(CalibrationFile(cal, config_hash));
 }
 
-Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
+Result<std::vector<double>> LoadCalibration(const std::string& dir, const control::TargetSpec& spec,
                                             const std::string& config_hash, Env* env) {
   const std::string path = dir + "/calibration.json";
   Result<std::string> text = env->ReadFile(path);

@@ -4,7 +4,7 @@
 
 namespace noisevsl::results {
 
-std::size_t PeriodAtClock(const config::TargetSpec& spec, double clock_s) {
+std::size_t PeriodAtClock(const control::TargetSpec& spec, double clock_s) {
   constexpr double kDayS = 24 * 3600.0;
   double t = std::isfinite(clock_s) ? std::fmod(clock_s, kDayS) : 0.0;
   if (t < 0) t += kDayS;

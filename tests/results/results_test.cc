@@ -35,10 +35,10 @@ TEST(MeanSd, SampleStandardDeviationOfTheFiniteValues) {
   EXPECT_TRUE(std::isnan(ComputeMeanSd({}).mean));
 }
 
-config::TargetSpec Periods(std::vector<std::pair<std::string, double>> starts) {
-  config::TargetSpec spec;
+control::TargetSpec Periods(std::vector<std::pair<std::string, double>> starts) {
+  control::TargetSpec spec;
   for (const auto& [name, h] : starts) {
-    config::PeriodSpec p;
+    control::PeriodSpec p;
     p.name = name;
     p.start_h = h;
     spec.periods.push_back(p);

@@ -16,6 +16,7 @@
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/demand/bast.h"
 #include "testing/fixtures.h"
+#include "noisevsl/demand/profile.h"
 
 namespace noisevsl::sim {
 namespace {
@@ -28,7 +29,7 @@ config::Scenario TestScenario() {
   s.evaluation.start_h = 6;
   s.evaluation.duration_h = 25;
   auto cls = [](Category c, const char* vclass, double len, double vmax, double acc, double dec) {
-    config::VehicleClassSpec v;
+    traffic::VehicleClassSpec v;
     v.category = c;
     v.vclass = vclass;
     v.length_m = len;
@@ -44,7 +45,7 @@ config::Scenario TestScenario() {
   auto prof = [](const char* name, double p, double sf, double dev, double tau, double gap,
                  double acc, double dec, double sigma, double lsg, double lkr, double lco,
                  double las) {
-    config::DriverProfile d;
+    traffic::DriverProfile d;
     d.name = name;
     d.probability = p;
     d.speed_factor_mean = sf;

@@ -21,6 +21,7 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/demand/bast.h"
+#include "noisevsl/demand/profile.h"
 #include "noisevsl/sim/backend.h"
 #include "noisevsl/sim/sumo_files.h"
 

@@ -17,14 +17,15 @@
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 #include "noisevsl/results/calibration.h"
 #include "noisevsl/results/experiment_summary.h"
 
 namespace noisevsl::experiment {
 
 // L̄_p published in the paper §III-C (for calibration.json's comparison column); nullopt
-// for a period name the paper does not have.
-std::optional<double> PaperMeanLevelDba(const std::string& period_name);
+// for a period name the paper does not have. Defined once, with the paper's periods.
+using control::PaperMeanLevelDba;
 
 // The resume rule: run_dir/run.json exists, parses, has "ok": true and the given
 // config_hash, scenario and seed, and its seal verifies (results::IncompleteRunReason says
@@ -53,10 +54,10 @@ struct Calibration {
 // finite sample in a run (a simulated window shorter than 24 h) keeps its configured
 // mean_level_dba (period_source "config"); without one it is an error. `dir` is the
 // experiment folder, `source_runs` are relative to it.
-Result<Calibration> CalibrateFromRuns(const config::TargetSpec& spec, const std::string& dir,
+Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std::string& dir,
                                       const std::vector<std::string>& source_runs, Env* env);
 // "config": the periods' configured mean_level_dba (all must be given).
-Result<Calibration> CalibrationFromConfig(const config::TargetSpec& spec);
+Result<Calibration> CalibrationFromConfig(const control::TargetSpec& spec);
 
 // The calibration as calibration.json holds it (results/calibration.h).
 results::Calibration CalibrationFile(const Calibration& calibration, const std::string& config_hash);
@@ -65,7 +66,7 @@ std::string CalibrationJson(const Calibration& calibration, const std::string& c
 // Reads DIR/calibration.json: L̄_p in the order of spec.periods. Errors: missing file
 // (kNotFound), other config hash or period names (kInvalidInput). For `noisevsl run` of a
 // controller scenario in a cluster workflow.
-Result<std::vector<double>> LoadCalibration(const std::string& dir, const config::TargetSpec& spec,
+Result<std::vector<double>> LoadCalibration(const std::string& dir, const control::TargetSpec& spec,
                                             const std::string& config_hash, Env* env);
 
 // One planned run of the experiment and its outcome (summary.json "runs").

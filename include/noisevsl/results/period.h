@@ -6,13 +6,13 @@
 
 #include <cstddef>
 
-#include "noisevsl/config/scenario.h"
+#include "noisevsl/control/params.h"
 
 namespace noisevsl::results {
 
 // Index into spec.periods of the period containing clock_s (mod 24 h): the last period
 // whose start is at or before the time of day; before the first start, the last period.
 // A non-finite clock counts as midnight. spec.periods must not be empty.
-std::size_t PeriodAtClock(const config::TargetSpec& spec, double clock_s);
+std::size_t PeriodAtClock(const control::TargetSpec& spec, double clock_s);
 
 }  // namespace noisevsl::results

@@ -6,11 +6,9 @@
 #include <cstdint>
 
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/traffic/params.h"  // LimitGroup
 
 namespace noisevsl::traffic {
-
-// Which speed limit a CNOSSOS category follows.
-enum class LimitGroup : std::uint8_t { kPassenger, kHgv };
 
 // One vehicle in a zone at the current step. `handle` is a small integer assigned by the
 // simulator on the vehicle's entry to E1 (stable for the vehicle's life). Which fields are
