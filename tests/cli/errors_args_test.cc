@@ -159,10 +159,13 @@ TEST(UsageErrors, HelpAndVersionExitZero) {
 // Built without SUMO (-DNOISEVSL_WITH_SUMO=OFF), `experiment` and `run` say so: exit 2.
 TEST(BuiltWithoutSumo, ExperimentAndRunSaySoWithExit2) {
   if (NOISEVSL_TEST_WITH_SUMO != 0) GTEST_SKIP() << "built with SUMO";
-  for (const char* cmd : {"experiment", "run"}) {
-    const Proc r = Exec({cmd, "--out", (fs::temp_directory_path() / "noisevsl_nosumo").string()});
-    EXPECT_EQ(r.exit_code, 2) << cmd;
-    EXPECT_THAT(r.err, ::testing::HasSubstr("built without SUMO")) << cmd;
+  const std::string out = (fs::temp_directory_path() / "noisevsl_nosumo").string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"experiment", "--out", out},
+        std::vector<std::string>{"run", "--scenario", "S1", "--seed", "1", "--out", out}}) {
+    const Proc r = Exec(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0];
+    EXPECT_THAT(r.err, ::testing::HasSubstr("built without SUMO")) << args[0];
   }
 }
 
