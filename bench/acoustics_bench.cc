@@ -1,9 +1,9 @@
 // Micro-benchmarks of the CNOSSOS-EU model: the receiver's per-vehicle LW,A and the
 // controller's per-stage line-source evaluation (4 categories).
+#include <benchmark/benchmark.h>
+
 #include <array>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "noisevsl/acoustics/cnossos.h"
 
@@ -56,8 +56,10 @@ BENCHMARK(BM_CnossosVehicleLwBands);
 // One line-source evaluation: 4 categories (1, 2, 3, 4b), A-weighted total (paper Eq. 2–3).
 void BM_CnossosLineLwATotal4(benchmark::State& state) {
   const EmissionModel m = Model(state.range(0) != 0);
-  std::vector<CategoryFlow> flows = {
-      {Category::k1, 3200, 120}, {Category::k2, 250, 80}, {Category::k3, 420, 80}, {Category::k4b, 30, 120}};
+  std::vector<CategoryFlow> flows = {{Category::k1, 3200, 120},
+                                     {Category::k2, 250, 80},
+                                     {Category::k3, 420, 80},
+                                     {Category::k4b, 30, 120}};
   for (auto _ : state) {
     benchmark::DoNotOptimize(m.LineLwATotal(flows));
     flows[0].speed_kmh = flows[0].speed_kmh < 130 ? flows[0].speed_kmh + 0.5 : 60;

@@ -1,10 +1,10 @@
 // Micro-benchmarks of the per-sample and per-step work of a run (docs/performance.md):
 // one receiver snapshot over N vehicles on E2 (Eq. 5, every 10 s) and one step of the E1
 // stability tracker over N vehicles (every step).
+#include <benchmark/benchmark.h>
+
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/acoustics/receiver.h"
@@ -17,7 +17,8 @@ using noisevsl::acoustics::Category;
 std::vector<noisevsl::traffic::VehicleSample> Vehicles(int n, bool e2) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> x(e2 ? 2000 : 1000, e2 ? 3000 : 2000), v(15, 38), a(-2, 2);
-  const Category cats[] = {Category::k1, Category::k1, Category::k1, Category::k2, Category::k3, Category::k4b};
+  const Category cats[] = {Category::k1, Category::k1, Category::k1,
+                           Category::k2, Category::k3, Category::k4b};
   std::vector<noisevsl::traffic::VehicleSample> out(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     auto& s = out[static_cast<std::size_t>(i)];
@@ -32,8 +33,11 @@ std::vector<noisevsl::traffic::VehicleSample> Vehicles(int n, bool e2) {
 }
 
 void BM_ReceiverSample(benchmark::State& state) {
-  const auto model = noisevsl::acoustics::EmissionModel::Create(noisevsl::acoustics::CoefficientSet::k2015, {}).value();
-  const noisevsl::acoustics::Receiver rec = noisevsl::acoustics::Receiver::Create(model, {2500, -30.25, 4}, 0.05).value();
+  const auto model =
+      noisevsl::acoustics::EmissionModel::Create(noisevsl::acoustics::CoefficientSet::k2015, {})
+          .value();
+  const noisevsl::acoustics::Receiver rec =
+      noisevsl::acoustics::Receiver::Create(model, {2500, -30.25, 4}, 0.05).value();
   std::vector<noisevsl::acoustics::PointSource> sources;
   for (const auto& v : Vehicles(static_cast<int>(state.range(0)), true))
     sources.push_back({v.category, v.x_m, v.y_m, v.speed_mps});

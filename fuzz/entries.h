@@ -104,7 +104,8 @@ inline Status RunConfig(std::string_view input) {
   for (std::string_view bad : {"dev/", "proc/", "sys/", "\\u", "\\U"}) {
     if (input.find(bad) != std::string_view::npos) return Status::Ok();
   }
-  auto r = config::ParseScenario(input, "fuzz.toml", "/nonexistent/noisevsl-fuzz/base", Env::Default());
+  auto r =
+      config::ParseScenario(input, "fuzz.toml", "/nonexistent/noisevsl-fuzz/base", Env::Default());
   if (!r.ok()) return CheckedError(r.status(), "fuzz.toml");
   const config::Scenario& s = *r;
   const auto& stages = s.control.stages;

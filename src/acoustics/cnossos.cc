@@ -1,16 +1,15 @@
 // CNOSSOS-EU road source model, Directive 2002/49/EC Annex II §2.2 (see docs/acoustics.md).
 #include "noisevsl/acoustics/cnossos.h"
 
-#include "noisevsl/common/text.h"
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include <fmt/core.h>
-
 #include "noisevsl/acoustics/coefficients.h"
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/common/text.h"
 
 namespace noisevsl::acoustics {
 namespace {
@@ -70,11 +69,16 @@ std::string SurfaceList() {
 
 std::string_view CategoryName(Category c) {
   switch (c) {
-    case Category::k1: return "1";
-    case Category::k2: return "2";
-    case Category::k3: return "3";
-    case Category::k4a: return "4a";
-    case Category::k4b: return "4b";
+    case Category::k1:
+      return "1";
+    case Category::k2:
+      return "2";
+    case Category::k3:
+      return "3";
+    case Category::k4a:
+      return "4a";
+    case Category::k4b:
+      return "4b";
   }
   return "?";
 }
@@ -86,7 +90,9 @@ std::optional<Category> ParseCategory(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view CoefficientSetName(CoefficientSet s) { return s == CoefficientSet::k2015 ? "2015" : "2021"; }
+std::string_view CoefficientSetName(CoefficientSet s) {
+  return s == CoefficientSet::k2015 ? "2015" : "2021";
+}
 
 std::optional<CoefficientSet> ParseCoefficientSet(std::string_view name) {
   if (name == "2015") return CoefficientSet::k2015;
@@ -102,8 +108,8 @@ Result<EmissionModel> EmissionModel::Create(CoefficientSet set, const RoadCondit
     const std::string why = surface != nullptr
                                 ? " is not a surface of the Directive (French Cerema 2016 surface)"
                                 : " is unknown";
-    return Status::InvalidInput(
-        fmt::format("surface: {}{}; expected one of {}", QuoteInput(road.surface), why, SurfaceList()));
+    return Status::InvalidInput(fmt::format("surface: {}{}; expected one of {}",
+                                            QuoteInput(road.surface), why, SurfaceList()));
   }
   if (!(road.temperature_c >= kMinTemperatureC && road.temperature_c <= kMaxTemperatureC)) {
     return Status::InvalidInput(
@@ -145,7 +151,9 @@ Result<EmissionModel> EmissionModel::Create(CoefficientSet set, const RoadCondit
   m.surface_vmax_kmh_ = surface->vmax_kmh;
 
   // §2.2.4 acceleration: effect factor max(1 − |x|/100, 0); k = 1 crossing, k = 2 roundabout.
-  const double jf = road.junction == JunctionType::kNone ? 0.0 : std::max(1.0 - std::abs(road.junction_distance_m) / 100.0, 0.0);
+  const double jf = road.junction == JunctionType::kNone
+                        ? 0.0
+                        : std::max(1.0 - std::abs(road.junction_distance_m) / 100.0, 0.0);
   const int k = road.junction == JunctionType::kRoundabout ? 1 : 0;
   const CoefficientSetTables& tables = coef->Set(set);
   for (Category c : kAllCategories) {
@@ -154,7 +162,8 @@ Result<EmissionModel> EmissionModel::Create(CoefficientSet set, const RoadCondit
     PerCategory& pc = m.cat_[ci];
     pc.has_rolling = c == Category::k1 || c == Category::k2 || c == Category::k3;
     pc.studded = c == Category::k1 && m.studded_ps_ > 0;
-    const double temperature = coef->temperature_k[ci] * (coef->reference_temperature_c - road.temperature_c);
+    const double temperature =
+        coef->temperature_k[ci] * (coef->reference_temperature_c - road.temperature_c);
     for (int i = 0; i < kBands; ++i) {
       const double alpha = surface->alpha[ci][i];
       pc.roll_a[i] = vc.ar[i] + alpha + vc.cr[k] * jf + temperature;
@@ -188,8 +197,8 @@ double EmissionModel::StuddedDb(int band, double v) const {
   return 10.0 * std::log10((1.0 - studded_ps_) + studded_ps_ * Energy(delta));
 }
 
-void EmissionModel::BandEnergies(const PerCategory& pc, double v, bool a_weighted, BandLevels& rolling,
-                                 BandLevels& propulsion) const {
+void EmissionModel::BandEnergies(const PerCategory& pc, double v, bool a_weighted,
+                                 BandLevels& rolling, BandLevels& propulsion) const {
   const BandLevels& ra = a_weighted ? pc.roll_a_w : pc.roll_a;
   const BandLevels& pa = a_weighted ? pc.prop_a_w : pc.prop_a;
   const double grad = GradientDb(pc, v);
@@ -225,7 +234,8 @@ double EmissionModel::VehicleLwA(Category c, double speed_kmh) const {
   return Db(VehicleEnergyA(cat_[Index(c)], Floor(speed_kmh)));
 }
 
-EmissionModel::VehicleSpectrum EmissionModel::VehicleComponents(Category c, double speed_kmh) const {
+EmissionModel::VehicleSpectrum EmissionModel::VehicleComponents(Category c,
+                                                                double speed_kmh) const {
   BandLevels r, p;
   BandEnergies(cat_[Index(c)], Floor(speed_kmh), false, r, p);
   VehicleSpectrum s;

@@ -1,9 +1,9 @@
 // Virtual receiver (paper §III-E, Eq. 5) and the sliding Leq of its snapshots.
 #include "noisevsl/acoustics/receiver.h"
 
-#include <cmath>
-
 #include <fmt/core.h>
+
+#include <cmath>
 
 #include "noisevsl/acoustics/levels.h"
 
@@ -15,15 +15,17 @@ constexpr double kCnossosSpeedFloorKmh = 20.0;
 
 Result<Receiver> Receiver::Create(const EmissionModel& model, ReceiverPosition position,
                                   double source_height_m) {
-  if (!std::isfinite(position.x_m) || !std::isfinite(position.y_m) || !std::isfinite(position.z_m)) {
+  if (!std::isfinite(position.x_m) || !std::isfinite(position.y_m) ||
+      !std::isfinite(position.z_m)) {
     return Status::InvalidInput("receiver: position must be finite");
   }
   if (!(source_height_m >= 0) || !std::isfinite(source_height_m)) {
-    return Status::InvalidInput(fmt::format("evaluation.source_height_m: expected a finite number >= 0, got {}",
-                                            source_height_m));
+    return Status::InvalidInput(fmt::format(
+        "evaluation.source_height_m: expected a finite number >= 0, got {}", source_height_m));
   }
   if (position.z_m == source_height_m) {
-    return Status::InvalidInput("evaluation.receiver_height_m: must differ from source_height_m (zero distance)");
+    return Status::InvalidInput(
+        "evaluation.receiver_height_m: must differ from source_height_m (zero distance)");
   }
   return Receiver(model, position, source_height_m);
 }

@@ -3,9 +3,8 @@
 // return the process exit code (0 ok, 2 user error; see Status::ExitCode).
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 #include "noisevsl/sim/backend.h"
 
@@ -13,10 +12,10 @@ namespace noisevsl::cli {
 
 using Action = std::function<int()>;
 
-Action AddEmissionCommand(CLI::App& root);    // emission_cmd.cc
-Action AddControlCommand(CLI::App& root);     // control_cmd.cc
-Action AddReportCommand(CLI::App& root);      // report_cmd.cc
-Action AddConfigCommand(CLI::App& root);      // config_cmd.cc: check / print the default
+Action AddEmissionCommand(CLI::App& root);  // emission_cmd.cc
+Action AddControlCommand(CLI::App& root);   // control_cmd.cc
+Action AddReportCommand(CLI::App& root);    // report_cmd.cc
+Action AddConfigCommand(CLI::App& root);    // config_cmd.cc: check / print the default
 // Without SUMO (NOISEVSL_WITH_SUMO off) these two exit 2: built without SUMO.
 Action AddRunCommand(CLI::App& root);         // run_cmd.cc: one (scenario, seed)
 Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in parallel

@@ -23,7 +23,9 @@ std::string_view Span(const char* begin, const char* end) {
 std::string_view CnossosCoefficientsJson() {
   return Span(noisevsl_cnossos_json_begin, noisevsl_cnossos_json_end);
 }
-std::string_view PaperConfigToml() { return Span(noisevsl_paper_toml_begin, noisevsl_paper_toml_end); }
+std::string_view PaperConfigToml() {
+  return Span(noisevsl_paper_toml_begin, noisevsl_paper_toml_end);
+}
 std::string_view BastDefaultCsv() { return Span(noisevsl_bast_csv_begin, noisevsl_bast_csv_end); }
 std::string_view PaperResultsJson() {
   return Span(noisevsl_paper_results_json_begin, noisevsl_paper_results_json_end);

@@ -1,14 +1,13 @@
 #include "noisevsl/common/folder_lock.h"
 
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-
-#include <fmt/core.h>
 
 #include "noisevsl/common/text.h"
 

@@ -1,6 +1,7 @@
 #include "noisevsl/common/subprocess.h"
 
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
@@ -14,8 +15,6 @@
 #include <cstring>
 #include <mutex>
 #include <utility>
-
-#include <fmt/core.h>
 
 #include "noisevsl/common/cancel.h"
 #include "noisevsl/common/text.h"

@@ -42,7 +42,9 @@ class Writer {
     }
     out_ += fmt::format("{}=\"{}\"\n", key, esc);
   }
-  void Bool(std::string_view key, bool v) { out_ += fmt::format("{}={}\n", key, v ? "true" : "false"); }
+  void Bool(std::string_view key, bool v) {
+    out_ += fmt::format("{}={}\n", key, v ? "true" : "false");
+  }
   std::string Take() { return std::move(out_); }
 
  private:
@@ -51,29 +53,40 @@ class Writer {
 
 std::string_view JunctionName(acoustics::JunctionType j) {
   switch (j) {
-    case acoustics::JunctionType::kNone: return "none";
-    case acoustics::JunctionType::kCrossing: return "crossing";
-    case acoustics::JunctionType::kRoundabout: return "roundabout";
+    case acoustics::JunctionType::kNone:
+      return "none";
+    case acoustics::JunctionType::kCrossing:
+      return "crossing";
+    case acoustics::JunctionType::kRoundabout:
+      return "roundabout";
   }
   return "?";
 }
 
 std::string_view DayName(const DemandSpec& d) {
   switch (d.day_group) {
-    case DayGroup::kDate: return d.date;
-    case DayGroup::kAllDays: return "all";
-    case DayGroup::kTueThu: return "tue-thu";
-    case DayGroup::kSaturday: return "saturday";
-    case DayGroup::kSundayHoliday: return "sunday-holiday";
+    case DayGroup::kDate:
+      return d.date;
+    case DayGroup::kAllDays:
+      return "all";
+    case DayGroup::kTueThu:
+      return "tue-thu";
+    case DayGroup::kSaturday:
+      return "saturday";
+    case DayGroup::kSundayHoliday:
+      return "sunday-holiday";
   }
   return "?";
 }
 
 std::string_view FlaggedName(FlaggedPolicy f) {
   switch (f) {
-    case FlaggedPolicy::kUse: return "use";
-    case FlaggedPolicy::kSkip: return "skip";
-    case FlaggedPolicy::kFail: return "fail";
+    case FlaggedPolicy::kUse:
+      return "use";
+    case FlaggedPolicy::kSkip:
+      return "skip";
+    case FlaggedPolicy::kFail:
+      return "fail";
   }
   return "?";
 }
@@ -111,12 +124,14 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("control.target.smooth_half_width_s", t.smooth_half_width_s);
   w.Str("control.target.night_period", t.night_period);
   w.Bool("control.target.enforce_core_night", t.enforce_core_night);
-  w.Str("control.target.calibrate", t.calibrate == TargetCalibration::kConfig ? "config" : "baseline");
+  w.Str("control.target.calibrate",
+        t.calibrate == TargetCalibration::kConfig ? "config" : "baseline");
   for (std::size_t i = 0; i < t.periods.size(); ++i) {
     const auto& p = t.periods[i];
     w.Str(fmt::format("control.target.periods[{}].name", i), p.name);
     w.Num(fmt::format("control.target.periods[{}].start_h", i), p.start_h);
-    if (p.mean_level_dba) w.Num(fmt::format("control.target.periods[{}].mean_level_dba", i), *p.mean_level_dba);
+    if (p.mean_level_dba)
+      w.Num(fmt::format("control.target.periods[{}].mean_level_dba", i), *p.mean_level_dba);
   }
   w.Num("control.outage.timeout_s", c.outage.timeout_s);
   w.Int("control.outage.failsafe_stage", c.outage.failsafe_stage);

@@ -869,9 +869,11 @@ Result<Scenario> LoadScenario(const std::string& path, Env* env) {
   {  // Bounded: a configuration is a few kB; a huge file is refused unread.
     constexpr std::uintmax_t kMaxConfigBytes = 16 << 20;
     std::error_code ec;
-    if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
-      return Status::InvalidInput(fmt::format("{}: longer than {} bytes: not a noisevsl configuration",
-                                              EscapeInput(path, internal::kMaxPathChars), kMaxConfigBytes));
+    if (std::filesystem::is_regular_file(path, ec) &&
+        std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
+      return Status::InvalidInput(
+          fmt::format("{}: longer than {} bytes: not a noisevsl configuration",
+                      EscapeInput(path, internal::kMaxPathChars), kMaxConfigBytes));
     }
   }
   auto text = env->ReadFile(path);

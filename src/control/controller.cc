@@ -1,12 +1,12 @@
 // Noise-aware VSL controller (paper §II-D). Rules: docs/controller.md.
 #include "noisevsl/control/controller.h"
 
+#include <fmt/format.h>
+
 #include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace noisevsl::control {
 namespace {
@@ -15,15 +15,24 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
 std::string_view ReasonName(Reason r) {
   switch (r) {
-    case Reason::kHold: return "hold";
-    case Reason::kPersisting: return "persisting";
-    case Reason::kStepDown: return "step_down";
-    case Reason::kStepUp: return "step_up";
-    case Reason::kCoreNightEnforced: return "core_night";
-    case Reason::kCoreNightExit: return "core_night_exit";
-    case Reason::kNoDataHold: return "no_data_hold";
-    case Reason::kFailsafe: return "failsafe";
-    case Reason::kRecovered: return "recovered";
+    case Reason::kHold:
+      return "hold";
+    case Reason::kPersisting:
+      return "persisting";
+    case Reason::kStepDown:
+      return "step_down";
+    case Reason::kStepUp:
+      return "step_up";
+    case Reason::kCoreNightEnforced:
+      return "core_night";
+    case Reason::kCoreNightExit:
+      return "core_night_exit";
+    case Reason::kNoDataHold:
+      return "no_data_hold";
+    case Reason::kFailsafe:
+      return "failsafe";
+    case Reason::kRecovered:
+      return "recovered";
   }
   return "unknown";
 }
@@ -46,9 +55,9 @@ Result<Controller> Controller::Create(const ControlSpec& spec,
         "control.outage.timeout_s: expected a finite number > 0, got {}", spec.outage.timeout_s));
   }
   if (spec.outage.failsafe_stage < 0 || spec.outage.failsafe_stage >= n) {
-    return Status::InvalidInput(fmt::format(
-        "control.outage.failsafe_stage: expected a stage in [0, {}], got {}", n - 1,
-        spec.outage.failsafe_stage));
+    return Status::InvalidInput(
+        fmt::format("control.outage.failsafe_stage: expected a stage in [0, {}], got {}", n - 1,
+                    spec.outage.failsafe_stage));
   }
   if (initial_stage < 0 || initial_stage >= n) {
     return Status::InvalidInput(

@@ -1,12 +1,12 @@
 // Time-varying control threshold L_target(t) and its calibration (paper §III-C).
 #include "noisevsl/control/target.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace noisevsl::control {
 namespace {
@@ -63,13 +63,13 @@ Result<TargetProfile> TargetProfile::Create(const TargetSpec& spec,
   NOISEVSL_RETURN_IF_ERROR(ValidatePeriods(spec, &tp.start_s_));
   const std::size_t n = spec.periods.size();
   if (!period_means_dba.empty() && period_means_dba.size() != n) {
-    return Status::InvalidInput(fmt::format(
-        "control.target.periods: {} calibrated period means given for {} periods",
-        period_means_dba.size(), n));
+    return Status::InvalidInput(
+        fmt::format("control.target.periods: {} calibrated period means given for {} periods",
+                    period_means_dba.size(), n));
   }
   if (!std::isfinite(spec.delta_l_db)) {
-    return Status::InvalidInput(
-        fmt::format("control.target.delta_l_db: expected a finite number, got {}", spec.delta_l_db));
+    return Status::InvalidInput(fmt::format(
+        "control.target.delta_l_db: expected a finite number, got {}", spec.delta_l_db));
   }
   for (std::size_t p = 0; p < n; ++p) {
     double mean = 0;
@@ -118,7 +118,9 @@ Result<TargetProfile> TargetProfile::Create(const TargetSpec& spec,
   return tp;
 }
 
-int TargetProfile::PeriodIndex(double clock_s) const { return PeriodOf(start_s_, WrapDay(clock_s)); }
+int TargetProfile::PeriodIndex(double clock_s) const {
+  return PeriodOf(start_s_, WrapDay(clock_s));
+}
 
 int PeriodIndex(const TargetSpec& spec, double clock_s) {
   // PeriodOf's rule on the starts (strictly increasing), without building them.
@@ -175,8 +177,8 @@ Result<std::vector<double>> CalibratePeriodMeans(const TargetSpec& spec,
   std::vector<double> start_s;
   NOISEVSL_RETURN_IF_ERROR(ValidatePeriods(spec, &start_s));
   if (clock_s.size() != indicator_dba.size()) {
-    return Status::InvalidInput(fmt::format(
-        "calibration: {} sample times but {} indicator values", clock_s.size(), indicator_dba.size()));
+    return Status::InvalidInput(fmt::format("calibration: {} sample times but {} indicator values",
+                                            clock_s.size(), indicator_dba.size()));
   }
   const std::size_t n = spec.periods.size();
   std::vector<double> sum(n, 0.0);
@@ -196,8 +198,9 @@ Result<std::vector<double>> CalibratePeriodMeans(const TargetSpec& spec,
   std::vector<double> means(n);
   for (std::size_t p = 0; p < n; ++p) {
     if (count[p] == 0) {
-      return Status::InvalidInput(fmt::format(
-          "calibration: period \"{}\" has no sample with a finite indicator", spec.periods[p].name));
+      return Status::InvalidInput(
+          fmt::format("calibration: period \"{}\" has no sample with a finite indicator",
+                      spec.periods[p].name));
     }
     const double m = sum[p] / static_cast<double>(count[p]);
     means[p] = kind == MeanKind::kArithmetic ? m : 10.0 * std::log10(m);

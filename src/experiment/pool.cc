@@ -1,6 +1,7 @@
 #include "noisevsl/experiment/pool.h"
 
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -16,8 +17,6 @@
 #include <exception>
 #include <iostream>
 #include <string_view>
-
-#include <fmt/core.h>
 
 #include "noisevsl/common/env.h"
 

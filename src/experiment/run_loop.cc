@@ -1,11 +1,11 @@
 // The SUMO-independent run loop of one (scenario, seed): see run_loop.h for the phases.
 #include "noisevsl/experiment/run_loop.h"
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <limits>
 #include <optional>
-
-#include <fmt/core.h>
 
 #include "noisevsl/acoustics/levels.h"
 #include "noisevsl/common/time_grid.h"
@@ -29,7 +29,8 @@ constexpr double kProgressEveryS = 600;
 
 int StageOf(const std::vector<control::StageSpec>& stages, const control::StageSpec& s) {
   for (std::size_t k = 0; k < stages.size(); ++k) {
-    if (stages[k].pass_kmh == s.pass_kmh && stages[k].hgv_kmh == s.hgv_kmh) return static_cast<int>(k);
+    if (stages[k].pass_kmh == s.pass_kmh && stages[k].hgv_kmh == s.hgv_kmh)
+      return static_cast<int>(k);
   }
   return -1;
 }
@@ -56,7 +57,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         "evaluation.sample_interval_s = {}, control.interval_s = {}, evaluation.leq_window_s = {})",
         dt, ev.sample_interval_s, sc.control.interval_s, ev.leq_window_s));
   }
-  const std::int64_t end_steps = static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / dt));
+  const std::int64_t end_steps =
+      static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / dt));
   const double discard_s = ev.discard_h * 3600.0;
   const double clock0_s = ev.start_h * 3600.0;
 
@@ -66,16 +68,20 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   bool has_target = true;
   if (!spec.period_means_dba.empty()) {
     if (spec.period_means_dba.size() != num_periods) {
-      return Status::InvalidInput(fmt::format("period means: expected {} values (one per control.target.periods), got {}",
-                                              num_periods, spec.period_means_dba.size()));
+      return Status::InvalidInput(
+          fmt::format("period means: expected {} values (one per control.target.periods), got {}",
+                      num_periods, spec.period_means_dba.size()));
     }
-    for (std::size_t p = 0; p < num_periods; ++p) control.target.periods[p].mean_level_dba = spec.period_means_dba[p];
+    for (std::size_t p = 0; p < num_periods; ++p)
+      control.target.periods[p].mean_level_dba = spec.period_means_dba[p];
   } else {
-    for (const auto& p : control.target.periods) has_target = has_target && p.mean_level_dba.has_value();
+    for (const auto& p : control.target.periods)
+      has_target = has_target && p.mean_level_dba.has_value();
   }
   if (!has_target && is_controller) {
     return Status::InvalidInput(fmt::format(
-        "scenario {}: the controller needs a mean level L̄_p for every period of control.target.periods "
+        "scenario {}: the controller needs a mean level L̄_p for every period of "
+        "control.target.periods "
         "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
         run.name));
   }
@@ -114,7 +120,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   const std::size_t P = num_periods;
   rec.leq.assign(P + 1, {});
   rec.speed_kmh.assign(P + 1, {});
-  rec.stage_intervals.assign(P, std::vector<std::int64_t>(static_cast<std::size_t>(rec.num_stages), 0));
+  rec.stage_intervals.assign(
+      P, std::vector<std::int64_t>(static_cast<std::size_t>(rec.num_stages), 0));
   rec.transitions.assign(P, 0);
   rec.receiver.reserve(static_cast<std::size_t>(end_steps / sample_steps + 1));
   rec.control.reserve(static_cast<std::size_t>(end_steps / control_steps + 1));
@@ -133,10 +140,12 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   std::array<MeanAcc, 3> interval_speed{};
 
   // --- Initial limits (t = 0) -----------------------------------------------------------
-  control::StageSpec limits = is_controller ? controller->stage(controller->active_stage()) : run.limits;
+  control::StageSpec limits =
+      is_controller ? controller->stage(controller->active_stage()) : run.limits;
   const int static_stage = is_controller ? -1 : StageOf(control.stages, run.limits);
   NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
-  rec.limit_changes.push_back({0.0, clock0_s, is_controller ? controller->active_stage() : static_stage,
+  rec.limit_changes.push_back({0.0, clock0_s,
+                               is_controller ? controller->active_stage() : static_stage,
                                limits.pass_kmh, limits.hgv_kmh});
   int prev_active = is_controller ? controller->active_stage() : static_stage;
 
@@ -167,7 +176,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
     if (n % sample_steps == 0) {
       simulator.VehiclesOn(sim::Zone::kE2, &on_e2);
       sources.clear();
-      for (const traffic::VehicleSample& v : on_e2) sources.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
+      for (const traffic::VehicleSample& v : on_e2)
+        sources.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
       const acoustics::ReceiverSample s = receiver.Sample(sources);
       leq60.Add(s.lp_dba);
       if (evaluated) {
@@ -179,7 +189,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         rec.clamped_speeds += s.clamped;
         for (const traffic::VehicleSample& v : on_e2) {
           const double kmh = v.speed_mps * 3.6;
-          const int g = control.groups[acoustics::Index(v.category)] == traffic::LimitGroup::kHgv ? kGroupHgv : kGroupCar;
+          const int g = control.groups[acoustics::Index(v.category)] == traffic::LimitGroup::kHgv
+                            ? kGroupHgv
+                            : kGroupCar;
           rec.speed_kmh[p][g].Add(kmh);
           rec.speed_kmh[p][kGroupAll].Add(kmh);
           rec.speed_kmh[P][g].Add(kmh);
@@ -218,7 +230,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       } else {
         for (int k = 0; k < rec.num_stages; ++k) {
           const control::StageSpec& stage = control.stages[static_cast<std::size_t>(k)];
-          row.indicator_dba[k] = control::StageIndicatorDba(*spec.model, stage, control.groups, state);
+          row.indicator_dba[k] =
+              control::StageIndicatorDba(*spec.model, stage, control.groups, state);
         }
         row.desired_stage = row.active_stage = static_stage;
         row.persistence_count = 0;
@@ -235,7 +248,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
       }
       if (evaluated) {
         const std::size_t p = static_cast<std::size_t>(row.period);
-        if (row.active_stage >= 0) ++rec.stage_intervals[p][static_cast<std::size_t>(row.active_stage)];
+        if (row.active_stage >= 0)
+          ++rec.stage_intervals[p][static_cast<std::size_t>(row.active_stage)];
         if (row.active_stage != prev_active) ++rec.transitions[p];
         rec.control.push_back(row);
       }
@@ -260,7 +274,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   rec.counters = simulator.counters();
   rec.stability = stability.records();
   rec.stability_names.reserve(rec.stability.size());
-  for (const traffic::VehicleStability& v : rec.stability) rec.stability_names.push_back(simulator.VehicleName(v.handle));
+  for (const traffic::VehicleStability& v : rec.stability)
+    rec.stability_names.push_back(simulator.VehicleName(v.handle));
   rec.stability_car = stability.Summary(traffic::LimitGroup::kPassenger);
   rec.stability_hgv = stability.Summary(traffic::LimitGroup::kHgv);
   rec.sim_time_s = static_cast<double>(end_steps) * dt;

@@ -23,8 +23,7 @@ Result<std::vector<results::RunSummary>> ReadRunSummaries(const std::string& dir
   std::vector<results::RunSummary> out(input.runs.size());
   for (std::size_t i = 0; i < input.runs.size(); ++i) {
     if (!input.runs[i].ok) continue;
-    Result<results::RunSummary> run =
-        results::ReadRunSummary(dir + "/" + input.runs[i].dir, env);
+    Result<results::RunSummary> run = results::ReadRunSummary(dir + "/" + input.runs[i].dir, env);
     if (!run.ok()) return run.status();
     out[i] = std::move(*run);
   }
@@ -62,8 +61,7 @@ Status ReadIndicatorSeries(const std::string& run_dir, std::vector<double>* cloc
 
 bool IsCompleteRun(const std::string& run_dir, const std::string& config_hash,
                    const std::string& scenario, std::uint32_t seed, Env* env) {
-  return results::IncompleteRunReason(run_dir, config_hash, scenario, seed, env)
-      .empty();
+  return results::IncompleteRunReason(run_dir, config_hash, scenario, seed, env).empty();
 }
 
 Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std::string& dir,

@@ -107,9 +107,9 @@ std::string GpComment(std::string_view s) {
 }
 
 // The control_60s.csv columns the figures read.
-const results::Columns kControlColumns = {"clock_s",      "period",        "indicator_obs_dba",
-                                          "target_dba",   "active_stage",  "desired_stage",
-                                          "pass_kmh",     "hgv_kmh"};
+const results::Columns kControlColumns = {"clock_s",    "period",       "indicator_obs_dba",
+                                          "target_dba", "active_stage", "desired_stage",
+                                          "pass_kmh",   "hgv_kmh"};
 
 struct RunSeries {
   std::uint32_t seed = 0;
@@ -334,7 +334,6 @@ void FindRepresentative(FigureContext& ctx, FigureSet& set) {
   }
 }
 
-
 // Fig. 2: demand.
 Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
   const ExperimentResults& results = ctx.results;
@@ -363,8 +362,7 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
       dmin = std::min(dmin, d->clock_h[i]);
       dmax = std::max(dmax, d->clock_h[i] + 1);
       if (std::isfinite(d->total_vph[i])) max_total = std::max(max_total, d->total_vph[i]);
-      if (std::isfinite(d->hgv_share_pct[i]))
-        max_share = std::max(max_share, d->hgv_share_pct[i]);
+      if (std::isfinite(d->hgv_share_pct[i])) max_share = std::max(max_share, d->hgv_share_pct[i]);
     }
     f.has_data = !d->clock_h.empty();
   } else {
@@ -498,8 +496,7 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
       "periods, the "
       "transition windows are marked by dotted vertical lines. Shading: assessment periods.",
       nseeds,
-      set.representative_seed == 0 ? std::string("n/a")
-                                   : std::to_string(set.representative_seed));
+      set.representative_seed == 0 ? std::string("n/a") : std::to_string(set.representative_seed));
   if (rep == nullptr)
     set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
   std::string body =
@@ -628,8 +625,7 @@ Status WriteStagesFigure(FigureContext& ctx, FigureSet& set) {
     for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
       csv += fmt::format("{},{},{}\n", Num(rep->control.clock_s[i] / 3600),
                          Num(rep->control.active_stage[i]), Num(rep->control.desired_stage[i]));
-      max_stage =
-          std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
+      max_stage = std::max(max_stage, static_cast<int>(std::llround(rep->control.active_stage[i])));
     }
     f.has_data = !rep->control.clock_s.empty();
   }
@@ -676,8 +672,7 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
   f.title = "Fig. 6 — Traffic stability at E1";
   const Table* ts = tables.Find("stability_e1");
   std::string csv = "class,metric,scenario,x,mean,sd,paper\n";
-  const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"},
-                                                                    {"HGV", "hgv"}};
+  const std::vector<std::pair<std::string, std::string>> classes = {{"car", "car"}, {"HGV", "hgv"}};
   const std::vector<std::pair<std::string, std::string>> metrics = {
       {"speed sd", "speed_sd_mps"},
       {"max deceleration", "max_decel_mps2"},
@@ -688,8 +683,7 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
     for (const auto& [label, metric] : metrics) {
       for (std::size_t si = 0; si < ns; ++si) {
         const auto& s = results.scenarios[si];
-        const TableRow* r =
-            ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
+        const TableRow* r = ts != nullptr ? ts->Find({classes[ci].first, label, s.name}) : nullptr;
         const double x = static_cast<double>(ci) +
                          (static_cast<double>(si) - (static_cast<double>(ns) - 1) / 2) * width;
         csv += fmt::format("{},{},{},{},{},{},{}\n", classes[ci].second, metric, s.name, Num(x),
@@ -725,9 +719,9 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
           "(strcol(\"scenario\") eq {} && strcol(\"metric\") eq {} ? "
           "column(\"x\") : NaN)",
           GpStr(s.name), GpStr(panels[pi].first));
-      boxes.push_back(fmt::format(
-          "\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title {}", sel,
-          ScenarioColour(s.name, si), GpLabel(s.name)));
+      boxes.push_back(
+          fmt::format("\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title {}",
+                      sel, ScenarioColour(s.name, si), GpLabel(s.name)));
       bars.push_back(fmt::format(
           "\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
           "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",

@@ -1,6 +1,7 @@
 #include "noisevsl/report/paper.h"
 
 #include <fmt/core.h>
+
 #include <nlohmann/json.hpp>
 
 #include "noisevsl/common/embedded.h"
@@ -101,12 +102,14 @@ Result<PaperResults> ParsePaperResults(std::string_view json_text, const std::st
 
     const Json& cal = At(root, "calibration", r);
     p.calibration_cite = Str(cal, "cite", r + "calibration");
-    p.calibration_mean_level_dba = NumMap(At(cal, "mean_level_dba", r + "calibration"), r + "calibration.mean_level_dba");
+    p.calibration_mean_level_dba =
+        NumMap(At(cal, "mean_level_dba", r + "calibration"), r + "calibration.mean_level_dba");
     p.delta_l_db = Num(At(cal, "delta_l_db", r + "calibration"), r + "calibration.delta_l_db");
 
     const Json& h = At(root, "headline", r);
     p.headline_cite = Str(h, "cite", r + "headline");
-    p.s2_minus_s3_speed_kmh = Num(At(h, "s2_minus_s3_speed_kmh", r + "headline"), r + "headline.s2_minus_s3_speed_kmh");
+    p.s2_minus_s3_speed_kmh =
+        Num(At(h, "s2_minus_s3_speed_kmh", r + "headline"), r + "headline.s2_minus_s3_speed_kmh");
   } catch (const PathError& e) {
     return Status::InvalidInput(e.message);
   } catch (const Json::exception& e) {

@@ -1,11 +1,11 @@
 #include "noisevsl/report/tables.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
-
-#include <fmt/core.h>
 
 #include "noisevsl/results/csv.h"
 
@@ -21,8 +21,8 @@ std::string ClassLabel(const std::string& cls) {
   return cls;
 }
 
-std::optional<double> PaperAt(const std::map<std::string, std::map<std::string, double>>& m, const std::string& a,
-                              const std::string& b) {
+std::optional<double> PaperAt(const std::map<std::string, std::map<std::string, double>>& m,
+                              const std::string& a, const std::string& b) {
   auto it = m.find(a);
   if (it == m.end()) return std::nullopt;
   return Lookup(it->second, b);
@@ -57,18 +57,20 @@ std::string CsvNumber(double v) {
   return s;
 }
 
-
 std::string MdCell(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }
 
-Headline MakeHeadline(std::string item, std::string unit, const MeanSd& ours, std::optional<double> paper,
-                      int decimals, double tolerance, std::string paper_ref) {
+Headline MakeHeadline(std::string item, std::string unit, const MeanSd& ours,
+                      std::optional<double> paper, int decimals, double tolerance,
+                      std::string paper_ref) {
   Headline h;
   h.item = std::move(item);
   h.unit = std::move(unit);
@@ -78,7 +80,8 @@ Headline MakeHeadline(std::string item, std::string unit, const MeanSd& ours, st
   h.paper_ref = std::move(paper_ref);
   if (paper && std::isfinite(ours.mean)) {
     h.diff = ours.mean - *paper;
-    h.verdict = std::fabs(h.diff) <= tolerance + kVerdictEps ? Verdict::kReproduces : Verdict::kDiffers;
+    h.verdict =
+        std::fabs(h.diff) <= tolerance + kVerdictEps ? Verdict::kReproduces : Verdict::kDiffers;
   }
   return h;
 }
@@ -109,11 +112,20 @@ std::string HtmlEscape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -121,9 +133,12 @@ std::string HtmlEscape(std::string_view text) {
 
 const char* VerdictText(Verdict v) {
   switch (v) {
-    case Verdict::kReproduces: return "reproduces";
-    case Verdict::kDiffers: return "differs";
-    case Verdict::kNotAvailable: break;
+    case Verdict::kReproduces:
+      return "reproduces";
+    case Verdict::kDiffers:
+      return "differs";
+    case Verdict::kNotAvailable:
+      break;
   }
   return "n/a";
 }
@@ -135,9 +150,9 @@ std::string Table::ToCsv() const {
   for (const auto& r : rows) {
     for (const auto& k : r.keys) out += results::CsvField(k) + ",";
     const auto diff = r.Diff();
-    out += fmt::format("{},{},{},{},{},{},{}\n", results::CsvField(r.unit), CsvNumber(r.ours.mean), CsvNumber(r.ours.sd),
-                       r.ours.n, r.paper ? CsvNumber(*r.paper) : "", diff ? CsvNumber(*diff) : "",
-                       results::CsvField(r.paper_ref));
+    out += fmt::format("{},{},{},{},{},{},{}\n", results::CsvField(r.unit), CsvNumber(r.ours.mean),
+                       CsvNumber(r.ours.sd), r.ours.n, r.paper ? CsvNumber(*r.paper) : "",
+                       diff ? CsvNumber(*diff) : "", results::CsvField(r.paper_ref));
   }
   return out;
 }
@@ -152,9 +167,11 @@ std::string Table::ToMarkdown() const {
     out += "| ";
     for (const auto& k : r.keys) out += MdCell(k) + " | ";
     const auto diff = r.Diff();
-    out += fmt::format("{} | {} | {} | {} | {} | {} |\n", MdCell(r.unit), FormatMeanSd(r.ours, r.decimals), r.ours.n,
+    out += fmt::format("{} | {} | {} | {} | {} | {} |\n", MdCell(r.unit),
+                       FormatMeanSd(r.ours, r.decimals), r.ours.n,
                        r.paper ? FormatNumber(*r.paper, r.decimals) : "–",
-                       diff ? FormatNumber(*diff, r.decimals) : "–", MdCell(r.paper_ref.empty() ? "–" : r.paper_ref));
+                       diff ? FormatNumber(*diff, r.decimals) : "–",
+                       MdCell(r.paper_ref.empty() ? "–" : r.paper_ref));
   }
   return out;
 }
@@ -162,16 +179,20 @@ std::string Table::ToMarkdown() const {
 std::string Table::ToHtml() const {
   std::string out = "<table>\n<thead><tr>";
   for (const auto& k : key_columns) out += "<th>" + HtmlEscape(k) + "</th>";
-  out += "<th>Unit</th><th>This run (mean ± sd)</th><th>n</th><th>Paper</th><th>This − paper</th><th>Paper source</th></tr></thead>\n<tbody>\n";
+  out +=
+      "<th>Unit</th><th>This run (mean ± sd)</th><th>n</th><th>Paper</th><th>This − "
+      "paper</th><th>Paper source</th></tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
     out += "<tr>";
     for (const auto& k : r.keys) out += "<td>" + HtmlEscape(k) + "</td>";
     const auto diff = r.Diff();
-    out += fmt::format("<td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
-                       "<td class=\"num\">{}</td><td>{}</td></tr>\n",
-                       HtmlEscape(r.unit), HtmlEscape(FormatMeanSd(r.ours, r.decimals)), r.ours.n,
-                       r.paper ? FormatNumber(*r.paper, r.decimals) : "–", diff ? FormatNumber(*diff, r.decimals) : "–",
-                       HtmlEscape(r.paper_ref.empty() ? "–" : r.paper_ref));
+    out += fmt::format(
+        "<td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+        "<td class=\"num\">{}</td><td>{}</td></tr>\n",
+        HtmlEscape(r.unit), HtmlEscape(FormatMeanSd(r.ours, r.decimals)), r.ours.n,
+        r.paper ? FormatNumber(*r.paper, r.decimals) : "–",
+        diff ? FormatNumber(*diff, r.decimals) : "–",
+        HtmlEscape(r.paper_ref.empty() ? "–" : r.paper_ref));
   }
   return out + "</tbody>\n</table>\n";
 }
@@ -191,7 +212,8 @@ const Table* ReportTables::Find(const std::string& id) const {
 }
 
 MeanSd PairedDifference(const ScenarioResults& a, const ScenarioResults& b,
-                        const std::function<double(const RunRecord&)>& get, double mean_a, double mean_b) {
+                        const std::function<double(const RunRecord&)>& get, double mean_a,
+                        double mean_b) {
   std::vector<double> diffs;
   for (const auto& ra : a.runs) {
     if (!ra.ok || !ra.has_run_json) continue;
@@ -228,27 +250,42 @@ Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
   t3.title = "Table III — overall performance, 24 h evaluation period";
   t3.key_columns = {"Metric", "Scenario"};
   t3.note = fmt::format(
-      "Mean ± sample sd over the successful seeds (n). ΔLeq = difference of the scenario means; its sd is the sd "
-      "of the per-seed paired differences (n = seeds that succeeded in both scenarios). Speeds are space-mean "
+      "Mean ± sample sd over the successful seeds (n). ΔLeq = difference of the scenario means; "
+      "its sd is the sd "
+      "of the per-seed paired differences (n = seeds that succeeded in both scenarios). Speeds are "
+      "space-mean "
       "speeds on E2. Paper: {}.",
       paper.table3_cite);
   for (const auto& s : results.scenarios) {
-    t3.rows.push_back({{"Leq 24 h", s.name}, "dB(A)", StatAt(s.leq_dba, "24h"), Lookup(paper.leq_24h_dba, s.name),
-                       "Table III", 2});
+    t3.rows.push_back({{"Leq 24 h", s.name},
+                       "dB(A)",
+                       StatAt(s.leq_dba, "24h"),
+                       Lookup(paper.leq_24h_dba, s.name),
+                       "Table III",
+                       2});
   }
   if (base != nullptr) {
     for (const auto& s : results.scenarios) {
       if (s.name == baseline) continue;
       MeanSd d = PairedDifference(
-          s, *base, [](const RunRecord& r) { return RunAt(r.leq_dba, "24h"); }, StatAt(s.leq_dba, "24h").mean,
-          StatAt(base->leq_dba, "24h").mean);
-      t3.rows.push_back({{"ΔLeq vs " + baseline, s.name}, "dB", d, Lookup(paper.delta_leq_dba, s.name), "Table III", 2});
+          s, *base, [](const RunRecord& r) { return RunAt(r.leq_dba, "24h"); },
+          StatAt(s.leq_dba, "24h").mean, StatAt(base->leq_dba, "24h").mean);
+      t3.rows.push_back({{"ΔLeq vs " + baseline, s.name},
+                         "dB",
+                         d,
+                         Lookup(paper.delta_leq_dba, s.name),
+                         "Table III",
+                         2});
     }
   }
   for (const auto& cls : kClasses) {
     for (const auto& s : results.scenarios) {
-      t3.rows.push_back({{"Mean speed " + ClassLabel(cls), s.name}, "km/h", StatAt(s.speed_kmh, cls, "24h"),
-                         PaperAt(paper.speed_kmh, cls, s.name), "Table III", 1});
+      t3.rows.push_back({{"Mean speed " + ClassLabel(cls), s.name},
+                         "km/h",
+                         StatAt(s.speed_kmh, cls, "24h"),
+                         PaperAt(paper.speed_kmh, cls, s.name),
+                         "Table III",
+                         1});
     }
   }
   const ScenarioResults* s2 = results.Find("S2");
@@ -257,8 +294,12 @@ Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
     const MeanSd s2_minus_s3 = PairedDifference(
         *s2, *s3, [](const RunRecord& r) { return RunAt(r.speed_kmh, "all", "24h"); },
         StatAt(s2->speed_kmh, "all", "24h").mean, StatAt(s3->speed_kmh, "all", "24h").mean);
-    t3.rows.push_back({{"Mean speed all, S2 − S3", "S2−S3"}, "km/h", s2_minus_s3, paper.s2_minus_s3_speed_kmh,
-                       "Abstract, §V", 1});
+    t3.rows.push_back({{"Mean speed all, S2 − S3", "S2−S3"},
+                       "km/h",
+                       s2_minus_s3,
+                       paper.s2_minus_s3_speed_kmh,
+                       "Abstract, §V",
+                       1});
   }
   return t3;
 }
@@ -272,14 +313,20 @@ Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
   t4.title = "Table IV — receiver Leq and mean speed per assessment period";
   t4.key_columns = {"Period", "Metric", "Scenario"};
   t4.note = fmt::format(
-      "Period Leq is the receiver Leq over the period's evaluated samples; speed is the space-mean speed of all "
-      "vehicles on E2. ΔLeq as in Table III; the paper's ΔLeq per period is derived from its Table IV (its §IV-B "
+      "Period Leq is the receiver Leq over the period's evaluated samples; speed is the space-mean "
+      "speed of all "
+      "vehicles on E2. ΔLeq as in Table III; the paper's ΔLeq per period is derived from its Table "
+      "IV (its §IV-B "
       "text rounds the day value of S2 to −2.7 dB). Paper: {}.",
       paper.table4_cite);
   for (const auto& period : results.periods) {
     for (const auto& s : results.scenarios) {
-      t4.rows.push_back({{period, "Leq", s.name}, "dB(A)", StatAt(s.leq_dba, period),
-                         PaperAt(paper.period_leq_dba, period, s.name), "Table IV", 2});
+      t4.rows.push_back({{period, "Leq", s.name},
+                         "dB(A)",
+                         StatAt(s.leq_dba, period),
+                         PaperAt(paper.period_leq_dba, period, s.name),
+                         "Table IV",
+                         2});
     }
     if (base != nullptr) {
       for (const auto& s : results.scenarios) {
@@ -291,12 +338,21 @@ Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
         const auto ps = PaperAt(paper.period_leq_dba, period, s.name);
         const auto pb = PaperAt(paper.period_leq_dba, period, baseline);
         if (ps && pb) p = *ps - *pb;
-        t4.rows.push_back({{period, "ΔLeq vs " + baseline, s.name}, "dB", d, p, p ? "derived from Table IV" : "", 2});
+        t4.rows.push_back({{period, "ΔLeq vs " + baseline, s.name},
+                           "dB",
+                           d,
+                           p,
+                           p ? "derived from Table IV" : "",
+                           2});
       }
     }
     for (const auto& s : results.scenarios) {
-      t4.rows.push_back({{period, "Mean speed all", s.name}, "km/h", StatAt(s.speed_kmh, "all", period),
-                         PaperAt(paper.period_speed_kmh, period, s.name), "Table IV", 1});
+      t4.rows.push_back({{period, "Mean speed all", s.name},
+                         "km/h",
+                         StatAt(s.speed_kmh, "all", period),
+                         PaperAt(paper.period_speed_kmh, period, s.name),
+                         "Table IV",
+                         1});
     }
   }
   return t4;
@@ -311,31 +367,40 @@ Table Table5Stages(const ExperimentResults& results, const PaperResults& paper) 
              (ctrl != nullptr ? " of " + ctrl->name : std::string());
   t5.key_columns = {"Period", "Quantity"};
   t5.note = fmt::format(
-      "Share = percentage of the period's control intervals with that stage active, mean ± sd over seeds; "
-      "transitions = number of stage changes within the period. The paper gives no night values (its controller "
+      "Share = percentage of the period's control intervals with that stage active, mean ± sd over "
+      "seeds; "
+      "transitions = number of stage changes within the period. The paper gives no night values "
+      "(its controller "
       "enforces the last stage in the core night). Paper: {}; transitions: {}.",
       paper.table5_cite, paper.transitions_cite);
   if (ctrl != nullptr) {
     std::vector<std::string> periods = results.periods;
     for (const auto& [period, shares] : ctrl->stage_share) {
       (void)shares;
-      if (std::find(periods.begin(), periods.end(), period) == periods.end()) periods.push_back(period);
+      if (std::find(periods.begin(), periods.end(), period) == periods.end())
+        periods.push_back(period);
     }
     for (const auto& period : periods) {
       auto it = ctrl->stage_share.find(period);
       if (it == ctrl->stage_share.end()) continue;
       const std::vector<double>* paper_shares = nullptr;
-      if (auto p = paper.stage_share_pct.find(period); p != paper.stage_share_pct.end()) paper_shares = &p->second;
+      if (auto p = paper.stage_share_pct.find(period); p != paper.stage_share_pct.end())
+        paper_shares = &p->second;
       for (std::size_t k = 0; k < it->second.size(); ++k) {
         MeanSd pct = it->second[k];
         pct.mean *= 100;
         pct.sd *= 100;
         std::optional<double> p;
         if (paper_shares != nullptr && k < paper_shares->size()) p = (*paper_shares)[k];
-        t5.rows.push_back({{period, fmt::format("stage {} share", k)}, "%", pct, p, p ? "Table V" : "", 1});
+        t5.rows.push_back(
+            {{period, fmt::format("stage {} share", k)}, "%", pct, p, p ? "Table V" : "", 1});
       }
-      t5.rows.push_back({{period, "transitions"}, "count", StatAt(ctrl->transitions, period),
-                         Lookup(paper.transitions, period), Lookup(paper.transitions, period) ? "§IV-C" : "", 1});
+      t5.rows.push_back({{period, "transitions"},
+                         "count",
+                         StatAt(ctrl->transitions, period),
+                         Lookup(paper.transitions, period),
+                         Lookup(paper.transitions, period) ? "§IV-C" : "",
+                         1});
     }
   }
   return t5;
@@ -348,21 +413,30 @@ Table StabilityTable(const ExperimentResults& results, const PaperResults& paper
   ts.title = "Traffic stability at E1 (paper Fig. 6)";
   ts.key_columns = {"Class", "Indicator", "Scenario"};
   ts.note = fmt::format(
-      "Per vehicle that crossed E1: the sd of its speed, its largest deceleration and its number of "
-      "acceleration–deceleration reversals; per run the mean over vehicles of a class; here mean ± sd over "
-      "seeds. The paper gives no reversal counts (\"nearly unchanged across scenarios\"). Paper: {}.",
+      "Per vehicle that crossed E1: the sd of its speed, its largest deceleration and its number "
+      "of "
+      "acceleration–deceleration reversals; per run the mean over vehicles of a class; here mean ± "
+      "sd over "
+      "seeds. The paper gives no reversal counts (\"nearly unchanged across scenarios\"). Paper: "
+      "{}.",
       paper.stability_cite);
   const std::vector<std::pair<std::string, std::string>> metrics = {
       {"speed_sd_mps", "m/s"}, {"max_decel_mps2", "m/s²"}, {"reversals", "count"}};
-  const std::map<std::string, std::string> metric_label = {
-      {"speed_sd_mps", "speed sd"}, {"max_decel_mps2", "max deceleration"}, {"reversals", "reversals"}};
+  const std::map<std::string, std::string> metric_label = {{"speed_sd_mps", "speed sd"},
+                                                           {"max_decel_mps2", "max deceleration"},
+                                                           {"reversals", "reversals"}};
   for (const char* cls : {"car", "hgv"}) {
     for (const auto& [metric, unit] : metrics) {
       for (const auto& s : results.scenarios) {
         std::optional<double> p;
-        if (auto c = paper.stability.find(cls); c != paper.stability.end()) p = PaperAt(c->second, metric, s.name);
-        ts.rows.push_back({{ClassLabel(cls), metric_label.at(metric), s.name}, unit, StatAt(s.stability, cls, metric),
-                           p, p ? "§IV-C" : "", 2});
+        if (auto c = paper.stability.find(cls); c != paper.stability.end())
+          p = PaperAt(c->second, metric, s.name);
+        ts.rows.push_back({{ClassLabel(cls), metric_label.at(metric), s.name},
+                           unit,
+                           StatAt(s.stability, cls, metric),
+                           p,
+                           p ? "§IV-C" : "",
+                           2});
       }
     }
   }
@@ -376,25 +450,37 @@ Table CalibrationTable(const ExperimentResults& results, const PaperResults& pap
   tc.title = "Control target calibration: baseline emission indicator L̄_p and target L̄_p − ΔL";
   tc.key_columns = {"Period", "Quantity"};
   tc.note = fmt::format(
-      "From calibration.json (method \"{}\", {} source runs; n = number of source runs). The paper's target is "
-      "its L̄_p − ΔL with ΔL = {:.1f} dB ({}). Emission indicator levels are line-source sound power per metre, "
+      "From calibration.json (method \"{}\", {} source runs; n = number of source runs). The "
+      "paper's target is "
+      "its L̄_p − ΔL with ΔL = {:.1f} dB ({}). Emission indicator levels are line-source sound "
+      "power per metre, "
       "dB(A).",
-      results.calibration.method.empty() ? "n/a" : results.calibration.method, results.calibration.source_runs.size(),
-      paper.delta_l_db, paper.calibration_cite);
+      results.calibration.method.empty() ? "n/a" : results.calibration.method,
+      results.calibration.source_runs.size(), paper.delta_l_db, paper.calibration_cite);
   const int ncal = static_cast<int>(results.calibration.source_runs.size());
   if (results.calibration.present) {
     for (const auto& p : results.calibration.periods) {
       const auto pl = Lookup(paper.calibration_mean_level_dba, p.name);
-      tc.rows.push_back({{p.name, "L̄_p"}, "dB(A)", MeanSd{p.mean_level_dba, kNaN, ncal}, pl, pl ? "§III-C" : "", 2});
+      tc.rows.push_back({{p.name, "L̄_p"},
+                         "dB(A)",
+                         MeanSd{p.mean_level_dba, kNaN, ncal},
+                         pl,
+                         pl ? "§III-C" : "",
+                         2});
       std::optional<double> pt;
       if (pl) pt = *pl - paper.delta_l_db;
-      tc.rows.push_back(
-          {{p.name, "target"}, "dB(A)", MeanSd{p.target_dba, kNaN, ncal}, pt, pt ? "§III-C (L̄_p − ΔL)" : "", 2});
+      tc.rows.push_back({{p.name, "target"},
+                         "dB(A)",
+                         MeanSd{p.target_dba, kNaN, ncal},
+                         pt,
+                         pt ? "§III-C (L̄_p − ΔL)" : "",
+                         2});
     }
   } else {
     for (const auto& [period, level] : results.summary_calibration) {
       const auto pl = Lookup(paper.calibration_mean_level_dba, period);
-      tc.rows.push_back({{period, "L̄_p"}, "dB(A)", MeanSd{level, kNaN, 0}, pl, pl ? "§III-C" : "", 2});
+      tc.rows.push_back(
+          {{period, "L̄_p"}, "dB(A)", MeanSd{level, kNaN, 0}, pl, pl ? "§III-C" : "", 2});
     }
   }
   return tc;
@@ -407,21 +493,22 @@ std::vector<Headline> Headlines(const ExperimentResults& results, const PaperRes
   std::vector<Headline> out;
   for (const auto& s : results.scenarios) {
     if (const TableRow* r = tab3.Find({"ΔLeq vs " + baseline, s.name}); r != nullptr && r->paper) {
-      out.push_back(MakeHeadline("ΔLeq " + s.name + " vs " + baseline + " (24 h)", "dB", r->ours, r->paper, 2,
-                                           tol.level_db, "Table III"));
+      out.push_back(MakeHeadline("ΔLeq " + s.name + " vs " + baseline + " (24 h)", "dB", r->ours,
+                                 r->paper, 2, tol.level_db, "Table III"));
     }
   }
   for (const auto& cls : kClasses) {
     for (const auto& s : results.scenarios) {
-      if (const TableRow* r = tab3.Find({"Mean speed " + ClassLabel(cls), s.name}); r != nullptr && r->paper) {
-        out.push_back(MakeHeadline("Mean speed " + ClassLabel(cls) + " " + s.name + " (24 h)", "km/h",
-                                             r->ours, r->paper, 1, tol.speed_kmh, "Table III"));
+      if (const TableRow* r = tab3.Find({"Mean speed " + ClassLabel(cls), s.name});
+          r != nullptr && r->paper) {
+        out.push_back(MakeHeadline("Mean speed " + ClassLabel(cls) + " " + s.name + " (24 h)",
+                                   "km/h", r->ours, r->paper, 1, tol.speed_kmh, "Table III"));
       }
     }
   }
   if (const TableRow* r = tab3.Find({"Mean speed all, S2 − S3", "S2−S3"}); r != nullptr) {
     out.push_back(MakeHeadline("Mean speed all, S2 − S3 (24 h)", "km/h", r->ours,
-                                         paper.s2_minus_s3_speed_kmh, 1, tol.speed_kmh, "Abstract, §V"));
+                               paper.s2_minus_s3_speed_kmh, 1, tol.speed_kmh, "Abstract, §V"));
   }
   if (const ScenarioResults* ctrl = ControllerScenario(results); ctrl != nullptr) {
     for (const auto& [period, pshares] : paper.stage_share_pct) {
@@ -432,7 +519,8 @@ std::vector<Headline> Headlines(const ExperimentResults& results, const PaperRes
       h.tolerance = tol.share_pp;
       h.paper_ref = "Table V";
       std::string paper_text;
-      for (std::size_t k = 0; k < pshares.size(); ++k) paper_text += (k ? " / " : "") + FormatNumber(pshares[k], 1);
+      for (std::size_t k = 0; k < pshares.size(); ++k)
+        paper_text += (k ? " / " : "") + FormatNumber(pshares[k], 1);
       h.paper_text = paper_text;
       if (it == ctrl->stage_share.end() || it->second.size() != pshares.size()) {
         h.ours_text = "n/a";
@@ -449,7 +537,8 @@ std::vector<Headline> Headlines(const ExperimentResults& results, const PaperRes
         h.ours_text = ours_text;
         if (all_finite) {
           h.diff = worst;
-          h.verdict = worst <= tol.share_pp + kVerdictEps ? Verdict::kReproduces : Verdict::kDiffers;
+          h.verdict =
+              worst <= tol.share_pp + kVerdictEps ? Verdict::kReproduces : Verdict::kDiffers;
         }
       }
       out.push_back(std::move(h));
@@ -460,8 +549,8 @@ std::vector<Headline> Headlines(const ExperimentResults& results, const PaperRes
 
 }  // namespace
 
-ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper, const Tolerances& tol,
-                         const std::string& baseline) {
+ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper,
+                         const Tolerances& tol, const std::string& baseline) {
   ReportTables out;
   out.tables.push_back(Table3Overall(results, paper, baseline));
   out.tables.push_back(Table4Periods(results, paper, baseline));
@@ -474,13 +563,14 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
 
 std::string HeadlinesMarkdown(const std::vector<Headline>& headlines) {
   std::string out =
-      "| Headline number | Unit | This run (mean ± sd) | Paper | This − paper | Tolerance | Verdict | Paper source |\n"
+      "| Headline number | Unit | This run (mean ± sd) | Paper | This − paper | Tolerance | "
+      "Verdict | Paper source |\n"
       "|---|---|---:|---:|---:|---:|---|---|\n";
   for (const auto& h : headlines) {
     const int dec = h.unit == "km/h" ? 1 : (h.unit == "dB" ? 2 : 1);
-    out += fmt::format("| {} | {} | {} | {} | {} | ±{} | **{}** | {} |\n", MdCell(h.item), MdCell(h.unit),
-                       h.ours_text, h.paper_text, FormatNumber(h.diff, dec), FormatNumber(h.tolerance, 1),
-                       VerdictText(h.verdict), h.paper_ref);
+    out += fmt::format("| {} | {} | {} | {} | {} | ±{} | **{}** | {} |\n", MdCell(h.item),
+                       MdCell(h.unit), h.ours_text, h.paper_text, FormatNumber(h.diff, dec),
+                       FormatNumber(h.tolerance, 1), VerdictText(h.verdict), h.paper_ref);
   }
   return out;
 }
@@ -488,25 +578,31 @@ std::string HeadlinesMarkdown(const std::vector<Headline>& headlines) {
 std::string HeadlinesCsv(const std::vector<Headline>& headlines) {
   std::string out = "item,unit,ours,paper,diff,tolerance,verdict,paper_ref\n";
   for (const auto& h : headlines) {
-    out += fmt::format("{},{},{},{},{},{},{},{}\n", results::CsvField(h.item), results::CsvField(h.unit), results::CsvField(h.ours_text),
-                       results::CsvField(h.paper_text), CsvNumber(h.diff), CsvNumber(h.tolerance), VerdictText(h.verdict),
-                       results::CsvField(h.paper_ref));
+    out += fmt::format("{},{},{},{},{},{},{},{}\n", results::CsvField(h.item),
+                       results::CsvField(h.unit), results::CsvField(h.ours_text),
+                       results::CsvField(h.paper_text), CsvNumber(h.diff), CsvNumber(h.tolerance),
+                       VerdictText(h.verdict), results::CsvField(h.paper_ref));
   }
   return out;
 }
 
 std::string HeadlinesHtml(const std::vector<Headline>& headlines) {
   std::string out =
-      "<table>\n<thead><tr><th>Headline number</th><th>Unit</th><th>This run (mean ± sd)</th><th>Paper</th>"
-      "<th>This − paper</th><th>Tolerance</th><th>Verdict</th><th>Paper source</th></tr></thead>\n<tbody>\n";
+      "<table>\n<thead><tr><th>Headline number</th><th>Unit</th><th>This run (mean ± "
+      "sd)</th><th>Paper</th>"
+      "<th>This − paper</th><th>Tolerance</th><th>Verdict</th><th>Paper "
+      "source</th></tr></thead>\n<tbody>\n";
   for (const auto& h : headlines) {
     const int dec = h.unit == "km/h" ? 1 : (h.unit == "dB" ? 2 : 1);
-    const char* cls = h.verdict == Verdict::kReproduces ? "ok" : (h.verdict == Verdict::kDiffers ? "bad" : "na");
+    const char* cls =
+        h.verdict == Verdict::kReproduces ? "ok" : (h.verdict == Verdict::kDiffers ? "bad" : "na");
     out += fmt::format(
-        "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+        "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td "
+        "class=\"num\">{}</td>"
         "<td class=\"num\">±{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
         HtmlEscape(h.item), HtmlEscape(h.unit), HtmlEscape(h.ours_text), HtmlEscape(h.paper_text),
-        FormatNumber(h.diff, dec), FormatNumber(h.tolerance, 1), cls, VerdictText(h.verdict), HtmlEscape(h.paper_ref));
+        FormatNumber(h.diff, dec), FormatNumber(h.tolerance, 1), cls, VerdictText(h.verdict),
+        HtmlEscape(h.paper_ref));
   }
   return out + "</tbody>\n</table>\n";
 }

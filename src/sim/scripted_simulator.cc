@@ -1,25 +1,28 @@
 // ScriptedSimulator: a deterministic fake traffic simulator for SUMO-free tests.
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "noisevsl/sim/simulator.h"
 
-#include <fmt/core.h>
-
 namespace noisevsl::sim {
 
-ScriptedSimulator::ScriptedSimulator(CorridorGeometry geometry, std::vector<ScriptedVehicle> vehicles,
+ScriptedSimulator::ScriptedSimulator(CorridorGeometry geometry,
+                                     std::vector<ScriptedVehicle> vehicles,
                                      std::array<traffic::LimitGroup, acoustics::kCategories> groups,
                                      double step_length_s)
     : geo_(geometry), vehicles_(std::move(vehicles)), groups_(groups), dt_(step_length_s) {
-  std::stable_sort(vehicles_.begin(), vehicles_.end(),
-                   [](const ScriptedVehicle& a, const ScriptedVehicle& b) { return a.enter_s < b.enter_s; });
+  std::stable_sort(
+      vehicles_.begin(), vehicles_.end(),
+      [](const ScriptedVehicle& a, const ScriptedVehicle& b) { return a.enter_s < b.enter_s; });
   state_.resize(vehicles_.size());
 }
 
 double ScriptedSimulator::LimitMps(acoustics::Category c) const {
-  const double kmh = groups_[acoustics::Index(c)] == traffic::LimitGroup::kHgv ? hgv_kmh_ : pass_kmh_;
+  const double kmh =
+      groups_[acoustics::Index(c)] == traffic::LimitGroup::kHgv ? hgv_kmh_ : pass_kmh_;
   return kmh / 3.6;
 }
 
@@ -88,7 +91,8 @@ void ScriptedSimulator::VehiclesOn(Zone zone, std::vector<traffic::VehicleSample
 }
 
 Status ScriptedSimulator::SetLimits(double pass_kmh, double hgv_kmh) {
-  if (!(pass_kmh > 0) || !(hgv_kmh > 0)) return Status::InvalidInput("SetLimits: limits must be > 0");
+  if (!(pass_kmh > 0) || !(hgv_kmh > 0))
+    return Status::InvalidInput("SetLimits: limits must be > 0");
   pass_kmh_ = pass_kmh;
   hgv_kmh_ = hgv_kmh;
   limit_calls_.push_back({time_s_, pass_kmh, hgv_kmh});

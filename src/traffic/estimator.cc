@@ -1,10 +1,10 @@
 // Sliding-window traffic-state estimator and aggregate conversion (paper §II-B).
 #include "noisevsl/traffic/estimator.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace noisevsl::traffic {
 
@@ -27,7 +27,8 @@ void WindowEstimator::Grow() {
 
 void WindowEstimator::Add(const Observation& obs) {
   if (!std::isfinite(obs.time_s) || !std::isfinite(obs.speed_kmh) || obs.speed_kmh < 0 ||
-      acoustics::Index(obs.category) < 0 || acoustics::Index(obs.category) >= acoustics::kCategories) {
+      acoustics::Index(obs.category) < 0 ||
+      acoustics::Index(obs.category) >= acoustics::kCategories) {
     ++invalid_count_;
     return;
   }
@@ -75,7 +76,8 @@ constexpr std::array<const char*, acoustics::kCategories> kNames = {"1", "2", "3
 
 Status ValidateAggregate(const Aggregate& agg) {
   if (!std::isfinite(agg.start_s)) {
-    return Status::InvalidInput(fmt::format("start_s: expected a finite number, got {}", agg.start_s));
+    return Status::InvalidInput(
+        fmt::format("start_s: expected a finite number, got {}", agg.start_s));
   }
   if (!std::isfinite(agg.length_s) || agg.length_s <= 0) {
     return Status::InvalidInput(
@@ -89,9 +91,9 @@ Status ValidateAggregate(const Aggregate& agg) {
     }
     const double v = agg.mean_speed_kmh[m];
     if (agg.count[m] > 0 && (!std::isfinite(v) || v < 0)) {
-      return Status::InvalidInput(fmt::format(
-          "mean_speed_kmh[{}]: expected a finite number >= 0 (count {}), got {}", name,
-          agg.count[m], v));
+      return Status::InvalidInput(
+          fmt::format("mean_speed_kmh[{}]: expected a finite number >= 0 (count {}), got {}", name,
+                      agg.count[m], v));
     }
   }
   return Status::Ok();

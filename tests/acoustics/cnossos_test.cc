@@ -112,7 +112,8 @@ TEST(Cnossos, StuddedTyresHandComputed) {
   // No effect on 63 Hz (a = b = 0), on propulsion, or on other categories.
   EXPECT_THAT(m.VehicleComponents(Category::k1, 100).rolling[0],
               test::DbNear(ref.VehicleComponents(Category::k1, 100).rolling[0], 1e-12));
-  EXPECT_DOUBLE_EQ(m.VehicleComponents(Category::k1, 100).propulsion[5], ref.VehicleComponents(Category::k1, 100).propulsion[5]);
+  EXPECT_DOUBLE_EQ(m.VehicleComponents(Category::k1, 100).propulsion[5],
+                   ref.VehicleComponents(Category::k1, 100).propulsion[5]);
   EXPECT_DOUBLE_EQ(m.VehicleLwA(Category::k2, 100), ref.VehicleLwA(Category::k2, 100));
 }
 
@@ -150,7 +151,8 @@ TEST(Cnossos, TwoWayIsEnergeticMeanOfBothDirections) {
     for (double v : {30.0, 80.0, 120.0}) {
       const BandLevels lu = mu.VehicleLw(c, v), ld = md.VehicleLw(c, v), lb = mb.VehicleLw(c, v);
       for (int i = 0; i < kBands; ++i) {
-        const double mean = 10 * std::log10(0.5 * std::pow(10, lu[i] / 10) + 0.5 * std::pow(10, ld[i] / 10));
+        const double mean =
+            10 * std::log10(0.5 * std::pow(10, lu[i] / 10) + 0.5 * std::pow(10, ld[i] / 10));
         EXPECT_THAT(lb[i], test::DbNear(mean, 1e-9));
       }
       // Equivalently half the flow uphill plus half downhill.
@@ -174,7 +176,8 @@ TEST(Cnossos, TemperatureHandComputed) {
   EXPECT_THAT(m.VehicleComponents(Category::k3, 80).rolling[2] -
                   ref.VehicleComponents(Category::k3, 80).rolling[2],
               test::DbNear(0.04 * 15, 1e-9));
-  EXPECT_DOUBLE_EQ(m.VehicleComponents(Category::k3, 80).propulsion[2], ref.VehicleComponents(Category::k3, 80).propulsion[2]);
+  EXPECT_DOUBLE_EQ(m.VehicleComponents(Category::k3, 80).propulsion[2],
+                   ref.VehicleComponents(Category::k3, 80).propulsion[2]);
 }
 
 TEST(Cnossos, JunctionHandComputed) {

@@ -37,7 +37,8 @@ std::vector<CategoryFlow> Flows(const json& inputs) {
   std::vector<CategoryFlow> flows;
   for (Category c : kAllCategories) {
     const std::string n(CategoryName(c));
-    flows.push_back({c, inputs.at("flows_veh_per_h").at(n).get<double>(), inputs.at("speeds_kmh").at(n).get<double>()});
+    flows.push_back({c, inputs.at("flows_veh_per_h").at(n).get<double>(),
+                     inputs.at("speeds_kmh").at(n).get<double>()});
   }
   return flows;
 }
@@ -46,7 +47,7 @@ TEST(CnossosGolden, JrcDllExampleLineSourcePerBand) {
   const json& v = Vector("JRC-DLL-example-input-output");
   const json& in = v.at("inputs");
   ASSERT_EQ(v.at("coefficient_set"), "2015");
-  ASSERT_EQ(in.at("way"), 1);        // way 1: slope as given, one direction
+  ASSERT_EQ(in.at("way"), 1);            // way 1: slope as given, one direction
   ASSERT_EQ(in.at("junction_type"), 1);  // crossing with traffic lights
   RoadConditions road;
   road.surface = in.at("surface").get<std::string>();
@@ -79,7 +80,8 @@ TEST(CnossosGolden, JrcDllExampleNeedsPropulsionSurfaceMinAlpha) {
   auto a = EmissionModel::Create(CoefficientSet::k2015, def);
   auto b = EmissionModel::Create(CoefficientSet::k2015, nl01);
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_DOUBLE_EQ(a->VehicleComponents(Category::k1, 70).propulsion[1], b->VehicleComponents(Category::k1, 70).propulsion[1]);
+  EXPECT_DOUBLE_EQ(a->VehicleComponents(Category::k1, 70).propulsion[1],
+                   b->VehicleComponents(Category::k1, 70).propulsion[1]);
   // ...but does lower it where alpha < 0 (1 kHz: -1.3).
   EXPECT_THAT(b->VehicleComponents(Category::k1, 70).propulsion[4],
               test::DbNear(a->VehicleComponents(Category::k1, 70).propulsion[4] - 1.3, 1e-12));
@@ -89,7 +91,7 @@ TEST(CnossosGolden, AnnexEPerVehicleAndLineTotal) {
   const json& v = Vector("JRC-DLL-programming-guide-AnnexE");
   const json& in = v.at("inputs");
   ASSERT_EQ(in.at("junction_type"), 2);  // roundabout
-  RoadConditions road;  // reference surface, 20 °C, no studs, no slope
+  RoadConditions road;                   // reference surface, 20 °C, no studs, no slope
   road.temperature_c = in.at("temperature_c").get<double>();
   road.slope_percent = in.at("slope_pct").get<double>();
   road.junction = JunctionType::kRoundabout;

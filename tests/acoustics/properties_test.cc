@@ -1,21 +1,24 @@
 // Property tests (rapidcheck) of the CNOSSOS-EU model.
-#include "noisevsl/acoustics/coefficients.h"
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <rapidcheck/gtest.h>
-
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/acoustics/coefficients.h"
 #include "noisevsl/acoustics/levels.h"
 
 namespace noisevsl::acoustics {
 namespace {
 
-rc::Gen<Category> GenCategory() { return rc::gen::elementOf(std::vector<Category>(kAllCategories.begin(), kAllCategories.end())); }
-rc::Gen<CoefficientSet> GenSet() { return rc::gen::element(CoefficientSet::k2015, CoefficientSet::k2021); }
+rc::Gen<Category> GenCategory() {
+  return rc::gen::elementOf(std::vector<Category>(kAllCategories.begin(), kAllCategories.end()));
+}
+rc::Gen<CoefficientSet> GenSet() {
+  return rc::gen::element(CoefficientSet::k2015, CoefficientSet::k2021);
+}
 rc::Gen<std::string> GenSurface() {
   std::vector<std::string> names;
   for (std::string_view n : DirectiveSurfaceNames()) names.emplace_back(n);
@@ -23,7 +26,8 @@ rc::Gen<std::string> GenSurface() {
 }
 // A double in [lo, hi] from a 1e6-step grid.
 rc::Gen<double> GenIn(double lo, double hi) {
-  return rc::gen::map(rc::gen::inRange(0, 1000001), [lo, hi](int k) { return lo + (hi - lo) * k / 1e6; });
+  return rc::gen::map(rc::gen::inRange(0, 1000001),
+                      [lo, hi](int k) { return lo + (hi - lo) * k / 1e6; });
 }
 
 // Arbitrary valid road conditions.
@@ -33,7 +37,8 @@ RoadConditions GenRoad() {
   r.temperature_c = *GenIn(-30, 60);
   r.slope_percent = *GenIn(-15, 15);
   r.slope_direction = *rc::gen::element(SlopeDirection::kOneWay, SlopeDirection::kTwoWay);
-  r.junction = *rc::gen::element(JunctionType::kNone, JunctionType::kCrossing, JunctionType::kRoundabout);
+  r.junction =
+      *rc::gen::element(JunctionType::kNone, JunctionType::kCrossing, JunctionType::kRoundabout);
   r.junction_distance_m = *GenIn(0, 200);
   r.studded_months = *GenIn(0, 12);
   r.studded_fraction = *GenIn(0, 1);

@@ -12,7 +12,8 @@ namespace noisevsl::acoustics {
 namespace {
 
 acoustics::EmissionModel Model() {
-  auto m = acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015, acoustics::RoadConditions{});
+  auto m = acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015,
+                                            acoustics::RoadConditions{});
   EXPECT_TRUE(m.ok()) << m.status().ToString();
   return m.value();
 }

@@ -90,8 +90,8 @@ TEST(EmissionCli, GoodCaseFromStdin) {
     const double q = std::string(c) == "1" ? 1000 : 20, v = std::string(c) == "1" ? 70 : 100;
     EXPECT_THAT(
         cat.at("lw_line_dba").get<double>(),
-        noisevsl::test::DbNear(cat.at("lw_vehicle_dba").get<double>() + 10 * std::log10(q / (1000 * v)),
-                     1e-9));
+        noisevsl::test::DbNear(
+            cat.at("lw_vehicle_dba").get<double>() + 10 * std::log10(q / (1000 * v)), 1e-9));
   }
   // Total is the energetic sum of the two categories.
   const double e = std::pow(10, j["categories"]["1"]["lw_line_dba"].get<double>() / 10) +

@@ -94,8 +94,8 @@ class BastErrors : public ::testing::Test {
     o.env = {"PATH=/nonexistent-noisevsl-path", "SUMO_HOME=/usr/share/sumo"};
     // A fresh folder per call: each damaged file is another configuration (hash), and a
     // folder of another configuration is refused (docs/errors.md, configuration guard).
-    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", Out(++runs_).string(), "--config",
-                 (dir_ / "b.toml").string(), "--quiet"},
+    return Exec({"run", "--scenario", "S1", "--seed", "1", "--out", Out(++runs_).string(),
+                 "--config", (dir_ / "b.toml").string(), "--quiet"},
                 o);
   }
   fs::path Out(int n) const { return dir_ / ("out" + std::to_string(n)); }

@@ -33,10 +33,10 @@ struct Proc {
 
 struct ExecOptions {
   std::string stdin_text;
-  std::string stdin_path;               // used instead of stdin_text when set
-  std::string stdout_path;              // e.g. /dev/full; empty: captured into Proc::out
-  std::vector<std::string> env;         // "NAME=value" entries replacing or adding to the environment
-  std::string cwd;                      // working directory of the child; empty: inherited
+  std::string stdin_path;        // used instead of stdin_text when set
+  std::string stdout_path;       // e.g. /dev/full; empty: captured into Proc::out
+  std::vector<std::string> env;  // "NAME=value" entries replacing or adding to the environment
+  std::string cwd;               // working directory of the child; empty: inherited
 };
 
 inline Proc Exec(const std::vector<std::string>& args, const ExecOptions& o = {}) {
@@ -61,8 +61,9 @@ inline Proc Exec(const std::vector<std::string>& args, const ExecOptions& o = {}
   for (char** e = environ; e && *e; ++e) {
     const std::string entry = *e;
     const std::string name = entry.substr(0, entry.find('='));
-    const bool replaced = std::any_of(o.env.begin(), o.env.end(),
-                                      [&](const std::string& r) { return r.substr(0, r.find('=')) == name; });
+    const bool replaced = std::any_of(o.env.begin(), o.env.end(), [&](const std::string& r) {
+      return r.substr(0, r.find('=')) == name;
+    });
     if (!replaced) env_s.push_back(entry);
   }
   env_s.insert(env_s.end(), o.env.begin(), o.env.end());
@@ -86,7 +87,9 @@ inline Proc Exec(const std::vector<std::string>& args, const ExecOptions& o = {}
   return r;
 }
 
-inline int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+inline int Lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 // The error contract: exit code, nothing on stdout, exactly one stderr line holding `message`.
 inline void ExpectOneMessage(const Proc& r, int exit_code, const std::string& message) {

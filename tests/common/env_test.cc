@@ -20,9 +20,8 @@
 #include <thread>
 #include <vector>
 
-#include "testing/fixtures.h"
-
 #include "noisevsl/common/fault_env.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl {
 namespace {
@@ -31,7 +30,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 // Every entry of dir other than the names given: a leftover temporary file shows up here.
-std::vector<std::string> OtherEntries(const fs::path& dir, const std::vector<std::string>& expected) {
+std::vector<std::string> OtherEntries(const fs::path& dir,
+                                      const std::vector<std::string>& expected) {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
@@ -73,7 +73,8 @@ TEST(EnvWriteFileAtomic, ConcurrentReaderSeesOnlyCompleteVersions) {
       reads.fetch_add(1);
     }
   });
-  for (int i = 0; i < 40; ++i) ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, i % 2 ? a : b).ok());
+  for (int i = 0; i < 40; ++i)
+    ASSERT_TRUE(Env::Default()->WriteFileAtomic(path, i % 2 ? a : b).ok());
   stop = true;
   reader.join();
   EXPECT_EQ(bad.load(), 0) << "of " << reads.load() << " reads";

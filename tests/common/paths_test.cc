@@ -85,7 +85,8 @@ TEST(RemoveTreeInside, DeletesInsideAndNeverFollowsALink) {
   EXPECT_EQ(st.code(), StatusCode::kIoError);
   EXPECT_NE(st.message().find("symbolic link"), std::string::npos) << st.message();
   EXPECT_TRUE(fs::exists(victim / "S1_seed1"));
-  EXPECT_FALSE(RemoveTreeInside(root.string(), "../" + victim.filename().string(), Env::Default()).ok());
+  EXPECT_FALSE(
+      RemoveTreeInside(root.string(), "../" + victim.filename().string(), Env::Default()).ok());
   EXPECT_TRUE(fs::exists(victim / "precious.txt"));
 
   fs::remove(root / "runs");
@@ -93,7 +94,8 @@ TEST(RemoveTreeInside, DeletesInsideAndNeverFollowsALink) {
   std::ofstream(root / "runs" / "S1_seed1" / "sub" / "f") << "x";
   EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default()).ok());
   EXPECT_FALSE(fs::exists(root / "runs" / "S1_seed1"));
-  EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default()).ok());  // absent: nothing to do
+  EXPECT_TRUE(RemoveTreeInside(root.string(), "runs/S1_seed1", Env::Default())
+                  .ok());  // absent: nothing to do
 }
 
 TEST(CreateDirsInside, RefusesAPlantedLink) {

@@ -17,7 +17,9 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp", Env::Default()); }
+Result<Scenario> Parse(const std::string& text) {
+  return ParseScenario(text, "t.toml", "/tmp", Env::Default());
+}
 
 std::string Errors(const std::string& text) {
   auto r = Parse(text);

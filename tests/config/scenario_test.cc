@@ -20,7 +20,9 @@ using ::testing::Not;
 
 std::string PaperPath() { return std::string(NOISEVSL_SOURCE_DIR) + "/configs/paper.toml"; }
 
-Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp", Env::Default()); }
+Result<Scenario> Parse(const std::string& text) {
+  return ParseScenario(text, "t.toml", "/tmp", Env::Default());
+}
 
 // Parses and expects failure; returns the message.
 std::string Errors(const std::string& text) {
@@ -71,7 +73,8 @@ TEST(PaperConfig, LoadsWithThePapersValues) {
   EXPECT_EQ(s.control.target.periods[2].start_h, 23);
   EXPECT_EQ(*s.control.target.periods[2].mean_level_dba, 80.01);
   EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k2)], traffic::LimitGroup::kHgv);
-  EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k4b)], traffic::LimitGroup::kPassenger);
+  EXPECT_EQ(s.control.groups[acoustics::Index(acoustics::Category::k4b)],
+            traffic::LimitGroup::kPassenger);
   // §III-A
   EXPECT_EQ(s.corridor.warmup_m, 1000);
   EXPECT_EQ(s.corridor.e1_m, 1000);

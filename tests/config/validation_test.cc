@@ -31,7 +31,9 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-Result<Scenario> Parse(const std::string& text) { return ParseScenario(text, "t.toml", "/tmp", Env::Default()); }
+Result<Scenario> Parse(const std::string& text) {
+  return ParseScenario(text, "t.toml", "/tmp", Env::Default());
+}
 
 std::string Errors(const std::string& text) {
   auto r = Parse(text);
@@ -243,7 +245,8 @@ TEST(RangeBoundaryRuns, FarthestReceiverGetsFiniteLevels) {
   EXPECT_TRUE(std::isfinite(acc.SumDb()));
 }
 
-// The shortest accepted control interval runs in the live controller: tests/live/config_boundary_test.cc.
+// The shortest accepted control interval runs in the live controller:
+// tests/live/config_boundary_test.cc.
 
 // The longest accepted duration at the shortest step is a step count the run loop's
 // int64 arithmetic holds exactly (experiment/run_loop.cc: llround(duration·3600/dt)).

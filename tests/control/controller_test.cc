@@ -21,9 +21,7 @@ using acoustics::Category;
 constexpr double kH = 3600.0;
 constexpr double kNoon = 12 * kH;  // day period, far from ramps: target 88.04
 
-std::vector<StageSpec> TableII() {
-  return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
-}
+std::vector<StageSpec> TableII() { return {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}}; }
 
 ControlSpec PaperControl() {
   ControlSpec c;

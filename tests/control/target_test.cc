@@ -161,13 +161,14 @@ RC_GTEST_PROP(TargetProfileProp, ContinuousPeriodicPiecewiseLinear, ()) {
   for (int p = 0; p < n; ++p) {
     std::string name = "p";
     name += std::to_string(p);
-    s.periods.push_back({name, static_cast<double>(starts[p]),
-                         60.0 + *rc::gen::inRange(0, 400) / 10.0});
+    s.periods.push_back(
+        {name, static_cast<double>(starts[p]), 60.0 + *rc::gen::inRange(0, 400) / 10.0});
   }
   s.night_period = "p0";
   int shortest_h = 24;
   for (int p = 0; p < n; ++p) {
-    const int len = n == 1 ? 24 : (p + 1 < n ? starts[p + 1] - starts[p] : starts[0] + 24 - starts[p]);
+    const int len =
+        n == 1 ? 24 : (p + 1 < n ? starts[p + 1] - starts[p] : starts[0] + 24 - starts[p]);
     shortest_h = std::min(shortest_h, len);
   }
   s.smooth_half_width_s = *rc::gen::inRange(1, shortest_h * 1800 + 1);

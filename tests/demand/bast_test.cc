@@ -1,5 +1,4 @@
 #include "noisevsl/demand/bast.h"  // first: the header compiles alone
-#include "noisevsl/demand/profile.h"
 
 #include <gtest/gtest.h>
 
@@ -11,13 +10,14 @@
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/common/embedded.h"
+#include "noisevsl/demand/profile.h"
 #include "testing/fixtures.h"
 
 namespace noisevsl::demand {
 namespace {
 
-using acoustics::Index;
 using acoustics::Category;
+using acoustics::Index;
 
 std::vector<std::string> Split(const std::string& line, char sep = ';') {
   std::vector<std::string> out;
@@ -230,14 +230,17 @@ TEST(BastTest, DayGroupsOnRealFile) {
   d.date = "2022-06-15";
   auto none = SelectProfile(*table, d, nullptr);
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.status().message().find("demand.day"), std::string::npos) << none.status().message();
+  EXPECT_NE(none.status().message().find("demand.day"), std::string::npos)
+      << none.status().message();
   d.date = "15.06.2021";
   EXPECT_FALSE(SelectProfile(*table, d, nullptr).ok());
 }
 
 TEST(BastTest, ColumnsFoundByName) {
   // Reverse the column order of a small file: same result.
-  const std::string normal = RealHeader() + "\r\n" + Day("210615", "2", "w", {{"Pkw_R1", "100"}, {"PLZ_R1", "100"}, {"KFZ_R1", "100"}});
+  const std::string normal =
+      RealHeader() + "\r\n" +
+      Day("210615", "2", "w", {{"Pkw_R1", "100"}, {"PLZ_R1", "100"}, {"KFZ_R1", "100"}});
   std::string reversed;
   std::size_t pos = 0;
   while (pos < normal.size()) {
@@ -263,28 +266,34 @@ TEST(BastTest, ErrorPaths) {
   const std::string header = RealHeader();
   // Wrong separator.
   std::string commas = header;
-  for (auto& c : commas) if (c == ';') c = ',';
+  for (auto& c : commas)
+    if (c == ';') c = ',';
   auto r = ParseBastCsv(commas + "\n", "x.csv");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
-  EXPECT_NE(r.status().message().find("x.csv:1: expected a ';'-separated"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("x.csv:1: expected a ';'-separated"), std::string::npos)
+      << r.status().message();
   EXPECT_NE(r.status().message().find("','"), std::string::npos);
   // Missing column.
   std::string no_lzg = header;
   no_lzg.replace(no_lzg.find("Lzg_R1;"), 7, "Xyz_R1;");
   r = ParseBastCsv(no_lzg + "\n", "x.csv");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("missing column(s) Lzg_R1"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("missing column(s) Lzg_R1"), std::string::npos)
+      << r.status().message();
   // Short row.
   std::string line = Line({});
   r = ParseBastCsv(header + "\n" + line.substr(0, line.size() / 2) + "\n", "x.csv");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("x.csv:2: expected 57 ';'-separated fields, got"), std::string::npos)
+  EXPECT_NE(r.status().message().find("x.csv:2: expected 57 ';'-separated fields, got"),
+            std::string::npos)
       << r.status().message();
   // Non-numeric count on line 3.
-  r = ParseBastCsv(header + "\r\n" + Line({}) + "\r\n" + Line({{"Lzg_R1", "x1"}}) + "\r\n", "dir/zst.csv");
+  r = ParseBastCsv(header + "\r\n" + Line({}) + "\r\n" + Line({{"Lzg_R1", "x1"}}) + "\r\n",
+                   "dir/zst.csv");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(), "zst.csv:3: column Lzg_R1: expected an integer count, got \"x1\"");
+  EXPECT_EQ(r.status().message(),
+            "zst.csv:3: column Lzg_R1: expected an integer count, got \"x1\"");
   // Negative count, bad hour, bad weekday, bad date, bad day type, empty file.
   EXPECT_FALSE(ParseBastCsv(header + "\n" + Line({{"Pkw_R2", "-3"}}) + "\n", "x.csv").ok());
   EXPECT_FALSE(ParseBastCsv(header + "\n" + Line({{"Stunde", "25"}}) + "\n", "x.csv").ok());
@@ -306,21 +315,29 @@ TEST(BastTest, Latin1Bytes) {
   EXPECT_TRUE(ok.ok()) << ok.status().ToString();
   auto bad = ParseBastCsv(header + "\n" + Line({{"Pkw_R1", "1\xE9"}}) + "\n", "x.csv");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("got \"1\xC3\xA9\""), std::string::npos) << bad.status().message();
+  EXPECT_NE(bad.status().message().find("got \"1\xC3\xA9\""), std::string::npos)
+      << bad.status().message();
 }
 
 TEST(BastTest, AggregateIdentities) {
   const std::string header = RealHeader();
   auto good = ParseBastCsv(header + "\n" +
-                               Line({{"Pkw_R1", "10"}, {"Mot_R1", "1"}, {"PLZ_R1", "11"}, {"Lzg_R1", "5"},
-                                     {"Lkw_R1", "5"}, {"PmA_R1", "2"}, {"Son_R1", "1"}, {"KFZ_R1", "19"}}) +
+                               Line({{"Pkw_R1", "10"},
+                                     {"Mot_R1", "1"},
+                                     {"PLZ_R1", "11"},
+                                     {"Lzg_R1", "5"},
+                                     {"Lkw_R1", "5"},
+                                     {"PmA_R1", "2"},
+                                     {"Son_R1", "1"},
+                                     {"KFZ_R1", "19"}}) +
                                "\n",
                            "x.csv");
   ASSERT_TRUE(good.ok());
   EXPECT_EQ(good->identity_failures, 0);
-  auto bad = ParseBastCsv(header + "\n" + Line({{"Pkw_R1", "10"}, {"PLZ_R1", "10"}, {"KFZ_R1", "11"}}) + "\n" +
-                              Line({{"Bus_R2", "3"}}) + "\n",
-                          "x.csv");
+  auto bad =
+      ParseBastCsv(header + "\n" + Line({{"Pkw_R1", "10"}, {"PLZ_R1", "10"}, {"KFZ_R1", "11"}}) +
+                       "\n" + Line({{"Bus_R2", "3"}}) + "\n",
+                   "x.csv");
   ASSERT_TRUE(bad.ok());
   EXPECT_EQ(bad->identity_failures, 2);
 }
@@ -330,11 +347,15 @@ TEST(BastTest, FlagPolicies) {
   // clock-change hour (zero counts, flag 'z'); hour 05 of day 2 is 's' (estimated, real data).
   std::string text = RealHeader() + "\r\n" + Day("210615", "2", "w", {{"Pkw_R1", "100"}});
   for (int h = 1; h <= 24; ++h) {
-    std::map<std::string, std::string> v = {{"Datum", "210616"}, {"Wotag", "3"}, {"Fahrtzw", "u"},
-                                            {"Stunde", std::to_string(h)}, {"Pkw_R1", "200"}};
+    std::map<std::string, std::string> v = {{"Datum", "210616"},
+                                            {"Wotag", "3"},
+                                            {"Fahrtzw", "u"},
+                                            {"Stunde", std::to_string(h)},
+                                            {"Pkw_R1", "200"}};
     if (h == 3) {
       v["Pkw_R1"] = "0";
-      for (const char* c : {"Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son"}) v[std::string("K_") + c + "_R1"] = "z";
+      for (const char* c : {"Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son"})
+        v[std::string("K_") + c + "_R1"] = "z";
     }
     if (h == 5) v["K_Pkw_R1"] = "s";
     if (h == 6) v["K_Lzg_R1"] = "u";
@@ -365,7 +386,8 @@ TEST(BastTest, FlagPolicies) {
   spec.flagged = FlaggedPolicy::kFail;
   auto fail = SelectProfile(*table, spec, &an);
   ASSERT_FALSE(fail.ok());
-  EXPECT_NE(fail.status().message().find("f.csv:28: column K_Pkw_R1: flagged value 'z'"), std::string::npos)
+  EXPECT_NE(fail.status().message().find("f.csv:28: column K_Pkw_R1: flagged value 'z'"),
+            std::string::npos)
       << fail.status().message();
 
   // Skipping every instance of an hour leaves it empty: an error, not a zero.
@@ -374,14 +396,21 @@ TEST(BastTest, FlagPolicies) {
   only2.flagged = FlaggedPolicy::kSkip;
   auto empty_hour = SelectProfile(*table, only2, nullptr);
   ASSERT_FALSE(empty_hour.ok());
-  EXPECT_NE(empty_hour.status().message().find("hour 03"), std::string::npos) << empty_hour.status().message();
+  EXPECT_NE(empty_hour.status().message().find("hour 03"), std::string::npos)
+      << empty_hour.status().message();
 }
 
 TEST(BastTest, ClassMappingAndSonShare) {
   const std::string text = RealHeader() + "\n" +
                            Day("210615", "2", "w",
-                               {{"Pkw_R1", "50"}, {"Lfw_R1", "5"}, {"PmA_R1", "5"}, {"LoA_R1", "20"},
-                                {"Bus_R1", "10"}, {"Lzg_R1", "10"}, {"Sat_R1", "8"}, {"Son_R1", "10"},
+                               {{"Pkw_R1", "50"},
+                                {"Lfw_R1", "5"},
+                                {"PmA_R1", "5"},
+                                {"LoA_R1", "20"},
+                                {"Bus_R1", "10"},
+                                {"Lzg_R1", "10"},
+                                {"Sat_R1", "8"},
+                                {"Son_R1", "10"},
                                 {"Mot_R1", "4"}});
   auto table = ParseBastCsv(text, "m.csv");
   ASSERT_TRUE(table.ok());
@@ -436,7 +465,8 @@ TEST(BastTest, HourlyFlowsWrap) {
 
 control::TargetSpec Periods() {
   control::TargetSpec t;
-  t.periods = {{"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
+  t.periods = {
+      {"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   return t;
 }
 
@@ -462,7 +492,8 @@ TEST(BastTest, CalibrationIsExact) {
   const std::array<traffic::LimitGroup, acoustics::kCategories> groups = {
       traffic::LimitGroup::kPassenger, traffic::LimitGroup::kHgv, traffic::LimitGroup::kHgv,
       traffic::LimitGroup::kPassenger, traffic::LimitGroup::kPassenger};
-  const std::map<std::string, double> targets = {{"day", 89.54}, {"evening", 88.10}, {"night", 80.01}};
+  const std::map<std::string, double> targets = {
+      {"day", 89.54}, {"evening", 88.10}, {"night", 80.01}};
   const auto periods = Periods();
   auto cal = CalibrateProfile(*profile, periods, targets, *model, s0, groups);
   ASSERT_TRUE(cal.ok()) << cal.status().ToString();
@@ -475,7 +506,8 @@ TEST(BastTest, CalibrationIsExact) {
     // Every category of the hour scaled by the same factor: shares unchanged.
     const double s = Total(cal->flow_vph[h]) / Total(profile->flow_vph[h]);
     for (int k = 0; k < acoustics::kCategories; ++k) {
-      EXPECT_NEAR(cal->flow_vph[h][k], profile->flow_vph[h][k] * s, 1e-9 * (1 + cal->flow_vph[h][k]));
+      EXPECT_NEAR(cal->flow_vph[h][k], profile->flow_vph[h][k] * s,
+                  1e-9 * (1 + cal->flow_vph[h][k]));
     }
   }
   EXPECT_EQ(n[0], 12);

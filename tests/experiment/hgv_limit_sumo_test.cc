@@ -154,7 +154,8 @@ class CheckingSimulator final : public Simulator {
 
 // What RunOne does (src/experiment/run.cc), with the checking wrapper around the adapter.
 Status CheckedRun(const std::string& dir, const std::string& result_file) {
-  auto sc = config::ParseScenario(kToml, "hgv_limit_test.toml", NOISEVSL_SOURCE_DIR, Env::Default());
+  auto sc =
+      config::ParseScenario(kToml, "hgv_limit_test.toml", NOISEVSL_SOURCE_DIR, Env::Default());
   if (!sc.ok()) return sc.status();
   auto model = acoustics::EmissionModel::Create(sc->acoustics.coefficients, sc->acoustics.road);
   if (!model.ok()) return model.status();

@@ -1,5 +1,7 @@
 // The process pool and the experiment scheduler with a fake run function (no SUMO):
 // every fake run is a real forked child that writes synthetic results.
+#include "noisevsl/experiment/pool.h"
+
 #include <fcntl.h>
 #include <fmt/core.h>
 #include <gtest/gtest.h>
@@ -22,7 +24,6 @@
 
 #include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/experiment.h"
-#include "noisevsl/experiment/pool.h"
 #include "noisevsl/results/run_summary.h"
 #include "testing/fixtures.h"
 

@@ -110,7 +110,8 @@ class ExperimentEndToEnd : public testing::Test {
     std::ofstream(config_) << text;
   }
   std::vector<std::string> Args(const std::string& out) {
-    return {"experiment", "--config", config_, "--out", out, "--scenarios", "S1,S2", "--jobs", "2", "--no-report"};
+    return {"experiment",  "--config", config_,  "--out", out,
+            "--scenarios", "S1,S2",    "--jobs", "2",     "--no-report"};
   }
   noisevsl::test::TempDir scratch_{"e2e"};  // kept on failure with NOISEVSL_KEEP_TEST_DIRS=1
   std::string base_ = scratch_.path(), config_;
@@ -143,7 +144,8 @@ TEST_F(ExperimentEndToEnd, KilledExperimentResumesWithoutRedoingCompleteRuns) {
   const pid_t again = Spawn(Args(dir), base_ + "/killed2.log");
   ASSERT_EQ(WaitExit(again), 0) << noisevsl::test::ReadFile(base_ + "/killed2.log");
   const std::string log2 = noisevsl::test::ReadFile(base_ + "/killed2.log");
-  EXPECT_NE(log2.find(std::to_string(done.size()) + " already complete"), std::string::npos) << log2;
+  EXPECT_NE(log2.find(std::to_string(done.size()) + " already complete"), std::string::npos)
+      << log2;
   for (const std::string& run : done) {
     const std::string name = fs::path(run).filename().string();
     EXPECT_EQ(log2.find("runs/" + name + " done"), std::string::npos) << name << " was redone";
@@ -214,7 +216,8 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
     // Runs complete earlier are untouched; new complete runs are whole.
     for (const auto& [path, id] : kept) {
       ASSERT_TRUE(fs::exists(path)) << path << " of a complete run vanished";
-      EXPECT_TRUE(Snapshot(fs::path(path).parent_path().string()).at(path) == id) << path << " changed";
+      EXPECT_TRUE(Snapshot(fs::path(path).parent_path().string()).at(path) == id)
+          << path << " changed";
     }
     for (const std::string& run : CompleteRuns(dir)) {
       for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv"}) {
@@ -223,7 +226,8 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
         EXPECT_EQ(text.back(), '\n') << run << "/" << f << " truncated";
       }
       const nlohmann::json j = nlohmann::json::parse(noisevsl::test::ReadFile(run + "/run.json"));
-      EXPECT_EQ(fs::path(run).filename().string(), j["scenario"].get<std::string>() + "_seed" + std::to_string(j["seed"].get<int>()));
+      EXPECT_EQ(fs::path(run).filename().string(),
+                j["scenario"].get<std::string>() + "_seed" + std::to_string(j["seed"].get<int>()));
       kept.merge(Snapshot(run));
     }
   }
@@ -235,7 +239,8 @@ TEST_F(ExperimentEndToEnd, KilledAtRandomPointsSeveralTimesEqualsUninterrupted) 
   for (const auto& [path, id] : kept) {
     const std::string name = fs::path(path).parent_path().filename().string();
     EXPECT_EQ(final_log.find("runs/" + name + " done"), std::string::npos) << name << " was redone";
-    EXPECT_TRUE(Snapshot(fs::path(path).parent_path().string()).at(path) == id) << path << " changed";
+    EXPECT_TRUE(Snapshot(fs::path(path).parent_path().string()).at(path) == id)
+        << path << " changed";
   }
   const std::string clean = base_ + "/clean";
   const pid_t ref = Spawn(Args(clean), base_ + "/clean.log");

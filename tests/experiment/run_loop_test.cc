@@ -1,10 +1,10 @@
 #include "noisevsl/experiment/run_loop.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "experiment/test_scenario.h"
 
@@ -15,7 +15,8 @@ using acoustics::Category;
 
 struct Fixture {
   config::Scenario scenario = testing::PaperLikeScenario();
-  acoustics::EmissionModel model = acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015, {}).value();
+  acoustics::EmissionModel model =
+      acoustics::EmissionModel::Create(acoustics::CoefficientSet::k2015, {}).value();
   sim::CorridorGeometry geo{1000, 2000, 3000, 0};
 
   Fixture() {
@@ -31,7 +32,8 @@ struct Fixture {
     for (double t = 2; t < end; t += 20) v.push_back({Category::k3, t, 25, 3.5});
     return v;
   }
-  Result<RunResult> Run(const std::string& name, sim::ScriptedSimulator* sim, std::vector<double> means = {}) {
+  Result<RunResult> Run(const std::string& name, sim::ScriptedSimulator* sim,
+                        std::vector<double> means = {}) {
     LoopSpec spec;
     spec.scenario = &scenario;
     for (const auto& s : scenario.scenarios) {
@@ -207,8 +209,9 @@ TEST(RunLoopTest, RejectsIntervalsOffTheStepGrid) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInternal);
   EXPECT_NE(r.status().message().find("evaluation.sample_interval_s = 2.5"), std::string::npos);
-  EXPECT_FALSE(
-      config::ParseScenario("[evaluation]\nsample_interval_s = 2.5\n", "t.toml", "/tmp", Env::Default()).ok());
+  EXPECT_FALSE(config::ParseScenario("[evaluation]\nsample_interval_s = 2.5\n", "t.toml", "/tmp",
+                                     Env::Default())
+                   .ok());
 }
 
 }  // namespace

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "experiment/scripted_backend.h"
 #include "noisevsl/common/fault_env.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 #include "noisevsl/results/run_summary.h"
-#include "experiment/scripted_backend.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -40,7 +40,8 @@ std::string FreshDir(const std::string& tag) {
 
 const config::Scenario& Scenario() {
   static const config::Scenario sc = [] {
-    auto r = config::ParseScenario(testing::kScriptedToml, "scripted.toml", NOISEVSL_SOURCE_DIR, Env::Default());
+    auto r = config::ParseScenario(testing::kScriptedToml, "scripted.toml", NOISEVSL_SOURCE_DIR,
+                                   Env::Default());
     EXPECT_TRUE(r.ok()) << r.status().ToString();
     return *r;
   }();
@@ -86,7 +87,8 @@ TEST(ScriptedExperiment, RunsEndToEndWithoutSumoAndResumes) {
   for (const RunRecord& rec : r->runs) {
     const std::string run = dir + "/" + rec.dir;
     EXPECT_TRUE(IsCompleteRun(run, Scenario().hash, rec.scenario, rec.seed, Env::Default()))
-        << results::IncompleteRunReason(run, Scenario().hash, rec.scenario, rec.seed, Env::Default());
+        << results::IncompleteRunReason(run, Scenario().hash, rec.scenario, rec.seed,
+                                        Env::Default());
     EXPECT_FALSE(fs::exists(run + "/sumo/scripted.txt")) << rec.dir;
     // The replay names the experiment's files from the run's folder.
     EXPECT_NE(ReadAll(run + "/sumo/replay.sumocfg").find("\"../../../sumo/corridor.net.xml\""),

@@ -1,5 +1,7 @@
 // Aggregation over seeds, calibration from S1 series, the resume rule: SUMO-free, from
 // synthetic run folders.
+#include "noisevsl/experiment/summary.h"
+
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,7 +14,6 @@
 
 #include "noisevsl/common/env.h"
 #include "noisevsl/config/scenario.h"
-#include "noisevsl/experiment/summary.h"
 #include "noisevsl/results/run_summary.h"
 #include "testing/fixtures.h"
 
@@ -145,11 +146,14 @@ TEST(ExperimentSummary, CompleteRunRule) {
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // no run.json
   json j = RunJson("S1", 2, 60, 90, 0);
   test::WriteFile(run + "/run.json", j.dump());
-  EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // not sealed (no "files", no "digest")
-  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default()).find("digest"), std::string::npos);
+  EXPECT_FALSE(
+      IsCompleteRun(run, "h1", "S1", 2, Env::Default()));  // not sealed (no "files", no "digest")
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default()).find("digest"),
+            std::string::npos);
   const std::vector<std::pair<std::string, std::string>> files = {{"receiver_10s.csv", "time_s\n"}};
   test::WriteFile(run + "/run.json", *results::SealRunJson(j.dump(), files));
-  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2, Env::Default())) << results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default());
+  EXPECT_TRUE(IsCompleteRun(run, "h1", "S1", 2, Env::Default()))
+      << results::IncompleteRunReason(run, "h1", "S1", 2, Env::Default());
   EXPECT_FALSE(IsCompleteRun(run, "h2", "S1", 2, Env::Default()));  // other configuration
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S1", 3, Env::Default()));  // other seed
   EXPECT_FALSE(IsCompleteRun(run, "h1", "S3", 2, Env::Default()));  // other scenario
@@ -171,25 +175,31 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   auto reset = [&] {
     test::WriteFile(run + "/receiver_10s.csv", csv);
     test::WriteFile(run + "/run.json", sealed);
-    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1, Env::Default())) << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
+    ASSERT_TRUE(IsCompleteRun(run, "h1", "S1", 1, Env::Default()))
+        << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
   };
   reset();
   fs::remove(run + "/receiver_10s.csv");  // deleted
-  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("receiver_10s.csv: missing"),
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default())
+                .find("receiver_10s.csv: missing"),
             std::string::npos);
   reset();
   test::WriteFile(run + "/receiver_10s.csv", csv.substr(0, 20));  // truncated
-  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("truncated"), std::string::npos);
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("truncated"),
+            std::string::npos);
   reset();
   std::string same_size = csv;
   same_size[same_size.size() - 3] = '9';  // replaced, same size
   test::WriteFile(run + "/receiver_10s.csv", same_size);
-  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("contents differ"), std::string::npos);
+  EXPECT_NE(
+      results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("contents differ"),
+      std::string::npos);
   reset();
   json edited = json::parse(sealed);
   edited["leq_dba"]["24h"] = 50.0;  // a hand edit of a value
   test::WriteFile(run + "/run.json", edited.dump(2));
-  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("edited"), std::string::npos);
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("edited"),
+            std::string::npos);
   reset();
   // A listed name outside the folder is refused before it is read, digest or not.
   nlohmann::ordered_json traversal = nlohmann::ordered_json::parse(sealed);
@@ -197,7 +207,8 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   traversal["files"]["../../etc/passwd"] = {{"bytes", 1}, {"fnv1a64", "0"}};
   traversal["digest"] = fmt::format("{:016x}", config::Fnv1a64(traversal.dump()));
   test::WriteFile(run + "/run.json", traversal.dump(2));
-  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default()).find("files: expected a name of letters"),
+  EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default())
+                .find("files: expected a name of letters"),
             std::string::npos)
       << results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default());
 }
@@ -263,7 +274,8 @@ TEST(ExperimentCalibration, BadSeriesNamesFileAndLine) {
   const std::string dir = dir_tmp.path();
   test::WriteFile(dir + "/runs/S1_seed1/control_60s.csv",
                   "time_s,clock_s,indicator_obs_dba\n0,23400,80\n60,23460,loud\n");
-  Result<Calibration> cal = CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"}, Env::Default());
+  Result<Calibration> cal =
+      CalibrateFromRuns(ThreePeriods(), dir, {"runs/S1_seed1"}, Env::Default());
   ASSERT_FALSE(cal.ok());
   EXPECT_NE(cal.status().message().find("control_60s.csv:3: indicator_obs_dba: expected a number"),
             std::string::npos)

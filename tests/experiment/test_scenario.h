@@ -11,7 +11,8 @@ namespace noisevsl::testing {
 inline config::Scenario PaperLikeScenario() {
   config::Scenario s;
   s.control.stages = {{100, 80}, {90, 80}, {80, 80}, {70, 70}, {60, 60}};
-  s.control.target.periods = {{"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
+  s.control.target.periods = {
+      {"day", 7, std::nullopt}, {"evening", 19, std::nullopt}, {"night", 23, std::nullopt}};
   s.scenarios = {{"S1", "baseline", config::ScenarioKind::kStatic, {100, 80}},
                  {"S2", "dynamic VSL", config::ScenarioKind::kController, {}},
                  {"S3", "static low", config::ScenarioKind::kStatic, {60, 60}}};

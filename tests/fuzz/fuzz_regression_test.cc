@@ -82,7 +82,9 @@ TEST_P(FuzzReplay, CorpusFilesAreSmall) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay, ::testing::ValuesIn(kTargets),
-                         [](const ::testing::TestParamInfo<Target>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<Target>& i) {
+                           return std::string(i.param.name);
+                         });
 
 // The entry functions themselves: a user error passes, an invariant break does not.
 TEST(FuzzEntries, AcceptableDistinguishesUserErrorsFromBugs) {
@@ -101,7 +103,8 @@ TEST(FuzzEntries, EachEntryRejectsGarbageWithAMessage) {
 }
 
 TEST(FuzzEntries, LiveReportsTheFirstBadLine) {
-  const Status s = RunLive("{\"time\": 1, \"heartbeat\": true}\n{\"time\": -1, \"heartbeat\": true}\n[]");
+  const Status s =
+      RunLive("{\"time\": 1, \"heartbeat\": true}\n{\"time\": -1, \"heartbeat\": true}\n[]");
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.message().rfind("line 2: time:", 0), 0u) << s.message();
 }

@@ -25,8 +25,8 @@ TEST(RangeBoundaryRuns, ShortestIntervalRunsInTheLiveController) {
   ASSERT_TRUE(s.ok()) << s.status().message();
   ASSERT_TRUE(traffic::WindowEstimator::Create(s->control.window_s).ok());
   std::int64_t decisions = 0;
-  auto live = LiveController::Create(s->acoustics, s->control,
-                                           [&](const IntervalResult&) { ++decisions; });
+  auto live =
+      LiveController::Create(s->acoustics, s->control, [&](const IntervalResult&) { ++decisions; });
   ASSERT_TRUE(live.ok()) << live.status().message();
   Record r;
   r.kind = RecordKind::kPassage;

@@ -9,8 +9,10 @@ namespace noisevsl::report {
 namespace {
 
 TEST(Figures, ClockTicsWrapAroundMidnight) {
-  EXPECT_EQ(ClockTics(7, 31, 6), "set xtics (\"07:00\" 7, \"13:00\" 13, \"19:00\" 19, \"01:00\" 25, \"07:00\" 31)");
-  EXPECT_EQ(ClockTics(6.5, 8.2, 1), "set xtics (\"06:00\" 6, \"07:00\" 7, \"08:00\" 8, \"09:00\" 9)");
+  EXPECT_EQ(ClockTics(7, 31, 6),
+            "set xtics (\"07:00\" 7, \"13:00\" 13, \"19:00\" 19, \"01:00\" 25, \"07:00\" 31)");
+  EXPECT_EQ(ClockTics(6.5, 8.2, 1),
+            "set xtics (\"06:00\" 6, \"07:00\" 7, \"08:00\" 8, \"09:00\" 9)");
 }
 
 TEST(Figures, RepresentativeSeedIsClosestToTheMean) {
@@ -50,7 +52,8 @@ TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
   // Fig. 4 bins: 5 min Leq of seed-offset levels; S3 has 2 seeds.
   const std::string fig4 = test::ReadFile(dir / "figures/data/fig4_receiver.csv");
   EXPECT_EQ(fig4.substr(0, fig4.find('\n')),
-            "clock_h,S1_mean_dba,S1_sd_dba,S1_lo_dba,S1_hi_dba,S1_n,S2_mean_dba,S2_sd_dba,S2_lo_dba,S2_hi_dba,S2_n,"
+            "clock_h,S1_mean_dba,S1_sd_dba,S1_lo_dba,S1_hi_dba,S1_n,S2_mean_dba,S2_sd_dba,S2_lo_"
+            "dba,S2_hi_dba,S2_n,"
             "S3_mean_dba,S3_sd_dba,S3_lo_dba,S3_hi_dba,S3_n");
   EXPECT_NE(fig4.find(",3,"), std::string::npos);
   // Fig. 3: the synthetic target has transition windows; they are drawn dashed.
@@ -91,7 +94,8 @@ TEST(Figures, MissingGnuplotStillWritesTheReport) {
   EXPECT_EQ(out->figures_status.code(), StatusCode::kExternal);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
   const std::string md = test::ReadFile(dir / "report.md");
-  EXPECT_NE(md.find("*Figure missing: gnuplot (\"/nonexistent/gnuplot\") not found"), std::string::npos);
+  EXPECT_NE(md.find("*Figure missing: gnuplot (\"/nonexistent/gnuplot\") not found"),
+            std::string::npos);
   opt.require_figures = true;
   auto strict = BuildReport(dir.string(), opt);
   ASSERT_FALSE(strict.ok());

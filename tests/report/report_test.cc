@@ -11,7 +11,9 @@ namespace {
 
 int Count(const std::string& haystack, const std::string& needle) {
   int n = 0;
-  for (std::size_t pos = haystack.find(needle); pos != std::string::npos; pos = haystack.find(needle, pos + 1)) ++n;
+  for (std::size_t pos = haystack.find(needle); pos != std::string::npos;
+       pos = haystack.find(needle, pos + 1))
+    ++n;
   return n;
 }
 
@@ -29,7 +31,8 @@ TEST(DemandSource, NamesTheBastStation) {
   EXPECT_EQ(DemandSourceLabel(""), "BASt permanent counting station 5651 (A 4, 2021)");
   EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"builtin:zst5651_2021.csv\"\n"),
             "BASt permanent counting station 5651 (A 4, 2021)");
-  EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"/data/zst7781_2023.csv\"\n"), "BASt file /data/zst7781_2023.csv");
+  EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"/data/zst7781_2023.csv\"\n"),
+            "BASt file /data/zst7781_2023.csv");
 }
 
 // Builds the report of the synthetic folder once for all tests of this fixture.
@@ -56,8 +59,8 @@ class ReportTest : public ::testing::Test {
 };
 
 TEST_F(ReportTest, TablesAreWrittenAsCsvAndMarkdown) {
-  for (const std::string id :
-       {"table3_overall", "table4_periods", "table5_stages", "stability_e1", "calibration", "against_paper"}) {
+  for (const std::string id : {"table3_overall", "table4_periods", "table5_stages", "stability_e1",
+                               "calibration", "against_paper"}) {
     EXPECT_GT(std::filesystem::file_size(dir_ / "tables" / (id + ".csv")), 50u) << id;
     EXPECT_GT(std::filesystem::file_size(dir_ / "tables" / (id + ".md")), 50u) << id;
   }
@@ -73,10 +76,12 @@ TEST_F(ReportTest, MarkdownAndHtmlContainEveryTableAndTheVerdicts) {
   EXPECT_NE(md_.find(HeadlinesMarkdown(outcome_.tables.headlines)), std::string::npos);
   EXPECT_NE(html_.find(HeadlinesHtml(outcome_.tables.headlines)), std::string::npos);
   EXPECT_NE(md_.find("**12 of 14 headline numbers reproduce.**"), std::string::npos);
-  EXPECT_NE(md_.find("| Mean speed HGV S2 (24 h) | km/h | 74.0 ± 2.6 | 67.2 | 6.8 | ±5.0 | **differs** | Table III |"),
+  EXPECT_NE(md_.find("| Mean speed HGV S2 (24 h) | km/h | 74.0 ± 2.6 | 67.2 | 6.8 | ±5.0 | "
+                     "**differs** | Table III |"),
             std::string::npos);
   // Demand provenance, seeds, versions, failures, anomalies, configuration.
-  EXPECT_NE(md_.find("BASt permanent counting station 5651 (A 4, 2021) hourly counts, not the paper's BASt permanent "
+  EXPECT_NE(md_.find("BASt permanent counting station 5651 (A 4, 2021) hourly counts, not the "
+                     "paper's BASt permanent "
                      "counting data, A66 (R1), 2023"),
             std::string::npos);
   EXPECT_NE(md_.find("seeds 1, 2, 3"), std::string::npos);
@@ -126,7 +131,8 @@ TEST(ReportCli, MissingOrMalformedSummaryExitsWith2) {
   test::WriteFile(dir / "summary.json", "{ not json");
   EXPECT_EQ(RunCli("report " + dir.string()), 2);
   const std::string err_file = (dir / "stderr.txt").string();
-  std::system((std::string(NOISEVSL_BINARY) + " report " + dir.string() + " 2>" + err_file).c_str());
+  std::system(
+      (std::string(NOISEVSL_BINARY) + " report " + dir.string() + " 2>" + err_file).c_str());
   EXPECT_NE(test::ReadFile(err_file).find((dir / "summary.json").string() + ": not valid JSON"),
             std::string::npos)
       << test::ReadFile(err_file);

@@ -50,7 +50,8 @@ TEST(LoadExperiment, MissingSummaryIsNotFoundNamingTheFile) {
   auto r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
-  EXPECT_NE(r.status().message().find((dir / "summary.json").string()), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find((dir / "summary.json").string()), std::string::npos)
+      << r.status().message();
 }
 
 TEST(LoadExperiment, MalformedFilesAreInvalidInputNamingFileAndKey) {
@@ -63,22 +64,25 @@ TEST(LoadExperiment, MalformedFilesAreInvalidInputNamingFileAndKey) {
   auto r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
-  EXPECT_NE(r.status().message().find("summary.json: scenarios.S1.leq_dba.24h.mean: expected a number, got \"loud\""),
+  EXPECT_NE(r.status().message().find(
+                "summary.json: scenarios.S1.leq_dba.24h.mean: expected a number, got \"loud\""),
             std::string::npos)
       << r.status().message();
 
   test::WriteFile(dir / "summary.json", "{\"scenarios\": [1, 2");
   r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("summary.json: not valid JSON"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("summary.json: not valid JSON"), std::string::npos)
+      << r.status().message();
 
   testing::WriteSyntheticExperiment(dir, false);
   test::WriteFile(dir / "runs/S2_seed2/run.json",
                   "{\"leq_dba\": {\"24h\": 64.1}, \"stages\": {\"day\": {\"share\": [40, 60]}}}");
   r = LoadExperiment(dir.string(), Env::Default());
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("runs/S2_seed2/run.json: stages.day.share[0]: expected a share of control "
-                                      "intervals in [0, 1], got 40"),
+  EXPECT_NE(r.status().message().find(
+                "runs/S2_seed2/run.json: stages.day.share[0]: expected a share of control "
+                "intervals in [0, 1], got 40"),
             std::string::npos)
       << r.status().message();
 }

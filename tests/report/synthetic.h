@@ -163,7 +163,8 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
       // run.json last, sealed with the files it lists, as RunOne writes it.
       std::vector<std::pair<std::string, std::string>> files;
       if (!with_series) {
-        test::WriteFile(dir / "runs" / name / "run.json", *results::SealRunJson(run.dump(2), files));
+        test::WriteFile(dir / "runs" / name / "run.json",
+                        *results::SealRunJson(run.dump(2), files));
         continue;
       }
       // control_60s.csv: 07:00 .. 07:00 next day.

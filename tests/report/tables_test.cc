@@ -66,7 +66,8 @@ TEST_F(TablesTest, TableIIIEveryCell) {
   const std::map<std::string, int> n = {{"S1", 3}, {"S2", 3}, {"S3", 2}};
   const std::map<std::string, double> paper_leq = {{"S1", 67.3}, {"S2", 64.4}, {"S3", 62.6}};
   for (const std::string s : {"S1", "S2", "S3"}) {
-    Expect(Row("table3_overall", {"Leq 24 h", s}), kLeqBase.at(s).at("24h"), kLeqSd.at(s), n.at(s), paper_leq.at(s));
+    Expect(Row("table3_overall", {"Leq 24 h", s}), kLeqBase.at(s).at("24h"), kLeqSd.at(s), n.at(s),
+           paper_leq.at(s));
   }
   // ΔLeq: difference of the means; sd of paired per-seed differences.
   Expect(Row("table3_overall", {"ΔLeq vs S1", "S2"}), 64.0 - 67.0, 0.1, 3, -2.9);
@@ -79,11 +80,12 @@ TEST_F(TablesTest, TableIIIEveryCell) {
   const std::map<std::string, std::string> label = {{"car", "car"}, {"hgv", "HGV"}, {"all", "all"}};
   for (const std::string cls : {"car", "hgv", "all"}) {
     for (const std::string s : {"S1", "S2", "S3"}) {
-      Expect(Row("table3_overall", {"Mean speed " + label.at(cls), s}), kSpeedBase.at(cls).at(s), 10 * kLeqSd.at(s),
-             n.at(s), paper_speed.at(cls).at(s));
+      Expect(Row("table3_overall", {"Mean speed " + label.at(cls), s}), kSpeedBase.at(cls).at(s),
+             10 * kLeqSd.at(s), n.at(s), paper_speed.at(cls).at(s));
     }
   }
-  Expect(Row("table3_overall", {"Mean speed all, S2 − S3", "S2−S3"}), 69.5 - 57.8, std::sqrt(18.0), 2, 11.3);
+  Expect(Row("table3_overall", {"Mean speed all, S2 − S3", "S2−S3"}), 69.5 - 57.8, std::sqrt(18.0),
+         2, 11.3);
   EXPECT_EQ(tables_.Find("table3_overall")->rows.size(), 3u + 2u + 9u + 1u);
 }
 
@@ -99,50 +101,60 @@ TEST_F(TablesTest, TableIVEveryCell) {
       {"night", {{"S1", 99.7}, {"S2", 61.1}, {"S3", 59.5}}}};
   for (const std::string p : {"day", "evening", "night"}) {
     for (const std::string s : {"S1", "S2", "S3"}) {
-      Expect(Row("table4_periods", {p, "Leq", s}), kLeqBase.at(s).at(p), kLeqSd.at(s), n.at(s), paper_leq.at(p).at(s));
-      Expect(Row("table4_periods", {p, "Mean speed all", s}), kSpeedBase.at("all").at(s) + kPeriodSpeedDelta.at(p),
-             10 * kLeqSd.at(s), n.at(s), paper_speed.at(p).at(s));
+      Expect(Row("table4_periods", {p, "Leq", s}), kLeqBase.at(s).at(p), kLeqSd.at(s), n.at(s),
+             paper_leq.at(p).at(s));
+      Expect(Row("table4_periods", {p, "Mean speed all", s}),
+             kSpeedBase.at("all").at(s) + kPeriodSpeedDelta.at(p), 10 * kLeqSd.at(s), n.at(s),
+             paper_speed.at(p).at(s));
     }
-    Expect(Row("table4_periods", {p, "ΔLeq vs S1", "S2"}), kLeqBase.at("S2").at(p) - kLeqBase.at("S1").at(p), 0.1, 3,
+    Expect(Row("table4_periods", {p, "ΔLeq vs S1", "S2"}),
+           kLeqBase.at("S2").at(p) - kLeqBase.at("S1").at(p), 0.1, 3,
            paper_leq.at(p).at("S2") - paper_leq.at(p).at("S1"));
-    Expect(Row("table4_periods", {p, "ΔLeq vs S1", "S3"}), kLeqBase.at("S3").at(p) - kLeqBase.at("S1").at(p),
-           std::sqrt(0.08), 2, paper_leq.at(p).at("S3") - paper_leq.at(p).at("S1"));
+    Expect(Row("table4_periods", {p, "ΔLeq vs S1", "S3"}),
+           kLeqBase.at("S3").at(p) - kLeqBase.at("S1").at(p), std::sqrt(0.08), 2,
+           paper_leq.at(p).at("S3") - paper_leq.at(p).at("S1"));
   }
   EXPECT_EQ(tables_.Find("table4_periods")->rows.size(), 3u * (3u + 2u + 3u));
 }
 
 TEST_F(TablesTest, TableVEveryCell) {
-  const std::map<std::string, std::vector<double>> paper = {{"day", {0.0, 1.0, 46.0, 48.4, 4.6}},
-                                                            {"evening", {0.0, 32.8, 14.0, 41.8, 11.4}}};
+  const std::map<std::string, std::vector<double>> paper = {
+      {"day", {0.0, 1.0, 46.0, 48.4, 4.6}}, {"evening", {0.0, 32.8, 14.0, 41.8, 11.4}}};
   for (const auto& [period, shares] : testing::kShares) {
     for (std::size_t k = 0; k < shares.size(); ++k) {
       std::optional<double> p;
       if (paper.count(period)) p = paper.at(period)[k];
-      Expect(Row("table5_stages", {period, "stage " + std::to_string(k) + " share"}), 100 * shares[k], 1.0, 3, p);
+      Expect(Row("table5_stages", {period, "stage " + std::to_string(k) + " share"}),
+             100 * shares[k], 1.0, 3, p);
     }
     std::optional<double> pt;
     if (period == "day") pt = 8.2;
     if (period == "evening") pt = 6.2;
-    Expect(Row("table5_stages", {period, "transitions"}), testing::kTransitions.at(period), 1.0, 3, pt);
+    Expect(Row("table5_stages", {period, "transitions"}), testing::kTransitions.at(period), 1.0, 3,
+           pt);
   }
   EXPECT_EQ(tables_.Find("table5_stages")->rows.size(), 3u * 6u);
 }
 
 TEST_F(TablesTest, StabilityEveryCell) {
   const std::map<std::string, int> n = {{"S1", 3}, {"S2", 3}, {"S3", 2}};
-  const std::map<std::string, std::string> label = {
-      {"speed_sd_mps", "speed sd"}, {"max_decel_mps2", "max deceleration"}, {"reversals", "reversals"}};
+  const std::map<std::string, std::string> label = {{"speed_sd_mps", "speed sd"},
+                                                    {"max_decel_mps2", "max deceleration"},
+                                                    {"reversals", "reversals"}};
   const std::map<std::string, std::map<std::string, std::map<std::string, double>>> paper = {
-      {"car", {{"speed_sd_mps", {{"S1", 0.78}, {"S2", 1.6}, {"S3", 2.39}}},
-               {"max_decel_mps2", {{"S1", 1.76}, {"S2", 3.02}, {"S3", 3.55}}}}},
-      {"hgv", {{"speed_sd_mps", {{"S1", 0.19}, {"S2", 0.44}, {"S3", 0.92}}},
-               {"max_decel_mps2", {{"S1", 0.56}, {"S2", 1.46}, {"S3", 2.56}}}}}};
+      {"car",
+       {{"speed_sd_mps", {{"S1", 0.78}, {"S2", 1.6}, {"S3", 2.39}}},
+        {"max_decel_mps2", {{"S1", 1.76}, {"S2", 3.02}, {"S3", 3.55}}}}},
+      {"hgv",
+       {{"speed_sd_mps", {{"S1", 0.19}, {"S2", 0.44}, {"S3", 0.92}}},
+        {"max_decel_mps2", {{"S1", 0.56}, {"S2", 1.46}, {"S3", 2.56}}}}}};
   for (const auto& [cls, metrics] : kStability) {
     for (const auto& [metric, values] : metrics) {
       for (const auto& [s, v] : values) {
         std::optional<double> p;
         if (metric != "reversals") p = paper.at(cls).at(metric).at(s);
-        Expect(Row("stability_e1", {cls == "car" ? "car" : "HGV", label.at(metric), s}), v, 0.1, n.at(s), p);
+        Expect(Row("stability_e1", {cls == "car" ? "car" : "HGV", label.at(metric), s}), v, 0.1,
+               n.at(s), p);
       }
     }
   }
@@ -200,12 +212,20 @@ TEST_F(TablesTest, CsvAndMarkdownCarryTheCells) {
   const Table* t3 = tables_.Find("table3_overall");
   const std::string csv = t3->ToCsv();
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "Metric,Scenario,unit,mean,sd,n,paper,diff,paper_ref");
-  EXPECT_NE(csv.find("\nΔLeq vs S1,S2,dB,-3.0000,0.1000,3,-2.9000,-0.1000,Table III\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("\nLeq 24 h,S3,dB(A),62.5000,0.1414,2,62.6000,-0.1000,Table III\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nΔLeq vs S1,S2,dB,-3.0000,0.1000,3,-2.9000,-0.1000,Table III\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("\nLeq 24 h,S3,dB(A),62.5000,0.1414,2,62.6000,-0.1000,Table III\n"),
+            std::string::npos)
+      << csv;
   const std::string md = t3->ToMarkdown();
-  EXPECT_NE(md.find("| ΔLeq vs S1 | S3 | dB | -4.50 ± 0.28 | 2 | -4.70 | 0.20 | Table III |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ΔLeq vs S1 | S3 | dB | -4.50 ± 0.28 | 2 | -4.70 | 0.20 | Table III |"),
+            std::string::npos)
+      << md;
   const std::string md5 = tables_.Find("table5_stages")->ToMarkdown();
-  EXPECT_NE(md5.find("| night | stage 4 share | % | 95.0 ± 1.0 | 3 | – | – | – |"), std::string::npos) << md5;
+  EXPECT_NE(md5.find("| night | stage 4 share | % | 95.0 ± 1.0 | 3 | – | – | – |"),
+            std::string::npos)
+      << md5;
   const std::string html = t3->ToHtml();
   EXPECT_NE(html.find("<td>ΔLeq vs S1</td><td>S2</td>"), std::string::npos);
 }

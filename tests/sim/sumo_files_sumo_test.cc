@@ -1,5 +1,3 @@
-#include "noisevsl/sim/sumo_files.h"  // first: the header compiles alone
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,8 +13,9 @@
 
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/demand/bast.h"
-#include "testing/fixtures.h"
 #include "noisevsl/demand/profile.h"
+#include "noisevsl/sim/sumo_files.h"  // first: the header compiles alone
+#include "testing/fixtures.h"
 
 namespace noisevsl::sim {
 namespace {
@@ -239,7 +238,8 @@ TEST_F(SumoFilesTest, SumoRunsAndInsertsVehicles) {
 TEST_F(SumoFilesTest, Errors) {
   auto s = TestScenario();
   const auto flows = RealFlows(s);
-  auto missing = WriteSumoFiles(s, flows, Dir("missing"), Env::Default(), "netconvert-does-not-exist");
+  auto missing =
+      WriteSumoFiles(s, flows, Dir("missing"), Env::Default(), "netconvert-does-not-exist");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kExternal);
   EXPECT_NE(missing.status().message().find("netconvert-does-not-exist"), std::string::npos);

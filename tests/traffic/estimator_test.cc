@@ -1,11 +1,11 @@
 // Tests of the sliding-window traffic-state estimator and aggregate conversion.
 #include "noisevsl/traffic/estimator.h"
 
-#include <cmath>
-#include <limits>
-
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
+
+#include <cmath>
+#include <limits>
 
 namespace noisevsl::traffic {
 namespace {
@@ -44,10 +44,10 @@ TEST(WindowEstimator, EmptyWindowHasZeroFlowAndZeroSpeed) {
 
 TEST(WindowEstimator, WindowEdgesAreOpenBelowClosedAbove) {
   auto e = Make(60);
-  e.Add({40.0, Category::k1, 100});   // exactly now - window for now = 100: out
-  e.Add({40.5, Category::k1, 90});    // in
-  e.Add({100.0, Category::k1, 80});   // exactly now: in
-  e.Add({100.5, Category::k1, 70});   // after now: not yet counted
+  e.Add({40.0, Category::k1, 100});  // exactly now - window for now = 100: out
+  e.Add({40.5, Category::k1, 90});   // in
+  e.Add({100.0, Category::k1, 80});  // exactly now: in
+  e.Add({100.5, Category::k1, 70});  // after now: not yet counted
   TrafficState s = e.Estimate(100);
   EXPECT_EQ(s.categories[0].count, 2);
   EXPECT_DOUBLE_EQ(s.categories[0].mean_speed_kmh, 85);

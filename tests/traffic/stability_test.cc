@@ -1,16 +1,16 @@
 #include "noisevsl/traffic/stability.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace noisevsl::traffic {
 namespace {
 
 const std::array<LimitGroup, acoustics::kCategories> kGroups = {
-    LimitGroup::kPassenger, LimitGroup::kHgv, LimitGroup::kHgv,
-    LimitGroup::kPassenger, LimitGroup::kPassenger};
+    LimitGroup::kPassenger, LimitGroup::kHgv, LimitGroup::kHgv, LimitGroup::kPassenger,
+    LimitGroup::kPassenger};
 
 VehicleSample V(int h, acoustics::Category c, double v, double a) {
   VehicleSample s;
@@ -53,7 +53,8 @@ TEST(StabilityTest, DeadBandNeitherCountsNorResets) {
   StabilityTracker t(kGroups, 0.1);
   // +0.5, −0.05, +0.5, −0.5, +0.2, −0.09 → signs +, +, −, + → 2 reversals.
   const double a[] = {0.5, -0.05, 0.5, -0.5, 0.2, -0.09};
-  for (int i = 0; i < 6; ++i) t.Observe(i, std::vector<VehicleSample>{V(1, acoustics::Category::k3, 20, a[i])});
+  for (int i = 0; i < 6; ++i)
+    t.Observe(i, std::vector<VehicleSample>{V(1, acoustics::Category::k3, 20, a[i])});
   ASSERT_TRUE(t.Finish(1, true));
   EXPECT_EQ(t.records()[0].reversals, 2);
   EXPECT_DOUBLE_EQ(t.records()[0].max_decel_mps2, 0.5);
@@ -63,11 +64,13 @@ TEST(StabilityTest, DeadBandNeitherCountsNorResets) {
 
 TEST(StabilityTest, ClassMeansStaleTracksAndUnrecorded) {
   StabilityTracker t(kGroups);
-  t.Observe(0, std::vector<VehicleSample>{V(1, acoustics::Category::k1, 30, -2), V(2, acoustics::Category::k1, 30, -4),
-                                               V(3, acoustics::Category::k2, 20, -1), V(4, acoustics::Category::k1, 30, -9)});
+  t.Observe(0, std::vector<VehicleSample>{
+                   V(1, acoustics::Category::k1, 30, -2), V(2, acoustics::Category::k1, 30, -4),
+                   V(3, acoustics::Category::k2, 20, -1), V(4, acoustics::Category::k1, 30, -9)});
   // Vehicle 4 vanishes (teleport): dropped; vehicle 3 finishes but is not recorded.
-  t.Observe(1, std::vector<VehicleSample>{V(1, acoustics::Category::k1, 30, 0), V(2, acoustics::Category::k1, 30, 0),
-                                               V(3, acoustics::Category::k2, 20, 0)});
+  t.Observe(1, std::vector<VehicleSample>{V(1, acoustics::Category::k1, 30, 0),
+                                          V(2, acoustics::Category::k1, 30, 0),
+                                          V(3, acoustics::Category::k2, 20, 0)});
   EXPECT_EQ(t.DropStale(), 1);
   EXPECT_TRUE(t.Finish(1, true));
   EXPECT_TRUE(t.Finish(2, true));

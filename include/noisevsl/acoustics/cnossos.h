@@ -24,7 +24,8 @@ namespace noisevsl::acoustics {
 
 inline constexpr int kBands = 8;
 using BandLevels = std::array<double, kBands>;
-inline constexpr std::array<int, kBands> kBandCentresHz = {63, 125, 250, 500, 1000, 2000, 4000, 8000};
+inline constexpr std::array<int, kBands> kBandCentresHz = {63,   125,  250,  500,
+                                                           1000, 2000, 4000, 8000};
 
 // Vehicle categories of §2.2.1 (Table 2.2.a): 1 light, 2 medium heavy, 3 heavy,
 // 4a powered two-wheelers ≤ 50 cc, 4b powered two-wheelers > 50 cc.
@@ -135,7 +136,7 @@ class EmissionModel {
     BandLevels roll_a_w{}, prop_a_w{};
     Gradient up{}, down{};  // down used only for two-way roads
     bool has_rolling = true;
-    bool studded = false;   // category 1 with ps > 0
+    bool studded = false;  // category 1 with ps > 0
   };
   [[nodiscard]] double GradientDb(const PerCategory& pc, double v) const;
   [[nodiscard]] double StuddedDb(int band, double v) const;
@@ -153,6 +154,5 @@ class EmissionModel {
   double studded_vmin_ = 50, studded_vmax_ = 90;
   double surface_vmin_kmh_ = 0, surface_vmax_kmh_ = 0;
 };
-
 
 }  // namespace noisevsl::acoustics

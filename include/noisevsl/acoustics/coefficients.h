@@ -57,7 +57,8 @@ struct CnossosCoefficients {
     return sets[static_cast<int>(s)];
   }
   // nullptr when the surface does not exist in the set.
-  [[nodiscard]] const SurfaceCoefficients* FindSurface(CoefficientSet s, std::string_view name) const;
+  [[nodiscard]] const SurfaceCoefficients* FindSurface(CoefficientSet s,
+                                                       std::string_view name) const;
 };
 
 // Parses a coefficient file laid out like data/cnossos/coefficients.json. Errors name the

@@ -38,14 +38,23 @@ class EnergyAccumulator {
     if (level_db != kSilenceDb) energy_ += std::pow(10.0, level_db / 10.0);
     ++count_;
   }
-  void AddEnergy(double energy) { energy_ += energy; ++count_; }
-  [[nodiscard]] double SumDb() const { return energy_ > 0 ? 10.0 * std::log10(energy_) : kSilenceDb; }
+  void AddEnergy(double energy) {
+    energy_ += energy;
+    ++count_;
+  }
+  [[nodiscard]] double SumDb() const {
+    return energy_ > 0 ? 10.0 * std::log10(energy_) : kSilenceDb;
+  }
   [[nodiscard]] double LeqDb() const {
-    return (count_ > 0 && energy_ > 0) ? 10.0 * std::log10(energy_ / static_cast<double>(count_)) : kSilenceDb;
+    return (count_ > 0 && energy_ > 0) ? 10.0 * std::log10(energy_ / static_cast<double>(count_))
+                                       : kSilenceDb;
   }
   [[nodiscard]] std::size_t count() const { return count_; }
   [[nodiscard]] double energy() const { return energy_; }
-  void Reset() { energy_ = 0; count_ = 0; }
+  void Reset() {
+    energy_ = 0;
+    count_ = 0;
+  }
 
  private:
   double energy_ = 0;

@@ -30,9 +30,9 @@ struct PointSource {
 };
 
 struct ReceiverSample {
-  double lp_dba = 0;     // energetic sum, -inf with no vehicle
+  double lp_dba = 0;  // energetic sum, -inf with no vehicle
   int vehicles = 0;
-  int clamped = 0;       // vehicles below the CNOSSOS speed floor (evaluated at 20 km/h)
+  int clamped = 0;  // vehicles below the CNOSSOS speed floor (evaluated at 20 km/h)
 };
 
 class Receiver {

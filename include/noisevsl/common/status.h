@@ -27,7 +27,9 @@ class [[nodiscard]] Status {
  public:
   Status() = default;
   static Status Ok() { return {}; }
-  static Status InvalidInput(std::string msg) { return {StatusCode::kInvalidInput, std::move(msg)}; }
+  static Status InvalidInput(std::string msg) {
+    return {StatusCode::kInvalidInput, std::move(msg)};
+  }
   static Status NotFound(std::string msg) { return {StatusCode::kNotFound, std::move(msg)}; }
   static Status IoError(std::string msg) { return {StatusCode::kIoError, std::move(msg)}; }
   static Status External(std::string msg) { return {StatusCode::kExternal, std::move(msg)}; }
@@ -39,7 +41,8 @@ class [[nodiscard]] Status {
   [[nodiscard]] const std::string& message() const { return message_; }
   // "invalid input: <message>" etc.; "OK" when ok.
   [[nodiscard]] std::string ToString() const;
-  // Exit code convention for the CLI: 0 ok, 2 user error, 3 I/O, 4 external, 70 internal, 130 cancelled.
+  // Exit code convention for the CLI: 0 ok, 2 user error, 3 I/O, 4 external, 70 internal, 130
+  // cancelled.
   [[nodiscard]] int ExitCode() const;
 
   // Returns a copy whose message is prefixed with `context: `.
@@ -55,7 +58,7 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : data_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
   Result(Status status) : data_(std::move(status)) {  // NOLINT(google-explicit-constructor)
     assert(!std::get<Status>(data_).ok() && "Result from an OK status");
   }
@@ -80,8 +83,8 @@ class [[nodiscard]] Result {
 }  // namespace noisevsl
 
 // Propagates a non-OK Status from an expression returning Status.
-#define NOISEVSL_RETURN_IF_ERROR(expr)            \
-  do {                                            \
-    ::noisevsl::Status noisevsl_status_ = (expr); \
+#define NOISEVSL_RETURN_IF_ERROR(expr)                   \
+  do {                                                   \
+    ::noisevsl::Status noisevsl_status_ = (expr);        \
     if (!noisevsl_status_.ok()) return noisevsl_status_; \
   } while (false)

@@ -33,7 +33,8 @@ struct ToolRun {
   std::string cwd;                       // working directory; empty = inherited
   std::vector<std::string> default_env;  // "NAME=value", added only when NAME is not set
   double timeout_s = -1;                 // < 0: ToolTimeoutS(); 0: no limit
-  std::size_t max_output_bytes = std::size_t{64} * 1024;  // kept of stdout+stderr (first and last half)
+  std::size_t max_output_bytes =
+      std::size_t{64} * 1024;  // kept of stdout+stderr (first and last half)
   std::string not_found_hint;  // appended to "cannot run X: ...", e.g. "(is SUMO installed?)"
 };
 

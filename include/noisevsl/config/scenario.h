@@ -41,14 +41,14 @@ struct CorridorSpec {
 
 // [evaluation]: the receiver and the time frame (paper §III-E).
 struct EvaluationSpec {
-  double receiver_offset_m = 25;     // lateral distance from the road centreline
+  double receiver_offset_m = 25;  // lateral distance from the road centreline
   double receiver_height_m = 4;
   double source_height_m = 0.05;
   double sample_interval_s = 10;
   double leq_window_s = 60;
-  double start_h = 6;                // simulation starts at 06:00
+  double start_h = 6;  // simulation starts at 06:00
   double duration_h = 25;
-  double discard_h = 1;              // first hour not evaluated
+  double discard_h = 1;  // first hour not evaluated
   double step_length_s = 1;
 };
 

@@ -47,7 +47,7 @@ class TargetProfile {
   std::vector<double> start_s_;     // period starts, seconds of day, increasing
   std::vector<double> target_dba_;  // L̄_p − ΔL
   double smooth_s_ = 0;
-  int night_ = -1;                  // index of the core-night period, or -1
+  int night_ = -1;  // index of the core-night period, or -1
 };
 
 // The period of spec.periods containing clock_s: TargetProfile::PeriodIndex without the

@@ -19,9 +19,18 @@ namespace noisevsl::demand {
 // BASt columns read per direction: the eight TLS classes used for the mapping, Sat
 // (a part of Lzg, informational) and the aggregates PLZ, Lkw, KFZ (identity checks).
 enum class BastColumn : std::uint8_t {
-  kPkw, kLfw, kPmA, kMot, kBus, kLoA, kLzg, kSon,  // classes (mapped)
-  kSat,                                            // semi-trailers, included in Lzg
-  kPlz, kLkw, kKfz,                                // aggregates
+  kPkw,
+  kLfw,
+  kPmA,
+  kMot,
+  kBus,
+  kLoA,
+  kLzg,
+  kSon,  // classes (mapped)
+  kSat,  // semi-trailers, included in Lzg
+  kPlz,
+  kLkw,
+  kKfz,  // aggregates
 };
 inline constexpr int kBastColumns = 12;
 inline constexpr int kBastClasses = 8;  // kPkw..kSon
@@ -38,9 +47,9 @@ struct BastValue {
 struct BastRow {
   int year = 0, month = 0, day = 0;  // from Datum YYMMDD (year 2000 + YY)
   int weekday = 0;                   // Wotag: 1 Monday .. 7 Sunday
-  char day_type = 'w';               // Fahrtzw: 'w' working day, 'u' school holiday, 's' Sunday/holiday
-  int hour = 0;                      // Stunde 1..24; hour 1 = 00:00–01:00
-  int line = 0;                      // 1-based line number in the file (header = 1)
+  char day_type = 'w';  // Fahrtzw: 'w' working day, 'u' school holiday, 's' Sunday/holiday
+  int hour = 0;         // Stunde 1..24; hour 1 = 00:00–01:00
+  int line = 0;         // 1-based line number in the file (header = 1)
   std::array<std::array<BastValue, kBastColumns>, 2> dir{};  // [0] R1, [1] R2
 };
 
@@ -49,7 +58,8 @@ struct BastTable {
   std::vector<BastRow> rows;
   // Which optional columns (Sat and aggregates) the file has; the 8 classes are required.
   std::array<bool, kBastColumns> present{};
-  int identity_failures = 0;  // rows where KFZ != PLZ+Lkw+PmA+Son, PLZ != Pkw+Lfw+Mot or Lkw != Bus+LoA+Lzg
+  int identity_failures =
+      0;  // rows where KFZ != PLZ+Lkw+PmA+Son, PLZ != Pkw+Lfw+Mot or Lkw != Bus+LoA+Lzg
 };
 
 // Parses the text of a BASt hourly file: Latin-1, ';'-separated, fields padded with

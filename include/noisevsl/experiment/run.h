@@ -36,15 +36,14 @@ struct RunInputs {
 
 // Builds the demand and the backend's input files into `sim_dir` (created if missing),
 // then checks the backend's tools (CheckTools). Errors as BuildDemand, WriteInputs.
-Result<RunInputs> BuildRunInputs(const config::Scenario& scenario,
-                                 sim::SimulatorBackend& backend, const std::string& sim_dir,
-                                 Env* env);
+Result<RunInputs> BuildRunInputs(const config::Scenario& scenario, sim::SimulatorBackend& backend,
+                                 const std::string& sim_dir, Env* env);
 
 struct RunRequest {
   const config::Scenario* scenario = nullptr;
   std::string scenario_name;  // one of scenario->scenarios[].name
   std::uint32_t seed = 1;
-  std::string out_dir;        // created if missing
+  std::string out_dir;  // created if missing
   // L̄_p per period (order of control.target.periods) for controller scenarios; empty =
   // use the configuration's mean_level_dba.
   std::vector<double> period_means_dba;

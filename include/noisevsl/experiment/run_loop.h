@@ -19,19 +19,19 @@
 
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/acoustics/receiver.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/control/controller.h"
-#include "noisevsl/acoustics/receiver.h"
-#include "noisevsl/traffic/stability.h"
 #include "noisevsl/sim/simulator.h"
+#include "noisevsl/traffic/stability.h"
 
 namespace noisevsl::experiment {
 
 struct LoopSpec {
   const config::Scenario* scenario = nullptr;
-  const config::ScenarioSpec* run = nullptr;          // the scenario being run
+  const config::ScenarioSpec* run = nullptr;  // the scenario being run
   const acoustics::EmissionModel* model = nullptr;
   // L̄_p per period; overrides the configuration's mean_level_dba when not empty. Required
   // (here or in the configuration) for controller scenarios; optional for static ones
@@ -59,9 +59,9 @@ struct ControlRow {
   std::array<double, acoustics::kCategories> flow_vph;
   double indicator_obs_dba;
   std::array<double, control::kMaxStages> indicator_dba;
-  double target_dba;  // NaN: no target
+  double target_dba;                                   // NaN: no target
   int desired_stage, active_stage, persistence_count;  // -1: no matching stage (static)
-  std::string_view reason;  // static string
+  std::string_view reason;                             // static string
   double pass_kmh, hgv_kmh;
   std::array<double, 3> speed_e2_kmh;  // car, hgv, all; NaN: no vehicle sample
 };
@@ -78,7 +78,10 @@ struct LimitChange {
 struct MeanAcc {
   double sum = 0;
   std::int64_t n = 0;
-  void Add(double v) { sum += v; ++n; }
+  void Add(double v) {
+    sum += v;
+    ++n;
+  }
   [[nodiscard]] double Mean() const;  // NaN if empty
 };
 
@@ -90,12 +93,12 @@ struct RunResult {
   std::optional<std::vector<double>> period_means_dba;  // as used (resolved)
   std::vector<ReceiverRow> receiver;
   std::vector<ControlRow> control;
-  std::vector<LimitChange> limit_changes;  // every actuation from t = 0, warm-up included
-  std::vector<traffic::VehicleStability> stability;   // evaluated vehicles
-  std::vector<std::string> stability_names;  // vehicle names, parallel to `stability`
+  std::vector<LimitChange> limit_changes;            // every actuation from t = 0, warm-up included
+  std::vector<traffic::VehicleStability> stability;  // evaluated vehicles
+  std::vector<std::string> stability_names;          // vehicle names, parallel to `stability`
   // Per period p (0..P-1) and, at index P, the 24 h evaluated.
   std::vector<acoustics::EnergyAccumulator> leq;
-  std::vector<std::array<MeanAcc, 3>> speed_kmh;  // [period][car, hgv, all]
+  std::vector<std::array<MeanAcc, 3>> speed_kmh;           // [period][car, hgv, all]
   std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
   std::vector<std::int64_t> transitions;                   // [period]
   traffic::ClassStability stability_car, stability_hgv;

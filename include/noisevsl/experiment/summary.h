@@ -60,7 +60,8 @@ Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std
 Result<Calibration> CalibrationFromConfig(const control::TargetSpec& spec);
 
 // The calibration as calibration.json holds it (results/calibration.h).
-results::Calibration CalibrationFile(const Calibration& calibration, const std::string& config_hash);
+results::Calibration CalibrationFile(const Calibration& calibration,
+                                     const std::string& config_hash);
 // calibration.json text (docs/outputs.md), deterministic.
 std::string CalibrationJson(const Calibration& calibration, const std::string& config_hash);
 // Reads DIR/calibration.json: L̄_p in the order of spec.periods. Errors: missing file
@@ -80,8 +81,8 @@ struct SummaryInput {
   std::optional<Calibration> calibration;
 };
 
-// summary.json text (results::SummaryJson): reads run.json of every ok run below `dir`. Holds no wall times, so
-// the same runs give the same bytes however they were scheduled or resumed.
+// summary.json text (results::SummaryJson): reads run.json of every ok run below `dir`. Holds no
+// wall times, so the same runs give the same bytes however they were scheduled or resumed.
 Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input, Env* env);
 // summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,
 // speed_{car,hgv,all}_24h_kmh,teleports,dir,error (levels/speeds with 3 decimals).

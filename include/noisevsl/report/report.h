@@ -19,12 +19,12 @@
 namespace noisevsl::report {
 
 struct ReportOptions {
-  Env* env = nullptr;                 // nullptr = Env::Default()
-  bool figures = true;                // false: write figure data and scripts, do not run gnuplot
-  bool require_figures = false;       // a figure failure makes WriteReport fail (kExternal)
-  std::string gnuplot = "gnuplot";    // program name (PATH) or path
-  Tolerances tolerances;              // "against the paper" reproduction tolerances
-  std::string baseline = "S1";        // ΔLeq reference scenario
+  Env* env = nullptr;               // nullptr = Env::Default()
+  bool figures = true;              // false: write figure data and scripts, do not run gnuplot
+  bool require_figures = false;     // a figure failure makes WriteReport fail (kExternal)
+  std::string gnuplot = "gnuplot";  // program name (PATH) or path
+  Tolerances tolerances;            // "against the paper" reproduction tolerances
+  std::string baseline = "S1";      // ΔLeq reference scenario
 };
 
 struct ReportOutcome {
@@ -44,11 +44,13 @@ Result<ReportOutcome> BuildReport(const std::string& dir, const ReportOptions& o
 Status WriteReport(const std::string& dir, const ReportOptions& options = {});
 
 // The report documents from already built pieces (exposed for tests).
-std::string RenderMarkdown(const ExperimentResults& results, const PaperResults& paper, const ReportTables& tables,
-                           const FigureSet& figures, const Tolerances& tol, const std::vector<std::string>& warnings);
+std::string RenderMarkdown(const ExperimentResults& results, const PaperResults& paper,
+                           const ReportTables& tables, const FigureSet& figures,
+                           const Tolerances& tol, const std::vector<std::string>& warnings);
 // `png_bytes[i]` is the PNG of figures.figures[i] (empty if not rendered).
-std::string RenderHtml(const ExperimentResults& results, const PaperResults& paper, const ReportTables& tables,
-                       const FigureSet& figures, const std::vector<std::string>& png_bytes, const Tolerances& tol,
+std::string RenderHtml(const ExperimentResults& results, const PaperResults& paper,
+                       const ReportTables& tables, const FigureSet& figures,
+                       const std::vector<std::string>& png_bytes, const Tolerances& tol,
                        const std::vector<std::string>& warnings);
 
 // Standard base64 (RFC 4648) with padding.

@@ -51,9 +51,9 @@ struct Table {
 
 // Reproduction tolerances of the "against the paper" section (absolute differences).
 struct Tolerances {
-  double level_db = 1.0;    // ΔLeq
-  double speed_kmh = 5.0;   // mean speeds, S2 − S3 speed difference
-  double share_pp = 10.0;   // every stage share of a period, percentage points
+  double level_db = 1.0;   // ΔLeq
+  double speed_kmh = 5.0;  // mean speeds, S2 − S3 speed difference
+  double share_pp = 10.0;  // every stage share of a period, percentage points
 };
 
 enum class Verdict { kReproduces, kDiffers, kNotAvailable };
@@ -61,7 +61,7 @@ const char* VerdictText(Verdict v);  // "reproduces", "differs", "n/a"
 
 // One headline number of the paper and whether our run reproduces it.
 struct Headline {
-  std::string item;        // "ΔLeq S2 vs S1 (24 h)"
+  std::string item;  // "ΔLeq S2 vs S1 (24 h)"
   std::string unit;
   std::string ours_text;   // "-2.71 ± 0.12"
   std::string paper_text;  // "-2.9"
@@ -72,15 +72,16 @@ struct Headline {
 };
 
 struct ReportTables {
-  std::vector<Table> tables;  // table3_overall, table4_periods, table5_stages, stability_e1, calibration
+  std::vector<Table>
+      tables;  // table3_overall, table4_periods, table5_stages, stability_e1, calibration
   std::vector<Headline> headlines;
   [[nodiscard]] const Table* Find(const std::string& id) const;
 };
 
 // Builds every table and the headline verdicts. `baseline` is the ΔLeq reference ("S1"),
 // `controller` the scenario of Table V (default: the first with stages).
-ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper, const Tolerances& tol,
-                         const std::string& baseline = "S1");
+ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper,
+                         const Tolerances& tol, const std::string& baseline = "S1");
 
 // The controller scenario of Table V and Fig. 5: S2 (the paper's), else the first with
 // stage statistics; nullptr if none.
@@ -89,7 +90,8 @@ const ScenarioResults* ControllerScenario(const ExperimentResults& results);
 // Mean ± paired sd of (a − b) over seeds with run.json in both scenarios; `get` extracts the
 // per-run value (NaN = missing). Mean is the difference of the summary means if given.
 MeanSd PairedDifference(const ScenarioResults& a, const ScenarioResults& b,
-                        const std::function<double(const RunRecord&)>& get, double mean_a, double mean_b);
+                        const std::function<double(const RunRecord&)>& get, double mean_a,
+                        double mean_b);
 
 // The Markdown of the headline table and its CSV.
 std::string HeadlinesMarkdown(const std::vector<Headline>& headlines);
@@ -97,7 +99,7 @@ std::string HeadlinesCsv(const std::vector<Headline>& headlines);
 std::string HeadlinesHtml(const std::vector<Headline>& headlines);
 
 // Formatting helpers shared by the report writers.
-std::string FormatNumber(double v, int decimals);     // "n/a" for NaN
+std::string FormatNumber(double v, int decimals);         // "n/a" for NaN
 std::string FormatMeanSd(const MeanSd& v, int decimals);  // "1.23 ± 0.04", "1.23" (n<2), "n/a"
 std::string HtmlEscape(std::string_view text);
 

@@ -38,10 +38,12 @@ struct SumoFiles {
   // edge line (spreadType "right"), so the lanes cover y in [-lanes·width, 0].
   double centreline_y_m = 0;
   int lanes = 0;
-  double end_s = 0;              // simulation end (duration_h · 3600)
-  double step_length_s = 1;      // SUMO step length (evaluation.step_length_s)
-  std::vector<int> vehicles_per_category;  // inserted vehicles per category (index acoustics::Index), total
-  std::string netconvert_version;  // "1.15.0", from the header comment netconvert wrote; empty if none
+  double end_s = 0;          // simulation end (duration_h · 3600)
+  double step_length_s = 1;  // SUMO step length (evaluation.step_length_s)
+  std::vector<int>
+      vehicles_per_category;  // inserted vehicles per category (index acoustics::Index), total
+  std::string
+      netconvert_version;  // "1.15.0", from the header comment netconvert wrote; empty if none
 };
 
 // Writes plain XML (nodes/edges), runs `netconvert` (searched on PATH, or `netconvert_program`)
@@ -70,7 +72,8 @@ struct LaneLimitStep {
 // run's lane limits without noisevsl. Returns the path of replay.sumocfg. HGV limits below
 // the lane limit are not replayed (no per-class speed sign in SUMO 1.15). kInvalidInput for
 // no steps, kIoError for files.
-Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<LaneLimitStep>& steps,
+Result<std::string> WriteReplayFiles(const SumoFiles& files,
+                                     const std::vector<LaneLimitStep>& steps,
                                      const std::string& dir, Env* env);
 
 // "c1_normal" → Category::k1, "c4b_aggressive" → k4b, also "c3" (a distribution id) and

@@ -33,7 +33,7 @@ struct CategoryState {
 };
 
 struct TrafficState {
-  double time_s = 0;    // end of the window
+  double time_s = 0;     // end of the window
   double window_s = 60;  // window length (s)
   std::array<CategoryState, acoustics::kCategories> categories{};
   int total_count = 0;
