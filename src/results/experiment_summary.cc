@@ -495,12 +495,12 @@ std::string SummaryRunsCsv(const SummaryInput& input, const std::vector<RunSumma
     for (const auto& [k, v] : run.anomalies) {
       if (k == "teleports") teleports = fmt::format("{}", v);
     }
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scenario,
-                   r.seed, r.ok ? "true" : "false", Fixed3(ValueOf(run.leq_dba, "24h")),
-                   Fixed3(ValueOf(run.leq_dba, "day")), Fixed3(ValueOf(run.leq_dba, "evening")),
-                   Fixed3(ValueOf(run.leq_dba, "night")), Fixed3(SpeedOf(run, "car", "24h")),
-                   Fixed3(SpeedOf(run, "hgv", "24h")), Fixed3(SpeedOf(run, "all", "24h")),
-                   teleports, r.dir, CsvField(r.error));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scenario, r.seed,
+                       r.ok ? "true" : "false", Fixed3(ValueOf(run.leq_dba, "24h")),
+                       Fixed3(ValueOf(run.leq_dba, "day")), Fixed3(ValueOf(run.leq_dba, "evening")),
+                       Fixed3(ValueOf(run.leq_dba, "night")), Fixed3(SpeedOf(run, "car", "24h")),
+                       Fixed3(SpeedOf(run, "hgv", "24h")), Fixed3(SpeedOf(run, "all", "24h")),
+                       teleports, r.dir, CsvField(r.error));
   }
   return out;
 }

@@ -17,12 +17,12 @@ constexpr const char* kSpeedNames[3] = {"speed_car_e2_kmh", "speed_hgv_e2_kmh", 
 
 // Fixed decimals; NaN / ±inf as an empty field.
 void AppendLevel(std::string* out, double v, int decimals = 4) {
-  if (std::isfinite(v)) fmt::format_to(std::back_inserter(*out), "{:.{}f}", v, decimals);
+  if (std::isfinite(v)) *out += fmt::format("{:.{}f}", v, decimals);
 }
 // An integer; NaN or negative (no stage) as an empty field.
 void AppendStage(std::string* out, double v) {
   if (std::isfinite(v) && v >= 0) {
-    fmt::format_to(std::back_inserter(*out), "{}", static_cast<long long>(v));
+    *out += fmt::format("{}", static_cast<long long>(v));
   }
 }
 long long Int(double v) { return static_cast<long long>(v); }
@@ -56,13 +56,12 @@ class ColumnReader {
 std::string ReceiverCsv(const ReceiverSeries& s) {
   std::string out = "time_s,clock_s,lp_dba,leq60_dba,vehicles_e2\n";
   out.reserve(out.size() + s.time_s.size() * 48);
-  auto it = std::back_inserter(out);
   for (std::size_t i = 0; i < s.time_s.size(); ++i) {
-    fmt::format_to(it, "{:.1f},{:.1f},", s.time_s[i], s.clock_s[i]);
+    out += fmt::format("{:.1f},{:.1f},", s.time_s[i], s.clock_s[i]);
     AppendLevel(&out, s.lp_dba[i]);
     out += ',';
     AppendLevel(&out, s.leq60_dba[i]);
-    fmt::format_to(it, ",{}\n", Int(s.vehicles_e2[i]));
+    out += fmt::format(",{}\n", Int(s.vehicles_e2[i]));
   }
   return out;
 }
@@ -85,15 +84,13 @@ std::string ControlCsv(const ControlSeries& s) {
   std::string out =
       "time_s,clock_s,period,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,indicator_"
       "obs_dba";
-  for (int k = 0; k < s.num_stages; ++k)
-    fmt::format_to(std::back_inserter(out), ",indicator_stage{}_dba", k);
+  for (int k = 0; k < s.num_stages; ++k) out += fmt::format(",indicator_stage{}_dba", k);
   out +=
       ",target_dba,desired_stage,active_stage,persistence_count,reason,pass_kmh,hgv_kmh,"
       "speed_car_e2_kmh,speed_hgv_e2_kmh,speed_all_e2_kmh\n";
-  auto it = std::back_inserter(out);
   for (std::size_t i = 0; i < s.time_s.size(); ++i) {
-    fmt::format_to(it, "{:.1f},{:.1f},{}", s.time_s[i], s.clock_s[i], s.period[i]);
-    for (const auto& f : s.flow_vph) fmt::format_to(it, ",{:.3f}", f[i]);
+    out += fmt::format("{:.1f},{:.1f},{}", s.time_s[i], s.clock_s[i], s.period[i]);
+    for (const auto& f : s.flow_vph) out += fmt::format(",{:.3f}", f[i]);
     out += ',';
     AppendLevel(&out, s.indicator_obs_dba[i]);
     for (int k = 0; k < s.num_stages; ++k) {
@@ -106,8 +103,8 @@ std::string ControlCsv(const ControlSeries& s) {
     AppendStage(&out, s.desired_stage[i]);
     out += ',';
     AppendStage(&out, s.active_stage[i]);
-    fmt::format_to(it, ",{},{},{:.1f},{:.1f}", Int(s.persistence_count[i]), s.reason[i],
-                   s.pass_kmh[i], s.hgv_kmh[i]);
+    out += fmt::format(",{},{},{:.1f},{:.1f}", Int(s.persistence_count[i]), s.reason[i],
+                       s.pass_kmh[i], s.hgv_kmh[i]);
     for (const auto& v : s.speed_e2_kmh) {
       out += ',';
       AppendLevel(&out, v[i], 3);
@@ -152,11 +149,10 @@ Result<ControlSeries> ParseControlCsv(std::string_view text, const std::string& 
 std::string StabilityCsv(const StabilitySeries& s) {
   std::string out = "vehicle,category,group,entry_time_s,speed_sd_mps,max_decel_mps2,reversals\n";
   out.reserve(out.size() + s.vehicle.size() * 56);
-  auto it = std::back_inserter(out);
   for (std::size_t i = 0; i < s.vehicle.size(); ++i) {
-    fmt::format_to(it, "{},{},{},{:.1f},{:.4f},{:.4f},{}\n", s.vehicle[i], s.category[i],
-                   s.group[i], s.entry_time_s[i], s.speed_sd_mps[i], s.max_decel_mps2[i],
-                   Int(s.reversals[i]));
+    out +=
+        fmt::format("{},{},{},{:.1f},{:.4f},{:.4f},{}\n", s.vehicle[i], s.category[i], s.group[i],
+                    s.entry_time_s[i], s.speed_sd_mps[i], s.max_decel_mps2[i], Int(s.reversals[i]));
   }
   return out;
 }
@@ -179,11 +175,10 @@ Result<StabilitySeries> ParseStabilityCsv(std::string_view text, const std::stri
 
 std::string LimitsCsv(const LimitsSeries& s) {
   std::string out = "time_s,clock_s,stage,pass_kmh,hgv_kmh\n";
-  auto it = std::back_inserter(out);
   for (std::size_t i = 0; i < s.time_s.size(); ++i) {
-    fmt::format_to(it, "{:.1f},{:.1f},", s.time_s[i], s.clock_s[i]);
+    out += fmt::format("{:.1f},{:.1f},", s.time_s[i], s.clock_s[i]);
     AppendStage(&out, s.stage[i]);
-    fmt::format_to(it, ",{:.1f},{:.1f}\n", s.pass_kmh[i], s.hgv_kmh[i]);
+    out += fmt::format(",{:.1f},{:.1f}\n", s.pass_kmh[i], s.hgv_kmh[i]);
   }
   return out;
 }
@@ -206,12 +201,11 @@ std::string DemandHourlyCsv(const DemandSeries& s) {
   std::string out =
       "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_"
       "pct\n";
-  auto it = std::back_inserter(out);
   for (std::size_t i = 0; i < s.hour.size(); ++i) {
-    fmt::format_to(it, "{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n",
-                   Int(s.hour[i]), s.clock_h[i], s.flow_vph[0][i], s.flow_vph[1][i],
-                   s.flow_vph[2][i], s.flow_vph[3][i], s.flow_vph[4][i], s.total_vph[i],
-                   s.hgv_share_pct[i]);
+    out +=
+        fmt::format("{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", Int(s.hour[i]),
+                    s.clock_h[i], s.flow_vph[0][i], s.flow_vph[1][i], s.flow_vph[2][i],
+                    s.flow_vph[3][i], s.flow_vph[4][i], s.total_vph[i], s.hgv_share_pct[i]);
   }
   return out;
 }
