@@ -342,9 +342,6 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
   const double max_h = ctx.max_h;
   const std::vector<PeriodSpan>& spans = ctx.spans;
   const std::string& shade = ctx.shade;
-  const auto write = [&ctx](const std::string& name, const std::string& text) {
-    return ctx.Write(name, text);
-  };
   Figure f;
   f.id = "fig2_demand";
   f.title = "Fig. 2 — Diurnal traffic demand, " + DemandSourceLabel(results.config_toml);
@@ -368,7 +365,7 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
   } else {
     set.warnings.push_back(path + ": missing; no Fig. 2");
   }
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   f.caption =
       "Simulated hourly demand (demand_hourly.csv): total volume (bars, left axis) and HGV share "
       "(line, right "
@@ -399,7 +396,7 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
       "\"clock_h\":\"hgv_share_pct\" axes x1y2 "
       "with linespoints lc rgb \"#B03030\" lw 2 pt 7 ps 0.7 title \"HGV share (%, right "
       "axis)\"\n";
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
 }
@@ -410,9 +407,6 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
   const std::string& shade = ctx.shade;
   const std::string& clock = ctx.clock;
   const RunSeries* rep = ctx.rep;
-  const auto write = [&ctx](const std::string& name, const std::string& text) {
-    return ctx.Write(name, text);
-  };
   Figure f;
   f.id = "fig3_indicator";
   f.title = "Fig. 3 — S1 baseline emission indicator and the control target";
@@ -486,7 +480,7 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
       win_start = kNaN;
     }
   }
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   f.caption = fmt::format(
       "Emission indicator of S1 (Eq. 2–3 with observed flows and speeds, control_60s.csv "
       "indicator_obs_dba) per "
@@ -515,7 +509,7 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
       "with lines lc rgb \"black\" lw 2.5 title \"L_{target}\", \\\n     \"\" using "
       "\"clock_h\":\"target_transition_dba\" with lines lc rgb \"black\" lw 2.5 dt 2 title "
       "\"L_{target} (transition)\"\n";
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
 }
@@ -526,9 +520,6 @@ Status WriteReceiverFigure(FigureContext& ctx, FigureSet& set) {
   auto& series = ctx.series;
   const std::string& shade = ctx.shade;
   const std::string& clock = ctx.clock;
-  const auto write = [&ctx](const std::string& name, const std::string& text) {
-    return ctx.Write(name, text);
-  };
   Figure f;
   f.id = "fig4_receiver";
   f.title = "Fig. 4 — Receiver sound pressure level (5 min Leq)";
@@ -569,7 +560,7 @@ Status WriteReceiverFigure(FigureContext& ctx, FigureSet& set) {
     }
     csv += "\n";
   }
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   std::string seeds_text;
   for (const auto& s : results.scenarios) {
     seeds_text += fmt::format("{}{}: {}", seeds_text.empty() ? "" : ", ", s.name, nseeds[s.name]);
@@ -600,7 +591,7 @@ Status WriteReceiverFigure(FigureContext& ctx, FigureSet& set) {
       "set ylabel \"Receiver level L_{eq,5min} (dB(A))\"\nset grid ytics lc rgb \"#DDDDDD\"\n"
       "set key bottom left opaque box\nset title " +
       GpLabel(f.title) + "\n" + plot + "\n";
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
 }
@@ -611,9 +602,6 @@ Status WriteStagesFigure(FigureContext& ctx, FigureSet& set) {
   const std::string& clock = ctx.clock;
   const ScenarioResults* ctrl = ctx.ctrl;
   const RunSeries* rep = ctx.rep;
-  const auto write = [&ctx](const std::string& name, const std::string& text) {
-    return ctx.Write(name, text);
-  };
   Figure f;
   f.id = "fig5_stages";
   f.title = "Fig. 5 — VSL stage evolution" +
@@ -629,7 +617,7 @@ Status WriteStagesFigure(FigureContext& ctx, FigureSet& set) {
     }
     f.has_data = !rep->control.clock_s.empty();
   }
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   f.caption = fmt::format(
       "Active stage (solid) and the controller's desired stage (dotted) per control interval of "
       "the "
@@ -655,7 +643,7 @@ Status WriteStagesFigure(FigureContext& ctx, FigureSet& set) {
       "lw 1 dt 3 title \"desired stage\", \\\n     \"\" using \"clock_h\":\"active_stage\" with "
       "steps lc "
       "rgb \"#D55E00\" lw 2.5 title \"active stage\"\n";
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
 }
@@ -664,9 +652,6 @@ Status WriteStagesFigure(FigureContext& ctx, FigureSet& set) {
 Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
   const ExperimentResults& results = ctx.results;
   const ReportTables& tables = ctx.tables;
-  const auto write = [&ctx](const std::string& name, const std::string& text) {
-    return ctx.Write(name, text);
-  };
   Figure f;
   f.id = "fig6_stability";
   f.title = "Fig. 6 — Traffic stability at E1";
@@ -693,7 +678,7 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
       }
     }
   }
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   f.caption =
       "Stability indicators at E1 (stability_e1.csv via run.json): mean over seeds (bars) with "
       "±1 sd error bars, "
@@ -738,7 +723,7 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
     body += plot + "\n";
   }
   body += "unset multiplot\n";
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body, 440)));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body, 440)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
 }
@@ -747,9 +732,6 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
 Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
   const ExperimentResults& results = ctx.results;
   const ReportTables& tables = ctx.tables;
-  const auto write = [&ctx](const std::string& name, const std::string& text) {
-    return ctx.Write(name, text);
-  };
   Figure f;
   f.id = "fig7_tradeoff";
   f.title = "Mobility–noise trade-off: ΔLeq vs S1 against mean speed";
@@ -783,7 +765,7 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
           f.has_data || (sp != nullptr && std::isfinite(sp->ours.mean) && std::isfinite(dm));
     }
   }
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".csv", csv));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   f.caption =
       "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of "
       "all vehicles "
@@ -823,7 +805,7 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
       "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title " +
       GpLabel(f.title) + "\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot +
       "\n";
-  NOISEVSL_RETURN_IF_ERROR(write(f.id + ".gp", Script(f.id, f.title, body)));
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
 }

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "config/parse.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/control/params.h"
 
@@ -17,15 +18,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-Result<Scenario> Parse(const std::string& text) {
-  return ParseScenario(text, "t.toml", "/tmp", Env::Default());
-}
-
-std::string Errors(const std::string& text) {
-  auto r = Parse(text);
-  EXPECT_FALSE(r.ok()) << "expected an error for:\n" << text;
-  return r.ok() ? std::string() : r.status().message();
-}
+using test_parse::Errors;
+using test_parse::Parse;
 
 // Three periods without mean_level_dba: L̄_p from the S1 runs (calibrate = "baseline").
 std::string Periods(bool evening_mean = false, bool night_mean = false) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "config/parse.h"
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/acoustics/levels.h"
 #include "noisevsl/common/embedded.h"
@@ -31,15 +32,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-Result<Scenario> Parse(const std::string& text) {
-  return ParseScenario(text, "t.toml", "/tmp", Env::Default());
-}
-
-std::string Errors(const std::string& text) {
-  auto r = Parse(text);
-  EXPECT_FALSE(r.ok()) << "expected an error for:\n" << text;
-  return r.ok() ? std::string() : r.status().message();
-}
+using test_parse::Errors;
+using test_parse::Parse;
 
 // No byte of `msg` is a control character other than '\n' (no ESC, NUL, CR, DEL), and
 // it is valid UTF-8 of printable characters as far as EscapeInput guarantees.
