@@ -20,8 +20,9 @@ esac
 if [ "${1:-all}" = all ]; then
   [ -f build/compile_commands.json ] || { echo "lint: run scripts/build.sh first" >&2; exit 2; }
   # run-clang-tidy exits non-zero when any file has a finding (WarningsAsErrors: '*').
-  run-clang-tidy -quiet -p build -j "$(nproc)" "$(pwd)/src/" >build/clang-tidy.log 2>&1 || {
-    grep -E "error:|warning:" build/clang-tidy.log | sort -u | head -50
+  # Without a database clang-tidy "runs without flags" and every include fails: -p absolute.
+  run-clang-tidy -quiet -p "$(pwd)/build" -j "$(nproc)" "$(pwd)/src/" >build/clang-tidy.log 2>&1 || {
+    sed 's/\x1b\[[0-9;]*m//g' build/clang-tidy.log | grep -E "error:|warning:" | sort -u | head -50
     echo "lint: clang-tidy found problems (full log: build/clang-tidy.log)" >&2
     exit 1
   }

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -13,7 +14,9 @@
 #include "cli/commands.h"
 #include "noisevsl/common/text.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   using noisevsl::cli::Action;
   CLI::App app{"noisevsl: noise-aware variable speed limit control (CNOSSOS-EU road noise + SUMO)"};
   app.set_version_flag("--version", std::string("noisevsl ") + NOISEVSL_VERSION);
@@ -89,4 +92,20 @@ int main(int argc, char** argv) {
     return rc;
   }
   return 2;
+}
+
+}  // namespace
+
+// Nothing escapes main: an exception no command handled is an internal error (exit 70,
+// docs/errors.md), reported once and escaped.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "noisevsl: internal error: %s\n",
+                 noisevsl::EscapeInput(e.what(), 500).c_str());
+  } catch (...) {
+    std::fprintf(stderr, "noisevsl: internal error: unknown exception\n");
+  }
+  return 70;
 }

@@ -128,16 +128,11 @@ class ScopedCancelHandlers {
   sigset_t none;
   sigemptyset(&none);
   ::sigprocmask(SIG_SETMASK, &none, nullptr);
-  int err = 0;
-  if (::dup2(null_fd, STDIN_FILENO) < 0 || ::dup2(out_fd, STDOUT_FILENO) < 0 ||
-      ::dup2(out_fd, STDERR_FILENO) < 0) {
-    err = errno;
-  } else if (cwd != nullptr && ::chdir(cwd) != 0) {
-    err = errno;
-  } else {
-    ::execve(path, argv, envp);
-    err = errno;
-  }
+  // Any failure (redirection, folder, exec) leaves its errno; execve returns only then.
+  const bool redirected = ::dup2(null_fd, STDIN_FILENO) >= 0 &&
+                          ::dup2(out_fd, STDOUT_FILENO) >= 0 && ::dup2(out_fd, STDERR_FILENO) >= 0;
+  if (redirected && (cwd == nullptr || ::chdir(cwd) == 0)) ::execve(path, argv, envp);
+  const int err = errno;
   (void)!::write(err_pipe, &err, sizeof err);
   ::_exit(127);
 }
@@ -203,6 +198,7 @@ Result<ToolResult> RunTool(const ToolRun& run) {
   std::vector<std::string> argv_store = run.argv;
   argv_store[0] = name;
   std::vector<char*> argv;
+  argv.reserve(argv_store.size() + 1);
   for (std::string& a : argv_store) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::vector<std::string> env_store;

@@ -9,19 +9,11 @@ namespace noisevsl::config {
 namespace {
 
 // The sections' parameter types, owned by their layers.
-using acoustics::AcousticsSpec;
-using control::ControlSpec;
-using control::PeriodSpec;
-using control::StageSpec;
 using control::TargetCalibration;
-using control::TargetSpec;
 using demand::DayGroup;
 using demand::DemandSpec;
 using demand::FlaggedPolicy;
-using traffic::DriverProfile;
-using traffic::FleetSpec;
 using traffic::LimitGroup;
-using traffic::VehicleClassSpec;
 
 constexpr int kCanonicalVersion = 1;
 

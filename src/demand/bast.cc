@@ -116,6 +116,7 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   next_line(header_line);
   std::vector<std::string> header;
   SplitFields(header_line, fields);
+  header.reserve(fields.size());
   for (auto f : fields) header.emplace_back(f);
 
   Layout layout;

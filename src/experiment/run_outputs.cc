@@ -2,6 +2,8 @@
 // limits.csv and run.json, built in memory from a RunResult with the writers of the
 // results layer (results/run_tables.h, results/run_summary.h) and written atomically,
 // run.json last.
+#include <fmt/core.h>
+
 #include <cmath>
 #include <string>
 
@@ -162,7 +164,7 @@ Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::
       {"stability_e1.csv", StabilityCsv(record)},
       {"limits.csv", LimitsCsv(record)}};
   for (const auto& [name, text] : files)
-    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/" + name, text));
+    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(fmt::format("{}/{}", dir, name), text));
   // run.json last, sealed with the files' sizes and digests (results/run_summary.h).
   auto sealed = results::SealRunJson(RunJson(record, meta), files);
   if (!sealed.ok()) return sealed.status();

@@ -77,7 +77,8 @@ Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std
   cal.period_source.assign(np, "baseline");
   std::vector<double> clock, ind;
   for (const std::string& run : source_runs) {
-    NOISEVSL_RETURN_IF_ERROR(ReadIndicatorSeries(dir + "/" + run, &clock, &ind, env));
+    NOISEVSL_RETURN_IF_ERROR(
+        ReadIndicatorSeries(fmt::format("{}/{}", dir, run), &clock, &ind, env));
     // Periods the series never reaches keep their configured mean: one placeholder sample
     // at the period start makes CalibratePeriodMeans accept the series, and that period's
     // result is replaced by the configured value below.

@@ -353,11 +353,21 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
     if (!text.ok()) return text.status();
     auto d = results::ParseDemandCsv(*text, path, {"clock_h", "total_vph", "hgv_share_pct"});
     if (!d.ok()) return d.status();
+    // demand_hourly.csv gives the hour of the day (0-23) in simulation order; the figure's
+    // axis is the simulated timeline (07:00 -> 07:00 next day): hours after midnight go
+    // on at 24, 25, ... instead of falling back to the left edge.
+    double day_offset_h = 0, previous_h = -1;
     for (std::size_t i = 0; i < d->clock_h.size(); ++i) {
-      csv += fmt::format("{},{},{}\n", Num(d->clock_h[i] + 0.5), Num(d->total_vph[i]),
+      double clock_h = d->clock_h[i] + day_offset_h;
+      if (clock_h < previous_h) {
+        day_offset_h += 24;
+        clock_h += 24;
+      }
+      previous_h = clock_h;
+      csv += fmt::format("{},{},{}\n", Num(clock_h + 0.5), Num(d->total_vph[i]),
                          Num(d->hgv_share_pct[i]));
-      dmin = std::min(dmin, d->clock_h[i]);
-      dmax = std::max(dmax, d->clock_h[i] + 1);
+      dmin = std::min(dmin, clock_h);
+      dmax = std::max(dmax, clock_h + 1);
       if (std::isfinite(d->total_vph[i])) max_total = std::max(max_total, d->total_vph[i]);
       if (std::isfinite(d->hgv_share_pct[i])) max_share = std::max(max_share, d->hgv_share_pct[i]);
     }
@@ -442,6 +452,7 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
                  })->first;
   }
   std::vector<long long> keys;
+  keys.reserve(ind.size() + target.size());
   for (const auto& [k, v] : ind) keys.push_back(k);
   for (const auto& [k, v] : target) {
     if (!ind.count(k)) keys.push_back(k);
@@ -492,7 +503,7 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
       nseeds,
       set.representative_seed == 0 ? std::string("n/a") : std::to_string(set.representative_seed));
   if (rep == nullptr)
-    set.warnings.push_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
+    set.warnings.emplace_back("Fig. 3: no S2 control_60s.csv; the target profile is not drawn");
   std::string body =
       shade + windows + clock +
       "set ylabel \"Emission indicator L_{W,eq,line} (dB(A))\"\nset grid ytics lc rgb "
@@ -842,7 +853,7 @@ Result<ToolResult> RunGnuplot(const std::string& gnuplot, const std::vector<std:
   run.argv.push_back(gnuplot);
   run.argv.insert(run.argv.end(), args.begin(), args.end());
   run.cwd = cwd;
-  run.max_output_bytes = 16 * 1024;
+  run.max_output_bytes = std::size_t{16} * 1024;
   return RunTool(run);
 }
 

@@ -35,7 +35,7 @@ std::string Str(const Json& j, const std::string& key, const std::string& path) 
 std::map<std::string, double> NumMap(const Json& j, const std::string& path) {
   if (!j.is_object()) throw PathError{path + ": expected an object"};
   std::map<std::string, double> out;
-  for (const auto& [k, v] : j.items()) out[k] = Num(v, path + "." + k);
+  for (const auto& [k, v] : j.items()) out[k] = Num(v, fmt::format("{}.{}", path, k));
   return out;
 }
 
@@ -68,13 +68,13 @@ Result<PaperResults> ParsePaperResults(std::string_view json_text, const std::st
     p.leq_24h_dba = NumMap(At(t3, "leq_24h_dba", r + "table3"), r + "table3.leq_24h_dba");
     p.delta_leq_dba = NumMap(At(t3, "delta_leq_dba", r + "table3"), r + "table3.delta_leq_dba");
     for (const auto& [cls, cj] : At(t3, "speed_kmh", r + "table3").items()) {
-      p.speed_kmh[cls] = NumMap(cj, r + "table3.speed_kmh." + cls);
+      p.speed_kmh[cls] = NumMap(cj, fmt::format("{}table3.speed_kmh.{}", r, cls));
     }
 
     const Json& t4 = At(root, "table4", r);
     p.table4_cite = Str(t4, "cite", r + "table4");
     for (const auto& [period, pj] : At(t4, "periods", r + "table4").items()) {
-      const std::string pp = r + "table4.periods." + period;
+      const std::string pp = fmt::format("{}table4.periods.{}", r, period);
       p.period_leq_dba[period] = NumMap(At(pj, "leq_dba", pp), pp + ".leq_dba");
       p.period_speed_kmh[period] = NumMap(At(pj, "speed_kmh", pp), pp + ".speed_kmh");
     }
@@ -83,7 +83,7 @@ Result<PaperResults> ParsePaperResults(std::string_view json_text, const std::st
     p.table5_cite = Str(t5, "cite", r + "table5");
     p.transitions_cite = Str(t5, "transitions_cite", r + "table5");
     for (const auto& [period, arr] : At(t5, "share_pct", r + "table5").items()) {
-      const std::string pp = r + "table5.share_pct." + period;
+      const std::string pp = fmt::format("{}table5.share_pct.{}", r, period);
       if (!arr.is_array()) throw PathError{pp + ": expected an array"};
       for (std::size_t k = 0; k < arr.size(); ++k) {
         p.stage_share_pct[period].push_back(Num(arr[k], fmt::format("{}[{}]", pp, k)));
@@ -96,7 +96,7 @@ Result<PaperResults> ParsePaperResults(std::string_view json_text, const std::st
     for (const char* cls : {"car", "hgv"}) {
       const Json& cj = At(st, cls, r + "stability");
       for (const auto& [metric, mj] : cj.items()) {
-        p.stability[cls][metric] = NumMap(mj, r + "stability." + cls + "." + metric);
+        p.stability[cls][metric] = NumMap(mj, fmt::format("{}stability.{}.{}", r, cls, metric));
       }
     }
 

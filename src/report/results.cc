@@ -104,12 +104,14 @@ Result<ExperimentResults> LoadExperiment(const std::string& dir, Env* env) {
   out.warnings = std::move(summary->warnings);
   for (results::ScenarioSummary& s : summary->scenarios) {
     ScenarioResults sr;
-    static_cast<results::ScenarioStatistics&>(sr) = std::move(s);
+    // The runs first: the statistics move below takes only the base part of `s`.
     for (results::RunEntry& entry : s.runs) {
       RunRecord r;
       static_cast<results::RunEntry&>(r) = std::move(entry);
       sr.runs.push_back(std::move(r));
     }
+    static_cast<results::ScenarioStatistics&>(sr) =
+        std::move(static_cast<results::ScenarioStatistics&>(s));
     out.scenarios.push_back(std::move(sr));
   }
   for (auto& s : out.scenarios) {

@@ -193,6 +193,7 @@ Json AggregateValues(const std::vector<const NamedValues*>& runs) {
   Json out = Json::object();
   for (const std::string& k : keys) {
     std::vector<double> xs;
+    xs.reserve(runs.size());
     for (const NamedValues* r : runs) xs.push_back(ValueOf(*r, k));
     out[k] = StatsJson(xs);
   }
@@ -335,6 +336,7 @@ Json ScenarioJson(const std::string& name, const SummaryInput& input,
   };
   const auto with_leq = having([](const RunSummary& r) { return !r.leq_dba.empty(); });
   std::vector<const NamedValues*> leq;
+  leq.reserve(with_leq.size());
   for (const RunSummary* r : with_leq) leq.push_back(&r->leq_dba);
   sc["leq_dba"] = AggregateValues(leq);
   sc["speed_kmh"] =

@@ -4,11 +4,8 @@
 // creation fails, and the experiment either succeeds (failed runs listed) or fails with a
 // clear kIoError, never leaving a result that looks complete but is not.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,25 +15,14 @@
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 #include "noisevsl/results/run_summary.h"
+#include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string FreshDir(const std::string& tag) {
-  const fs::path p =
-      fs::temp_directory_path() / ("noisevsl_scripted_" + std::to_string(::getpid()) + "_" + tag);
-  fs::remove_all(p);
-  return p.string();
-}
+using test::ReadFile;
 
 const config::Scenario& Scenario() {
   static const config::Scenario sc = [] {
@@ -71,7 +57,8 @@ std::vector<std::string> TemporaryFiles(const std::string& dir) {
 }
 
 TEST(ScriptedExperiment, RunsEndToEndWithoutSumoAndResumes) {
-  const std::string dir = FreshDir("e2e");
+  const test::TempDir tmp("e2e");
+  const std::string dir = tmp.File("out");
   testing::ScriptedBackend backend;
   ExperimentOptions o = Options(dir, Env::Default(), &backend);
   o.seeds = 2;
@@ -91,13 +78,13 @@ TEST(ScriptedExperiment, RunsEndToEndWithoutSumoAndResumes) {
                                         Env::Default());
     EXPECT_FALSE(fs::exists(run + "/sumo/scripted.txt")) << rec.dir;
     // The replay names the experiment's files from the run's folder.
-    EXPECT_NE(ReadAll(run + "/sumo/replay.sumocfg").find("\"../../../sumo/corridor.net.xml\""),
+    EXPECT_NE(ReadFile(run + "/sumo/replay.sumocfg").find("\"../../../sumo/corridor.net.xml\""),
               std::string::npos)
-        << ReadAll(run + "/sumo/replay.sumocfg");
+        << ReadFile(run + "/sumo/replay.sumocfg");
   }
-  const std::string cal = ReadAll(dir + "/calibration.json");
+  const std::string cal = ReadFile(dir + "/calibration.json");
   EXPECT_NE(cal.find("\"baseline\""), std::string::npos) << cal;
-  const std::string summary = ReadAll(dir + "/summary.json");
+  const std::string summary = ReadFile(dir + "/summary.json");
   ASSERT_FALSE(summary.empty());
   EXPECT_NE(summary.find("\"S2\""), std::string::npos);
 
@@ -106,14 +93,14 @@ TEST(ScriptedExperiment, RunsEndToEndWithoutSumoAndResumes) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(r->skipped, 6);
   EXPECT_EQ(r->completed, 0);
-  EXPECT_EQ(ReadAll(dir + "/summary.json"), summary);
-  fs::remove_all(dir);
+  EXPECT_EQ(ReadFile(dir + "/summary.json"), summary);
 }
 
 // The same seed gives the same files, whether the run builds its own inputs (`noisevsl
 // run`) or uses the experiment's.
 TEST(ScriptedExperiment, RunOneWithOwnInputsMatchesTheExperimentsRun) {
-  const std::string dir = FreshDir("own");
+  const test::TempDir tmp("own");
+  const std::string dir = tmp.File("out");
   testing::ScriptedBackend backend;
   ASSERT_TRUE(RunExperiment(Scenario(), "", Options(dir, Env::Default(), &backend), &RunOne).ok());
   RunRequest req;
@@ -126,8 +113,7 @@ TEST(ScriptedExperiment, RunOneWithOwnInputsMatchesTheExperimentsRun) {
   ASSERT_TRUE(RunOne(req).ok());
   EXPECT_TRUE(fs::exists(req.out_dir + "/sumo/scripted.txt"));
   for (const char* f : {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv", "limits.csv"})
-    EXPECT_EQ(ReadAll(req.out_dir + "/" + f), ReadAll(dir + "/runs/S3_seed1/" + f)) << f;
-  fs::remove_all(dir);
+    EXPECT_EQ(ReadFile(req.out_dir + "/" + f), ReadFile(dir + "/runs/S3_seed1/" + f)) << f;
 }
 
 struct FaultCase {
@@ -147,17 +133,18 @@ TEST_P(ScriptedExperimentUnderFaults, EachFaultIsReportedAndLeavesNothingLooking
   testing::ScriptedBackend backend;
   int total = 0;
   {
-    const std::string dir = FreshDir(std::string("clean_") + fc.name);
+    const test::TempDir tmp(std::string("clean_") + fc.name);
+    const std::string dir = tmp.File("out");
     FaultEnv clean({fc.op, 0});
     ASSERT_TRUE(RunExperiment(Scenario(), "", Options(dir, &clean, &backend), &RunOne).ok());
     total = clean.count(fc.op);
-    fs::remove_all(dir);
   }
   ASSERT_GT(total, 0);
   int failed_experiments = 0, failed_runs = 0;
   for (int n = 1; n <= total; n += fc.stride) {
     SCOPED_TRACE(::testing::Message() << fc.name << " #" << n << " of " << total);
-    const std::string dir = FreshDir(std::string("fault_") + fc.name);
+    const test::TempDir tmp(std::string("fault_") + fc.name);
+    const std::string dir = tmp.File("out");
     FaultEnv env({fc.op, n, ENOSPC});
     Result<ExperimentResult> r =
         RunExperiment(Scenario(), "", Options(dir, &env, &backend), &RunOne);
@@ -188,14 +175,13 @@ TEST_P(ScriptedExperimentUnderFaults, EachFaultIsReportedAndLeavesNothingLooking
     std::error_code ec;
     for (fs::directory_iterator it(dir + "/runs", ec), end; !ec && it != end; it.increment(ec)) {
       const std::string run = it->path().string();
-      if (ReadAll(run + "/run.json").find("\"ok\": true") == std::string::npos) continue;
+      if (ReadFile(run + "/run.json").find("\"ok\": true") == std::string::npos) continue;
       EXPECT_EQ(results::RunConfigHash(run, Env::Default()), Scenario().hash);
       const std::string name = it->path().filename().string();
       const std::string scenario = name.substr(0, name.find("_seed"));
       EXPECT_TRUE(IsCompleteRun(run, Scenario().hash, scenario, 1, Env::Default()))
           << results::IncompleteRunReason(run, Scenario().hash, scenario, 1, Env::Default());
     }
-    fs::remove_all(dir);
   }
   EXPECT_GT(failed_experiments + failed_runs, 0);
 }

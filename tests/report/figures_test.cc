@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "noisevsl/report/report.h"
 #include "report/synthetic.h"
 
@@ -49,6 +51,19 @@ TEST(Figures, DataFilesAndScriptsWithoutGnuplot) {
     EXPECT_NE(gp.find("set terminal pngcairo"), std::string::npos) << f.id;
     EXPECT_NE(gp.find("set terminal svg"), std::string::npos) << f.id;
   }
+  // Fig. 2 runs on the simulated timeline: the hours after midnight follow 23:00 (24.5, ...)
+  // instead of falling back to the left edge (the demand file gives the hour of the day).
+  const std::string fig2 = test::ReadFile(dir / "figures/data/fig2_demand.csv");
+  double previous_h = -1;
+  int rows = 0;
+  for (std::size_t pos = fig2.find('\n') + 1; pos < fig2.size(); pos = fig2.find('\n', pos) + 1) {
+    const double x_h = std::stod(fig2.substr(pos, fig2.find(',', pos) - pos));
+    EXPECT_GT(x_h, previous_h) << "row " << rows;
+    previous_h = x_h;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 25);
+  EXPECT_DOUBLE_EQ(previous_h, 30.5);
   // Fig. 4 bins: 5 min Leq of seed-offset levels; S3 has 2 seeds.
   const std::string fig4 = test::ReadFile(dir / "figures/data/fig4_receiver.csv");
   EXPECT_EQ(fig4.substr(0, fig4.find('\n')),

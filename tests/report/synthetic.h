@@ -253,8 +253,9 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
                            (hod > 9 && hod < 16 ? 1500 : 0);
       const double hgv_pct = hod < 5 || hod > 22 ? 30.0 : 14.0;
       const double hgv = total * hgv_pct / 100;
-      demand += fmt::format("{},{:.0f},{:.1f},{:.1f},{:.1f},0.0,{:.1f},{:.1f},{:.2f}\n", hour,
-                            clock_h, total - hgv - 20, hgv * 0.3, hgv * 0.7, 20.0, total, hgv_pct);
+      // As the experiment writes it: clock_h is the hour of the day (..., 23, 0, 1, ...).
+      demand += fmt::format("{},{:.0f},{:.1f},{:.1f},{:.1f},0.0,{:.1f},{:.1f},{:.2f}\n", hour, hod,
+                            total - hgv - 20, hgv * 0.3, hgv * 0.7, 20.0, total, hgv_pct);
     }
     test::WriteFile(dir / "demand_hourly.csv", demand);
   }
