@@ -31,6 +31,7 @@
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/demand/bast.h"
 #include "noisevsl/demand/profile.h"
+#include "noisevsl/demand/station_stats.h"
 #include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/records.h"
 #include "noisevsl/report/figures.h"
@@ -189,6 +190,66 @@ inline Status RunBast(std::string_view input) {
       }
     }
     if (demand::HourlyFlows(*p, 6, 25).size() != 25) return Invariant("HourlyFlows: count != 25");
+  }
+  return Status::Ok();
+}
+
+// BASt annual statistics (Jawe<year>.csv): demand::ParseStationStatsCsv, then per station
+// StationInputs (R1, R2) and, for the first complete one, StationProfile on a one-day shape.
+inline Status RunStations(std::string_view input) {
+  auto r = demand::ParseStationStatsCsv(input, "fuzz.csv");
+  if (!r.ok()) return CheckedError(r.status(), "fuzz.csv");
+  const demand::StationTable& t = *r;
+  if (t.rows.empty()) return Invariant("ParseStationStatsCsv: ok with no rows");
+  if (t.rows.size() > demand::kMaxStationRows) return Invariant("more rows than the bound");
+  static const demand::BastTable kShape = [] {
+    // A flat shape: one Tuesday of the embedded hourly file would do, but keep the target
+    // independent of the 2 MB file: build 24 rows by hand.
+    demand::BastTable b;
+    b.source_name = "shape";
+    for (int h = 1; h <= 24; ++h) {
+      demand::BastRow row;
+      row.year = 2021;
+      row.month = 6;
+      row.day = 15;
+      row.weekday = 2;
+      row.hour = h;
+      for (auto& dir : row.dir) {
+        for (std::size_t c = 0; c < dir.size(); ++c)
+          dir[c].count = static_cast<int>((h * 7 + c) % 13);
+      }
+      b.rows.push_back(row);
+    }
+    return b;
+  }();
+  bool profiled = false;
+  for (const demand::StationRow& row : t.rows) {
+    if (row.number <= 0) return Invariant("StationRow: number <= 0");
+    for (const char* dir : {"R1", "R2"}) {
+      auto in = demand::StationInputs(t, row, dir);
+      if (!in.ok()) {
+        Status e = CheckedError(in.status(), "fuzz.csv");
+        if (!Acceptable(e)) return e;
+        continue;
+      }
+      if (!(in->light_share >= 0 && in->light_share <= 1 && in->heavy_share >= 0 &&
+            in->heavy_share <= 1)) {
+        return Invariant("StationInputs: direction share outside [0, 1]");
+      }
+      if (profiled) continue;
+      profiled = true;
+      demand::DemandSpec spec;
+      spec.direction = dir;
+      spec.day_group = demand::DayGroup::kAllDays;
+      auto p = demand::StationProfile(*in, kShape, spec, nullptr, nullptr);
+      if (!p.ok()) return Invariant("StationProfile failed on complete inputs");
+      for (const auto& hour : p->flow_vph) {
+        for (double q : hour) {
+          if (!std::isfinite(q) || q < 0)
+            return Invariant("StationProfile: flow not finite or < 0");
+        }
+      }
+    }
   }
   return Status::Ok();
 }
@@ -352,6 +413,9 @@ inline int FuzzLive(const std::uint8_t* data, std::size_t size) {
 inline int FuzzNames(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("names", RunNames(AsText(data, size)));
 }
+inline int FuzzStations(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("stations", RunStations(AsText(data, size)));
+}
 inline int FuzzLiveCsv(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("live_csv", RunLiveCsv(AsText(data, size)));
 }
@@ -361,8 +425,8 @@ struct Target {
   const char* name;
   Status (*run)(std::string_view);
 };
-inline constexpr Target kTargets[] = {{"config", &RunConfig},     {"bast", &RunBast},
-                                      {"emission", &RunEmission}, {"live", &RunLive},
-                                      {"live_csv", &RunLiveCsv},  {"names", &RunNames}};
+inline constexpr Target kTargets[] = {
+    {"config", &RunConfig},    {"bast", &RunBast},   {"emission", &RunEmission}, {"live", &RunLive},
+    {"live_csv", &RunLiveCsv}, {"names", &RunNames}, {"stations", &RunStations}};
 
 }  // namespace noisevsl::fuzz

@@ -28,6 +28,7 @@ target_compile_definitions(noisevsl_common PUBLIC NOISEVSL_VERSION="${PROJECT_VE
 noisevsl_embed(noisevsl_common noisevsl_cnossos_json ${PROJECT_SOURCE_DIR}/data/cnossos/coefficients.json)
 noisevsl_embed(noisevsl_common noisevsl_paper_toml ${PROJECT_SOURCE_DIR}/configs/paper.toml)
 noisevsl_embed(noisevsl_common noisevsl_bast_csv ${PROJECT_SOURCE_DIR}/data/bast/zst5651_2021.csv)
+noisevsl_embed(noisevsl_common noisevsl_jawe_a66_csv ${PROJECT_SOURCE_DIR}/data/bast/Jawe2023_A66.csv)
 noisevsl_embed(noisevsl_common noisevsl_paper_results_json ${PROJECT_SOURCE_DIR}/data/paper/paper_results.json)
 
 noisevsl_layer(acoustics DEPS noisevsl_common PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -16,6 +16,7 @@ Action AddEmissionCommand(CLI::App& root);  // emission_cmd.cc
 Action AddControlCommand(CLI::App& root);   // control_cmd.cc
 Action AddReportCommand(CLI::App& root);    // report_cmd.cc
 Action AddConfigCommand(CLI::App& root);    // config_cmd.cc: check / print the default
+Action AddDemandCommand(CLI::App& root);    // demand_cmd.cc: demand stations FILE
 // Without SUMO (NOISEVSL_WITH_SUMO off) these two exit 2: built without SUMO.
 Action AddRunCommand(CLI::App& root);         // run_cmd.cc: one (scenario, seed)
 Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in parallel

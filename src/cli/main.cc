@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(noisevsl::cli::AddControlCommand(app));
   add(noisevsl::cli::AddReportCommand(app));
   add(noisevsl::cli::AddConfigCommand(app));
+  add(noisevsl::cli::AddDemandCommand(app));
   add(noisevsl::cli::AddRunCommand(app));
   add(noisevsl::cli::AddExperimentCommand(app));
 

@@ -11,6 +11,8 @@ extern const char noisevsl_bast_csv_begin[];
 extern const char noisevsl_bast_csv_end[];
 extern const char noisevsl_paper_results_json_begin[];
 extern const char noisevsl_paper_results_json_end[];
+extern const char noisevsl_jawe_a66_csv_begin[];
+extern const char noisevsl_jawe_a66_csv_end[];
 }
 
 namespace noisevsl::embedded {
@@ -29,6 +31,10 @@ std::string_view PaperConfigToml() {
 std::string_view BastDefaultCsv() { return Span(noisevsl_bast_csv_begin, noisevsl_bast_csv_end); }
 std::string_view PaperResultsJson() {
   return Span(noisevsl_paper_results_json_begin, noisevsl_paper_results_json_end);
+}
+
+std::string_view StationsA66Csv() {
+  return Span(noisevsl_jawe_a66_csv_begin, noisevsl_jawe_a66_csv_end);
 }
 
 }  // namespace noisevsl::embedded

@@ -152,6 +152,14 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("demand.scale", d.scale);
   for (const auto& [k, v] : d.class_map) w.Str("demand.class_map." + k, v);
   for (const auto& [k, v] : d.calibrate_to_dba) w.Num("demand.calibrate_to_dba." + k, v);
+  if (d.station.enabled()) {  // absent from the default configuration (its hash unchanged)
+    w.Str("demand.station.file_fnv1a64", fmt::format("{:016x}", d.station.file_fnv));
+    w.Int("demand.station.number", d.station.number);
+    w.Int("demand.station.day_start_h", d.station.day_start_h);
+    w.Int("demand.station.evening_start_h", d.station.evening_start_h);
+    w.Int("demand.station.night_start_h", d.station.night_start_h);
+    for (const auto& [k, v] : d.station.class_map) w.Str("demand.station.class_map." + k, v);
+  }
 
   for (std::size_t i = 0; i < s.fleet.classes.size(); ++i) {
     const auto& v = s.fleet.classes[i];

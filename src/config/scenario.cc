@@ -18,6 +18,7 @@
 #include "noisevsl/common/time_grid.h"
 #include "noisevsl/control/target.h"
 #include "noisevsl/demand/bast_header.h"
+#include "noisevsl/demand/station_stats.h"
 
 namespace noisevsl::config {
 namespace {
@@ -316,6 +317,100 @@ void ReadCorridor(TableReader r, CorridorSpec* c) {
   r.Finish();
 }
 
+// [demand.station] (demand/station_stats.h): the annual statistics file, the station and its
+// options. The file is read and the station's values are checked here, at `config check`.
+void ReadStation(TableReader t, demand::StationSpec* st, const std::string& direction,
+                 const std::string& base_dir, Env* env) {
+  if (t.table() == nullptr) {
+    t.Finish();
+    return;
+  }
+  std::string file = std::string(embedded::kStationsA66Name);
+  t.String("file", &file, true);
+  const bool have_number = t.Integer("number", &st->number, 1, 999999999);
+  if (!have_number && !t.Has("number")) {
+    t.Error("number", "missing: the station's number (DZ_Nr), see `noisevsl demand stations`");
+  }
+  t.Int("day_start_h", &st->day_start_h, 0, 23);
+  t.Int("evening_start_h", &st->evening_start_h, 0, 23);
+  t.Int("night_start_h", &st->night_start_h, 0, 23);
+  const int d_len = ((st->evening_start_h - st->day_start_h) % 24 + 24) % 24;
+  const int e_len = ((st->night_start_h - st->evening_start_h) % 24 + 24) % 24;
+  if (d_len != 12 || e_len != 4) {
+    t.Error(
+        "evening_start_h",
+        fmt::format("D, E and N last 12, 4 and 8 h (the statistics' definition: "
+                    "12·ΣQ_D + 4·ΣQ_E + 8·ΣQ_N = DTV): evening_start_h must be day_start_h + 12 "
+                    "and night_start_h evening_start_h + 4 (mod 24), got {}/{}/{}",
+                    st->day_start_h, st->evening_start_h, st->night_start_h));
+  }
+  st->class_map = demand::DefaultStationClassMap();
+  if (t.Has("class_map")) {
+    TableReader m = t.Sub("class_map");
+    static constexpr std::array<std::string_view, 6> kTargets = {"1", "2", "3", "4a", "4b", "none"};
+    for (std::string_view g : demand::kStationGroupNames) {
+      std::string target;
+      if (m.Choice(g, &target, kTargets)) st->class_map[std::string(g)] = target;
+    }
+    m.Finish();  // any other key is an unknown group
+  }
+  t.Finish();
+
+  std::string contents;
+  if (file == embedded::kStationsA66Name) {
+    st->file = file;
+    contents = std::string(embedded::StationsA66Csv());
+  } else {
+    std::filesystem::path p(file);
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    p = p.lexically_normal();
+    const std::string shown =
+        fmt::format("{} (resolved against {})", QuoteInput(p.string(), internal::kMaxPathChars),
+                    QuoteInput(base_dir, internal::kMaxPathChars));
+    std::error_code ec;
+    const std::filesystem::file_status fst = std::filesystem::status(p, ec);
+    if (ec || !std::filesystem::exists(fst)) {
+      t.Error("file",
+              fmt::format("cannot read the station statistics file {}: no such file", shown));
+      return;
+    }
+    if (!std::filesystem::is_regular_file(fst)) {
+      t.Error("file",
+              fmt::format("cannot read the station statistics file {}: not a regular file", shown));
+      return;
+    }
+    const std::uintmax_t size = std::filesystem::file_size(p, ec);
+    if (!ec && size > demand::kMaxStationFileBytes) {
+      t.Error("file", fmt::format("the station statistics file {} has {} bytes, more than {} MB",
+                                  shown, size, demand::kMaxStationFileBytes >> 20));
+      return;
+    }
+    auto read = env->ReadFile(p.string());
+    if (!read.ok()) {
+      t.Error("file",
+              fmt::format("cannot read the station statistics file {}: {}", shown,
+                          EscapeInput(read.status().message(), 2 * internal::kMaxPathChars)));
+      return;
+    }
+    st->file = p.string();
+    contents = std::move(read).value();
+  }
+  st->file_fnv = Fnv1a64(contents);
+  auto table = demand::ParseStationStatsCsv(contents, st->file);
+  if (!table.ok()) {
+    t.Error("file", table.status().message());
+    return;
+  }
+  if (!have_number) return;
+  auto row = demand::FindStation(*table, st->number);
+  if (!row.ok()) {
+    t.Error("number", row.status().message());
+    return;
+  }
+  auto in = demand::StationInputs(*table, **row, direction);
+  if (!in.ok()) t.Error("number", in.status().message());
+}
+
 void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* env) {
   d->bast_file = std::string(embedded::kBastDefaultName);
   std::string file;
@@ -396,6 +491,7 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
     }
     c.Finish();
   }
+  ReadStation(r.Sub("station"), &d->station, d->direction, base_dir, env);
   r.Finish();
 
   // Resolve and read the demand file (its digest enters the hash), and check that it is
@@ -735,6 +831,17 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
             root.LineOfKey("fleet"), "fleet.classes",
             fmt::format("no vehicle class for category \"{}\" (demand.class_map.{} = \"{}\")", name,
                         bast, target));  // BASt classes and targets are fixed names
+      }
+    }
+  }
+  if (s.demand.station.enabled()) {
+    for (const auto& [group, target] : s.demand.station.class_map) {
+      auto cat = acoustics::ParseCategory(target);
+      if (cat && have.find(*cat) == have.end()) {
+        errors->Add(root.LineOfKey("fleet"), "fleet.classes",
+                    fmt::format("no vehicle class for category \"{}\" (demand.station.class_map.{} "
+                                "= \"{}\")",
+                                target, group, target));  // fixed names
       }
     }
   }

@@ -8,4 +8,8 @@ std::map<std::string, std::string> DefaultClassMap() {
           {"Bus", "2"}, {"Lzg", "3"}, {"Mot", "4b"}, {"Son", "share"}};
 }
 
+std::map<std::string, std::string> DefaultStationClassMap() {
+  return {{"P", "1"}, {"L1", "2"}, {"L2", "3"}, {"K", "4b"}};
+}
+
 }  // namespace noisevsl::demand

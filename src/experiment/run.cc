@@ -17,6 +17,7 @@
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast.h"
 #include "noisevsl/demand/profile.h"
+#include "noisevsl/demand/station_stats.h"
 #include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"
@@ -38,7 +39,18 @@ Result<Demand> BuildDemand(const config::Scenario& sc, const acoustics::Emission
   auto table = demand::LoadBast(sc.demand.bast_file, env);
   if (!table.ok()) return table.status();
   Demand d;
-  auto profile = demand::SelectProfile(table.value(), sc.demand, &d.anomalies);
+  Result<demand::DailyProfile> profile = Status::Internal("no profile");
+  if (sc.demand.station.enabled()) {  // station statistics shaped by the hourly file
+    auto stats = demand::LoadStationStats(sc.demand.station.file, env);
+    if (!stats.ok()) return stats.status();
+    auto row = demand::FindStation(*stats, sc.demand.station.number);
+    if (!row.ok()) return row.status();
+    auto in = demand::StationInputs(*stats, **row, sc.demand.direction);
+    if (!in.ok()) return in.status();
+    profile = demand::StationProfile(*in, table.value(), sc.demand, &d.anomalies, nullptr);
+  } else {
+    profile = demand::SelectProfile(table.value(), sc.demand, &d.anomalies);
+  }
   if (!profile.ok()) return profile.status();
   demand::DailyProfile p = std::move(profile).value();
   if (!sc.demand.calibrate_to_dba.empty()) {

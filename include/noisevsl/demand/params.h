@@ -13,6 +13,25 @@ namespace noisevsl::demand {
 enum class DayGroup : std::uint8_t { kDate, kAllDays, kTueThu, kSaturday, kSundayHoliday };
 enum class FlaggedPolicy : std::uint8_t { kUse, kSkip, kFail };
 
+// [demand.station]: the demand from BASt's annual statistics of one counting station
+// (Jawe<year>.csv, demand/station_stats.h): the station's mean hourly volumes per period and
+// class group, shaped within each period by the hourly file bast_file. Off when `file` is
+// empty (the hourly file alone is the demand). docs/demand.md §Station statistics.
+struct StationSpec {
+  std::string file;            // resolved (absolute) path or embedded::kStationsA66Name; "" = off
+  std::uint64_t file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
+  std::int64_t number = 0;     // DZ_Nr
+  // Clock hours at which the periods D (12 h), E (4 h), N (8 h) of the Q_* columns start.
+  // ASSUMPTION: the file does not state them; default the German Lden split 06/18/22.
+  int day_start_h = 6;
+  int evening_start_h = 18;
+  int night_start_h = 22;
+  // Q group ("P", "L1", "L2", "K") → CNOSSOS category ("1", "2", "3", "4a", "4b") or
+  // "none". Empty = DefaultStationClassMap().
+  std::map<std::string, std::string> class_map;
+  bool enabled() const { return !file.empty(); }
+};
+
 struct DemandSpec {
   std::string bast_file;            // resolved (absolute) path, or embedded::kBastDefaultName
   std::uint64_t bast_file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
@@ -27,10 +46,14 @@ struct DemandSpec {
   // Optional calibration: rescale volumes per period so the S1 indicator means equal
   // these values (dB(A)); empty = off.
   std::map<std::string, double> calibrate_to_dba;
+  StationSpec station;  // off by default
 };
 
 // The default BASt class → CNOSSOS mapping (paper §III-A, docs/demand.md): Pkw, Lfw, PmA →
 // "1"; LoA, Bus → "2"; Lzg → "3"; Mot → "4b"; Son → "share".
 std::map<std::string, std::string> DefaultClassMap();
+// The default Q group → CNOSSOS mapping of [demand.station]: P → "1", L1 → "2", L2 → "3",
+// K → "4b".
+std::map<std::string, std::string> DefaultStationClassMap();
 
 }  // namespace noisevsl::demand
