@@ -136,6 +136,13 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("control.outage.timeout_s", c.outage.timeout_s);
   w.Int("control.outage.failsafe_stage", c.outage.failsafe_stage);
 
+  if (!c.actuation.is_default()) {  // absent from the default configuration (hash unchanged)
+    w.Str("control.actuation.mode",
+          c.actuation.mode == control::ActuationMode::kLane ? "lane" : "gantry");
+    w.Str("control.actuation.hgv_limit",
+          c.actuation.hgv_limit == control::HgvLimitMode::kFactor ? "factor" : "cap");
+  }
+
   const auto& co = s.corridor;
   w.Num("corridor.warmup_m", co.warmup_m);
   w.Num("corridor.e1_m", co.e1_m);

@@ -303,6 +303,21 @@ void ReadControl(TableReader r, ControlSpec* c) {
     }
     o.Finish();
   }
+  {
+    TableReader a = r.Sub("actuation");
+    static constexpr std::array<std::string_view, 2> kModes = {"lane", "gantry"};
+    static constexpr std::array<std::string_view, 2> kHgv = {"factor", "cap"};
+    std::string v;
+    if (a.Choice("mode", &v, kModes)) {
+      c->actuation.mode =
+          v == "lane" ? control::ActuationMode::kLane : control::ActuationMode::kGantry;
+    }
+    if (a.Choice("hgv_limit", &v, kHgv)) {
+      c->actuation.hgv_limit =
+          v == "factor" ? control::HgvLimitMode::kFactor : control::HgvLimitMode::kCap;
+    }
+    a.Finish();
+  }
   r.Finish();
 }
 

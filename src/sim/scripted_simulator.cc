@@ -26,6 +26,13 @@ double ScriptedSimulator::LimitMps(acoustics::Category c) const {
   return kmh / 3.6;
 }
 
+double ScriptedSimulator::LimitMps(acoustics::Category c, const State& s) const {
+  if (!gantry_) return LimitMps(c);
+  const double kmh =
+      groups_[acoustics::Index(c)] == traffic::LimitGroup::kHgv ? s.hgv_kmh : s.pass_kmh;
+  return kmh / 3.6;
+}
+
 Status ScriptedSimulator::Step() {
   time_s_ += dt_;
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
@@ -35,14 +42,16 @@ Status ScriptedSimulator::Step() {
     if (!s.active) {
       if (v.enter_s > time_s_) continue;
       s.active = true;
+      s.pass_kmh = pass_kmh_;  // the sign at the start of E1
+      s.hgv_kmh = hgv_kmh_;
       ++counters_.inserted;
       s.x_m = geo_.e1_start_m + (time_s_ - v.enter_s) * v.free_speed_mps;  // free run so far
-      s.speed_mps = std::min(v.free_speed_mps, LimitMps(v.category));
+      s.speed_mps = std::min(v.free_speed_mps, LimitMps(v.category, s));
       s.accel_mps2 = 0;
       entries_.push_back({time_s_, v.category, s.speed_mps * 3.6});
       continue;
     }
-    const double speed = std::min(v.free_speed_mps, LimitMps(v.category));
+    const double speed = std::min(v.free_speed_mps, LimitMps(v.category, s));
     s.accel_mps2 = (speed - s.speed_mps) / dt_;
     s.speed_mps = speed;
     const double before = s.x_m;

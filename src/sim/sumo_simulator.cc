@@ -29,6 +29,9 @@ class SumoSimulator final : public Simulator {
         e2_(o.e2_edge),
         groups_(o.groups),
         category_of_(o.category_of),
+        gantry_(o.actuation.mode == control::ActuationMode::kGantry),
+        hgv_cap_(o.actuation.hgv_limit == control::HgvLimitMode::kCap),
+        lane_kmh_(o.entry_speed_kmh),
         ts_(static_cast<double>(std::llround(o.step_length_s * 1000.0)) / 1000.0) {
     handle_of_.reserve(4096);
     e1_samples_.reserve(512);
@@ -172,6 +175,31 @@ class SumoSimulator final : public Simulator {
           fmt::format("speed limits must be > 0, got {}/{} km/h", pass_kmh, hgv_kmh));
     }
     try {
+      if (gantry_) {  // the sign shows the limits; vehicles take them at the sign (NewVehicle)
+        pass_kmh_ = pass_kmh;
+        hgv_kmh_ = hgv_kmh;
+        return Status::Ok();
+      }
+      if (hgv_cap_) {  // lane mode, HGVs capped: min(sf0 · pass, hgv) = pass · min(sf0, hgv/pass)
+        const bool changed = pass_kmh != pass_kmh_ || hgv_kmh != hgv_kmh_;
+        if (pass_kmh != pass_kmh_) {
+          libsumo::Edge::setMaxSpeed(e1_, pass_kmh / 3.6);
+          libsumo::Edge::setMaxSpeed(e2_, pass_kmh / 3.6);
+        }
+        pass_kmh_ = pass_kmh;
+        hgv_kmh_ = hgv_kmh;
+        if (changed) {
+          std::size_t keep = 0;
+          for (int h : zone_hgv_) {
+            const Info& info = info_[static_cast<std::size_t>(h)];
+            if (!info.alive) continue;
+            libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], CapFactor(info));
+            zone_hgv_[keep++] = h;
+          }
+          zone_hgv_.resize(keep);
+        }
+        return Status::Ok();
+      }
       if (pass_kmh != pass_kmh_) {
         libsumo::Edge::setMaxSpeed(e1_, pass_kmh / 3.6);
         libsumo::Edge::setMaxSpeed(e2_, pass_kmh / 3.6);
@@ -240,6 +268,12 @@ class SumoSimulator final : public Simulator {
     return !road.empty() && road.front() != ':' && road != e1_ && road != e2_;
   }
 
+  // Lane mode with HGV cap: the factor against the lane (passenger) limit that gives
+  // min(sf0 · pass, hgv).
+  [[nodiscard]] double CapFactor(const Info& info) const {
+    return std::min(info.sf0, hgv_kmh_ / pass_kmh_);
+  }
+
   // First sight of a vehicle (on E1, or on E2 without passing E1): cache what never changes.
   int NewVehicle(const std::string& id) {
     const int h = static_cast<int>(info_.size());
@@ -255,8 +289,24 @@ class SumoSimulator final : public Simulator {
     }
     info.sf0 = libsumo::Vehicle::getSpeedFactor(id);
     info.half_length_m = 0.5 * libsumo::Vehicle::getLength(id);
-    if (info.hgv) {
-      if (hgv_ratio_ != 1.0) libsumo::Vehicle::setSpeedFactor(id, info.sf0 * hgv_ratio_);
+    if (gantry_) {
+      // Drivers react at the gantry: the limits shown now become this vehicle's, as a speed
+      // factor against the unchanged lane limit (no look-ahead to a lower lane limit).
+      if (info.mapped && pass_kmh_ > 0) {
+        const double desired_kmh = !info.hgv  ? info.sf0 * pass_kmh_
+                                   : hgv_cap_ ? std::min(info.sf0 * pass_kmh_, hgv_kmh_)
+                                              : info.sf0 * std::min(pass_kmh_, hgv_kmh_);
+        libsumo::Vehicle::setSpeedFactor(id, desired_kmh / lane_kmh_);
+        zone_hgv_.push_back(h);  // restored past the zone like HGVs in lane mode
+      }
+    } else if (info.hgv) {
+      if (hgv_cap_) {
+        if (pass_kmh_ > 0 && CapFactor(info) != info.sf0) {
+          libsumo::Vehicle::setSpeedFactor(id, CapFactor(info));
+        }
+      } else if (hgv_ratio_ != 1.0) {
+        libsumo::Vehicle::setSpeedFactor(id, info.sf0 * hgv_ratio_);
+      }
       zone_hgv_.push_back(h);
     }
     info_.push_back(info);
@@ -268,7 +318,10 @@ class SumoSimulator final : public Simulator {
   std::string e1_, e2_;
   std::array<config::LimitGroup, acoustics::kCategories> groups_;
   std::function<std::optional<acoustics::Category>(std::string_view)> category_of_;
-  double ts_;  // SUMO's TS: DELTA_T (integer ms) / 1000
+  bool gantry_ = false, hgv_cap_ = false;  // control::ActuationSpec
+  double lane_kmh_ = 100;                  // E1/E2 lane limit as built (gantry mode)
+  double hgv_kmh_ = -1;                    // last HGV limit (cap and gantry modes)
+  double ts_;                              // SUMO's TS: DELTA_T (integer ms) / 1000
   double time_s_ = 0;
   std::uint64_t tick_ = 0, e2_tick_ = 0;
   double pass_kmh_ = -1, hgv_ratio_ = 1.0;

@@ -216,3 +216,40 @@ TEST(RunLoopTest, RejectsIntervalsOffTheStepGrid) {
 
 }  // namespace
 }  // namespace noisevsl::experiment
+
+namespace noisevsl::experiment {
+namespace {
+
+// [control.actuation] mode: in lane mode a limit change reaches the vehicles already in
+// the zone; in gantry mode a vehicle keeps the limits shown when it entered E1.
+TEST(ScriptedActuation, GantryVehiclesKeepTheLimitsTheyPassed) {
+  const sim::CorridorGeometry geo{1000, 2000, 3000, 0};
+  auto speed_after_change = [&](bool gantry) {
+    // Car enters at t = 0 (free 40 m/s); the limit drops from 100 to 60 km/h at t = 5 s;
+    // a second car enters at t = 10 s.
+    std::vector<sim::ScriptedVehicle> v = {{acoustics::Category::k1, 0, 40, 0},
+                                           {acoustics::Category::k1, 10, 40, 0}};
+    sim::ScriptedSimulator sim(geo, v, traffic::kPaperLimitGroups, 1.0);
+    sim.set_gantry(gantry);
+    EXPECT_TRUE(sim.SetLimits(100, 80).ok());
+    std::vector<traffic::VehicleSample> e1;
+    for (int t = 1; t <= 12; ++t) {
+      if (t == 5) {
+        EXPECT_TRUE(sim.SetLimits(60, 60).ok());
+      }
+      EXPECT_TRUE(sim.Step().ok());
+    }
+    sim.VehiclesOn(sim::Zone::kE1, &e1);
+    EXPECT_EQ(e1.size(), 2u);
+    return std::pair<double, double>(e1.at(0).speed_mps * 3.6, e1.at(1).speed_mps * 3.6);
+  };
+  const auto lane = speed_after_change(false);
+  EXPECT_NEAR(lane.first, 60, 1e-9);
+  EXPECT_NEAR(lane.second, 60, 1e-9);
+  const auto gantry = speed_after_change(true);
+  EXPECT_NEAR(gantry.first, 100, 1e-9);  // passed the sign at 100 km/h
+  EXPECT_NEAR(gantry.second, 60, 1e-9);  // passed it at 60 km/h
+}
+
+}  // namespace
+}  // namespace noisevsl::experiment

@@ -48,8 +48,10 @@ class ScriptedBackend final : public sim::SimulatorBackend {
     for (double t = 2; t < f.end_s; t += 20)
       v.push_back({acoustics::Category::k3, t, 25, f.centreline_y_m + 1.75});
     const sim::CorridorGeometry geo{f.e1_start_m, f.e2_start_m, f.e2_end_m, f.centreline_y_m};
-    return std::unique_ptr<sim::Simulator>(std::make_unique<sim::ScriptedSimulator>(
-        geo, std::move(v), r.scenario->control.groups, r.scenario->evaluation.step_length_s));
+    auto sim = std::make_unique<sim::ScriptedSimulator>(
+        geo, std::move(v), r.scenario->control.groups, r.scenario->evaluation.step_length_s);
+    sim->set_gantry(r.scenario->control.actuation.mode == control::ActuationMode::kGantry);
+    return std::unique_ptr<sim::Simulator>(std::move(sim));
   }
 
   int inputs_written = 0;  // in this process

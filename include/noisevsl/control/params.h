@@ -59,6 +59,26 @@ struct OutageSpec {
   int failsafe_stage = 2;
 };
 
+// [control.actuation]: how a stage's limits reach the simulated vehicles (paper Fig. 6;
+// docs/simulation.md §Actuation). Defaults are the behaviour before issue #13.
+enum class ActuationMode : std::uint8_t {
+  kLane,    // "lane": the passenger limit is the lane limit of E1 and E2, changed at once for
+            // every vehicle there; drivers see it ahead and slow down before E1
+  kGantry,  // "gantry": E1/E2 keep the entry limit; each vehicle takes the limit shown when it
+            // passes the sign at the start of E1 and keeps it
+};
+enum class HgvLimitMode : std::uint8_t {
+  kFactor,  // "factor": an HGV drives its speed factor × the HGV limit
+  kCap,     // "cap": an HGV drives min(speed factor × passenger limit, HGV limit)
+};
+struct ActuationSpec {
+  ActuationMode mode = ActuationMode::kLane;
+  HgvLimitMode hgv_limit = HgvLimitMode::kFactor;
+  [[nodiscard]] bool is_default() const {
+    return mode == ActuationMode::kLane && hgv_limit == HgvLimitMode::kFactor;
+  }
+};
+
 // [control]
 struct ControlSpec {
   double window_s = 60;           // T_win
@@ -69,6 +89,7 @@ struct ControlSpec {
   traffic::LimitGroups groups = traffic::kPaperLimitGroups;
   TargetSpec target;
   OutageSpec outage;
+  ActuationSpec actuation;
 };
 
 // The paper's values: the one place they are written in code (configs/paper.toml and

@@ -91,13 +91,20 @@ class ScriptedSimulator final : public Simulator {
   [[nodiscard]] std::string VehicleName(int handle) const override;
 
   [[nodiscard]] const std::vector<LimitCall>& limit_calls() const { return limit_calls_; }
+  // As the SUMO adapter's [control.actuation] mode = "gantry": a vehicle takes the limits in
+  // force when it enters E1 and keeps them (default: every vehicle follows the current
+  // limits, the lane mode). The fake's HGVs always drive min(free speed, HGV limit).
+  void set_gantry(bool gantry) { gantry_ = gantry; }
 
  private:
   struct State {
     double x_m = 0, speed_mps = 0, accel_mps2 = 0;
     bool active = false, done = false;
+    double pass_kmh = 0, hgv_kmh = 0;  // limits taken at E1 (gantry mode)
   };
   [[nodiscard]] double LimitMps(acoustics::Category c) const;
+  [[nodiscard]] double LimitMps(acoustics::Category c, const State& s) const;
+  bool gantry_ = false;
 
   CorridorGeometry geo_;
   std::vector<ScriptedVehicle> vehicles_;  // sorted by enter_s

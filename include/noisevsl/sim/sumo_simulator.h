@@ -38,6 +38,9 @@ struct SumoStartOptions {
   // vType id → CNOSSOS category (sim::CategoryFromTypeId); called once per vehicle.
   std::function<std::optional<acoustics::Category>(std::string_view type_id)> category_of;
   std::vector<std::string> extra_args;  // appended to the SUMO command line
+  // How limits reach vehicles (control/params.h ActuationSpec, docs/simulation.md).
+  control::ActuationSpec actuation;
+  double entry_speed_kmh = 100;  // the lane limit of E1/E2 as built (kept in gantry mode)
 };
 
 // Starts SUMO (restores std::cout's format state afterwards). Errors: kExternal with
