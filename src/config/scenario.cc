@@ -411,7 +411,10 @@ void ReadStation(TableReader t, demand::StationSpec* st, const std::string& dire
     contents = std::move(read).value();
   }
   st->file_fnv = Fnv1a64(contents);
-  auto table = demand::ParseStationStatsCsv(contents, st->file);
+  auto table = demand::ParseStationStatsCsv(
+      contents, st->file == embedded::kStationsA66Name
+                    ? std::string(embedded::kStationsA66Name.substr(8))  // as LoadStationStats
+                    : st->file);
   if (!table.ok()) {
     t.Error("file", table.status().message());
     return;

@@ -1,6 +1,7 @@
 #include "noisevsl/report/report.h"
 
 #include <fmt/core.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,9 @@
 #include <string>
 #include <utility>
 
+#include "noisevsl/common/embedded.h"
 #include "noisevsl/common/text.h"
+#include "noisevsl/demand/station_stats.h"
 #include "noisevsl/report/paper.h"
 #include "noisevsl/report/results.h"
 
@@ -175,11 +178,15 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
       paper.title, paper.venue, paper.seeds));
   doc.push_back(
       {Block::kQuote,
-       fmt::format(
-           "**Demand:** this experiment uses {} hourly counts, not the paper's {}. Absolute levels "
-           "and speeds depend on the demand and the fleet; the differences between scenarios are "
-           "the more comparable numbers.",
-           demand, paper.demand),
+       demand == HourlyDemandLabel(results.config_toml)
+           ? fmt::format("**Demand:** this experiment uses {} hourly counts, not the paper's "
+                         "{}. Absolute levels and speeds depend on the demand and the fleet; "
+                         "the differences between scenarios are the more comparable numbers.",
+                         demand, paper.demand)
+           : fmt::format("**Demand:** {}. The paper used {}; which A 66 station it used is "
+                         "not stated (the station here is an inference, see the "
+                         "configuration's comments and docs/results.md).",
+                         demand, paper.demand),
        "",
        "",
        {},
@@ -372,7 +379,52 @@ std::string Base64(std::string_view bytes) {
   return out;
 }
 
+namespace {
+// "BASt annual statistics 2023 (Jawe2023_A66.csv), station 6912 F - Miquelallee, R1, hourly
+// shape of ..." when config.toml has [demand.station] (docs/demand.md), else "".
+std::string StationDemandLabel(const std::string& config_toml, const std::string& shape) {
+  toml::table root;
+  try {
+    root = toml::parse(config_toml);
+  } catch (const toml::parse_error&) {
+    return "";  // not this report's concern: the configuration was checked when it ran
+  }
+  const auto station = root["demand"]["station"];
+  if (!station.is_table()) return "";
+  const std::int64_t number = station["number"].value_or(std::int64_t{0});
+  const std::string file = station["file"].value_or(std::string(embedded::kStationsA66Name));
+  const std::string base = file.substr(file.find_last_of("/:") + 1);
+  std::string year;  // Jawe<year>...
+  if (base.rfind("Jawe", 0) == 0 && base.size() >= 8) year = " " + base.substr(4, 4);
+  std::string name;
+  if (file == embedded::kStationsA66Name) {
+    auto table = demand::ParseStationStatsCsv(embedded::StationsA66Csv(), base);
+    if (table.ok()) {
+      auto row = demand::FindStation(*table, number);
+      if (row.ok()) name = " " + EscapeInput((*row)->name, 80);
+    }
+  }
+  const std::string direction = root["demand"]["direction"].value_or(std::string("R1"));
+  const std::string day = root["demand"]["day"].value_or(std::string("tue-thu"));
+  const std::int64_t d = station["day_start_h"].value_or(std::int64_t{6});
+  const std::int64_t e = station["evening_start_h"].value_or(std::int64_t{18});
+  const std::int64_t n = station["night_start_h"].value_or(std::int64_t{22});
+  return fmt::format(
+      "BASt annual statistics{} (Jahresauswertung, {}), station {}{}, direction {}: period means "
+      "per class group (D/E/N from {:02d}/{:02d}/{:02d} h, an assumption), shaped within each "
+      "period by {} ({})",
+      EscapeInput(year, 8), EscapeInput(base, 80), number, name, EscapeInput(direction, 4), d, e, n,
+      shape, EscapeInput(day, 20));
+}
+}  // namespace
+
 std::string DemandSourceLabel(const std::string& config_toml) {
+  const std::string hourly = HourlyDemandLabel(config_toml);
+  const std::string station = StationDemandLabel(config_toml, hourly + " hourly counts");
+  return station.empty() ? hourly : station;
+}
+
+std::string HourlyDemandLabel(const std::string& config_toml) {
   // Finds `bast_file = "..."` (the [demand] key); the built-in file is the default.
   std::string file;
   std::size_t pos = 0;

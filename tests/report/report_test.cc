@@ -35,6 +35,18 @@ TEST(DemandSource, NamesTheBastStation) {
             "BASt file /data/zst7781_2023.csv");
 }
 
+TEST(DemandSource, NamesTheStationStatisticsAndTheShape) {
+  const std::string toml =
+      "[demand]\nday = \"all\"\n[demand.station]\nfile = \"builtin:Jawe2023_A66.csv\"\n"
+      "number = 6912\n";
+  EXPECT_EQ(DemandSourceLabel(toml),
+            "BASt annual statistics 2023 (Jahresauswertung, Jawe2023_A66.csv), station 6912 F - "
+            "Miquelallee, direction R1: period means per class group (D/E/N from 06/18/22 h, an "
+            "assumption), shaped within each period by BASt permanent counting station 5651 (A 4, "
+            "2021) hourly counts (all)");
+  EXPECT_EQ(HourlyDemandLabel(toml), "BASt permanent counting station 5651 (A 4, 2021)");
+}
+
 // Builds the report of the synthetic folder once for all tests of this fixture.
 class ReportTest : public ::testing::Test {
  protected:

@@ -58,6 +58,11 @@ std::string Base64(std::string_view bytes);
 
 // Where the demand comes from, for captions: "BASt permanent counting station 5651 (A 4,
 // 2021)" for the built-in file, else "BASt file <name>", from config.toml's demand.bast_file.
+// With [demand.station] (station statistics, docs/demand.md): the statistics file and
+// year, the station (its name for the embedded A 66 file), the direction, the D/E/N hours
+// and the hourly shape.
 std::string DemandSourceLabel(const std::string& config_toml);
+// The hourly file alone (the label without [demand.station]).
+std::string HourlyDemandLabel(const std::string& config_toml);
 
 }  // namespace noisevsl::report

@@ -1,0 +1,79 @@
+// [demand.station] and [control.actuation]: values, errors by key path, and the hash of the
+// default configuration unchanged by their absence (docs/configuration.md).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "config/parse.h"
+#include "noisevsl/common/embedded.h"
+#include "noisevsl/config/scenario.h"
+
+namespace noisevsl::config {
+namespace {
+
+using test_parse::Errors;
+using test_parse::Parse;
+
+TEST(StationConfig, BuiltinStationParsesWithDefaults) {
+  auto s = Parse("[demand.station]\nnumber = 6912\n");
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_TRUE(s->demand.station.enabled());
+  EXPECT_EQ(s->demand.station.file, embedded::kStationsA66Name);
+  EXPECT_EQ(s->demand.station.number, 6912);
+  EXPECT_EQ(s->demand.station.day_start_h, 6);
+  EXPECT_EQ(s->demand.station.class_map.at("L2"), "3");
+  EXPECT_NE(CanonicalText(*s).find("demand.station.number=6912\n"), std::string::npos);
+}
+
+TEST(StationConfig, AbsentSectionsKeepTheDefaultHash) {
+  auto empty = Parse("");
+  auto paper = LoadScenario("", Env::Default());
+  ASSERT_TRUE(empty.ok() && paper.ok());
+  EXPECT_EQ(empty->hash, paper->hash);
+  EXPECT_EQ(CanonicalText(*empty).find("demand.station"), std::string::npos);
+  EXPECT_EQ(CanonicalText(*empty).find("control.actuation"), std::string::npos);
+  auto lane = Parse("[control.actuation]\nmode = \"lane\"\nhgv_limit = \"factor\"\n");
+  ASSERT_TRUE(lane.ok());
+  EXPECT_EQ(lane->hash, empty->hash);  // the defaults written out: the same study
+  auto gantry = Parse("[control.actuation]\nmode = \"gantry\"\n");
+  ASSERT_TRUE(gantry.ok());
+  EXPECT_NE(gantry->hash, empty->hash);
+  EXPECT_EQ(gantry->control.actuation.mode, control::ActuationMode::kGantry);
+}
+
+TEST(StationConfig, ErrorsNameTheKeyPath) {
+  EXPECT_NE(Errors("[demand.station]\n").find("demand.station.number: missing"), std::string::npos);
+  const std::string empty_station = Errors("[demand.station]\nnumber = 6896\n");
+  EXPECT_NE(empty_station.find("demand.station.number: Jawe2023_A66.csv:"), std::string::npos)
+      << empty_station;
+  EXPECT_NE(empty_station.find("station 6896 (Schiersteiner Kreuz (O)) has no value"),
+            std::string::npos)
+      << empty_station;
+  EXPECT_NE(Errors("[demand.station]\nnumber = 1\n").find("no station 1"), std::string::npos);
+  EXPECT_NE(Errors("[demand.station]\nnumber = 6912\nevening_start_h = 17\n")
+                .find("demand.station.evening_start_h: D, E and N last 12, 4 and 8 h"),
+            std::string::npos);
+  EXPECT_NE(Errors("[demand.station]\nnumber = 6912\n[demand.station.class_map]\nP = \"9\"\n")
+                .find("demand.station.class_map.P"),
+            std::string::npos);
+  EXPECT_NE(Errors("[demand.station]\nnumber = 6912\n[demand.station.class_map]\nX = \"1\"\n")
+                .find("demand.station.class_map.X"),
+            std::string::npos);
+  EXPECT_NE(Errors("[demand.station]\nnumber = 6912\nfile = \"nope.csv\"\n")
+                .find("demand.station.file: cannot read the station statistics file"),
+            std::string::npos);
+  EXPECT_NE(Errors("[control.actuation]\nmode = \"sign\"\n").find("control.actuation.mode"),
+            std::string::npos);
+  EXPECT_NE(Errors("[control.actuation]\nhgv_limit = 1\n").find("control.actuation.hgv_limit"),
+            std::string::npos);
+}
+
+TEST(StationConfig, ShippedA66ConfigurationChecks) {
+  auto s = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/a66.toml", Env::Default());
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_EQ(s->demand.station.number, 6912);
+  EXPECT_TRUE(s->control.actuation.is_default());
+}
+
+}  // namespace
+}  // namespace noisevsl::config
