@@ -328,15 +328,6 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
       const int number = static_cast<int>(target - out.vehicles_per_category[k]);
       if (number <= 0) continue;
       out.vehicles_per_category[k] += number;
-      if (scenario.demand.arrivals == demand::Arrivals::kPoisson) {
-        // Exponential gaps with the same expected count (demand.arrivals = "poisson").
-        rou += fmt::format(
-            "    <flow id=\"h{:02d}_{}\" type=\"{}\" route=\"corridor\" begin=\"{}\" "
-            "end=\"{}\" period=\"exp({:.17g})\" departLane=\"best\" departSpeed=\"max\"/>\n",
-            h, DistributionId(cat), DistributionId(cat), begin, end,
-            static_cast<double>(number) / (end - begin));
-        continue;
-      }
       rou += fmt::format(
           "    <flow id=\"h{:02d}_{}\" type=\"{}\" route=\"corridor\" begin=\"{}\" end=\"{}\" "
           "number=\"{}\" "

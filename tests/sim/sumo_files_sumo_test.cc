@@ -195,34 +195,6 @@ TEST_F(SumoFilesTest, FlowsAndTypesMatchDemand) {
   EXPECT_GT(written[0] + written[1] + written[2] + written[3] + written[4], 36000);
 }
 
-// demand.arrivals = "poisson": the same flows with exponential gaps whose expected count is
-// the regular file's number.
-TEST_F(SumoFilesTest, PoissonArrivalsKeepTheExpectedCounts) {
-  auto s = TestScenario();
-  const auto flows = RealFlows(s);
-  auto regular = WriteSumoFiles(s, flows, Dir("regular"), Env::Default());
-  s.demand.arrivals = demand::Arrivals::kPoisson;
-  auto poisson = WriteSumoFiles(s, flows, Dir("poisson"), Env::Default());
-  ASSERT_TRUE(regular.ok() && poisson.ok());
-  pugi::xml_document a, b;
-  ASSERT_TRUE(a.load_file(regular->route_file.c_str()));
-  ASSERT_TRUE(b.load_file(poisson->route_file.c_str()));
-  int n = 0;
-  for (auto f : b.child("routes").children("flow")) {
-    const auto r =
-        a.child("routes").find_child_by_attribute("flow", "id", f.attribute("id").as_string());
-    ASSERT_TRUE(r) << f.attribute("id").as_string();
-    EXPECT_FALSE(f.attribute("number"));
-    const std::string period = f.attribute("period").as_string();
-    ASSERT_EQ(period.rfind("exp(", 0), 0u) << period;
-    const double rate = std::stod(period.substr(4));
-    const double seconds = f.attribute("end").as_double() - f.attribute("begin").as_double();
-    EXPECT_NEAR(rate * seconds, r.attribute("number").as_double(), 1e-9);
-    ++n;
-  }
-  EXPECT_GT(n, 50);
-}
-
 TEST_F(SumoFilesTest, Deterministic) {
   const auto s = TestScenario();
   const auto flows = RealFlows(s);
