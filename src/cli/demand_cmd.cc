@@ -80,6 +80,7 @@ int RunStations(const StationsOptions& o) {
 
   const auto& periods = sc->control.target.periods;
   std::vector<std::optional<double>> paper_levels;
+  paper_levels.reserve(periods.size());
   for (const auto& p : periods) {
     paper_levels.push_back(report::Lookup(paper->calibration_mean_level_dba, p.name));
   }
@@ -94,6 +95,7 @@ int RunStations(const StationsOptions& o) {
     return n > 0 && s.problem.empty() ? std::sqrt(sq / n) : std::nan("");
   };
   std::vector<const demand::StationSummary*> order;
+  order.reserve(sums->size());
   for (const auto& s : *sums) order.push_back(&s);
   if (o.sort == "rms") {
     std::stable_sort(order.begin(), order.end(), [&](const auto* a, const auto* b) {
