@@ -28,6 +28,7 @@ target_compile_definitions(noisevsl_common PUBLIC NOISEVSL_VERSION="${PROJECT_VE
 noisevsl_embed(noisevsl_common noisevsl_cnossos_json ${PROJECT_SOURCE_DIR}/data/cnossos/coefficients.json)
 noisevsl_embed(noisevsl_common noisevsl_paper_toml ${PROJECT_SOURCE_DIR}/configs/paper.toml)
 noisevsl_embed(noisevsl_common noisevsl_bast_csv ${PROJECT_SOURCE_DIR}/data/bast/zst5651_2021.csv)
+noisevsl_embed(noisevsl_common noisevsl_jawe_a66_csv ${PROJECT_SOURCE_DIR}/data/bast/Jawe2023_A66.csv)
 noisevsl_embed(noisevsl_common noisevsl_paper_results_json ${PROJECT_SOURCE_DIR}/data/paper/paper_results.json)
 
 noisevsl_layer(acoustics DEPS noisevsl_common PRIVATE_DEPS nlohmann_json::nlohmann_json)
@@ -41,7 +42,7 @@ noisevsl_layer(sim DEPS noisevsl_config
                SOURCES ${PROJECT_SOURCE_DIR}/src/sim/scripted_simulator.cc
                        ${PROJECT_SOURCE_DIR}/src/sim/sumo_files.cc)
 noisevsl_layer(experiment DEPS noisevsl_sim noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
-noisevsl_layer(report DEPS noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
+noisevsl_layer(report DEPS noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 # Every SUMO-free layer, for programs that use several (fuzz targets, benchmarks).
 add_library(noisevsl_core INTERFACE)

@@ -30,6 +30,7 @@ int Main(int argc, char** argv) {
   add(noisevsl::cli::AddControlCommand(app));
   add(noisevsl::cli::AddReportCommand(app));
   add(noisevsl::cli::AddConfigCommand(app));
+  add(noisevsl::cli::AddDemandCommand(app));
   add(noisevsl::cli::AddRunCommand(app));
   add(noisevsl::cli::AddExperimentCommand(app));
 

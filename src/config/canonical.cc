@@ -128,6 +128,13 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("control.outage.timeout_s", c.outage.timeout_s);
   w.Int("control.outage.failsafe_stage", c.outage.failsafe_stage);
 
+  if (!c.actuation.is_default()) {  // absent from the default configuration (hash unchanged)
+    w.Str("control.actuation.mode",
+          c.actuation.mode == control::ActuationMode::kLane ? "lane" : "gantry");
+    w.Str("control.actuation.hgv_limit",
+          c.actuation.hgv_limit == control::HgvLimitMode::kFactor ? "factor" : "cap");
+  }
+
   const auto& co = s.corridor;
   w.Num("corridor.warmup_m", co.warmup_m);
   w.Num("corridor.e1_m", co.e1_m);
@@ -144,6 +151,14 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("demand.scale", d.scale);
   for (const auto& [k, v] : d.class_map) w.Str("demand.class_map." + k, v);
   for (const auto& [k, v] : d.calibrate_to_dba) w.Num("demand.calibrate_to_dba." + k, v);
+  if (d.station.enabled()) {  // absent from the default configuration (its hash unchanged)
+    w.Str("demand.station.file_fnv1a64", fmt::format("{:016x}", d.station.file_fnv));
+    w.Int("demand.station.number", d.station.number);
+    w.Int("demand.station.day_start_h", d.station.day_start_h);
+    w.Int("demand.station.evening_start_h", d.station.evening_start_h);
+    w.Int("demand.station.night_start_h", d.station.night_start_h);
+    for (const auto& [k, v] : d.station.class_map) w.Str("demand.station.class_map." + k, v);
+  }
 
   for (std::size_t i = 0; i < s.fleet.classes.size(); ++i) {
     const auto& v = s.fleet.classes[i];
