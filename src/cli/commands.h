@@ -19,6 +19,8 @@ Action AddConfigCommand(CLI::App& root);    // config_cmd.cc: check / print the 
 // Without SUMO (NOISEVSL_WITH_SUMO off) these two exit 2: built without SUMO.
 Action AddRunCommand(CLI::App& root);         // run_cmd.cc: one (scenario, seed)
 Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in parallel
+Action AddPlanCommand(CLI::App& root);        // plan_cmd.cc: manifest and job scripts
+Action AddCollectCommand(CLI::App& root);     // collect_cmd.cc: calibration, summary, report
 // The libsumo backend (sim/sumo_backend.h), or nullptr when built without SUMO (run_cmd.cc).
 sim::SimulatorBackend* SumoBackendOrNull();
 

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   add(noisevsl::cli::AddConfigCommand(app));
   add(noisevsl::cli::AddRunCommand(app));
   add(noisevsl::cli::AddExperimentCommand(app));
+  add(noisevsl::cli::AddPlanCommand(app));
+  add(noisevsl::cli::AddCollectCommand(app));
 
   try {
     app.parse(argc, argv);

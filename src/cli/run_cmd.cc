@@ -1,4 +1,5 @@
 // noisevsl run --scenario S2 --seed 3 --out DIR [--config FILE] [--period-means day=..,...]
+// noisevsl run --manifest DIR/manifest.tsv --index N   (a row of `noisevsl plan`; docs/cluster.md)
 // One (scenario, seed) into DIR/runs/<scenario>_seed<seed>/, so a cluster scheduler can
 // spread runs. Targets of controller scenarios: --period-means, else DIR/calibration.json
 // if present, else the configuration's mean_level_dba. Exit 2 bad input, 4 SUMO failure.
@@ -6,12 +7,15 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/commands.h"
@@ -24,9 +28,11 @@
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/control/params.h"
 #include "noisevsl/experiment/cancel.h"
+#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
+#include "noisevsl/results/manifest.h"
 #if NOISEVSL_WITH_SUMO
 #include "noisevsl/sim/sumo_backend.h"
 #endif
@@ -106,6 +112,127 @@ bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
   return false;
 }
 
+// RunOne under the watchdog: libsumo steps in this process, so the watchdog enforces
+// experiment.run_timeout_s and ends a run that ignores a signal (second signal, or 10 s
+// after the first). The caller installs the cancel signal handlers.
+Status RunWatched(const experiment::RunRequest& req, const std::string& label) {
+  const double limit_s = req.scenario->experiment.run_timeout_s;
+  experiment::RunWatchdog watchdog(limit_s, 10.0, label);
+  Status st = experiment::RunOne(req);
+  if (watchdog.timed_out() && st.code() == StatusCode::kCancelled) {
+    st = Status::External(fmt::format(
+        "the run exceeded its time limit of {:g} s (experiment.run_timeout_s) and was stopped",
+        limit_s));
+  }
+  return st;
+}
+
+// Locks `dir` exclusively, waiting while another process holds it (a second task of the same
+// row: it then finds the run complete, or redoes it if the first failed). A signal ends
+// the wait (kCancelled).
+Result<FolderLock> LockWaiting(const std::string& dir, const std::string& label) {
+  bool told = false;
+  for (;;) {
+    Result<FolderLock> l = FolderLock::Acquire(dir, FolderLock::Mode::kExclusive, "run");
+    if (l.ok() || l.status().code() != StatusCode::kInvalidInput) return l;
+    if (experiment::CancelRequested()) return Status::Cancelled("interrupted while waiting");
+    if (!told) {
+      fmt::print(stderr, "{}: waiting: {}\n", label, TerminalSafe(l.status().message()));
+      told = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+}
+
+// `noisevsl run --manifest M --index N` (docs/cluster.md): row N of the manifest, in the
+// folder and with the configuration the manifest names. Idempotent: a complete run is
+// skipped (exit 0); a partial one is redone. Refused (exit 2) when the folder holds another
+// configuration; exit 75 when a row it waits for (or the calibration) is not complete.
+int RunManifestRow(const std::string& manifest_path, std::size_t index, bool quiet) {
+  std::string label = fmt::format("noisevsl run --index {}", index);
+  const auto fail = [&](const Status& st) {
+    std::fflush(stdout);
+    fmt::print(stderr, "{}: {}\n", label, TerminalSafe(st.message()));
+    return st.ExitCode();
+  };
+  sim::SimulatorBackend* backend = SumoBackendOrNull();
+  if (backend == nullptr) return fail(Status::InvalidInput("this noisevsl was built without SUMO"));
+  Env* env = Env::Default();  // the one place that picks the process's Env
+  Result<results::Manifest> manifest = experiment::ReadManifest(manifest_path, env);
+  if (!manifest.ok()) return fail(manifest.status());
+  if (index >= manifest->rows.size()) {
+    return fail(Status::InvalidInput(fmt::format("--index {}: {} has rows 0 to {}", index,
+                                                 QuoteInput(manifest_path, 200),
+                                                 manifest->rows.size() - 1)));
+  }
+  const results::ManifestRow& row = manifest->rows[index];
+  label = fmt::format("noisevsl run --index {} ({} seed {})", index, row.scenario, row.seed);
+  std::string dir = std::filesystem::path(manifest_path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  Result<config::Scenario> scenario = experiment::LoadRowScenario(dir, *manifest, row, env);
+  if (!scenario.ok()) return fail(scenario.status());
+  SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
+  const std::string folder_rel = row.Folder();
+  Result<std::string> folder =
+      folder_rel.empty()
+          ? Result<std::string>(dir)
+          : JoinInside(dir, std::string_view(folder_rel).substr(0, folder_rel.size() - 1));
+  if (!folder.ok()) return fail(folder.status());
+  const std::string run_rel = row.run_dir.substr(folder_rel.size());
+  const std::string run_path = *folder + "/" + run_rel;
+
+  experiment::InstallCancelSignalHandlers();
+  struct Restore {
+    ~Restore() { experiment::RestoreCancelSignalHandlers(); }
+  } restore;
+  // DIR shared (the row's siblings run beside it; never with experiment, collect or report),
+  // the run folder exclusive (two tasks of one row run it once).
+  Result<FolderLock> dir_lock = FolderLock::Acquire(*folder, FolderLock::Mode::kShared, "run");
+  if (!dir_lock.ok()) return fail(dir_lock.status());
+  if (Status st = CreateDirsInside(*folder, run_rel); !st.ok()) return fail(st);
+  Result<FolderLock> run_lock = LockWaiting(run_path, label);
+  if (!run_lock.ok()) return fail(run_lock.status());
+
+  if (experiment::IsCompleteRun(run_path, scenario->hash, row.scenario, row.seed, env)) {
+    fmt::print("{}: complete, skipped\n", row.run_dir);
+    return 0;
+  }
+  if (std::string why = experiment::RowNotReady(dir, *manifest, row, *scenario, env);
+      !why.empty()) {
+    std::fflush(stdout);
+    fmt::print(stderr, "{}: cannot start yet: {}\n", label, TerminalSafe(why));
+    return experiment::kExitNotReady;
+  }
+  Result<std::vector<double>> means = experiment::RowPeriodMeans(dir, row, *scenario, env);
+  if (!means.ok()) return fail(means.status());
+
+  experiment::RunRequest req;
+  req.scenario = &scenario.value();
+  req.scenario_name = row.scenario;
+  req.seed = row.seed;
+  req.out_dir = run_path;
+  req.backend = backend;
+  req.env = env;
+  req.period_means_dba = *means;
+  const double duration_h = scenario->evaluation.duration_h;
+  bool progress_shown = false;
+  if (!quiet) {
+    req.progress = [duration_h, &progress_shown](double h) {
+      progress_shown = true;
+      fmt::print(stderr, "\r  {:5.2f} / {:.2f} h simulated", h, duration_h);
+      std::fflush(stderr);
+    };
+  }
+  const Status st = RunWatched(req, label);
+  if (progress_shown) fmt::print(stderr, "\n");
+  if (!st.ok()) {
+    fmt::print(stderr, "{}: {}\n", label, TerminalSafe(st.ToString()));
+    return st.ExitCode();
+  }
+  fmt::print("{}: done\n", row.run_dir);
+  return 0;
+}
+
 }  // namespace
 
 sim::SimulatorBackend* SumoBackendOrNull() {
@@ -124,13 +251,25 @@ Action AddRunCommand(CLI::App& root) {
     std::uint32_t seed = 1;
     bool quiet = false;
     bool force = false;
+    std::string manifest;
+    std::size_t index = 0;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)")->required();
-  cmd->add_option("--seed", o->seed, "SUMO random seed, 0 to 2147483647")
-      ->required()
-      ->check(CLI::Range(std::uint32_t{0}, kMaxSeed));
-  cmd->add_option("--out", o->out, "experiment folder DIR")->required();
+  // Either --scenario, --seed and --out, or a manifest row (--manifest, --index).
+  CLI::Option* scenario_opt =
+      cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)");
+  CLI::Option* seed_opt = cmd->add_option("--seed", o->seed, "SUMO random seed, 0 to 2147483647")
+                              ->check(CLI::Range(std::uint32_t{0}, kMaxSeed));
+  CLI::Option* out_opt = cmd->add_option("--out", o->out, "experiment folder DIR");
+  CLI::Option* manifest_opt =
+      cmd->add_option("--manifest", o->manifest,
+                      "DIR/manifest.tsv written by noisevsl plan: run its row --index "
+                      "(docs/cluster.md; instead of --scenario, --seed and --out)");
+  CLI::Option* index_opt =
+      cmd->add_option("--index", o->index, "the manifest row to run (0, 1, ...; a task index)")
+          ->check(CLI::Range(std::size_t{0}, results::kMaxManifestRows));
+  manifest_opt->excludes(scenario_opt)->excludes(seed_opt)->excludes(out_opt)->needs(index_opt);
+  index_opt->needs(manifest_opt);
   cmd->add_option("--config", o->config,
                   "configuration TOML (default: the embedded configs/paper.toml)");
   std::string paper_means;  // the paper's L̄_p (control::PaperPeriods) as the example
@@ -144,7 +283,20 @@ Action AddRunCommand(CLI::App& root) {
   cmd->add_flag("--force", o->force,
                 "DIR holds another configuration's results: delete them and start anew");
 
-  return [o]() -> int {
+  CLI::Option* period_opt = cmd->get_option("--period-means");
+  CLI::Option* force_opt = cmd->get_option("--force");
+  CLI::Option* config_opt = cmd->get_option("--config");
+  manifest_opt->excludes(period_opt)->excludes(force_opt)->excludes(config_opt);
+
+  return [o, scenario_opt, seed_opt, out_opt]() -> int {
+    if (!o->manifest.empty()) return RunManifestRow(o->manifest, o->index, o->quiet);
+    for (const CLI::Option* opt : {scenario_opt, seed_opt, out_opt}) {
+      if (opt->count() == 0) {  // as CLI11 says it for a required option
+        fmt::print(stderr, "noisevsl: {} is required (or --manifest and --index)\n",
+                   opt->get_name());
+        return 2;
+      }
+    }
     sim::SimulatorBackend* backend = SumoBackendOrNull();
     if (backend == nullptr) {
       fmt::print(stderr, "noisevsl run: this noisevsl was built without SUMO\n");
@@ -244,20 +396,7 @@ Action AddRunCommand(CLI::App& root) {
       run_lock.emplace(std::move(*l));
     }
     experiment::InstallCancelSignalHandlers();
-    Status st;
-    {
-      // libsumo steps in this process: the watchdog enforces experiment.run_timeout_s and
-      // ends a run that ignores a signal (second signal, or 10 s after the first).
-      const double limit_s = scenario->experiment.run_timeout_s;
-      experiment::RunWatchdog watchdog(
-          limit_s, 10.0, fmt::format("noisevsl run {} seed {}", o->scenario, o->seed));
-      st = experiment::RunOne(req);
-      if (watchdog.timed_out() && st.code() == StatusCode::kCancelled) {
-        st = Status::External(fmt::format(
-            "the run exceeded its time limit of {:g} s (experiment.run_timeout_s) and was stopped",
-            limit_s));
-      }
-    }
+    const Status st = RunWatched(req, fmt::format("noisevsl run {} seed {}", o->scenario, o->seed));
     experiment::RestoreCancelSignalHandlers();
     if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {

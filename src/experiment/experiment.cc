@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <tuple>
 #include <utility>
 
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
+#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/experiment/pool.h"
 #include "noisevsl/results/run_summary.h"
 
@@ -184,6 +186,66 @@ Result<Plan> PlanExperiment(const config::Scenario& scenario, const ExperimentOp
       p.calibration_source = baseline && s.name == plan.calibration_scenario;
       p.complete = complete(p);
       if (!p.complete && !run_it) continue;  // not selected and not complete: left as it is
+      if (s.kind == config::ScenarioKind::kController) plan.any_controller = true;
+      plan.runs.push_back(std::move(p));
+      any = true;
+    }
+    if (any) plan.scenarios.push_back(s.name);
+  }
+  plan.calibrate_from_runs = baseline;
+  plan.start_order = StartOrder(plan.runs);
+  return plan;
+}
+
+Result<Plan> PlanFromRows(const config::Scenario& scenario,
+                          const std::vector<results::ManifestRow>& rows, const CompleteFn& complete,
+                          const std::string& name) {
+  const bool baseline = scenario.control.target.calibrate == config::TargetCalibration::kBaseline;
+  const std::vector<std::uint32_t>& all_seeds = scenario.experiment.seeds;
+  std::set<std::pair<std::string, std::uint32_t>> have;
+  bool any_cal = false;
+  for (const results::ManifestRow& r : rows) {
+    const auto spec =
+        std::find_if(scenario.scenarios.begin(), scenario.scenarios.end(),
+                     [&](const config::ScenarioSpec& s) { return s.name == r.scenario; });
+    if (spec == scenario.scenarios.end()) {
+      return Status::InvalidInput(fmt::format("{}: row {}: scenario {} is not one of {}", name,
+                                              r.index, QuoteInput(r.scenario),
+                                              scenario.source_name));
+    }
+    if (std::find(all_seeds.begin(), all_seeds.end(), r.seed) == all_seeds.end()) {
+      return Status::InvalidInput(
+          fmt::format("{}: row {}: seed {} is not in experiment.seeds of {}", name, r.index, r.seed,
+                      scenario.source_name));
+    }
+    if (!have.emplace(r.scenario, r.seed).second) {
+      return Status::InvalidInput(
+          fmt::format("{}: row {}: a second row of {} seed {}", name, r.index, r.scenario, r.seed));
+    }
+    if (spec->kind == config::ScenarioKind::kController ||
+        r.scenario == scenario.experiment.calibration_scenario)
+      any_cal = true;
+  }
+  if (baseline && any_cal) NOISEVSL_RETURN_IF_ERROR(CheckCalibrationScenario(scenario));
+  Plan plan;
+  plan.calibration_scenario = scenario.experiment.calibration_scenario;
+  for (std::uint32_t seed : all_seeds) {
+    const bool used = std::any_of(rows.begin(), rows.end(),
+                                  [&](const results::ManifestRow& r) { return r.seed == seed; });
+    if (used && std::find(plan.seeds.begin(), plan.seeds.end(), seed) == plan.seeds.end())
+      plan.seeds.push_back(seed);
+  }
+  for (const config::ScenarioSpec& s : scenario.scenarios) {
+    bool any = false;
+    for (std::uint32_t seed : plan.seeds) {
+      if (have.count({s.name, seed}) == 0) continue;
+      PlannedRun p;
+      p.scenario = s.name;
+      p.seed = seed;
+      p.dir = "runs/" + RunDirName(s.name, seed);
+      p.needs_calibration = baseline && s.kind == config::ScenarioKind::kController;
+      p.calibration_source = baseline && s.name == plan.calibration_scenario;
+      p.complete = complete(p);
       if (s.kind == config::ScenarioKind::kController) plan.any_controller = true;
       plan.runs.push_back(std::move(p));
       any = true;
