@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   clang libclang-rt-14-dev clang-format clang-tidy
   sumo sumo-tools gnuplot-nox
+  parallel
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -73,3 +73,17 @@ target_link_libraries(noisevsl_header_check PRIVATE noisevsl_core)
 # The layer rule on every include (docs/conventions.md §Layers).
 add_test(NAME Layers.IncludesGoDownwardOnly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Layers.IncludesGoDownwardOnly PROPERTIES LABELS fast)
+
+# Scale-out end to end (docs/cluster.md): the emitted Slurm scripts on a real one-node Slurm
+# started by the test (root; installs slurm-wlm and munge if missing) and the GNU parallel
+# script, each against a local `noisevsl experiment`. Label `cluster` (not in
+# scripts/run-tests.sh: they install packages and start daemons); CI runs them with
+# `ctest -L cluster`. Exit 77 = skipped (the scheduler cannot start; the test says why).
+if(NOISEVSL_WITH_SUMO)
+  foreach(t slurm parallel)
+    add_test(NAME Cluster.${t}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/${t}_test.sh $<TARGET_FILE:noisevsl> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Cluster.${t} PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 1200
+                         RUN_SERIAL TRUE ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+  endforeach()
+endif()
