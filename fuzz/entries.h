@@ -34,6 +34,7 @@
 #include "noisevsl/live/csv_records.h"
 #include "noisevsl/live/records.h"
 #include "noisevsl/report/figures.h"
+#include "noisevsl/results/manifest.h"
 
 namespace noisevsl::fuzz {
 
@@ -326,6 +327,42 @@ inline Status RunLiveCsv(std::string_view input) {
   return first_error;
 }
 
+// Run manifest (results/manifest.h, `noisevsl run --manifest`): ParseManifest; an accepted
+// manifest has rows 0, 1, ... whose run folders join inside the output folder, never
+// above it, which wait only for earlier rows, and it writes back to text that reads the
+// same; an error names the file and holds no control character.
+inline Status RunManifest(std::string_view input) {
+  auto r = results::ParseManifest(input, "fuzz.tsv");
+  if (!r.ok()) {
+    for (char c : r.status().message()) {
+      if (static_cast<unsigned char>(c) < 0x20)
+        return Invariant("ParseManifest: a control character in the message");
+    }
+    return CheckedError(r.status(), "fuzz.tsv");
+  }
+  const results::Manifest& m = *r;
+  if (m.rows.empty()) return Invariant("ParseManifest: ok with no rows");
+  for (std::size_t i = 0; i < m.rows.size(); ++i) {
+    const results::ManifestRow& row = m.rows[i];
+    if (row.index != i) return Invariant("ParseManifest: index is not the row number");
+    auto joined = JoinInside("/out", row.run_dir);
+    if (!joined.ok()) return Invariant("ParseManifest: run_dir does not join inside DIR");
+    const std::string norm = std::filesystem::path(*joined).lexically_normal().string();
+    if (norm.rfind("/out/", 0) != 0) return Invariant("ParseManifest: run_dir leaves DIR");
+    if (row.Folder().size() + 4 > row.run_dir.size())
+      return Invariant("ParseManifest: run_dir shorter than its folder");
+    for (std::size_t w : row.waits_for) {
+      if (w >= i) return Invariant("ParseManifest: a row waits for itself or a later row");
+    }
+    if (!IsSafeName(row.scenario)) return Invariant("ParseManifest: unsafe scenario name");
+  }
+  auto again = results::ParseManifest(results::ManifestTsv(m), "again.tsv");
+  if (!again.ok()) return Invariant("ManifestTsv: not readable back: " + again.status().message());
+  if (results::ManifestTsv(*again) != results::ManifestTsv(m))
+    return Invariant("ManifestTsv: not the same text after a round trip");
+  return Status::Ok();
+}
+
 // libFuzzer-shaped wrappers: abort (a finding) on anything but OK or a clear user error.
 inline int CheckOrAbort(const char* target, const Status& s) {
   if (!Acceptable(s)) {
@@ -352,6 +389,9 @@ inline int FuzzLive(const std::uint8_t* data, std::size_t size) {
 inline int FuzzNames(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("names", RunNames(AsText(data, size)));
 }
+inline int FuzzManifest(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("manifest", RunManifest(AsText(data, size)));
+}
 inline int FuzzLiveCsv(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("live_csv", RunLiveCsv(AsText(data, size)));
 }
@@ -361,8 +401,8 @@ struct Target {
   const char* name;
   Status (*run)(std::string_view);
 };
-inline constexpr Target kTargets[] = {{"config", &RunConfig},     {"bast", &RunBast},
-                                      {"emission", &RunEmission}, {"live", &RunLive},
-                                      {"live_csv", &RunLiveCsv},  {"names", &RunNames}};
+inline constexpr Target kTargets[] = {
+    {"config", &RunConfig},    {"bast", &RunBast},   {"emission", &RunEmission}, {"live", &RunLive},
+    {"live_csv", &RunLiveCsv}, {"names", &RunNames}, {"manifest", &RunManifest}};
 
 }  // namespace noisevsl::fuzz
