@@ -6,9 +6,11 @@
 #include <fmt/core.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli/commands.h"
@@ -88,6 +90,11 @@ int Run(const ExperimentArgs& a) {
   o.resume_command = resume;
   o.env = env;
   o.backend = backend;
+  if (!a.config.empty()) {  // manifest.tsv: where the configuration's relative paths resolve
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(a.config, ec);
+    if (!ec) o.config_base = abs.lexically_normal().parent_path().string();
+  }
   // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
   // on the same --out is refused until this process (and its run children) ends. Taken
   // once the options are valid (a usage error writes nothing), held through the report.

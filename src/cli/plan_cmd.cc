@@ -92,6 +92,7 @@ int Run(const PlanArgs& a) {
   o.force = a.force;
   o.env = env;
   o.backend = backend;
+  o.config_base = base;
   std::optional<FolderLock> lock;
   o.lock_folder = [&lock](const std::string& d) -> Status {
     Result<FolderLock> l = FolderLock::Acquire(d, FolderLock::Mode::kExclusive, "plan");
@@ -99,7 +100,7 @@ int Run(const PlanArgs& a) {
     lock.emplace(std::move(*l));
     return Status::Ok();
   };
-  Result<results::Manifest> manifest = experiment::WritePlan(*scenario, text, base, o);
+  Result<results::Manifest> manifest = experiment::WritePlan(*scenario, text, o);
   if (!manifest.ok()) return Fail(manifest.status());
 
   std::vector<experiment::EmittedFile> files;

@@ -187,6 +187,12 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
   } restore;
   // DIR shared (the row's siblings run beside it; never with experiment, collect or report),
   // the run folder exclusive (two tasks of one row run it once).
+  std::optional<FolderLock> top_lock;  // a sweep point's folder: DIR too (collect locks DIR)
+  if (*folder != dir) {
+    Result<FolderLock> l = FolderLock::Acquire(dir, FolderLock::Mode::kShared, "run");
+    if (!l.ok()) return fail(l.status());
+    top_lock.emplace(std::move(*l));
+  }
   Result<FolderLock> dir_lock = FolderLock::Acquire(*folder, FolderLock::Mode::kShared, "run");
   if (!dir_lock.ok()) return fail(dir_lock.status());
   if (Status st = CreateDirsInside(*folder, run_rel); !st.ok()) return fail(st);

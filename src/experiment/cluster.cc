@@ -91,15 +91,24 @@ Status AppendPlanRows(const Plan& plan, const config::Scenario& scenario,
   return Status::Ok();
 }
 
+Result<results::Manifest> WriteManifest(const Plan& plan, const config::Scenario& scenario,
+                                        const ExperimentOptions& options) {
+  if (!options.config_base.empty() && options.config_base.front() != '/')
+    return Status::Internal("WriteManifest: config_base is not absolute");
+  results::Manifest manifest;
+  manifest.config_base = options.config_base;
+  NOISEVSL_RETURN_IF_ERROR(AppendPlanRows(plan, scenario, "", "", &manifest));
+  NOISEVSL_RETURN_IF_ERROR(options.env->WriteFileAtomic(options.out_dir + "/manifest.tsv",
+                                                        results::ManifestTsv(manifest)));
+  return manifest;
+}
+
 Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::string_view config_text,
-                                    const std::string& config_base,
                                     const ExperimentOptions& options) {
   if (options.out_dir.empty()) return Status::InvalidInput("--out: an output folder is required");
   if (options.env == nullptr) return Status::Internal("WritePlan: no Env");
   Env* env = options.env;
   const std::string& dir = options.out_dir;
-  if (!config_base.empty() && config_base.front() != '/')
-    return Status::Internal("WritePlan: config_base is not absolute");
   // The options first, so that a usage error writes nothing.
   Result<Plan> checked = PlanExperiment(scenario, options, [](const PlannedRun&) { return false; });
   if (!checked.ok()) return checked.status();
@@ -116,12 +125,7 @@ Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::strin
       return cal.status();
     }
   }
-  results::Manifest manifest;
-  manifest.config_base = config_base;
-  NOISEVSL_RETURN_IF_ERROR(AppendPlanRows(*plan, scenario, "", "", &manifest));
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(dir + "/manifest.tsv", results::ManifestTsv(manifest)));
-  return manifest;
+  return WriteManifest(*plan, scenario, options);
 }
 
 Result<results::Manifest> ReadManifest(const std::string& path, Env* env) {

@@ -400,6 +400,10 @@ Result<ExperimentResult> RunExperiment(const config::Scenario& scenario,
   Result<Plan> plan = PlanExperiment(scenario, options, CompleteRunsIn(dir, scenario, env));
   if (!plan.ok()) return plan.status();
   NOISEVSL_RETURN_IF_ERROR(ClearRunsToRedo(*plan, dir, env));
+  // The plan as the manifest `noisevsl plan` writes (experiment/cluster.h): the same rows,
+  // so the folder can be continued by a scheduler's tasks.
+  if (Result<results::Manifest> m = WriteManifest(*plan, scenario, options); !m.ok())
+    return m.status();
 
   ScheduleContext ctx;
   ctx.scenario = &scenario;

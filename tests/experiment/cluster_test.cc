@@ -189,11 +189,13 @@ TEST(ScriptedCluster, RowsRunOneByOneThenCollectGiveTheExperimentsBytes) {
   fs::create_directories(local);
   fs::create_directories(dir);
   const config::Scenario sc = ScriptedScenario(dir);
-  ASSERT_TRUE(
-      RunExperiment(sc, testing::kScriptedToml, FolderOptions(local, &backend), &RunOne).ok());
+  ExperimentOptions lo = FolderOptions(local, &backend);
+  lo.config_base = dir;  // the same manifest as the plan's
+  ASSERT_TRUE(RunExperiment(sc, testing::kScriptedToml, lo, &RunOne).ok());
 
-  Result<results::Manifest> m =
-      WritePlan(sc, testing::kScriptedToml, dir, FolderOptions(dir, &backend));
+  ExperimentOptions po = FolderOptions(dir, &backend);
+  po.config_base = dir;
+  Result<results::Manifest> m = WritePlan(sc, testing::kScriptedToml, po);
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   ASSERT_EQ(m->rows.size(), 6u);
   Result<results::Manifest> read = ReadManifest(dir + "/manifest.tsv", Env::Default());
@@ -220,7 +222,7 @@ TEST(ScriptedCluster, RowsRunOneByOneThenCollectGiveTheExperimentsBytes) {
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   EXPECT_EQ(out->complete, 6);
   EXPECT_EQ(out->incomplete, 0);
-  for (const char* f : {"summary.json", "summary_runs.csv", "calibration.json"}) {
+  for (const char* f : {"summary.json", "summary_runs.csv", "calibration.json", "manifest.tsv"}) {
     EXPECT_EQ(ReadAll(dir + "/" + f), ReadAll(local + "/" + f)) << f;
   }
 

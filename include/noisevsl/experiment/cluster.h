@@ -36,14 +36,17 @@ Status AppendPlanRows(const Plan& plan, const config::Scenario& scenario,
                       std::string_view sweep_point, std::string_view folder,
                       results::Manifest* manifest);
 
+// options.out_dir/manifest.tsv of `plan` (config_base = options.config_base, which must be
+// absolute or empty). RunExperiment writes it too: an experiment's folder can be continued
+// by a scheduler's tasks.
+Result<results::Manifest> WriteManifest(const Plan& plan, const config::Scenario& scenario,
+                                        const ExperimentOptions& options);
+
 // `noisevsl plan`: PlanExperiment (options.seeds, options.scenarios), PrepareFolder (lock,
 // configuration guard, config.toml, config_hash.txt, runs/, logs/ and, with a backend,
 // demand_hourly.csv and sumo/), calibration.json when control.target.calibrate = "config"
-// (as RunExperiment writes it), then options.out_dir/manifest.tsv. `config_base` is the
-// absolute folder the configuration's relative paths resolve against ("" for the embedded
-// one). Errors as RunExperiment's before its runs start.
+// (as RunExperiment writes it), then WriteManifest: RunExperiment up to its first run.
 Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::string_view config_text,
-                                    const std::string& config_base,
                                     const ExperimentOptions& options);
 
 // The plan of one folder's rows, as PlanExperiment gives it: runs in configuration order,

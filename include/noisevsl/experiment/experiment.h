@@ -67,6 +67,9 @@ struct ExperimentOptions {
   // is read or changed; an error ends the experiment. The CLI takes the folder lock here
   // (common/folder_lock.h) and keeps it until the report is written. Empty = nothing.
   std::function<Status(const std::string& dir)> lock_folder;
+  // DIR/manifest.tsv's config_base (experiment/cluster.h): the absolute folder the
+  // configuration's relative paths resolve against; "" for the embedded configuration.
+  std::string config_base;
 };
 
 struct ExperimentResult {
@@ -213,7 +216,8 @@ Result<ExperimentResult> Finish(const config::Scenario& scenario, const Plan& pl
                                 ExperimentObserver& observer);
 
 // Runs the experiment into options.out_dir, writing config.toml (= config_text),
-// config_hash.txt, calibration.json, runs/*, logs/<run>.log (each child's stdout/stderr),
+// config_hash.txt, manifest.tsv (the plan, as `noisevsl plan` writes it: experiment/cluster.h),
+// calibration.json, runs/*, logs/<run>.log (each child's stdout/stderr),
 // summary.json and summary_runs.csv. Errors (non-OK Result): bad options or a config
 // hash mismatch (kInvalidInput), I/O errors. Failed runs are NOT errors: they are listed
 // in the result and in summary.json (the caller exits non-zero).
