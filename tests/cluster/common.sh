@@ -10,7 +10,12 @@ TEST_NAME=$(basename "$0" .sh)
 T0=$(date +%s)
 say() { echo "$TEST_NAME: $*"; }
 fail() { echo "$TEST_NAME: FAIL: $*" >&2; exit 1; }
-skip() { echo "$TEST_NAME: SKIP: $*"; exit "$SKIP_CODE"; }
+# NOISEVSL_REQUIRE_CLUSTER=1 (CI): a test that would skip fails instead.
+skip() {
+  [ "${NOISEVSL_REQUIRE_CLUSTER:-0}" = 1 ] && fail "cannot skip (NOISEVSL_REQUIRE_CLUSTER=1): $*"
+  echo "$TEST_NAME: SKIP: $*"
+  exit "$SKIP_CODE"
+}
 elapsed() { echo $(( $(date +%s) - T0 )); }
 
 # The same bytes as a local `noisevsl experiment` (reference $1, folder $2).
