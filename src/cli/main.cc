@@ -33,6 +33,8 @@ int Main(int argc, char** argv) {
   add(noisevsl::cli::AddDemandCommand(app));
   add(noisevsl::cli::AddRunCommand(app));
   add(noisevsl::cli::AddExperimentCommand(app));
+  add(noisevsl::cli::AddPlanCommand(app));
+  add(noisevsl::cli::AddCollectCommand(app));
 
   try {
     app.parse(argc, argv);
