@@ -4,22 +4,33 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <functional>
+#include <string>
+#include <string_view>
 
+#include "noisevsl/common/status.h"
 #include "noisevsl/sim/backend.h"
 
 namespace noisevsl::cli {
 
 using Action = std::function<int()>;
 
-Action AddEmissionCommand(CLI::App& root);  // emission_cmd.cc
-Action AddControlCommand(CLI::App& root);   // control_cmd.cc
-Action AddReportCommand(CLI::App& root);    // report_cmd.cc
-Action AddConfigCommand(CLI::App& root);    // config_cmd.cc: check / print the default
+Action AddEmissionCommand(CLI::App& root);     // emission_cmd.cc
+Action AddPropagationCommand(CLI::App& root);  // propagation_cmd.cc
+Action AddControlCommand(CLI::App& root);      // control_cmd.cc
+Action AddReportCommand(CLI::App& root);       // report_cmd.cc
+Action AddConfigCommand(CLI::App& root);       // config_cmd.cc: check / print the default
 // Without SUMO (NOISEVSL_WITH_SUMO off) these two exit 2: built without SUMO.
 Action AddRunCommand(CLI::App& root);         // run_cmd.cc: one (scenario, seed)
 Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in parallel
 // The libsumo backend (sim/sumo_backend.h), or nullptr when built without SUMO (run_cmd.cc).
 sim::SimulatorBackend* SumoBackendOrNull();
+
+// The whole text of a JSON case: the file `input`, or stdin for "-" (source_name becomes
+// "<stdin>"). More than max_bytes is refused ("longer than N bytes: not <what>") unread
+// (file) or at the first excess chunk (stdin). input_cmd.cc.
+Result<std::string> ReadCaseInput(const std::string& input, std::size_t max_bytes,
+                                  std::string_view what, std::string* source_name);
 
 }  // namespace noisevsl::cli

@@ -46,32 +46,10 @@ std::string Cell(double db) {
 constexpr std::size_t kMaxCaseBytes = 16 << 20;
 
 int RunCase(const EmissionOptions& o) {
-  std::string text;
-  std::string source = o.input;
-  if (o.input == "-") {
-    source = "<stdin>";
-    // Bounded: an emission case is a few kB; more than kMaxCaseBytes is refused unread.
-    char buf[65536];
-    while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
-      text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
-      if (text.size() > kMaxCaseBytes) {
-        return Fail(Status::InvalidInput(
-            fmt::format("<stdin>: longer than {} bytes: not an emission case", kMaxCaseBytes)));
-      }
-    }
-    if (std::cin.bad()) return Fail(Status::IoError("<stdin>: read failed"));
-  } else {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(o.input, ec) &&
-        std::filesystem::file_size(o.input, ec) > kMaxCaseBytes) {
-      return Fail(Status::InvalidInput(fmt::format("{}: longer than {} bytes: not an emission case",
-                                                   EscapeInput(o.input), kMaxCaseBytes)));
-    }
-    auto r = Env::Default()->ReadFile(o.input);
-    if (!r.ok()) return Fail(r.status());
-    text = std::move(r.value());
-  }
-  auto c = acoustics::ParseEmissionCase(text, source);
+  std::string source;
+  auto text = ReadCaseInput(o.input, kMaxCaseBytes, "an emission case", &source);
+  if (!text.ok()) return Fail(text.status());
+  auto c = acoustics::ParseEmissionCase(*text, source);
   if (!c.ok()) return Fail(c.status());
   auto result = acoustics::EvaluateEmissionCase(*c);
   if (!result.ok()) return Fail(result.status().WithContext(source));

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     commands.emplace_back(app.get_subcommands({}).back(), std::move(action));
   };
   add(noisevsl::cli::AddEmissionCommand(app));
+  add(noisevsl::cli::AddPropagationCommand(app));
   add(noisevsl::cli::AddControlCommand(app));
   add(noisevsl::cli::AddReportCommand(app));
   add(noisevsl::cli::AddConfigCommand(app));
