@@ -1,7 +1,8 @@
 // Fuzz entry functions: one per parser of user input (configuration TOML, BASt CSV,
-// emission-case JSON, live detector JSONL and CSV), shared by the libFuzzer targets in fuzz/ and
-// by tests/common/fuzz_regression_test.cc, which replays fuzz/corpus/ and fuzz/regressions/.
-// Header-only and SUMO-free: it needs nothing but noisevsl_core. docs/fuzzing.md.
+// emission-case and propagation-case JSON, live detector JSONL and CSV), shared by the libFuzzer
+// targets in fuzz/ and by tests/common/fuzz_regression_test.cc, which replays fuzz/corpus/ and
+// fuzz/regressions/. Header-only and SUMO-free: it needs nothing but noisevsl_core.
+// docs/fuzzing.md.
 //
 // Each Run* function feeds `input` to the parser, exercises what a caller does next with
 // a successful result (profile selection, evaluation, canonical text) and returns:
@@ -25,6 +26,7 @@
 #include <string_view>
 
 #include "noisevsl/acoustics/emission_case.h"
+#include "noisevsl/acoustics/propagation_case.h"
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/common/text.h"
@@ -214,6 +216,35 @@ inline Status RunEmission(std::string_view input) {
   return Status::Ok();
 }
 
+// Propagation case JSON: acoustics::ParsePropagationCase, then EvaluatePropagationCase (which
+// the header says cannot fail on a parsed case): every attenuation and level finite, the
+// long-term level between L_H and L_F, and PropagationResultToJson.
+inline Status RunPropagation(std::string_view input) {
+  auto r = acoustics::ParsePropagationCase(input, "fuzz.json");
+  if (!r.ok()) return CheckedError(r.status(), "fuzz.json");
+  auto e = acoustics::EvaluatePropagationCase(*r);
+  if (!e.ok()) {
+    return Invariant("EvaluatePropagationCase failed on a parsed case: " + e.status().message());
+  }
+  const auto& a = e->attenuation;
+  const auto& l = e->levels;
+  for (int i = 0; i < acoustics::kBands; ++i) {
+    for (double v : {a.a_div_db[i], a.a_atm_db[i], a.a_boundary_h_db[i], a.a_boundary_f_db[i],
+                     l.l_h_db[i], l.l_f_db[i], l.l_db[i], l.la_dba[i]}) {
+      if (!std::isfinite(v)) return Invariant("EvaluatePropagationCase: a value not finite");
+    }
+    const double lo = std::min(l.l_h_db[i], l.l_f_db[i]), hi = std::max(l.l_h_db[i], l.l_f_db[i]);
+    if (l.l_db[i] < lo - 1e-9 || l.l_db[i] > hi + 1e-9) {
+      return Invariant("EvaluatePropagationCase: long-term level outside [L_H, L_F]");
+    }
+    if (a.a_atm_db[i] < 0) return Invariant("EvaluatePropagationCase: negative A_atm");
+  }
+  const std::string json = acoustics::PropagationResultToJson(*e);
+  if (json.empty() || json.back() != '\n')
+    return Invariant("PropagationResultToJson: not ending in '\\n'");
+  return Status::Ok();
+}
+
 // The invariants of records.h for any parsed record (JSON or CSV).
 inline Status CheckRecord(const live::Record& rec) {
   if (!(rec.time_s >= 0 && rec.time_s <= live::kMaxRecordTimeS)) {
@@ -346,6 +377,9 @@ inline int FuzzBast(const std::uint8_t* data, std::size_t size) {
 inline int FuzzEmission(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("emission", RunEmission(AsText(data, size)));
 }
+inline int FuzzPropagation(const std::uint8_t* data, std::size_t size) {
+  return CheckOrAbort("propagation", RunPropagation(AsText(data, size)));
+}
 inline int FuzzLive(const std::uint8_t* data, std::size_t size) {
   return CheckOrAbort("live", RunLive(AsText(data, size)));
 }
@@ -361,8 +395,9 @@ struct Target {
   const char* name;
   Status (*run)(std::string_view);
 };
-inline constexpr Target kTargets[] = {{"config", &RunConfig},     {"bast", &RunBast},
-                                      {"emission", &RunEmission}, {"live", &RunLive},
-                                      {"live_csv", &RunLiveCsv},  {"names", &RunNames}};
+inline constexpr Target kTargets[] = {{"config", &RunConfig},          {"bast", &RunBast},
+                                      {"emission", &RunEmission},      {"live", &RunLive},
+                                      {"live_csv", &RunLiveCsv},       {"names", &RunNames},
+                                      {"propagation", &RunPropagation}};
 
 }  // namespace noisevsl::fuzz

@@ -5,7 +5,7 @@
 # the committed corpus is never grown. Prints executions and findings per target and exits
 # non-zero if any target crashed, hung, leaked or ran out of memory. docs/fuzzing.md.
 #
-#   bash scripts/fuzz.sh [SECONDS] [TARGET...]      (targets: config bast emission live live_csv names)
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]      (targets: config bast emission live live_csv names propagation)
 # Environment: NOISEVSL_FUZZ_BUILD_DIR (default build-fuzz), NOISEVSL_FUZZ_OUT (where logs
 # and crashing inputs go; default $NOISEVSL_FUZZ_BUILD_DIR/fuzz-out).
 set -euo pipefail
@@ -14,7 +14,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SECONDS_PER_TARGET="${1:-60}"
 shift || true
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(config bast emission live live_csv names)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(config bast emission live live_csv names propagation)
 BUILD="${NOISEVSL_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 OUT="${NOISEVSL_FUZZ_OUT:-$BUILD/fuzz-out}"
 
@@ -23,15 +23,16 @@ if ! [[ "$SECONDS_PER_TARGET" =~ ^[0-9]+$ ]] || [ "$SECONDS_PER_TARGET" -lt 1 ];
   exit 2
 fi
 
-# Largest input per target: a configuration, a BASt slice, an emission case, a stream chunk.
+# Largest input per target: a configuration, a BASt slice, an emission or propagation case, a stream chunk.
 max_len() {
   case "$1" in
     config) echo 16384 ;;
     bast) echo 65536 ;;
     emission) echo 4096 ;;
+    propagation) echo 8192 ;;
     live|live_csv) echo 4096 ;;
     names) echo 512 ;;
-    *) echo "fuzz.sh: unknown target '$1' (config bast emission live live_csv names)" >&2; exit 2 ;;
+    *) echo "fuzz.sh: unknown target '$1' (config bast emission live live_csv names propagation)" >&2; exit 2 ;;
   esac
 }
 for t in "${TARGETS[@]}"; do max_len "$t" >/dev/null; done

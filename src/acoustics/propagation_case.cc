@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <string>
+#include <utility>
 
 #include "acoustics/json_input.h"
 #include "noisevsl/common/text.h"
@@ -41,9 +42,10 @@ Status ReadPoint(const json& root, std::string_view key, ProfilePoint& out) {
   return OptNumber(j, k, "z_m", out.z_m, -kMaxAbsHeightM, kMaxAbsHeightM, false, true);
 }
 
-// An array of at most max_items arrays of exactly `width` numbers, each within ±limit.
+// An array of at most max_items arrays of exactly `width` numbers, column c in ranges[c].
 Status ReadRows(const json& root, std::string_view key, std::size_t width, std::size_t max_items,
-                std::span<const double> limits, std::vector<std::array<double, 3>>& out) {
+                std::span<const std::pair<double, double>> ranges,
+                std::vector<std::array<double, 3>>& out) {
   const std::string expected =
       fmt::format("an array of [{}] rows", width == 2 ? "d_m, z_m" : "from_m, to_m, G");
   auto m = Member(root, key, true, expected);
@@ -62,10 +64,11 @@ Status ReadRows(const json& root, std::string_view key, std::size_t width, std::
     std::array<double, 3> v{};
     for (std::size_t c = 0; c < width; ++c) {
       const json& x = row[c];
-      const double lim = limits[c];
-      if (!x.is_number() || !std::isfinite(x.get<double>()) || std::abs(x.get<double>()) > lim) {
+      const auto [lo, hi] = ranges[c];
+      if (!x.is_number() || !std::isfinite(x.get<double>()) || x.get<double>() < lo ||
+          x.get<double>() > hi) {
         return Bad(fmt::format("{}[{}][{}]: expected a number in [{:g}, {:g}], got {}", key, n, c,
-                               -lim, lim, Shown(x)));
+                               lo, hi, Shown(x)));
       }
       v[c] = x.get<double>();
     }
@@ -84,11 +87,13 @@ Result<PropagationCase> ParseRoot(const json& root) {
   NOISEVSL_RETURN_IF_ERROR(ReadPoint(root, "source", p.source));
   NOISEVSL_RETURN_IF_ERROR(ReadPoint(root, "receiver", p.receiver));
   std::vector<std::array<double, 3>> rows;
-  const std::array<double, 2> terrain_limits{kMaxAbsDistanceM, kMaxAbsHeightM};
+  const std::array<std::pair<double, double>, 2> terrain_limits{
+      {{-kMaxAbsDistanceM, kMaxAbsDistanceM}, {-kMaxAbsHeightM, kMaxAbsHeightM}}};
   NOISEVSL_RETURN_IF_ERROR(ReadRows(root, "terrain", 2, kMaxTerrainPoints, terrain_limits, rows));
   for (const auto& r : rows) p.terrain.push_back({r[0], r[1]});
   rows.clear();
-  const std::array<double, 3> ground_limits{kMaxAbsDistanceM, kMaxAbsDistanceM, 1.0};
+  const std::array<std::pair<double, double>, 3> ground_limits{
+      {{-kMaxAbsDistanceM, kMaxAbsDistanceM}, {-kMaxAbsDistanceM, kMaxAbsDistanceM}, {0.0, 1.0}}};
   NOISEVSL_RETURN_IF_ERROR(ReadRows(root, "ground", 3, kMaxGroundSpans, ground_limits, rows));
   for (const auto& r : rows) p.ground.push_back({r[0], r[1], r[2]});
   NOISEVSL_RETURN_IF_ERROR(

@@ -137,8 +137,10 @@ TEST(Diffraction, CurvedLengthIsTheArcOverTheChord) {
   EXPECT_NEAR(CurvedLength(100, 100), 2000 * std::asin(0.05), 1e-9);
   EXPECT_GT(CurvedLength(100, 100), 100);
   EXPECT_NEAR(CurvedLength(100, 500), 8000 * std::asin(100.0 / 8000), 1e-9);  // Γ = 4000
-  EXPECT_NEAR(CurvedLength(2000, 100), 1000 * std::numbers::pi, 1e-9);  // held at asin(1)
+  EXPECT_NEAR(CurvedLength(2000, 100), 1000 * std::numbers::pi, 1e-9);        // held at asin(1)
 }
+
+double Lambda63() { return kPropagationSoundSpeedMps / 63.0; }
 
 PropagationPath Flat(double dr, double g, double zs = 0.05, double zr = 4) {
   PropagationPath p;
@@ -219,6 +221,26 @@ TEST(Terrain, HillBetweenIsAnEdgeAndSlopesMoveTheMeanPlane) {
   EXPECT_GT(r->a_boundary_h_db[4], 5.0);
 }
 
+TEST(Terrain, RayleighCriterionDecidesPerBandBelowTheRay) {
+  // A hump 0.2 m below the straight ray: unblocked (δ < 0). At 63 Hz δ > λ/4 − δ′ fails
+  // (open-ground A_ground); at 250 Hz both conditions hold and the edge diffracts.
+  PropagationPath p = Flat(100, 0.5, 1, 4);
+  p.source_ground_g = 0.5;
+  p.terrain = {{0, 0}, {40, 0}, {50, 2.3}, {60, 0}, {100, 0}};
+  auto r = ComputeAttenuation(p, Atmosphere{});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->edges, 0);
+  EXPECT_LT(r->delta_h_m, 0);
+  EXPECT_GT(r->delta_h_m, -Lambda63() / 20);
+  EXPECT_LT(r->delta_f_m, r->delta_h_m);  // the curved ray passes higher
+  EXPECT_FALSE(r->diffracted_h[0]);
+  EXPECT_TRUE(r->diffracted_h[2]);
+  EXPECT_TRUE(r->diffracted_f[2]);
+  auto open = ComputeAttenuation(Flat(100, 0.5, 1, 4), Atmosphere{});
+  p.source_ground_g = 0;
+  EXPECT_NE(r->a_boundary_h_db[2], open->a_boundary_h_db[2]);
+}
+
 TEST(Levels, LongTermIsBetweenHomogeneousAndFavourable) {
   PropagationPath p = Flat(194.165, 0.5, 1, 4);
   auto r = ComputeAttenuation(p, Atmosphere{10, 70, 101325});
@@ -286,10 +308,13 @@ RC_GTEST_PROP(PropagationProperties, FiniteAndDeterministic, ()) {
   }
 }
 
-// Over flat ground, a screen that blocks the line of sight never makes it louder than the
-// same path without the screen (homogeneous, where diffraction applies).
-RC_GTEST_PROP(PropagationProperties, BlockingScreenNeverLouderHomogeneous, ()) {
+// Over flat reflecting ground (G = 0), a screen that blocks the line of sight never makes it
+// louder than the open path: A_dif ≥ 10·lg 3 − 3 − 3 > −3 dB = A_ground,H. (Over porous
+// ground this does not hold for low grazing screens: eqs. 2.5.31–2.5.33 then remove part of
+// a strong ground dip; docs/propagation.md gives the worst case found.)
+RC_GTEST_PROP(PropagationProperties, BlockingScreenNeverLouderOverHardGround, ()) {
   PropagationPath p = *FlatSite();
+  p.ground[0].g = 0;
   auto free = ComputeAttenuation(p, Atmosphere{});
   RC_ASSERT(free.ok());
   const double at = *rc::gen::inRange(5, 95) / 100.0;
