@@ -106,6 +106,22 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("acoustics.junction_distance_m", a.road.junction_distance_m);
   w.Num("acoustics.studded_tyres.months", a.road.studded_months);
   w.Num("acoustics.studded_tyres.fraction", a.road.studded_fraction);
+  // The paper's receiver (the default) writes nothing here, so configurations written
+  // before the propagation model keep their hash.
+  if (a.propagation.model != acoustics::ReceiverModel::kPaper) {
+    const auto& p = a.propagation;
+    w.Str("acoustics.propagation.model", acoustics::ReceiverModelName(p.model));
+    w.Num("acoustics.propagation.road_g", p.road_g);
+    w.Num("acoustics.propagation.verge_g", p.verge_g);
+    w.Num("acoustics.propagation.p_favourable", p.p_favourable);
+    if (p.barrier_from_road_edge_m) {
+      w.Num("acoustics.propagation.barrier_from_road_edge_m", *p.barrier_from_road_edge_m);
+      w.Num("acoustics.propagation.barrier_height_m", p.barrier_height_m);
+    }
+    w.Num("acoustics.propagation.atmosphere.temperature_c", p.atmosphere.temperature_c);
+    w.Num("acoustics.propagation.atmosphere.humidity_pct", p.atmosphere.humidity_pct);
+    w.Num("acoustics.propagation.atmosphere.pressure_pa", p.atmosphere.pressure_pa);
+  }
 
   const auto& c = s.control;
   w.Num("control.window_s", c.window_s);

@@ -169,6 +169,42 @@ std::size_t ArrayElements(const TableReader& r, std::string_view key, std::vecto
   return arr->size();
 }
 
+// [acoustics.propagation]: the receiver model and its site (acoustics/params.h). The
+// barrier's position against the receiver is checked with [evaluation] (CrossChecks).
+void ReadPropagation(TableReader r, acoustics::PropagationSiteSpec* p) {
+  static constexpr std::array<std::string_view, 2> kModels = {"paper", "cnossos"};
+  std::string model;
+  if (r.Choice("model", &model, kModels)) {
+    p->model =
+        model == "cnossos" ? acoustics::ReceiverModel::kCnossos : acoustics::ReceiverModel::kPaper;
+  }
+  r.Number("road_g", &p->road_g, Range::Closed(0, 1));
+  r.Number("verge_g", &p->verge_g, Range::Closed(0, 1));
+  r.Number("p_favourable", &p->p_favourable, Range::Closed(0, 1));
+  const bool has_offset = r.Has("barrier_from_road_edge_m");
+  const bool has_height = r.Has("barrier_height_m");
+  double offset = 0;
+  if (r.Number("barrier_from_road_edge_m", &offset,
+               Range::OpenClosed(0, acoustics::kMaxBarrierFromRoadEdgeM))) {
+    p->barrier_from_road_edge_m = offset;
+  }
+  r.Number("barrier_height_m", &p->barrier_height_m,
+           Range::OpenClosed(0, acoustics::kMaxBarrierHeightM));
+  if (has_offset != has_height) {
+    r.Error(has_offset ? "barrier_height_m" : "barrier_from_road_edge_m",
+            "a barrier needs both barrier_from_road_edge_m and barrier_height_m");
+  }
+  TableReader at = r.Sub("atmosphere");
+  at.Number("temperature_c", &p->atmosphere.temperature_c,
+            Range::Closed(acoustics::kMinAtmTemperatureC, acoustics::kMaxAtmTemperatureC));
+  at.Number("humidity_pct", &p->atmosphere.humidity_pct,
+            Range::Closed(acoustics::kMinHumidityPct, acoustics::kMaxHumidityPct));
+  at.Number("pressure_pa", &p->atmosphere.pressure_pa,
+            Range::Closed(acoustics::kMinPressurePa, acoustics::kMaxPressurePa));
+  at.Finish();
+  r.Finish();
+}
+
 void ReadAcoustics(TableReader r, AcousticsSpec* a) {
   static constexpr std::array<std::string_view, 2> kSets = {"2015", "2021"};
   std::string set;
@@ -206,6 +242,7 @@ void ReadAcoustics(TableReader r, AcousticsSpec* a) {
   st.Number("fraction", &a->road.studded_fraction,
             Range::Closed(0, acoustics::kMaxStuddedFraction));
   st.Finish();
+  ReadPropagation(r.Sub("propagation"), &a->propagation);
   r.Finish();
 }
 
@@ -718,6 +755,32 @@ void ReadExperiment(TableReader r, ExperimentSpec* e) {
 
 // Checks that need several sections.
 void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
+  // A barrier stands between the road edge and the receiver; the CNOSSOS path needs the
+  // source and the receiver above the ground (acoustics/propagation.h).
+  const auto& prop = s.acoustics.propagation;
+  if (prop.model == acoustics::ReceiverModel::kCnossos) {
+    for (const auto& [key, value] :
+         {std::pair{"source_height_m", s.evaluation.source_height_m},
+          std::pair{"receiver_height_m", s.evaluation.receiver_height_m}}) {
+      if (value < acoustics::kMinHeightAboveGroundM) {
+        errors->Add(root.LineOfKey("evaluation"), std::string("evaluation.") + key,
+                    fmt::format("must be at least {} m with acoustics.propagation.model = "
+                                "\"cnossos\" (a source or receiver on the ground), got {}",
+                                acoustics::kMinHeightAboveGroundM, value));
+      }
+    }
+  }
+  if (prop.barrier_from_road_edge_m) {
+    const double receiver_from_edge =
+        s.evaluation.receiver_offset_m - s.corridor.lanes * s.corridor.lane_width_m / 2;
+    if (!(*prop.barrier_from_road_edge_m < receiver_from_edge)) {
+      errors->Add(root.LineOfKey("acoustics"), "acoustics.propagation.barrier_from_road_edge_m",
+                  fmt::format("must be less than the receiver's distance from the road edge "
+                              "(evaluation.receiver_offset_m − lanes × lane_width_m / 2 = {} m), "
+                              "got {}",
+                              receiver_from_edge, *prop.barrier_from_road_edge_m));
+    }
+  }
   // Every category the class map produces needs a vehicle class.
   std::set<acoustics::Category> have;
   for (const auto& c : s.fleet.classes) have.insert(c.category);

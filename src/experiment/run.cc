@@ -83,6 +83,7 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
                                   files.centreline_y_m};
   loop.receiver =
       ReceiverAtE2Midpoint(geo, sc.evaluation.receiver_offset_m, sc.evaluation.receiver_height_m);
+  loop.road = RoadSiteOf(sc, geo);
   loop.progress = req.progress;
   auto record = RunLoop(*simulator.value(), loop);
   simulator.value().reset();  // closes SUMO before the files are written

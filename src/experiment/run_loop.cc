@@ -22,6 +22,20 @@ acoustics::ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& ge
           height_m};
 }
 
+acoustics::RoadSite RoadSiteOf(const config::Scenario& sc, const sim::CorridorGeometry& geometry) {
+  acoustics::RoadSite road;
+  road.site = sc.acoustics.propagation;
+  const int lanes = sc.corridor.lanes;
+  const double w = sc.corridor.lane_width_m;
+  for (int k = 0; k < lanes; ++k) {
+    road.lane_y_m.push_back(geometry.centreline_y_m + (k + 0.5 - 0.5 * lanes) * w);
+  }
+  road.road_edge_y_m = geometry.centreline_y_m - 0.5 * lanes * w;
+  road.x_min_m = geometry.e2_start_m - kRoadSiteMarginM;
+  road.x_max_m = geometry.e2_end_m + kRoadSiteMarginM;
+  return road;
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -107,7 +121,10 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   auto est = traffic::WindowEstimator::Create(control.window_s);
   if (!est.ok()) return est.status();
   traffic::WindowEstimator estimator = std::move(est).value();
-  auto rec_or = acoustics::Receiver::Create(*spec.model, spec.receiver, ev.source_height_m);
+  auto rec_or = sc.acoustics.propagation.model == acoustics::ReceiverModel::kCnossos
+                    ? acoustics::Receiver::CreateCnossos(*spec.model, spec.receiver,
+                                                         ev.source_height_m, spec.road)
+                    : acoustics::Receiver::Create(*spec.model, spec.receiver, ev.source_height_m);
   if (!rec_or.ok()) return rec_or.status();
   const acoustics::Receiver receiver = rec_or.value();
 
@@ -119,6 +136,9 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   if (has_target) rec.period_means_dba = means;
   const std::size_t P = num_periods;
   rec.leq.assign(P + 1, {});
+  rec.receiver_model = receiver.model();
+  const bool paper_too = rec.receiver_model != acoustics::ReceiverModel::kPaper;
+  if (paper_too) rec.leq_paper.assign(P + 1, {});
   rec.speed_kmh.assign(P + 1, {});
   rec.stage_intervals.assign(
       P, std::vector<std::int64_t>(static_cast<std::size_t>(rec.num_stages), 0));
@@ -186,6 +206,12 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         rec.receiver.push_back({t, clock, s.lp_dba, leq60.LeqDb(), s.vehicles});
         rec.leq[p].Add(s.lp_dba);
         rec.leq[P].Add(s.lp_dba);
+        if (paper_too) {
+          acoustics::EnergyAccumulator paper;
+          for (const acoustics::PointSource& v : sources) paper.Add(receiver.PaperLevel(v));
+          rec.leq_paper[p].Add(paper.SumDb());
+          rec.leq_paper[P].Add(paper.SumDb());
+        }
         rec.clamped_speeds += s.clamped;
         for (const traffic::VehicleSample& v : on_e2) {
           const double kmh = v.speed_mps * 3.6;

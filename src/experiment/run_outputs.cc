@@ -107,6 +107,13 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   s.sim_time_s = r.sim_time_s;
   s.leq_dba.emplace_back("24h", r.leq[P].LeqDb());
   for (std::size_t p = 0; p < P; ++p) s.leq_dba.emplace_back(r.period_names[p], r.leq[p].LeqDb());
+  if (r.receiver_model != acoustics::ReceiverModel::kPaper) {
+    s.receiver_model = acoustics::ReceiverModelName(r.receiver_model);
+    s.leq_paper_dba.emplace();
+    s.leq_paper_dba->emplace_back("24h", r.leq_paper[P].LeqDb());
+    for (std::size_t p = 0; p < P; ++p)
+      s.leq_paper_dba->emplace_back(r.period_names[p], r.leq_paper[p].LeqDb());
+  }
   const char* kClass[3] = {"car", "hgv", "all"};
   for (std::size_t g = 0; g < 3; ++g) {
     results::ClassSpeed c;

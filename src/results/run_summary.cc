@@ -159,6 +159,10 @@ std::string RunSummaryJson(const RunSummary& r) {
   j["wall_time_s"] = NumberOrNull(r.wall_time_s);
   j["sim_time_s"] = NumberOrNull(r.sim_time_s);
   j["leq_dba"] = ValuesJson(r.leq_dba);
+  if (!r.receiver_model.empty()) {  // absent for the paper's receiver (unchanged bytes)
+    j["receiver_model"] = r.receiver_model;
+    if (r.leq_paper_dba) j["leq_paper_dba"] = ValuesJson(*r.leq_paper_dba);
+  }
   Json speed = Json::object();
   for (const ClassSpeed& c : r.speed_kmh) {
     Json cj = ValuesJson(c.period_kmh);
@@ -255,6 +259,17 @@ Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& nam
   const std::string p = name + ": ";
   if (auto it = root.find("leq_dba"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "leq_dba", &run.leq_dba));
+  }
+  if (auto it = root.find("receiver_model"); it != root.end()) {
+    if (!it->is_string() || (*it != "paper" && *it != "cnossos")) {
+      return Status::InvalidInput(fmt::format(
+          "{}receiver_model: expected \"paper\" or \"cnossos\", got {}", p, Quote(*it)));
+    }
+    run.receiver_model = it->get<std::string>();
+  }
+  if (auto it = root.find("leq_paper_dba"); it != root.end() && !it->is_null()) {
+    run.leq_paper_dba.emplace();
+    NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "leq_paper_dba", &*run.leq_paper_dba));
   }
   if (auto it = root.find("speed_kmh"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseSpeeds(*it, p + "speed_kmh", &run.speed_kmh));

@@ -148,7 +148,6 @@ PropagationPath Flat(double dr, double g, double zs = 0.05, double zr = 4) {
   p.receiver = {dr, zr};
   p.terrain = {{0, 0}, {dr, 0}};
   p.ground = {{0, dr, g}};
-  p.source_ground_g = 0;
   return p;
 }
 
@@ -237,7 +236,6 @@ TEST(Terrain, RayleighCriterionDecidesPerBandBelowTheRay) {
   EXPECT_TRUE(r->diffracted_h[2]);
   EXPECT_TRUE(r->diffracted_f[2]);
   auto open = ComputeAttenuation(Flat(100, 0.5, 1, 4), Atmosphere{});
-  p.source_ground_g = 0;
   EXPECT_NE(r->a_boundary_h_db[2], open->a_boundary_h_db[2]);
 }
 

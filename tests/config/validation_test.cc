@@ -18,6 +18,7 @@
 #include "config/parse.h"
 #include "noisevsl/acoustics/cnossos.h"
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/acoustics/params.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/control/controller.h"
@@ -467,6 +468,64 @@ TEST_F(BastFile, PathInTheMessageIsEscaped) {
   EXPECT_THAT(msg, HasSubstr("no\\x1B[31m.csv"));
   ExpectTerminalSafe(msg);
   EXPECT_EQ(LineCount(msg), 1);
+}
+
+}  // namespace
+}  // namespace noisevsl::config
+
+namespace noisevsl::config {
+namespace {
+
+using test_parse::Errors;
+using test_parse::Parse;
+using ::testing::HasSubstr;
+
+TEST(PropagationConfig, CnossosSiteIsReadAndHashedDefaultIsNot) {
+  auto paper = Parse("");
+  ASSERT_TRUE(paper.ok());
+  EXPECT_EQ(paper->acoustics.propagation.model, acoustics::ReceiverModel::kPaper);
+  // Naming the default model explicitly changes nothing, not even the hash.
+  auto named = Parse("[acoustics.propagation]\nmodel = \"paper\"\n");
+  ASSERT_TRUE(named.ok());
+  EXPECT_EQ(named->hash, paper->hash);
+  auto c = Parse(
+      "[acoustics.propagation]\nmodel = \"cnossos\"\nroad_g = 0.1\nverge_g = 0.7\n"
+      "p_favourable = 0.25\nbarrier_from_road_edge_m = 10\nbarrier_height_m = 4\n"
+      "[acoustics.propagation.atmosphere]\ntemperature_c = 10\nhumidity_pct = 80\n"
+      "pressure_pa = 100000\n");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  const auto& p = c->acoustics.propagation;
+  EXPECT_EQ(p.model, acoustics::ReceiverModel::kCnossos);
+  EXPECT_EQ(p.road_g, 0.1);
+  EXPECT_EQ(p.verge_g, 0.7);
+  EXPECT_EQ(p.p_favourable, 0.25);
+  ASSERT_TRUE(p.barrier_from_road_edge_m.has_value());
+  EXPECT_EQ(*p.barrier_from_road_edge_m, 10);
+  EXPECT_EQ(p.barrier_height_m, 4);
+  EXPECT_EQ(p.atmosphere.humidity_pct, 80);
+  EXPECT_NE(c->hash, paper->hash);
+  EXPECT_TRUE(acoustics::ValidatePropagationSite(p).ok());
+}
+
+TEST(PropagationConfig, ErrorsNameTheKeyPath) {
+  EXPECT_THAT(Errors("[acoustics.propagation]\nmodel = \"iso\"\n"),
+              HasSubstr("acoustics.propagation.model: expected \"paper\" or \"cnossos\""));
+  EXPECT_THAT(Errors("[acoustics.propagation]\nverge_g = 1.1\n"),
+              HasSubstr("acoustics.propagation.verge_g: expected a number in [0, 1], got 1.1"));
+  EXPECT_THAT(Errors("[acoustics.propagation]\nbarrier_height_m = 4\n"),
+              HasSubstr("acoustics.propagation.barrier_from_road_edge_m: a barrier needs both"));
+  EXPECT_THAT(Errors("[acoustics.propagation]\nbarrier_from_road_edge_m = 19.75\n"
+                     "barrier_height_m = 4\n"),
+              HasSubstr("acoustics.propagation.barrier_from_road_edge_m: must be less than the "
+                        "receiver's distance from the road edge"));
+  EXPECT_THAT(Errors("[acoustics.propagation.atmosphere]\nhumidity_pct = 5\n"),
+              HasSubstr("acoustics.propagation.atmosphere.humidity_pct: expected a number in "
+                        "[10, 100]"));
+  EXPECT_THAT(Errors("[acoustics.propagation]\nmodel = \"cnossos\"\n"
+                     "[evaluation]\nsource_height_m = 0\n"),
+              HasSubstr("evaluation.source_height_m: must be at least 0.01 m"));
+  EXPECT_THAT(Errors("[acoustics.propagation]\nwall = 1\n"),
+              HasSubstr("acoustics.propagation.wall: unknown key"));
 }
 
 }  // namespace

@@ -4,15 +4,20 @@
 // source_height_m above the vehicle's centre to the receiver; contributions add
 // energetically (no vehicle → -inf). Leq over a sliding window of window_s and per period
 // are energy means of the equally weighted snapshots (docs/simulation.md §Receiver).
-// SUMO-free. Units: m, m/s, dB(A).
+// With the CNOSSOS-EU model (Receiver::CreateCnossos, docs/propagation.md) each vehicle's
+// band levels LW,i,m(v) are attenuated by the long-term A_div + A_atm + A_boundary of
+// Annex II §2.5 (propagation.h) over a straight road: tabulated once per lane over the
+// source positions, interpolated per vehicle. SUMO-free. Units: m, m/s, dB(A).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "noisevsl/acoustics/cnossos.h"
+#include "noisevsl/acoustics/params.h"
 #include "noisevsl/common/status.h"
 
 namespace noisevsl::acoustics {
@@ -35,25 +40,68 @@ struct ReceiverSample {
   int clamped = 0;  // vehicles below the CNOSSOS speed floor (evaluated at 20 km/h)
 };
 
+// The road as the CNOSSOS receiver sees it: straight along x, lanes at lane_y_m (sources
+// are evaluated on the nearest lane), the near carriageway edge at road_edge_y_m (between
+// the lanes and the receiver), source positions x_min_m..x_max_m tabulated (held at the
+// ends outside).
+struct RoadSite {
+  PropagationSiteSpec site;
+  std::vector<double> lane_y_m;
+  double road_edge_y_m = 0;
+  double x_min_m = 0, x_max_m = 0;
+};
+// Table nodes: every kTableStepM within kTableStepM / kTableRelativeStep of the receiver's
+// x, farther apart by kTableRelativeStep of the along-road distance (2 %: the distance
+// changes by at most 0.17 dB from one node to the next).
+inline constexpr double kTableStepM = 0.5;
+inline constexpr double kTableRelativeStep = 0.02;
+inline constexpr std::size_t kMaxTableLanes = 16;
+inline constexpr double kMaxTableLengthM = 250000;
+
+// Per lane and node: 10^((A-weighting − A_LT)/10) per band (A_LT the long-term
+// attenuation, propagation.h LongTermAttenuationDb).
+struct PropagationTable {
+  std::vector<double> lane_y_m;
+  std::vector<double> x_m;         // nodes, ascending
+  std::vector<BandLevels> factor;  // [lane * x_m.size() + k]
+};
+// The path of one source position to the receiver (flat ground z = 0; exposed for tests).
+PropagationPath RoadPath(const RoadSite& road, ReceiverPosition receiver, double source_x_m,
+                         double source_y_m, double source_height_m);
+Result<PropagationTable> BuildPropagationTable(const RoadSite& road, ReceiverPosition receiver,
+                                               double source_height_m);
+
 class Receiver {
  public:
   // source_height_m >= 0; the receiver must not coincide with a source (z_m != source height).
   static Result<Receiver> Create(const EmissionModel& model, ReceiverPosition position,
                                  double source_height_m);
+  // The CNOSSOS-EU receiver over `road` (site.model must be kCnossos; every lane and the
+  // barrier on the road side of the receiver). Builds the table once.
+  static Result<Receiver> CreateCnossos(const EmissionModel& model, ReceiverPosition position,
+                                        double source_height_m, const RoadSite& road);
 
   // One snapshot: Lp of every vehicle, summed energetically. No allocation.
   [[nodiscard]] ReceiverSample Sample(std::span<const PointSource> vehicles) const;
   // Lp of one vehicle (dB(A)).
   [[nodiscard]] double VehicleLevel(const PointSource& v) const;
 
+  // Lp of one vehicle under the paper's Eq. 5, whatever the model (dB(A)).
+  [[nodiscard]] double PaperLevel(const PointSource& v) const;
+
   [[nodiscard]] const ReceiverPosition& position() const { return pos_; }
+  [[nodiscard]] ReceiverModel model() const {
+    return table_ ? ReceiverModel::kCnossos : ReceiverModel::kPaper;
+  }
 
  private:
   Receiver(const EmissionModel& model, ReceiverPosition pos, double hs)
       : model_(&model), pos_(pos), source_height_m_(hs) {}
+  [[nodiscard]] double TableLevel(const PointSource& v) const;
   const EmissionModel* model_;  // not owned; outlives the receiver
   ReceiverPosition pos_;
   double source_height_m_;
+  std::shared_ptr<const PropagationTable> table_;  // CNOSSOS only; immutable, shared by copies
 };
 
 // Leq over the last `n` equally long snapshots (a ring; n = window_s / sample_interval_s,

@@ -38,6 +38,9 @@ struct LoopSpec {
   // (without it their target_dba column stays empty).
   std::vector<double> period_means_dba;
   acoustics::ReceiverPosition receiver;
+  // The road as the CNOSSOS receiver sees it (used when acoustics.propagation.model is
+  // cnossos; RoadSiteOf fills it from the corridor).
+  acoustics::RoadSite road;
   std::function<void(double sim_hours_done)> progress;  // every 10 simulated minutes
 };
 
@@ -45,6 +48,12 @@ struct LoopSpec {
 // direction (+x), i.e. at y = centreline − offset_m, height_m above the road.
 acoustics::ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& geometry,
                                                  double offset_m, double height_m);
+
+// The corridor as a straight road for the CNOSSOS receiver: lanes of [corridor] around the
+// centreline, the near edge towards the receiver (y < centreline), sources tabulated over
+// E2 ± kRoadSiteMarginM.
+inline constexpr double kRoadSiteMarginM = 50;
+acoustics::RoadSite RoadSiteOf(const config::Scenario& sc, const sim::CorridorGeometry& geometry);
 
 inline constexpr int kGroupCar = 0, kGroupHgv = 1, kGroupAll = 2;  // speed classes
 
@@ -98,6 +107,9 @@ struct RunResult {
   std::vector<std::string> stability_names;          // vehicle names, parallel to `stability`
   // Per period p (0..P-1) and, at index P, the 24 h evaluated.
   std::vector<acoustics::EnergyAccumulator> leq;
+  // The receiver's model; with kCnossos also the same samples under the paper's Eq. 5.
+  acoustics::ReceiverModel receiver_model = acoustics::ReceiverModel::kPaper;
+  std::vector<acoustics::EnergyAccumulator> leq_paper;
   std::vector<std::array<MeanAcc, 3>> speed_kmh;           // [period][car, hgv, all]
   std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
   std::vector<std::int64_t> transitions;                   // [period]

@@ -66,6 +66,10 @@ struct RunSummary {
   std::string config_hash, sumo_version, noisevsl_version;
   double wall_time_s = kNaN, sim_time_s = kNaN;
   NamedValues leq_dba;  // "24h", then each period; empty when absent
+  // The receiver's propagation model when not the paper's ("cnossos"; "" = paper, the key
+  // is then absent) and, with it, the same Leq under the paper's Eq. 5 for comparison.
+  std::string receiver_model;
+  std::optional<NamedValues> leq_paper_dba;
   std::vector<ClassSpeed> speed_kmh;
   std::vector<PeriodStages> stages;
   std::vector<ClassStability> stability;
