@@ -56,6 +56,8 @@ Status ApplyRunSummary(const results::RunSummary& s, const std::string& name, Ru
   run->noisevsl_version = s.noisevsl_version;
   run->wall_time_s = s.wall_time_s;
   run->leq_dba = ToMap(s.leq_dba);
+  run->receiver_model = s.receiver_model;
+  if (s.leq_paper_dba) run->leq_paper_dba = ToMap(*s.leq_paper_dba);
   for (const results::ClassSpeed& c : s.speed_kmh) {
     auto& m = run->speed_kmh[c.name];
     m = ToMap(c.period_kmh);

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "noisevsl/results/csv.h"
 
@@ -549,6 +551,74 @@ std::vector<Headline> Headlines(const ExperimentResults& results, const PaperRes
 
 }  // namespace
 
+namespace {
+
+// Receiver levels under both models, only when the runs used the CNOSSOS-EU receiver
+// (run.json "receiver_model"): the same samples by CNOSSOS-EU and by the paper's Eq. 5.
+std::optional<Table> ReceiverModelsTable(const ExperimentResults& results) {
+  bool any = false;
+  for (const auto& s : results.scenarios) {
+    for (const auto& r : s.runs) any = any || (r.has_run_json && !r.receiver_model.empty());
+  }
+  if (!any) return std::nullopt;
+  Table t;
+  t.id = "receiver_models";
+  t.title = "Receiver levels under both models: CNOSSOS-EU propagation and the paper's Eq. 5";
+  t.key_columns = {"Metric", "Scenario", "Period"};
+  t.note =
+      "The same receiver samples of the same runs: Leq by CNOSSOS-EU (Annex II §2.5 over the "
+      "site of [acoustics.propagation], docs/propagation.md) and by the paper's free-field "
+      "Eq. 5 (run.json leq_dba and leq_paper_dba). Mean ± sample sd over the seeds; the "
+      "difference is per seed. The paper column stays empty: the paper reports Eq. 5 only.";
+  auto stat = [](const ScenarioResults& s, auto get) {
+    std::vector<double> v;
+    for (const auto& r : s.runs) {
+      if (!r.ok || !r.has_run_json || r.receiver_model.empty()) continue;
+      const double x = get(r);
+      if (std::isfinite(x)) v.push_back(x);
+    }
+    return ComputeMeanSd(v);
+  };
+  for (const auto& s : results.scenarios) {
+    std::vector<std::string> periods = {"24h"};
+    for (const auto& r : s.runs) {
+      if (!r.has_run_json) continue;
+      for (const auto& [name, v] : r.leq_dba) {
+        if (name != "24h" && std::isfinite(v) &&
+            std::find(periods.begin(), periods.end(), name) == periods.end())
+          periods.push_back(name);
+      }
+    }
+    for (const auto& period : periods) {
+      const std::string pk = period;
+      t.rows.push_back({{"Leq CNOSSOS-EU", s.name, pk},
+                        "dB(A)",
+                        stat(s, [&](const RunRecord& r) { return RunAt(r.leq_dba, pk); }),
+                        std::nullopt,
+                        "",
+                        2});
+      t.rows.push_back({{"Leq Eq. 5", s.name, pk},
+                        "dB(A)",
+                        stat(s, [&](const RunRecord& r) { return RunAt(r.leq_paper_dba, pk); }),
+                        std::nullopt,
+                        "",
+                        2});
+      t.rows.push_back({{"CNOSSOS-EU − Eq. 5", s.name, pk},
+                        "dB",
+                        stat(s,
+                             [&](const RunRecord& r) {
+                               return RunAt(r.leq_dba, pk) - RunAt(r.leq_paper_dba, pk);
+                             }),
+                        std::nullopt,
+                        "",
+                        2});
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
 ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper,
                          const Tolerances& tol, const std::string& baseline) {
   ReportTables out;
@@ -557,6 +627,7 @@ ReportTables BuildTables(const ExperimentResults& results, const PaperResults& p
   out.tables.push_back(Table5Stages(results, paper));
   out.tables.push_back(StabilityTable(results, paper));
   out.tables.push_back(CalibrationTable(results, paper));
+  if (auto t = ReceiverModelsTable(results)) out.tables.push_back(std::move(*t));
   out.headlines = Headlines(results, paper, tol, baseline, out.tables[0]);
   return out;
 }

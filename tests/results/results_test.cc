@@ -240,6 +240,26 @@ TEST(RunSummary, ReadsBackToTheSameBytesAndSealVerifies) {
   EXPECT_EQ(RunConfigHash(dir, Env::Default()), "");
 }
 
+TEST(RunSummary, ReceiverModelOnlyWhenNotThePapers) {
+  results::RunSummary run = SampleRun(1, 60);
+  const std::string paper = RunSummaryJson(run);
+  EXPECT_EQ(paper.find("receiver_model"), std::string::npos);  // default bytes unchanged
+  EXPECT_EQ(paper.find("leq_paper_dba"), std::string::npos);
+  run.receiver_model = "cnossos";
+  run.leq_paper_dba = results::NamedValues{{"24h", 70.5}, {"day", 71.25}};
+  const std::string text = RunSummaryJson(run);
+  auto back = ParseRunSummary(text, "run.json");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->receiver_model, "cnossos");
+  ASSERT_TRUE(back->leq_paper_dba.has_value());
+  EXPECT_EQ(back->leq_paper_dba->at(1).second, 71.25);
+  EXPECT_EQ(RunSummaryJson(*back), text);
+  auto bad = ParseRunSummary("{\"receiver_model\": \"iso\"}", "x/run.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("x/run.json: receiver_model: expected"), std::string::npos)
+      << bad.status().message();
+}
+
 TEST(RunSummary, MalformedSectionsNameTheKeyPath) {
   auto r = ParseRunSummary("{\"stages\": {\"day\": {\"share\": [40, 60]}}}", "x/run.json");
   ASSERT_FALSE(r.ok());

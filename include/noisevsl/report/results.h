@@ -32,7 +32,9 @@ using CalibrationPeriod = results::CalibrationPeriod;
 // One (scenario, seed) as listed in summary.json, with its run.json when the run succeeded.
 struct RunRecord : results::RunEntry {
   bool has_run_json = false;
-  std::map<std::string, double> leq_dba;                           // period → dB(A)
+  std::map<std::string, double> leq_dba;        // period → dB(A)
+  std::string receiver_model;                   // "" (the paper's Eq. 5) or "cnossos" (run.json)
+  std::map<std::string, double> leq_paper_dba;  // with "cnossos": the same samples by Eq. 5
   std::map<std::string, std::map<std::string, double>> speed_kmh;  // class → period → km/h
   std::map<std::string, std::map<std::string, double>> stability;  // class → metric → value
   std::map<std::string, double> period_means_dba;                  // L̄_p used by this run
