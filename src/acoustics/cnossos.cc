@@ -230,6 +230,13 @@ BandLevels EmissionModel::VehicleLw(Category c, double speed_kmh) const {
   return out;
 }
 
+BandLevels EmissionModel::VehicleBandEnergies(Category c, double speed_kmh) const {
+  BandLevels r, p, out;
+  BandEnergies(cat_[Index(c)], Floor(speed_kmh), false, r, p);
+  for (int i = 0; i < kBands; ++i) out[i] = r[i] + p[i];
+  return out;
+}
+
 double EmissionModel::VehicleLwA(Category c, double speed_kmh) const {
   return Db(VehicleEnergyA(cat_[Index(c)], Floor(speed_kmh)));
 }

@@ -14,7 +14,8 @@ namespace noisevsl::acoustics {
 
 namespace {
 constexpr double kCnossosSpeedFloorKmh = 20.0;
-}
+const double kEqFiveFactor = std::pow(10.0, -1.1);  // the −11 dB of Eq. 5
+}  // namespace
 
 Result<Receiver> Receiver::Create(const EmissionModel& model, ReceiverPosition position,
                                   double source_height_m) {
@@ -40,10 +41,12 @@ double Receiver::PaperLevel(const PointSource& v) const {
 }
 
 double Receiver::VehicleLevel(const PointSource& v) const {
-  return table_ ? TableLevel(v) : PaperLevel(v);
+  if (!table_) return PaperLevel(v);
+  const double e = TableEnergies(v).cnossos;
+  return e > 0 ? 10.0 * std::log10(e) : kSilenceDb;
 }
 
-double Receiver::TableLevel(const PointSource& v) const {
+Receiver::Energies Receiver::TableEnergies(const PointSource& v) const {
   const PropagationTable& t = *table_;
   std::size_t lane = 0;
   for (std::size_t j = 1; j < t.lane_y_m.size(); ++j) {
@@ -58,12 +61,16 @@ double Receiver::TableLevel(const PointSource& v) const {
   const double w = (x - t.x_m[k]) / (t.x_m[k + 1] - t.x_m[k]);
   const BandLevels& a = t.factor[lane * n + k];
   const BandLevels& b = t.factor[lane * n + k + 1];
-  const BandLevels lw = model_->VehicleLw(v.category, v.speed_mps * 3.6);
-  double e = 0;
+  const BandLevels lw = model_->VehicleBandEnergies(v.category, v.speed_mps * 3.6);
+  Energies e{0, 0};
   for (int i = 0; i < kBands; ++i) {
-    e += std::pow(10.0, lw[i] / 10.0) * (a[i] + w * (b[i] - a[i]));
+    e.cnossos += lw[i] * (a[i] + w * (b[i] - a[i]));
+    e.paper += lw[i] * t.a_weighting[i];
   }
-  return e > 0 ? 10.0 * std::log10(e) : kSilenceDb;
+  // Eq. 5: LW,A − 20 lg d − 11.
+  const double dx = v.x_m - pos_.x_m, dy = v.y_m - pos_.y_m, dz = source_height_m_ - pos_.z_m;
+  e.paper *= kEqFiveFactor / (dx * dx + dy * dy + dz * dz);
+  return e;
 }
 
 PropagationPath RoadPath(const RoadSite& road, ReceiverPosition receiver, double source_x_m,
@@ -117,6 +124,7 @@ Result<PropagationTable> BuildPropagationTable(const RoadSite& road, ReceiverPos
   }
   PropagationTable t;
   t.lane_y_m = road.lane_y_m;
+  for (int i = 0; i < kBands; ++i) t.a_weighting[i] = std::pow(10.0, kAWeightingDb[i] / 10.0);
   // Nodes outward from the receiver's x (clamped into the range), then both ends.
   const double x0 = std::clamp(receiver.x_m, road.x_min_m, road.x_max_m);
   std::vector<double> right, left;
@@ -166,12 +174,26 @@ Result<Receiver> Receiver::CreateCnossos(const EmissionModel& model, ReceiverPos
 ReceiverSample Receiver::Sample(std::span<const PointSource> vehicles) const {
   EnergyAccumulator acc;
   ReceiverSample out;
+  if (table_) {
+    EnergyAccumulator paper;
+    for (const PointSource& v : vehicles) {
+      const Energies e = TableEnergies(v);
+      acc.AddEnergy(e.cnossos);
+      paper.AddEnergy(e.paper);
+      if (v.speed_mps * 3.6 < kCnossosSpeedFloorKmh) ++out.clamped;
+    }
+    out.vehicles = static_cast<int>(vehicles.size());
+    out.lp_dba = acc.SumDb();
+    out.lp_paper_dba = paper.SumDb();
+    return out;
+  }
   for (const PointSource& v : vehicles) {
     acc.Add(VehicleLevel(v));
     if (v.speed_mps * 3.6 < kCnossosSpeedFloorKmh) ++out.clamped;
   }
   out.vehicles = static_cast<int>(vehicles.size());
   out.lp_dba = acc.SumDb();
+  out.lp_paper_dba = out.lp_dba;
   return out;
 }
 

@@ -207,10 +207,8 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
         rec.leq[p].Add(s.lp_dba);
         rec.leq[P].Add(s.lp_dba);
         if (paper_too) {
-          acoustics::EnergyAccumulator paper;
-          for (const acoustics::PointSource& v : sources) paper.Add(receiver.PaperLevel(v));
-          rec.leq_paper[p].Add(paper.SumDb());
-          rec.leq_paper[P].Add(paper.SumDb());
+          rec.leq_paper[p].Add(s.lp_paper_dba);
+          rec.leq_paper[P].Add(s.lp_paper_dba);
         }
         rec.clamped_speeds += s.clamped;
         for (const traffic::VehicleSample& v : on_e2) {

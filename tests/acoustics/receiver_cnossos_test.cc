@@ -56,6 +56,19 @@ TEST(CnossosReceiver, TableMatchesDirectComputation) {
       EXPECT_NEAR(r->VehicleLevel(v), Direct(m, road, v), 0.01) << x << " " << y;
     }
   }
+  // A snapshot: the CNOSSOS-EU sum and, from the same spectra, the paper's Eq. 5 sum.
+  auto paper = Receiver::Create(m, kAt, 0.05);
+  ASSERT_TRUE(paper.ok());
+  const std::vector<PointSource> cars = {{Category::k1, 2400, -1.75, 30.0},
+                                         {Category::k3, 2510, -8.75, 22.0},
+                                         {Category::k4b, 2999, -5.25, 5.0}};  // 18 km/h: clamped
+  const ReceiverSample both = r->Sample(cars), eq5 = paper->Sample(cars);
+  EXPECT_NEAR(both.lp_paper_dba, eq5.lp_dba, 1e-9);
+  EXPECT_DOUBLE_EQ(eq5.lp_paper_dba, eq5.lp_dba);
+  EXPECT_EQ(both.clamped, 1);
+  std::vector<double> each;
+  for (const PointSource& v : cars) each.push_back(r->VehicleLevel(v));
+  EXPECT_NEAR(both.lp_dba, EnergeticSum(each), 1e-9);
   // A vehicle between lanes is evaluated on the nearest lane.
   PointSource between{Category::k1, 2450, -5.0, 30.0};
   PointSource on_lane{Category::k1, 2450, -5.25, 30.0};

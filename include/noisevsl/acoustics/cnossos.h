@@ -90,6 +90,8 @@ class EmissionModel {
   // Single-vehicle sound power per band, LW,i,m (dB re 1 pW), rolling ⊕ propulsion.
   // Speeds below 20 km/h are evaluated at 20 km/h.
   [[nodiscard]] BandLevels VehicleLw(Category c, double speed_kmh) const;
+  // The same as energies 10^(LW_i/10) (relative to 1 pW), without the logarithms.
+  [[nodiscard]] BandLevels VehicleBandEnergies(Category c, double speed_kmh) const;
   // A-weighted single-vehicle sound power LW,A,m (dB(A) re 1 pW).
   [[nodiscard]] double VehicleLwA(Category c, double speed_kmh) const;
   // Line source per metre for one category: LW,i,m + 10 lg(Q/(1000 v)) (paper Eq. 2).

@@ -36,6 +36,8 @@ struct PointSource {
 
 struct ReceiverSample {
   double lp_dba = 0;  // energetic sum, -inf with no vehicle
+  // The same vehicles under the paper's Eq. 5 (= lp_dba for the paper's receiver).
+  double lp_paper_dba = 0;
   int vehicles = 0;
   int clamped = 0;  // vehicles below the CNOSSOS speed floor (evaluated at 20 km/h)
 };
@@ -64,6 +66,7 @@ struct PropagationTable {
   std::vector<double> lane_y_m;
   std::vector<double> x_m;         // nodes, ascending
   std::vector<BandLevels> factor;  // [lane * x_m.size() + k]
+  BandLevels a_weighting{};        // 10^(A_i/10), for Eq. 5 from the same band energies
 };
 // The path of one source position to the receiver (flat ground z = 0; exposed for tests).
 PropagationPath RoadPath(const RoadSite& road, ReceiverPosition receiver, double source_x_m,
@@ -97,7 +100,11 @@ class Receiver {
  private:
   Receiver(const EmissionModel& model, ReceiverPosition pos, double hs)
       : model_(&model), pos_(pos), source_height_m_(hs) {}
-  [[nodiscard]] double TableLevel(const PointSource& v) const;
+  // Energies 10^(L/10) of one vehicle: CNOSSOS-EU (table) and Eq. 5, from one spectrum.
+  struct Energies {
+    double cnossos, paper;
+  };
+  [[nodiscard]] Energies TableEnergies(const PointSource& v) const;
   const EmissionModel* model_;  // not owned; outlives the receiver
   ReceiverPosition pos_;
   double source_height_m_;
