@@ -37,7 +37,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"NoSubcommand", {}, "noisevsl: A subcommand is required"},
         BadArgs{"UnknownSubcommand",
                 {"frobnicate"},
-                "noisevsl: unknown subcommand \"frobnicate\" (expected one of: emission, control"},
+                "noisevsl: unknown subcommand \"frobnicate\" (expected one of: emission, "
+                "propagation, control"},
         BadArgs{"UnknownOption",
                 {"control", "--bogus"},
                 "The following argument was not expected: --bogus"},
