@@ -18,7 +18,6 @@ namespace noisevsl::acoustics {
 namespace {
 
 using json_input::CheckKeys;
-using json_input::Join;
 using json_input::json;
 using json_input::OptNumber;
 using json_input::Shown;
