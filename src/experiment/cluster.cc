@@ -116,15 +116,8 @@ Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::strin
   if (!inputs.ok()) return inputs.status();
   Result<Plan> plan = PlanExperiment(scenario, options, CompleteRunsIn(dir, scenario, env));
   if (!plan.ok()) return plan.status();
-  if (!plan->calibrate_from_runs) {  // as RunExperiment: the configured means, before any run
-    Result<Calibration> cal = CalibrationFromConfig(scenario.control.target);
-    if (cal.ok()) {
-      NOISEVSL_RETURN_IF_ERROR(
-          env->WriteFileAtomic(dir + "/calibration.json", CalibrationJson(*cal, scenario.hash)));
-    } else if (plan->any_controller) {
-      return cal.status();
-    }
-  }
+  // As RunExperiment: the configured means, before any run.
+  if (auto cal = CalibrationBeforeRuns(scenario, *plan, dir, env); !cal.ok()) return cal.status();
   return WriteManifest(*plan, scenario, options);
 }
 

@@ -283,22 +283,6 @@ Status ClearRunsToRedo(const Plan& plan, const std::string& dir, Env* env) {
   return Status::Ok();
 }
 
-// calibrate = "config": the configured means, written to calibration.json before any run
-// (an error only if a controller run needs them).
-Result<std::optional<Calibration>> CalibrationBeforeRuns(const config::Scenario& scenario,
-                                                         const Plan& plan, const std::string& dir,
-                                                         Env* env) {
-  if (plan.calibrate_from_runs) return std::optional<Calibration>();
-  Result<Calibration> cal = CalibrationFromConfig(scenario.control.target);
-  if (!cal.ok()) {
-    if (plan.any_controller) return cal.status();
-    return std::optional<Calibration>();
-  }
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(dir + "/calibration.json", CalibrationJson(*cal, scenario.hash)));
-  return std::optional<Calibration>(*cal);
-}
-
 // Fans every event out to several observers.
 class Observers final : public ExperimentObserver {
  public:
@@ -338,6 +322,22 @@ class Observers final : public ExperimentObserver {
 };
 
 }  // namespace
+
+// calibrate = "config": the configured means, written to calibration.json before any run
+// (an error only if a controller run needs them).
+Result<std::optional<Calibration>> CalibrationBeforeRuns(const config::Scenario& scenario,
+                                                         const Plan& plan, const std::string& dir,
+                                                         Env* env) {
+  if (plan.calibrate_from_runs) return std::optional<Calibration>();
+  Result<Calibration> cal = CalibrationFromConfig(scenario.control.target);
+  if (!cal.ok()) {
+    if (plan.any_controller) return cal.status();
+    return std::optional<Calibration>();
+  }
+  NOISEVSL_RETURN_IF_ERROR(
+      env->WriteFileAtomic(dir + "/calibration.json", CalibrationJson(*cal, scenario.hash)));
+  return std::optional<Calibration>(*cal);
+}
 
 Result<ExperimentResult> Finish(const config::Scenario& scenario, const Plan& plan,
                                 const ScheduleResult& schedule, const ExperimentOptions& options,

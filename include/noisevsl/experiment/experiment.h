@@ -178,6 +178,13 @@ Result<std::optional<RunInputs>> PrepareFolder(const config::Scenario& scenario,
                                                std::string_view config_text,
                                                const ExperimentOptions& options);
 
+// calibrate = "config": the configured means, written to DIR/calibration.json before any
+// run; nullopt when the plan calibrates from runs, or when the means are missing and no
+// controller run needs them (then an error).
+Result<std::optional<Calibration>> CalibrationBeforeRuns(const config::Scenario& scenario,
+                                                         const Plan& plan, const std::string& dir,
+                                                         Env* env);
+
 enum class RunState { kPending, kSkipped, kRunning, kDone, kFailed, kCancelled };
 
 struct ScheduleResult {
