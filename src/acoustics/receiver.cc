@@ -13,7 +13,6 @@
 namespace noisevsl::acoustics {
 
 namespace {
-constexpr double kCnossosSpeedFloorKmh = 20.0;
 const double kEqFiveFactor = std::pow(10.0, -1.1);  // the −11 dB of Eq. 5
 }  // namespace
 

@@ -3,10 +3,14 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
+#include <span>
 #include <tuple>
 
+#include "noisevsl/common/clock.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/traffic/cross_section.h"
 
@@ -20,16 +24,19 @@ std::string LimitRange() { return fmt::format("[{}, {}]", kMinLimitKmh, kMaxLimi
 
 }  // namespace
 
+int ScheduleEntryAt(const ScheduleSpec& schedule, double clock_s) {
+  if (schedule.entries.empty()) return -1;
+  std::array<double, 24> start_h{};  // ValidateSchedule: at most 24 entries
+  const std::size_t n = std::min(schedule.entries.size(), start_h.size());
+  for (std::size_t i = 0; i < n; ++i) start_h[i] = schedule.entries[i].start_h;
+  return static_cast<int>(DailyIntervalAt(std::span(start_h.data(), n), clock_s));
+}
+
 StageSpec ScheduleLimitsAt(const ScheduleSpec& schedule, double clock_s) {
-  if (schedule.entries.empty()) return {};
-  double hour = std::fmod(clock_s / 3600.0, 24.0);
-  if (hour < 0) hour += 24.0;
-  // The last entry that started at or before `hour`; before the first: the last (wraps).
-  const ScheduleEntry* in_force = &schedule.entries.back();
-  for (const ScheduleEntry& e : schedule.entries) {
-    if (e.start_h <= hour + 1e-9) in_force = &e;
-  }
-  return {in_force->pass_kmh, in_force->hgv_kmh};
+  const int i = ScheduleEntryAt(schedule, clock_s);
+  if (i < 0) return {};
+  const ScheduleEntry& e = schedule.entries[static_cast<std::size_t>(i)];
+  return {e.pass_kmh, e.hgv_kmh};
 }
 
 Problems ValidateSchedule(const ScheduleSpec& schedule) {

@@ -12,7 +12,7 @@ namespace noisevsl::experiment {
 namespace {
 
 const std::vector<ReceiverRow>& RowsOf(const RunResult& r, std::size_t i) {
-  return i == 0 ? r.receiver : r.more_receivers[i - 1].rows;
+  return r.receivers[i].rows;
 }
 
 results::NamedValues PeriodLeqs(const RunResult& r,
@@ -55,9 +55,9 @@ std::vector<results::ReceiverSummary> ReceiverSummaries(const RunResult& r) {
     s.offset_m = spec.offset_m;
     s.side = spec.left ? "left" : "right";
     s.height_m = spec.height_m;
-    s.leq_dba = PeriodLeqs(r, i == 0 ? r.leq : r.more_receivers[i - 1].leq);
+    s.leq_dba = PeriodLeqs(r, r.receivers[i].leq);
     if (r.receiver_model != acoustics::ReceiverModel::kPaper) {
-      s.leq_paper_dba = PeriodLeqs(r, i == 0 ? r.leq_paper : r.more_receivers[i - 1].leq_paper);
+      s.leq_paper_dba = PeriodLeqs(r, r.receivers[i].leq_paper);
     }
     clock.clear();
     level.clear();

@@ -103,8 +103,8 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   simulator.value().reset();  // closes SUMO before the files are written
   if (!record.ok()) return record.status();
   std::vector<sim::LaneLimitStep> replay;
-  replay.reserve(record->limit_changes.size());
-  for (const LimitChange& c : record->limit_changes) replay.push_back({c.time_s, c.pass_kmh});
+  replay.reserve(record->gantries.front().limit_changes.size());
+  for (const LimitChange& c : record->gantries.front().limit_changes) replay.push_back({c.time_s, c.pass_kmh});
   auto replay_config = sim::WriteReplayFiles(files, replay, sim_dir, env);
   if (!replay_config.ok()) return replay_config.status();
 

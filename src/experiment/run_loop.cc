@@ -6,14 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "noisevsl/acoustics/levels.h"
 #include "noisevsl/common/time_grid.h"
-#include "noisevsl/control/comparators.h"
 #include "noisevsl/control/controller.h"
 #include "noisevsl/control/target.h"
 #include "noisevsl/experiment/cancel.h"
+#include "noisevsl/experiment/limit_policy.h"
 #include "noisevsl/traffic/estimator.h"
 
 namespace noisevsl::experiment {
@@ -60,18 +61,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kProgressEveryS = 600;
-
-int StageOf(const std::vector<control::StageSpec>& stages, const control::StageSpec& s) {
-  for (std::size_t k = 0; k < stages.size(); ++k) {
-    if (stages[k].pass_kmh == s.pass_kmh && stages[k].hgv_kmh == s.hgv_kmh)
-      return static_cast<int>(k);
-  }
-  return -1;
-}
-
-}  // namespace
-
-namespace {
 
 // Per-vehicle state for the mobility accounting, by simulator handle (handles are dense
 // small integers in both simulators; a handle outside [0, kMaxHandles) is ignored).
@@ -142,374 +131,418 @@ class MobilityTracker {
   std::vector<State> state_;
 };
 
-}  // namespace
 
-double MeanAcc::Mean() const { return n > 0 ? sum / static_cast<double>(n) : kNaN; }
+// The loop's time grid in steps (checked at load: config's time-grid check,
+// common/time_grid.h).
+struct Grid {
+  double dt_s = 0, discard_s = 0, clock0_s = 0;
+  std::int64_t sample_steps = 0, control_steps = 0, progress_steps = 0, end_steps = 0;
+  std::size_t window_samples = 0;
+};
 
-Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
-  const config::Scenario& sc = *spec.scenario;
-  const config::ScenarioSpec& run = *spec.run;
+Result<Grid> GridOf(const config::Scenario& sc) {
   const config::EvaluationSpec& ev = sc.evaluation;
-  const bool is_controller = run.kind == config::ScenarioKind::kController;
-  const bool is_schedule = run.kind == config::ScenarioKind::kSchedule;
-  const bool is_traffic = run.kind == config::ScenarioKind::kTraffic;
-  const bool is_comparator = is_schedule || is_traffic;
-  const double dt = ev.step_length_s;
-
-  // --- The time grid (checked at load: config's time-grid check, common/time_grid.h) ---
-  const std::int64_t sample_steps = WholeSteps(ev.sample_interval_s, dt);
-  const std::int64_t control_steps = WholeSteps(sc.control.interval_s, dt);
-  const std::int64_t progress_steps = std::max<std::int64_t>(1, WholeSteps(kProgressEveryS, dt));
-  const std::int64_t window_samples = WholeSteps(ev.leq_window_s, ev.sample_interval_s);
-  if (sample_steps == 0 || control_steps == 0 || window_samples == 0) {
+  Grid g;
+  g.dt_s = ev.step_length_s;
+  g.sample_steps = WholeSteps(ev.sample_interval_s, g.dt_s);
+  g.control_steps = WholeSteps(sc.control.interval_s, g.dt_s);
+  g.progress_steps = std::max<std::int64_t>(1, WholeSteps(kProgressEveryS, g.dt_s));
+  const std::int64_t window = WholeSteps(ev.leq_window_s, ev.sample_interval_s);
+  if (g.sample_steps == 0 || g.control_steps == 0 || window == 0) {
     return Status::Internal(fmt::format(
         "RunLoop: a time grid LoadScenario refuses (evaluation.step_length_s = {}, "
         "evaluation.sample_interval_s = {}, control.interval_s = {}, evaluation.leq_window_s = {})",
-        dt, ev.sample_interval_s, sc.control.interval_s, ev.leq_window_s));
+        g.dt_s, ev.sample_interval_s, sc.control.interval_s, ev.leq_window_s));
   }
-  const std::int64_t end_steps =
-      static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / dt));
-  const double discard_s = ev.discard_h * 3600.0;
-  const double clock0_s = ev.start_h * 3600.0;
+  g.window_samples = static_cast<std::size_t>(window);
+  g.end_steps = static_cast<std::int64_t>(std::llround(ev.duration_h * 3600.0 / g.dt_s));
+  g.discard_s = ev.discard_h * 3600.0;
+  g.clock0_s = ev.start_h * 3600.0;
+  return g;
+}
 
-  // --- Target, controller, estimator -------------------------------------------------
-  control::ControlSpec control = sc.control;
-  const std::size_t num_periods = control.target.periods.size();
-  bool has_target = true;
+// The control parameters with L̄_p resolved (spec.period_means_dba over the configuration),
+// and the target when every period has its mean.
+struct Target {
+  control::ControlSpec control;
+  std::optional<std::vector<double>> means;
+  std::optional<control::TargetProfile> profile;
+};
+
+Result<Target> TargetOf(const LoopSpec& spec) {
+  Target out{spec.scenario->control, std::nullopt, std::nullopt};
+  std::vector<control::PeriodSpec>& periods = out.control.target.periods;
   if (!spec.period_means_dba.empty()) {
-    if (spec.period_means_dba.size() != num_periods) {
+    if (spec.period_means_dba.size() != periods.size()) {
       return Status::InvalidInput(
           fmt::format("period means: expected {} values (one per control.target.periods), got {}",
-                      num_periods, spec.period_means_dba.size()));
+                      periods.size(), spec.period_means_dba.size()));
     }
-    for (std::size_t p = 0; p < num_periods; ++p)
-      control.target.periods[p].mean_level_dba = spec.period_means_dba[p];
-  } else {
-    for (const auto& p : control.target.periods)
-      has_target = has_target && p.mean_level_dba.has_value();
+    for (std::size_t p = 0; p < periods.size(); ++p)
+      periods[p].mean_level_dba = spec.period_means_dba[p];
   }
-  if (!has_target && is_controller) {
+  std::vector<double> means;
+  for (const control::PeriodSpec& p : periods) {
+    if (!p.mean_level_dba) break;
+    means.push_back(*p.mean_level_dba);
+  }
+  if (means.size() != periods.size()) {
+    if (spec.run->kind != config::ScenarioKind::kController) return out;
     return Status::InvalidInput(fmt::format(
         "scenario {}: the controller needs a mean level L̄_p for every period of "
         "control.target.periods "
         "(give mean_level_dba in the configuration, --period-means, or run the calibration first)",
-        run.name));
+        spec.run->name));
   }
-  // The target only with every L̄_p; a static scenario without them still has the periods
-  // (control::PeriodIndex) and its stage indicators (control::StageIndicatorDba).
-  std::vector<double> means;
-  std::optional<control::TargetProfile> target;
-  if (has_target) {
-    for (const auto& p : control.target.periods) means.push_back(*p.mean_level_dba);
-    auto profile = control::TargetProfile::Create(control.target, means);
-    if (!profile.ok()) return profile.status();
-    target = std::move(profile).value();
+  auto profile = control::TargetProfile::Create(out.control.target, means);
+  if (!profile.ok()) return profile.status();
+  out.profile = std::move(profile).value();
+  out.means = std::move(means);
+  return out;
+}
+
+// One receiver as the loop samples it.
+struct ReceiverState {
+  acoustics::Receiver receiver;
+  bool mirror = false;
+  acoustics::SlidingLeq window;  // the moving Leq of the series (evaluation.leq_window_s)
+};
+
+// One gantry: what it senses, decides and shows.
+struct GantryState {
+  std::unique_ptr<LimitPolicy> policy;
+  traffic::WindowEstimator estimator;
+  Aspect shown;
+};
+
+class Loop {
+ public:
+  Loop(sim::Simulator* sim, const LoopSpec& spec, Grid grid, Target target)
+      : sim_(sim),
+        spec_(spec),
+        sc_(*spec.scenario),
+        grid_(grid),
+        target_(std::move(target)),
+        P_(target_.control.target.periods.size()),
+        stability_(target_.control.groups),
+        mobility_(sc_, target_.control, &rec_) {}
+
+  Status Prepare();
+  Result<RunResult> Run();
+
+ private:
+  [[nodiscard]] std::size_t PeriodAt(double clock_s) const {
+    return static_cast<std::size_t>(control::PeriodIndex(target_.control.target, clock_s));
   }
-  std::optional<control::Controller> controller;
-  if (is_controller) {
-    auto ctl = control::Controller::Create(control, *spec.model, *target, 0);
-    if (!ctl.ok()) return ctl.status();
-    controller = std::move(ctl).value();
+  [[nodiscard]] int GroupOf(acoustics::Category c) const {
+    return target_.control.groups[acoustics::Index(c)] == traffic::LimitGroup::kHgv ? kGroupHgv
+                                                                                    : kGroupCar;
   }
-  std::optional<control::TrafficVsl> traffic_vsl;
-  if (is_traffic) {
-    auto vsl = control::TrafficVsl::Create(run.traffic, sc.corridor.lanes);
-    if (!vsl.ok()) return vsl.status();
-    traffic_vsl = std::move(vsl).value();
-  }
-  auto period_of = [&control](double clock_s) {
-    return control::PeriodIndex(control.target, clock_s);
-  };
-  auto est = traffic::WindowEstimator::Create(control.window_s);
-  if (!est.ok()) return est.status();
-  traffic::WindowEstimator estimator = std::move(est).value();
-  std::vector<LoopReceiver> loop_receivers = spec.receivers;
-  if (loop_receivers.empty()) {
+  Status PrepareReceivers();
+  Status PrepareGantries();
+  void InitResult();
+  void Sense();
+  void AccountE1(double t, bool evaluated, std::size_t period);
+  void AccountSample(double t, bool evaluated, std::size_t period);
+  void AccountAir(bool evaluated, std::size_t period);
+  Status Control(double t, bool evaluated);
+  ControlRow Row(const traffic::TrafficState& state, double t, double clock_s) const;
+  Status Actuate(std::size_t gantry, const Aspect& aspect, double t, double clock_s);
+  void Finish();
+
+  sim::Simulator* sim_;
+  const LoopSpec& spec_;
+  const config::Scenario& sc_;
+  Grid grid_;
+  Target target_;
+  std::size_t P_;
+  RunResult rec_;
+  std::vector<LoopReceiver> loop_receivers_;
+  std::vector<ReceiverState> receivers_;
+  bool any_mirror_ = false;
+  double mirror_y_m_ = 0;
+  std::vector<GantryState> gantries_;
+  traffic::StabilityTracker stability_;
+  MobilityTracker mobility_;
+  sim::ZoneTotals zone_prev_{};
+  std::array<MeanAcc, 3> interval_speed_{};
+  // Buffers reused every step.
+  std::vector<traffic::Observation> entries_;
+  std::vector<int> exits_, e2_exits_;
+  std::vector<traffic::VehicleSample> on_e1_, on_e2_;
+  std::vector<acoustics::PointSource> sources_, mirrored_;
+};
+
+Status Loop::PrepareReceivers() {
+  loop_receivers_ = spec_.receivers;
+  if (loop_receivers_.empty()) {
     LoopReceiver paper;
     paper.spec.name = "paper";
-    paper.position = spec.receiver;
-    loop_receivers.push_back(paper);
+    paper.position = spec_.receiver;
+    loop_receivers_.push_back(paper);
   }
-  std::vector<acoustics::Receiver> receivers;
-  for (const LoopReceiver& lr : loop_receivers) {
-    auto rec_or = sc.acoustics.propagation.model == acoustics::ReceiverModel::kCnossos
-                      ? acoustics::Receiver::CreateCnossos(*spec.model, lr.position,
-                                                           ev.source_height_m, spec.road)
-                      : acoustics::Receiver::Create(*spec.model, lr.position, ev.source_height_m);
-    if (!rec_or.ok()) return rec_or.status();
-    receivers.push_back(std::move(rec_or).value());
+  const config::EvaluationSpec& ev = sc_.evaluation;
+  const bool cnossos = sc_.acoustics.propagation.model == acoustics::ReceiverModel::kCnossos;
+  for (const LoopReceiver& lr : loop_receivers_) {
+    auto r = cnossos ? acoustics::Receiver::CreateCnossos(*spec_.model, lr.position,
+                                                          ev.source_height_m, spec_.road)
+                     : acoustics::Receiver::Create(*spec_.model, lr.position, ev.source_height_m);
+    if (!r.ok()) return r.status();
+    receivers_.push_back({std::move(r).value(), lr.mirror, acoustics::SlidingLeq(grid_.window_samples)});
+    any_mirror_ = any_mirror_ || lr.mirror;
   }
-  const acoustics::Receiver& receiver = receivers.front();
-  bool any_mirror = false;
-  for (const LoopReceiver& lr : loop_receivers) any_mirror = any_mirror || lr.mirror;
+  mirror_y_m_ = loop_receivers_.front().mirror_y_m;  // the centreline, alike for all
+  return Status::Ok();
+}
 
-  RunResult rec;
-  rec.scenario_name = run.name;
-  rec.controller = is_controller;
-  rec.num_stages = static_cast<int>(control.stages.size());
-  for (const auto& p : control.target.periods) rec.period_names.push_back(p.name);
-  if (has_target) rec.period_means_dba = means;
-  const std::size_t P = num_periods;
-  rec.leq.assign(P + 1, {});
-  rec.receiver_model = receiver.model();
-  const bool paper_too = rec.receiver_model != acoustics::ReceiverModel::kPaper;
-  if (paper_too) rec.leq_paper.assign(P + 1, {});
-  rec.speed_kmh.assign(P + 1, {});
-  rec.stage_intervals.assign(
-      P, std::vector<std::int64_t>(static_cast<std::size_t>(rec.num_stages), 0));
-  rec.transitions.assign(P, 0);
-  rec.mobility.assign(P + 1, {});
-  rec.air.assign(P + 1, {});
-  rec.evaluated_s.assign(P + 1, 0.0);
-  rec.receiver.reserve(static_cast<std::size_t>(end_steps / sample_steps + 1));
-  rec.sample_interval_s = ev.sample_interval_s;
-  rec.indicators = ev.indicators;
-  for (const LoopReceiver& lr : loop_receivers) rec.receiver_specs.push_back(lr.spec);
-  rec.more_receivers.resize(loop_receivers.size() - 1);
-  std::vector<acoustics::SlidingLeq> more_leq60;
-  for (ReceiverTrack& tr : rec.more_receivers) {
-    tr.rows.reserve(rec.receiver.capacity());
-    tr.leq.assign(P + 1, {});
-    if (paper_too) tr.leq_paper.assign(P + 1, {});
-    more_leq60.emplace_back(static_cast<std::size_t>(window_samples));
+Status Loop::PrepareGantries() {
+  auto est = traffic::WindowEstimator::Create(target_.control.window_s);
+  if (!est.ok()) return est.status();
+  auto policy = MakeLimitPolicy(*spec_.run, target_.control, *spec_.model, target_.profile,
+                                sc_.corridor.lanes);
+  if (!policy.ok()) return policy.status();
+  GantryState g{std::move(policy).value(), std::move(est).value(), {}};
+  g.shown = g.policy->Initial(grid_.clock0_s);
+  gantries_.push_back(std::move(g));
+  return Status::Ok();
+}
+
+void Loop::InitResult() {
+  const control::ControlSpec& control = target_.control;
+  rec_.scenario_name = spec_.run->name;
+  rec_.controller = spec_.run->kind == config::ScenarioKind::kController;
+  rec_.num_stages = static_cast<int>(control.stages.size());
+  for (const auto& p : control.target.periods) rec_.period_names.push_back(p.name);
+  rec_.period_means_dba = target_.means;
+  rec_.receiver_model = receivers_.front().receiver.model();
+  const bool paper_too = rec_.receiver_model != acoustics::ReceiverModel::kPaper;
+  const auto rows = static_cast<std::size_t>(grid_.end_steps / grid_.sample_steps + 1);
+  for (const LoopReceiver& lr : loop_receivers_) {
+    rec_.receiver_specs.push_back(lr.spec);
+    ReceiverTrack tr;
+    tr.rows.reserve(rows);
+    tr.leq.assign(P_ + 1, {});
+    if (paper_too) tr.leq_paper.assign(P_ + 1, {});
+    rec_.receivers.push_back(std::move(tr));
   }
-  rec.control.reserve(static_cast<std::size_t>(end_steps / control_steps + 1));
-
-  traffic::StabilityTracker stability(control.groups);
-  acoustics::SlidingLeq leq60(static_cast<std::size_t>(window_samples));
-  std::vector<traffic::Observation> entries;
-  std::vector<int> exits, e2_exits;
-  std::vector<traffic::VehicleSample> on_e1, on_e2;
-  std::vector<acoustics::PointSource> sources;   // on_e2 as the receiver sees it
-  std::vector<acoustics::PointSource> mirrored;  // reflected about the centreline
-  entries.reserve(256);
-  exits.reserve(64);
-  on_e1.reserve(512);
-  on_e2.reserve(512);
-  sources.reserve(512);
-  std::array<MeanAcc, 3> interval_speed{};
-  MobilityTracker mobility(sc, control, &rec);
-  sim::ZoneTotals zone_prev{};
-
-  // --- Initial limits (t = 0) -----------------------------------------------------------
-  control::StageSpec limits = is_controller ? controller->stage(controller->active_stage())
-                              : is_schedule ? control::ScheduleLimitsAt(run.schedule, clock0_s)
-                              : is_traffic  ? run.traffic.baseline
-                                            : run.limits;
-  const int static_stage = is_controller ? -1 : StageOf(control.stages, run.limits);
-  NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
-  rec.limit_changes.push_back({0.0, clock0_s,
-                               is_controller ? controller->active_stage() : static_stage,
-                               limits.pass_kmh, limits.hgv_kmh});
-  int prev_active = is_controller ? controller->active_stage() : static_stage;
-  if (is_comparator) {
-    prev_active = StageOf(control.stages, limits);
-    rec.limit_changes.back().stage = prev_active;
+  for (std::size_t g = 0; g < gantries_.size(); ++g) {
+    GantryTrack tr;
+    tr.control.reserve(static_cast<std::size_t>(grid_.end_steps / grid_.control_steps + 1));
+    tr.stage_intervals.assign(
+        P_, std::vector<std::int64_t>(static_cast<std::size_t>(rec_.num_stages), 0));
+    tr.transitions.assign(P_, 0);
+    rec_.gantries.push_back(std::move(tr));
   }
-  control::StageSpec applied = limits;
+  rec_.sample_interval_s = sc_.evaluation.sample_interval_s;
+  rec_.indicators = sc_.evaluation.indicators;
+  rec_.speed_kmh.assign(P_ + 1, {});
+  rec_.mobility.assign(P_ + 1, {});
+  rec_.air.assign(P_ + 1, {});
+  rec_.evaluated_s.assign(P_ + 1, 0.0);
+  entries_.reserve(256);
+  exits_.reserve(64);
+  on_e1_.reserve(512);
+  on_e2_.reserve(512);
+  sources_.reserve(512);
+}
 
-  for (std::int64_t n = 1; n <= end_steps; ++n) {
-    // step
-    Status st = simulator.Step();
-    if (!st.ok()) return st;
-    const double t = static_cast<double>(n) * dt;
-    const bool evaluated = t > discard_s + 1e-9;
+Status Loop::Prepare() {
+  NOISEVSL_RETURN_IF_ERROR(PrepareReceivers());
+  NOISEVSL_RETURN_IF_ERROR(PrepareGantries());
+  InitResult();
+  // The initial aspect of every gantry (t = 0).
+  for (std::size_t g = 0; g < gantries_.size(); ++g) {
+    const Aspect a = gantries_[g].shown;
+    NOISEVSL_RETURN_IF_ERROR(sim_->SetLimits(a.limits.pass_kmh, a.limits.hgv_kmh));
+    rec_.gantries[g].limit_changes.push_back(
+        {0.0, grid_.clock0_s, a.stage, a.limits.pass_kmh, a.limits.hgv_kmh});
+  }
+  return Status::Ok();
+}
 
-    // sense: passages at the E1 entrance
-    entries.clear();
-    simulator.TakeE1Entries(&entries);
-    for (const traffic::Observation& o : entries) estimator.Add(o);
+// sense: passages at the E1 entrance, into every gantry's estimator (one gantry today).
+void Loop::Sense() {
+  entries_.clear();
+  sim_->TakeE1Entries(&entries_);
+  for (const traffic::Observation& o : entries_) gantries_.front().estimator.Add(o);
+}
 
-    // account: stability on E1 (every step)
-    simulator.VehiclesOn(sim::Zone::kE1, &on_e1);
-    stability.Observe(t, on_e1);
-    // account: mobility (E1 every step, passages out of E2) and air (every step)
-    mobility.Observe(t, on_e1);
-    e2_exits.clear();
-    simulator.TakeE2Exits(&e2_exits);
-    const std::size_t step_period = static_cast<std::size_t>(period_of(clock0_s + t));
-    mobility.Exits(t, e2_exits, evaluated, step_period, discard_s);
-    exits.clear();
-    simulator.TakeE1Exits(&exits);
-    for (int h : exits) {
-      const double entry = stability.EntryTime(h);
-      stability.Finish(h, entry >= discard_s);
+// account: stability and mobility on E1 (every step), passages out of E2.
+void Loop::AccountE1(double t, bool evaluated, std::size_t period) {
+  sim_->VehiclesOn(sim::Zone::kE1, &on_e1_);
+  stability_.Observe(t, on_e1_);
+  mobility_.Observe(t, on_e1_);
+  e2_exits_.clear();
+  sim_->TakeE2Exits(&e2_exits_);
+  mobility_.Exits(t, e2_exits_, evaluated, period, grid_.discard_s);
+  exits_.clear();
+  sim_->TakeE1Exits(&exits_);
+  for (int h : exits_) stability_.Finish(h, stability_.EntryTime(h) >= grid_.discard_s);
+  stability_.DropStale();
+}
+
+// account: every receiver and the E2 speeds (every sample_interval_s).
+void Loop::AccountSample(double t, bool evaluated, std::size_t period) {
+  sim_->VehiclesOn(sim::Zone::kE2, &on_e2_);
+  mobility_.Observe(t, on_e2_);
+  sources_.clear();
+  for (const traffic::VehicleSample& v : on_e2_)
+    sources_.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
+  if (any_mirror_) {
+    mirrored_ = sources_;
+    for (acoustics::PointSource& m : mirrored_) m.y_m = 2 * mirror_y_m_ - m.y_m;
+  }
+  const double clock = grid_.clock0_s + t;
+  for (std::size_t i = 0; i < receivers_.size(); ++i) {
+    ReceiverState& r = receivers_[i];
+    const acoustics::ReceiverSample s = r.receiver.Sample(r.mirror ? mirrored_ : sources_);
+    r.window.Add(s.lp_dba);
+    if (!evaluated) continue;
+    ReceiverTrack& tr = rec_.receivers[i];
+    tr.rows.push_back({t, clock, s.lp_dba, r.window.LeqDb(), s.vehicles});
+    for (std::size_t q : {period, P_}) {
+      tr.leq[q].Add(s.lp_dba);
+      if (!tr.leq_paper.empty()) tr.leq_paper[q].Add(s.lp_paper_dba);
     }
-    stability.DropStale();
-
-    // account: receiver and E2 speeds (every sample_interval_s)
-    if (n % sample_steps == 0) {
-      simulator.VehiclesOn(sim::Zone::kE2, &on_e2);
-      mobility.Observe(t, on_e2);
-      sources.clear();
-      for (const traffic::VehicleSample& v : on_e2)
-        sources.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
-      if (any_mirror) {
-        mirrored = sources;
-        const double y2 = 2 * loop_receivers.front().mirror_y_m;
-        for (acoustics::PointSource& m : mirrored) m.y_m = y2 - m.y_m;
-      }
-      const acoustics::ReceiverSample s =
-          receiver.Sample(loop_receivers.front().mirror ? mirrored : sources);
-      leq60.Add(s.lp_dba);
-      for (std::size_t i = 1; i < receivers.size(); ++i) {
-        const acoustics::ReceiverSample si =
-            receivers[i].Sample(loop_receivers[i].mirror ? mirrored : sources);
-        acoustics::SlidingLeq& w = more_leq60[i - 1];
-        w.Add(si.lp_dba);
-        if (!evaluated) continue;
-        ReceiverTrack& tr = rec.more_receivers[i - 1];
-        const double clock = clock0_s + t;
-        const std::size_t p = static_cast<std::size_t>(period_of(clock));
-        tr.rows.push_back({t, clock, si.lp_dba, w.LeqDb(), si.vehicles});
-        tr.leq[p].Add(si.lp_dba);
-        tr.leq[P].Add(si.lp_dba);
-        if (paper_too) {
-          tr.leq_paper[p].Add(si.lp_paper_dba);
-          tr.leq_paper[P].Add(si.lp_paper_dba);
-        }
-      }
-      if (evaluated) {
-        const double clock = clock0_s + t;
-        const std::size_t p = static_cast<std::size_t>(period_of(clock));
-        rec.receiver.push_back({t, clock, s.lp_dba, leq60.LeqDb(), s.vehicles});
-        rec.leq[p].Add(s.lp_dba);
-        rec.leq[P].Add(s.lp_dba);
-        if (paper_too) {
-          rec.leq_paper[p].Add(s.lp_paper_dba);
-          rec.leq_paper[P].Add(s.lp_paper_dba);
-        }
-        rec.clamped_speeds += s.clamped;
-        for (const traffic::VehicleSample& v : on_e2) {
-          const double kmh = v.speed_mps * 3.6;
-          const int g = control.groups[acoustics::Index(v.category)] == traffic::LimitGroup::kHgv
-                            ? kGroupHgv
-                            : kGroupCar;
-          rec.speed_kmh[p][g].Add(kmh);
-          rec.speed_kmh[p][kGroupAll].Add(kmh);
-          rec.speed_kmh[P][g].Add(kmh);
-          rec.speed_kmh[P][kGroupAll].Add(kmh);
-          interval_speed[g].Add(kmh);
-          interval_speed[kGroupAll].Add(kmh);
-        }
-      }
+  }
+  if (!evaluated) return;
+  for (const traffic::VehicleSample& v : on_e2_) {
+    const double kmh = v.speed_mps * 3.6;
+    if (kmh < acoustics::kCnossosSpeedFloorKmh) ++rec_.clamped_speeds;
+    const int g = GroupOf(v.category);
+    for (std::size_t q : {period, P_}) {
+      rec_.speed_kmh[q][g].Add(kmh);
+      rec_.speed_kmh[q][kGroupAll].Add(kmh);
     }
+    interval_speed_[g].Add(kmh);
+    interval_speed_[kGroupAll].Add(kmh);
+  }
+}
 
-    // account: air (the simulator's E1 + E2 totals; SUMO reads them with the E2 samples)
-    {
-      const sim::ZoneTotals z = simulator.zone_totals();
-      if (evaluated) {
-        for (std::size_t q : {step_period, P}) {
-          AirAcc& a = rec.air[q];
-          a.co2_mg += z.co2_mg - zone_prev.co2_mg;
-          a.nox_mg += z.nox_mg - zone_prev.nox_mg;
-          a.pm10_mg += z.pm10_mg - zone_prev.pm10_mg;
-          a.vehicle_m += z.vehicle_m - zone_prev.vehicle_m;
-          rec.evaluated_s[q] += dt;
-        }
-      }
-      zone_prev = z;
+// account: air (the simulator's E1 + E2 totals; SUMO reads them with the E2 samples).
+void Loop::AccountAir(bool evaluated, std::size_t period) {
+  const sim::ZoneTotals z = sim_->zone_totals();
+  if (evaluated) {
+    for (std::size_t q : {period, P_}) {
+      AirAcc& a = rec_.air[q];
+      a.co2_mg += z.co2_mg - zone_prev_.co2_mg;
+      a.nox_mg += z.nox_mg - zone_prev_.nox_mg;
+      a.pm10_mg += z.pm10_mg - zone_prev_.pm10_mg;
+      a.vehicle_m += z.vehicle_m - zone_prev_.vehicle_m;
+      rec_.evaluated_s[q] += grid_.dt_s;
     }
+  }
+  zone_prev_ = z;
+}
 
-    // estimate → decide → actuate (every control interval)
-    if (n % control_steps == 0) {
-      const double clock = clock0_s + t;
-      const traffic::TrafficState state = estimator.Estimate(t);
-      ControlRow row{};
-      row.time_s = t;
-      row.clock_s = clock;
-      row.period = period_of(clock);
-      std::array<acoustics::CategoryFlow, acoustics::kCategories> flows{};
-      std::size_t nf = 0;
-      for (acoustics::Category c : acoustics::kAllCategories) {
-        const traffic::CategoryState& cs = state.categories[acoustics::Index(c)];
-        row.flow_vph[acoustics::Index(c)] = cs.flow_vph;
-        if (cs.count > 0) flows[nf++] = {c, cs.flow_vph, cs.mean_speed_kmh};
-      }
-      row.indicator_obs_dba = spec.model->LineLwATotal(std::span(flows.data(), nf));
-      row.target_dba = target ? target->TargetDba(clock) : kNaN;
-      if (is_controller) {
-        const control::Decision d = controller->Decide(state, clock);
-        row.indicator_dba = d.indicator_dba;
-        row.desired_stage = d.desired_stage;
-        row.active_stage = d.active_stage;
-        row.persistence_count = d.persistence_count;
-        row.reason = control::ReasonName(d.reason);
-        limits = d.limits;
-      } else {
-        for (int k = 0; k < rec.num_stages; ++k) {
-          const control::StageSpec& stage = control.stages[static_cast<std::size_t>(k)];
-          row.indicator_dba[k] =
-              control::StageIndicatorDba(*spec.model, stage, control.groups, state);
-        }
-        row.desired_stage = row.active_stage = static_stage;
-        row.persistence_count = 0;
-        row.reason = "static";
-        if (is_schedule) {
-          limits = control::ScheduleLimitsAt(run.schedule, clock);
-          row.reason = "schedule";
-        } else if (is_traffic) {
-          const control::TrafficDecision d = traffic_vsl->Decide(state, t);
-          limits = d.limits;
-          row.reason =
-              d.level < 0
-                  ? std::string_view("baseline")
-                  : std::string_view(run.traffic.levels[static_cast<std::size_t>(d.level)].name);
-        }
-        if (is_comparator) row.desired_stage = row.active_stage = StageOf(control.stages, limits);
-      }
-      row.pass_kmh = limits.pass_kmh;
-      row.hgv_kmh = limits.hgv_kmh;
-      for (int g = 0; g < 3; ++g) row.speed_e2_kmh[g] = interval_speed[g].Mean();
-      interval_speed = {};
-      // actuate
-      if (is_controller && row.active_stage != prev_active) {
-        NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
-        rec.limit_changes.push_back({t, clock, row.active_stage, limits.pass_kmh, limits.hgv_kmh});
-      }
-      // Comparators change limits that may lie off the stage table: compare the limits.
-      const bool comparator_change = is_comparator && (limits.pass_kmh != applied.pass_kmh ||
-                                                       limits.hgv_kmh != applied.hgv_kmh);
-      if (comparator_change) {
-        NOISEVSL_RETURN_IF_ERROR(simulator.SetLimits(limits.pass_kmh, limits.hgv_kmh));
-        rec.limit_changes.push_back({t, clock, row.active_stage, limits.pass_kmh, limits.hgv_kmh});
-        applied = limits;
-      }
-      if (evaluated) {
-        const std::size_t p = static_cast<std::size_t>(row.period);
-        if (row.active_stage >= 0)
-          ++rec.stage_intervals[p][static_cast<std::size_t>(row.active_stage)];
-        if (is_comparator ? comparator_change : row.active_stage != prev_active)
-          ++rec.transitions[p];
-        rec.control.push_back(row);
-      }
-      prev_active = row.active_stage;
+// The observed part of a control row: flows, the indicator at the observed speeds, target.
+ControlRow Loop::Row(const traffic::TrafficState& state, double t, double clock_s) const {
+  ControlRow row{};
+  row.time_s = t;
+  row.clock_s = clock_s;
+  row.period = static_cast<int>(PeriodAt(clock_s));
+  std::array<acoustics::CategoryFlow, acoustics::kCategories> flows{};
+  std::size_t nf = 0;
+  for (acoustics::Category c : acoustics::kAllCategories) {
+    const traffic::CategoryState& cs = state.categories[acoustics::Index(c)];
+    row.flow_vph[acoustics::Index(c)] = cs.flow_vph;
+    if (cs.count > 0) flows[nf++] = {c, cs.flow_vph, cs.mean_speed_kmh};
+  }
+  row.indicator_obs_dba = spec_.model->LineLwATotal(std::span(flows.data(), nf));
+  row.target_dba = target_.profile ? target_.profile->TargetDba(clock_s) : kNaN;
+  return row;
+}
 
-      const sim::Counters c = simulator.counters();
-      if (c.teleports > sc.experiment.max_teleports) {
-        return Status::External(fmt::format(
-            "teleport storm: {} teleports by t = {:.0f} s, more than experiment.max_teleports = {} "
-            "(demand too high for the corridor, or a broken network)",
-            c.teleports, t, sc.experiment.max_teleports));
-      }
-    }
-    if (n % progress_steps == 0) {
-      if (spec.progress) spec.progress(t / 3600.0);
+// actuate: the simulator and limits.csv follow a gantry's aspect when it changes.
+Status Loop::Actuate(std::size_t gantry, const Aspect& aspect, double t, double clock_s) {
+  NOISEVSL_RETURN_IF_ERROR(sim_->SetLimits(aspect.limits.pass_kmh, aspect.limits.hgv_kmh));
+  rec_.gantries[gantry].limit_changes.push_back(
+      {t, clock_s, aspect.stage, aspect.limits.pass_kmh, aspect.limits.hgv_kmh});
+  gantries_[gantry].shown = aspect;
+  return Status::Ok();
+}
+
+// estimate → decide → actuate, every control interval, for every gantry.
+Status Loop::Control(double t, bool evaluated) {
+  const double clock = grid_.clock0_s + t;
+  for (std::size_t g = 0; g < gantries_.size(); ++g) {
+    GantryState& gs = gantries_[g];
+    const traffic::TrafficState state = gs.estimator.Estimate(t);
+    ControlRow row = Row(state, t, clock);
+    const PolicyDecision d = gs.policy->Decide(state, t, clock);
+    row.indicator_dba = d.indicator_dba;
+    row.desired_stage = d.desired_stage;
+    row.active_stage = d.aspect.stage;
+    row.persistence_count = d.persistence_count;
+    row.reason = d.reason;
+    row.pass_kmh = d.aspect.limits.pass_kmh;
+    row.hgv_kmh = d.aspect.limits.hgv_kmh;
+    for (std::size_t k = 0; k < 3; ++k) row.speed_e2_kmh[k] = interval_speed_[k].Mean();
+    const bool changed = AspectChanged(d.aspect, gs.shown);
+    if (changed) NOISEVSL_RETURN_IF_ERROR(Actuate(g, d.aspect, t, clock));
+    if (!evaluated) continue;
+    GantryTrack& tr = rec_.gantries[g];
+    const auto p = static_cast<std::size_t>(row.period);
+    if (row.active_stage >= 0) ++tr.stage_intervals[p][static_cast<std::size_t>(row.active_stage)];
+    if (changed) ++tr.transitions[p];
+    tr.control.push_back(row);
+  }
+  interval_speed_ = {};
+  const sim::Counters c = sim_->counters();
+  if (c.teleports > sc_.experiment.max_teleports) {
+    return Status::External(fmt::format(
+        "teleport storm: {} teleports by t = {:.0f} s, more than experiment.max_teleports = {} "
+        "(demand too high for the corridor, or a broken network)",
+        c.teleports, t, sc_.experiment.max_teleports));
+  }
+  return Status::Ok();
+}
+
+void Loop::Finish() {
+  rec_.counters = sim_->counters();
+  rec_.stability = stability_.records();
+  rec_.stability_names.reserve(rec_.stability.size());
+  for (const traffic::VehicleStability& v : rec_.stability)
+    rec_.stability_names.push_back(sim_->VehicleName(v.handle));
+  rec_.stability_car = stability_.Summary(traffic::LimitGroup::kPassenger);
+  rec_.stability_hgv = stability_.Summary(traffic::LimitGroup::kHgv);
+  rec_.sim_time_s = static_cast<double>(grid_.end_steps) * grid_.dt_s;
+}
+
+Result<RunResult> Loop::Run() {
+  for (std::int64_t n = 1; n <= grid_.end_steps; ++n) {
+    NOISEVSL_RETURN_IF_ERROR(sim_->Step());
+    const double t = static_cast<double>(n) * grid_.dt_s;
+    const bool evaluated = t > grid_.discard_s + 1e-9;
+    const std::size_t period = PeriodAt(grid_.clock0_s + t);
+    Sense();
+    AccountE1(t, evaluated, period);
+    if (n % grid_.sample_steps == 0) AccountSample(t, evaluated, period);
+    AccountAir(evaluated, period);
+    if (n % grid_.control_steps == 0) NOISEVSL_RETURN_IF_ERROR(Control(t, evaluated));
+    if (n % grid_.progress_steps == 0) {
+      if (spec_.progress) spec_.progress(t / 3600.0);
       if (CancelRequested()) {
         return Status::Cancelled(fmt::format("run stopped by a signal at t = {:.0f} s", t));
       }
     }
   }
+  Finish();
+  return std::move(rec_);
+}
 
-  rec.counters = simulator.counters();
-  rec.stability = stability.records();
-  rec.stability_names.reserve(rec.stability.size());
-  for (const traffic::VehicleStability& v : rec.stability)
-    rec.stability_names.push_back(simulator.VehicleName(v.handle));
-  rec.stability_car = stability.Summary(traffic::LimitGroup::kPassenger);
-  rec.stability_hgv = stability.Summary(traffic::LimitGroup::kHgv);
-  rec.sim_time_s = static_cast<double>(end_steps) * dt;
-  return rec;
+}  // namespace
+
+double MeanAcc::Mean() const { return n > 0 ? sum / static_cast<double>(n) : kNaN; }
+
+Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
+  auto grid = GridOf(*spec.scenario);
+  if (!grid.ok()) return grid.status();
+  auto target = TargetOf(spec);
+  if (!target.ok()) return target.status();
+  Loop loop(&simulator, spec, *grid, std::move(target).value());
+  NOISEVSL_RETURN_IF_ERROR(loop.Prepare());
+  return loop.Run();
 }
 
 }  // namespace noisevsl::experiment

@@ -36,7 +36,7 @@ std::string ControlCsv(const RunResult& r) {
   results::ControlSeries s;
   s.num_stages = r.num_stages;
   s.indicator_stage_dba.resize(static_cast<std::size_t>(r.num_stages));
-  for (const ControlRow& row : r.control) {
+  for (const ControlRow& row : r.gantries.front().control) {
     s.time_s.push_back(row.time_s);
     s.clock_s.push_back(row.clock_s);
     s.period.push_back(r.period_names[static_cast<std::size_t>(row.period)]);
@@ -77,7 +77,7 @@ std::string StabilityCsv(const RunResult& r) {
 
 std::string LimitsCsv(const RunResult& r) {
   results::LimitsSeries s;
-  for (const LimitChange& c : r.limit_changes) {
+  for (const LimitChange& c : r.gantries.front().limit_changes) {
     s.time_s.push_back(c.time_s);
     s.clock_s.push_back(c.clock_s);
     s.stage.push_back(StageOrNaN(c.stage));
@@ -98,14 +98,14 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   s.noisevsl_version = meta.noisevsl_version;
   s.wall_time_s = meta.wall_time_s;
   s.sim_time_s = r.sim_time_s;
-  s.leq_dba.emplace_back("24h", r.leq[P].LeqDb());
-  for (std::size_t p = 0; p < P; ++p) s.leq_dba.emplace_back(r.period_names[p], r.leq[p].LeqDb());
+  s.leq_dba.emplace_back("24h", r.receivers.front().leq[P].LeqDb());
+  for (std::size_t p = 0; p < P; ++p) s.leq_dba.emplace_back(r.period_names[p], r.receivers.front().leq[p].LeqDb());
   if (r.receiver_model != acoustics::ReceiverModel::kPaper) {
     s.receiver_model = acoustics::ReceiverModelName(r.receiver_model);
     s.leq_paper_dba.emplace();
-    s.leq_paper_dba->emplace_back("24h", r.leq_paper[P].LeqDb());
+    s.leq_paper_dba->emplace_back("24h", r.receivers.front().leq_paper[P].LeqDb());
     for (std::size_t p = 0; p < P; ++p)
-      s.leq_paper_dba->emplace_back(r.period_names[p], r.leq_paper[p].LeqDb());
+      s.leq_paper_dba->emplace_back(r.period_names[p], r.receivers.front().leq_paper[p].LeqDb());
   }
   const char* kClass[3] = {"car", "hgv", "all"};
   for (std::size_t g = 0; g < 3; ++g) {
@@ -119,13 +119,13 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   }
   for (std::size_t p = 0; p < P; ++p) {
     std::int64_t total = 0;
-    for (std::int64_t c : r.stage_intervals[p]) total += c;
+    for (std::int64_t c : r.gantries.front().stage_intervals[p]) total += c;
     results::PeriodStages st;
     st.period = r.period_names[p];
-    for (std::int64_t c : r.stage_intervals[p]) {
+    for (std::int64_t c : r.gantries.front().stage_intervals[p]) {
       st.share.push_back(total > 0 ? static_cast<double>(c) / static_cast<double>(total) : 0.0);
     }
-    st.transitions = r.transitions[p];
+    st.transitions = r.gantries.front().transitions[p];
     st.intervals = total;
     s.stages.push_back(std::move(st));
   }

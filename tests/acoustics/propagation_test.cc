@@ -329,8 +329,10 @@ RC_GTEST_PROP(PropagationProperties, BlockingScreenNeverLouderOverHardGround, ()
   }
 }
 
-// Raising a blocking screen by 1 mm changes A_dif by little (continuity above the ray), and
-// a higher screen gives a larger path difference.
+// Raising a blocking screen by 10 µm changes A_dif by little (continuity above the ray), and
+// a higher screen gives a larger path difference. Near grazing A_dif is steep (at 8 kHz,
+// d A_dif / d delta = 10 lg e · 40 / (3 lambda) ≈ 1.4 dB per mm of path difference), so the
+// step is small against it: a 1 mm step exceeded 0.2 dB in about 1 of 20 runs of 100 cases.
 RC_GTEST_PROP(PropagationProperties, ContinuousInScreenHeight, ()) {
   PropagationPath p = *FlatSite();
   const double at = *rc::gen::inRange(5, 95) / 100.0;
@@ -338,13 +340,13 @@ RC_GTEST_PROP(PropagationProperties, ContinuousInScreenHeight, ()) {
   const double top = line + *rc::gen::inRange(1, 1000) / 100.0;
   p.screens = {{p.receiver.d_m * at, top}};
   auto a = ComputeAttenuation(p, Atmosphere{});
-  p.screens[0].top_z_m = top + 1e-3;
+  p.screens[0].top_z_m = top + 1e-5;
   auto b = ComputeAttenuation(p, Atmosphere{});
   RC_ASSERT(a.ok() && b.ok());
   RC_ASSERT(b->delta_h_m > a->delta_h_m);
   for (int i = 0; i < kBands; ++i) {
-    RC_ASSERT(std::abs(b->a_boundary_h_db[i] - a->a_boundary_h_db[i]) < 0.2);
-    RC_ASSERT(std::abs(b->a_boundary_f_db[i] - a->a_boundary_f_db[i]) < 0.2);
+    RC_ASSERT(std::abs(b->a_boundary_h_db[i] - a->a_boundary_h_db[i]) < 0.05);
+    RC_ASSERT(std::abs(b->a_boundary_f_db[i] - a->a_boundary_f_db[i]) < 0.05);
   }
 }
 

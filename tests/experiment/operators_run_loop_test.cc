@@ -86,18 +86,18 @@ TEST(OperatorsRunLoopTest, ScheduleChangesTheLimitsAtTheConfiguredHour) {
     EXPECT_DOUBLE_EQ(calls[1].time_s, 3600);  // 22:00
     EXPECT_DOUBLE_EQ(calls[1].pass_kmh, night.pass_kmh);
     EXPECT_DOUBLE_EQ(calls[1].hgv_kmh, night.hgv_kmh);
-    ASSERT_EQ(r->limit_changes.size(), 2u);
-    EXPECT_EQ(r->limit_changes[1].stage, name == std::string("A66") ? 0 : -1);  // 80/60: off table
-    EXPECT_EQ(r->limit_changes[0].stage, name == std::string("A66") ? -1 : 0);
-    for (const ControlRow& row : r->control) {
+    ASSERT_EQ(r->gantries.front().limit_changes.size(), 2u);
+    EXPECT_EQ(r->gantries.front().limit_changes[1].stage, name == std::string("A66") ? 0 : -1);  // 80/60: off table
+    EXPECT_EQ(r->gantries.front().limit_changes[0].stage, name == std::string("A66") ? -1 : 0);
+    for (const ControlRow& row : r->gantries.front().control) {
       const control::StageSpec want = row.clock_s < 22 * 3600 ? day : night;
       EXPECT_DOUBLE_EQ(row.pass_kmh, want.pass_kmh) << row.clock_s;
       EXPECT_EQ(row.reason, "schedule");
     }
     // Long after 22:00 the cars drive the night limit on E2 (min(free 40 m/s, limit)).
-    EXPECT_NEAR(r->control.back().speed_e2_kmh[kGroupCar], night.pass_kmh, 1e-9);
+    EXPECT_NEAR(r->gantries.front().control.back().speed_e2_kmh[kGroupCar], night.pass_kmh, 1e-9);
     std::int64_t transitions = 0;
-    for (std::int64_t t : r->transitions) transitions += t;
+    for (std::int64_t t : r->gantries.front().transitions) transitions += t;
     EXPECT_EQ(transitions, 1);
   }
 }
@@ -118,9 +118,9 @@ TEST(OperatorsRunLoopTest, TrafficVslSwitchesOnFlowWithHysteresis) {
   EXPECT_DOUBLE_EQ(calls[2].pass_kmh, 100);
   EXPECT_GT(calls[2].time_s, 1800);
   EXPECT_LE(calls[2].time_s, 1800 + 120);
-  EXPECT_EQ(r->control[10].reason, "harmonisation");
-  EXPECT_EQ(r->control.back().reason, "baseline");
-  EXPECT_EQ(r->control[10].active_stage, 2);  // 80/80 is stage 2 of the table
+  EXPECT_EQ(r->gantries.front().control[10].reason, "harmonisation");
+  EXPECT_EQ(r->gantries.front().control.back().reason, "baseline");
+  EXPECT_EQ(r->gantries.front().control[10].active_stage, 2);  // 80/80 is stage 2 of the table
 }
 
 // Travel time through E1 + E2 (2000 m): cars at min(40 m/s, 100 km/h) = 27.78 m/s take 72 s,

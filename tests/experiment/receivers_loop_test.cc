@@ -75,24 +75,24 @@ TEST_P(ReceiversLoop, EveryReceiverSampledUnderTheModel) {
   ASSERT_TRUE(alone.ok()) << alone.status().ToString();
   ASSERT_EQ(alone->receiver_specs.size(), 1u);
   EXPECT_EQ(alone->receiver_specs[0].name, "paper");
-  EXPECT_TRUE(alone->more_receivers.empty());
+  EXPECT_TRUE(alone->receivers.size() == 1);
 
   Fixture f(GetParam());
   auto r = f.Run(true);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ASSERT_EQ(r->receiver_specs.size(), 3u);
-  ASSERT_EQ(r->more_receivers.size(), 2u);
-  const auto& near = r->receiver;
-  const auto& left = r->more_receivers[0].rows;
-  const auto& far = r->more_receivers[1].rows;
+  ASSERT_EQ(r->receivers.size(), 3u);
+  const auto& near = r->receivers.front().rows;
+  const auto& left = r->receivers[1].rows;
+  const auto& far = r->receivers[2].rows;
   ASSERT_EQ(near.size(), 180u);  // 30 min / 10 s
   ASSERT_EQ(left.size(), near.size());
   ASSERT_EQ(far.size(), near.size());
-  ASSERT_EQ(alone->receiver.size(), near.size());
+  ASSERT_EQ(alone->receivers.front().rows.size(), near.size());
   int audible = 0;
   for (std::size_t k = 0; k < near.size(); ++k) {
     // The first receiver is the paper's: the same bits as without the list.
-    EXPECT_EQ(near[k].lp_dba, alone->receiver[k].lp_dba) << k;
+    EXPECT_EQ(near[k].lp_dba, alone->receivers.front().rows[k].lp_dba) << k;
     if (!std::isfinite(near[k].lp_dba)) continue;
     ++audible;
     EXPECT_NEAR(left[k].lp_dba, near[k].lp_dba, 1e-9) << k;
@@ -100,14 +100,14 @@ TEST_P(ReceiversLoop, EveryReceiverSampledUnderTheModel) {
     EXPECT_EQ(left[k].vehicles, near[k].vehicles);
   }
   EXPECT_GT(audible, 150);
-  EXPECT_LT(r->more_receivers[1].leq.back().LeqDb(), r->leq.back().LeqDb() - 3);
+  EXPECT_LT(r->receivers[2].leq.back().LeqDb(), r->receivers.front().leq.back().LeqDb() - 3);
   EXPECT_DOUBLE_EQ(r->receiver_specs[2].offset_m, 100);
   EXPECT_DOUBLE_EQ(*r->receiver_specs[2].along_m, 500);  // E2 midpoint, resolved
   // Per receiver the period Leq is kept as for the first.
-  EXPECT_NEAR(r->more_receivers[0].leq.back().LeqDb(), r->leq.back().LeqDb(), 1e-9);
+  EXPECT_NEAR(r->receivers[1].leq.back().LeqDb(), r->receivers.front().leq.back().LeqDb(), 1e-9);
   if (GetParam() == acoustics::ReceiverModel::kCnossos) {
-    ASSERT_FALSE(r->more_receivers[1].leq_paper.empty());
-    EXPECT_TRUE(std::isfinite(r->more_receivers[1].leq_paper.back().LeqDb()));
+    ASSERT_FALSE(r->receivers[2].leq_paper.empty());
+    EXPECT_TRUE(std::isfinite(r->receivers[2].leq_paper.back().LeqDb()));
   }
 }
 

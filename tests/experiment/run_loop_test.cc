@@ -62,7 +62,7 @@ TEST(RunLoopTest, ControllerDecisionsReachSetLimits) {
   sim::ScriptedSimulator sim(f.geo, f.Traffic(), f.scenario.control.groups, 1.0);
   auto r = f.Run("S2", &sim, {0, 0, 0});
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  const auto& rows = r->control;
+  const auto& rows = r->gantries.front().control;
   ASSERT_EQ(rows.size(), 60u);  // 1 h / 60 s
   const auto& calls = sim.limit_calls();
   ASSERT_FALSE(calls.empty());
@@ -95,7 +95,7 @@ TEST(RunLoopTest, ControllerDecisionsReachSetLimits) {
   EXPECT_NEAR(rows[2].speed_e2_kmh[kGroupCar], 100, 1e-9);
   EXPECT_NEAR(rows[2].speed_e2_kmh[kGroupHgv], 80, 1e-9);
   // Stage statistics: the whole hour is in the day period? No: 06:00–07:00 is night.
-  EXPECT_EQ(r->transitions[2], 4);
+  EXPECT_EQ(r->gantries.front().transitions[2], 4);
   // Observed flows: 15 cars and 3 HGVs per minute.
   EXPECT_NEAR(rows[10].flow_vph[0], 900, 1e-9);
   EXPECT_NEAR(rows[10].flow_vph[2], 180, 1e-9);
@@ -111,18 +111,18 @@ TEST(RunLoopTest, LimitChangesRecordEveryActuationWarmUpIncluded) {
   auto r = f.Run("S2", &sim, {0, 0, 0});
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const auto& calls = sim.limit_calls();
-  ASSERT_EQ(r->limit_changes.size(), calls.size());
+  ASSERT_EQ(r->gantries.front().limit_changes.size(), calls.size());
   for (std::size_t i = 0; i < calls.size(); ++i) {
-    EXPECT_DOUBLE_EQ(r->limit_changes[i].time_s, calls[i].time_s) << i;
-    EXPECT_DOUBLE_EQ(r->limit_changes[i].clock_s, 6 * 3600 + calls[i].time_s) << i;
-    EXPECT_DOUBLE_EQ(r->limit_changes[i].pass_kmh, calls[i].pass_kmh) << i;
-    EXPECT_DOUBLE_EQ(r->limit_changes[i].hgv_kmh, calls[i].hgv_kmh) << i;
-    EXPECT_EQ(r->limit_changes[i].stage, static_cast<int>(i)) << i;  // one stage down each time
+    EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].time_s, calls[i].time_s) << i;
+    EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].clock_s, 6 * 3600 + calls[i].time_s) << i;
+    EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].pass_kmh, calls[i].pass_kmh) << i;
+    EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].hgv_kmh, calls[i].hgv_kmh) << i;
+    EXPECT_EQ(r->gantries.front().limit_changes[i].stage, static_cast<int>(i)) << i;  // one stage down each time
   }
   // Stage 0 at t = 0, then down by one every 5 intervals: the first changes fall in the
   // discarded quarter hour, before the first control row.
   ASSERT_GE(calls.size(), 3u);
-  EXPECT_LT(r->limit_changes[1].time_s, r->control.front().time_s);
+  EXPECT_LT(r->gantries.front().limit_changes[1].time_s, r->gantries.front().control.front().time_s);
   const std::string csv = LimitsCsv(*r);
   std::size_t three_lines = 0;
   for (int k = 0; k < 3; ++k) three_lines = csv.find('\n', three_lines) + 1;
@@ -138,7 +138,7 @@ TEST(RunLoopTest, HighTargetHoldsStageZero) {
   auto r = f.Run("S2", &sim, {200, 200, 200});
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(sim.limit_calls().size(), 1u);
-  for (const ControlRow& row : r->control) EXPECT_EQ(row.active_stage, 0);
+  for (const ControlRow& row : r->gantries.front().control) EXPECT_EQ(row.active_stage, 0);
 }
 
 TEST(RunLoopTest, ControllerWithoutMeansIsAnInputError) {
@@ -162,17 +162,17 @@ TEST(RunLoopTest, StaticScenariosAndReceiverOrdering) {
   ASSERT_TRUE(r3.ok()) << r3.status().ToString();
   EXPECT_EQ(s1.limit_calls().size(), 1u);
   EXPECT_EQ(s3.limit_calls().size(), 1u);
-  EXPECT_EQ(r1->control.front().active_stage, 0);
-  EXPECT_EQ(r3->control.front().active_stage, 4);
-  EXPECT_TRUE(std::isnan(r1->control.front().target_dba));  // no means given
+  EXPECT_EQ(r1->gantries.front().control.front().active_stage, 0);
+  EXPECT_EQ(r3->gantries.front().control.front().active_stage, 4);
+  EXPECT_TRUE(std::isnan(r1->gantries.front().control.front().target_dba));  // no means given
   // Evaluated: 45 min → 270 receiver samples, 45 control rows.
-  EXPECT_EQ(r1->receiver.size(), 270u);
-  EXPECT_EQ(r1->control.size(), 45u);
-  EXPECT_DOUBLE_EQ(r1->receiver.front().time_s, 910);
+  EXPECT_EQ(r1->receivers.front().rows.size(), 270u);
+  EXPECT_EQ(r1->gantries.front().control.size(), 45u);
+  EXPECT_DOUBLE_EQ(r1->receivers.front().rows.front().time_s, 910);
   const std::size_t P = r1->period_names.size();
-  EXPECT_LT(r3->leq[P].LeqDb(), r1->leq[P].LeqDb() - 1.0);
+  EXPECT_LT(r3->receivers.front().leq[P].LeqDb(), r1->receivers.front().leq[P].LeqDb() - 1.0);
   // The stage indicators are the same traffic → the same ordering in both runs.
-  const ControlRow& row = r1->control[5];
+  const ControlRow& row = r1->gantries.front().control[5];
   for (int k = 1; k < 5; ++k) EXPECT_LE(row.indicator_dba[k], row.indicator_dba[k - 1] + 1e-9);
   // Stability: every car crosses E1 at a constant speed after entry.
   EXPECT_GT(r1->stability_car.vehicles, 100);

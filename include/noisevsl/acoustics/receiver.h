@@ -34,6 +34,10 @@ struct PointSource {
   double speed_mps = 0;
 };
 
+// CNOSSOS-EU's speed range starts at 20 km/h (Annex II §2.2.1): slower vehicles are
+// evaluated at 20 km/h and counted as clamped.
+inline constexpr double kCnossosSpeedFloorKmh = 20.0;
+
 struct ReceiverSample {
   double lp_dba = 0;  // energetic sum, -inf with no vehicle
   // The same vehicles under the paper's Eq. 5 (= lp_dba for the paper's receiver).

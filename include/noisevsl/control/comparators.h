@@ -33,7 +33,9 @@ struct ScheduleEntry {
 struct ScheduleSpec {
   std::vector<ScheduleEntry> entries;
 };
-// The limits in force at clock_s (s since midnight of day 0; any day).
+// The entry in force at clock_s (s since midnight of day 0; any day); -1: no entries.
+int ScheduleEntryAt(const ScheduleSpec& schedule, double clock_s);
+// The limits of that entry ({0, 0} without entries).
 StageSpec ScheduleLimitsAt(const ScheduleSpec& schedule, double clock_s);
 // Keys relative to the scenario table ("schedule[1].start_h"), element = schedule[] index.
 Problems ValidateSchedule(const ScheduleSpec& schedule);

@@ -1,9 +1,10 @@
 // The simulation run loop of one (scenario, seed), independent of SUMO: it drives any
 // sim::Simulator step by step with explicit phases per step
-//   step → sense (E1 passages) → account (stability on E1 every step; receiver and E2
-//   speeds every sample_interval_s) → estimate (WindowEstimator, every control.interval_s)
-//   → decide (Controller; static scenarios keep their limits but still evaluate every
-//   stage's indicator) → actuate (Simulator::SetLimits when the limits change),
+//   step → sense (E1 passages into each gantry's estimator) → account (stability and
+//   mobility on E1 every step; every receiver and the E2 speeds every sample_interval_s;
+//   air every step) → estimate (WindowEstimator, every control.interval_s) → decide (each
+//   gantry's LimitPolicy, limit_policy.h: one per scenario kind) → actuate
+//   (Simulator::SetLimits when a gantry's aspect changes),
 // and collects everything docs/outputs.md asks of a run folder. Clock: clock_s =
 // start_h·3600 + time_s. Only time after discard_h is evaluated. docs/simulation.md.
 #pragma once
@@ -132,11 +133,21 @@ struct AirAcc {
   double co2_mg = 0, nox_mg = 0, pm10_mg = 0, vehicle_m = 0;
 };
 
-// The samples of a receiver after the first (the first keeps RunResult::receiver, leq,
-// leq_paper as before).
+// The samples of one receiver: its rows (evaluated time) and its energy sums per period p
+// (0..P-1) and, at index P, the 24 h evaluated; with a CNOSSOS receiver model also the same
+// samples under the paper's Eq. 5 (leq_paper; empty otherwise).
 struct ReceiverTrack {
   std::vector<ReceiverRow> rows;
-  std::vector<acoustics::EnergyAccumulator> leq, leq_paper;  // as RunResult::leq, leq_paper
+  std::vector<acoustics::EnergyAccumulator> leq, leq_paper;
+};
+
+// What one gantry did: its control rows (evaluated time), every actuation from t = 0
+// (warm-up included), the control intervals per period and stage, the transitions per period.
+struct GantryTrack {
+  std::vector<ControlRow> control;
+  std::vector<LimitChange> limit_changes;
+  std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
+  std::vector<std::int64_t> transitions;                   // [period]
 };
 
 struct RunResult {
@@ -145,24 +156,18 @@ struct RunResult {
   int num_stages = 0;
   std::vector<std::string> period_names;
   std::optional<std::vector<double>> period_means_dba;  // as used (resolved)
-  std::vector<ReceiverRow> receiver;
-  std::vector<ControlRow> control;
-  std::vector<LimitChange> limit_changes;            // every actuation from t = 0, warm-up included
+  // Every receiver in order (index 0: the one of receiver_10s.csv and run.json's leq_dba),
+  // its configuration and its samples.
+  std::vector<config::ReceiverSpec> receiver_specs;
+  std::vector<ReceiverTrack> receivers;
+  acoustics::ReceiverModel receiver_model = acoustics::ReceiverModel::kPaper;
+  // Every gantry in order (today one: the corridor's E1/E2 sign).
+  std::vector<GantryTrack> gantries;
   std::vector<traffic::VehicleStability> stability;  // evaluated vehicles
   std::vector<std::string> stability_names;          // vehicle names, parallel to `stability`
-  // Per period p (0..P-1) and, at index P, the 24 h evaluated.
-  std::vector<acoustics::EnergyAccumulator> leq;
-  // The receiver's model; with kCnossos also the same samples under the paper's Eq. 5.
-  acoustics::ReceiverModel receiver_model = acoustics::ReceiverModel::kPaper;
-  std::vector<acoustics::EnergyAccumulator> leq_paper;
-  // Every receiver's configuration (index 0: the one above) and the samples of the others.
-  std::vector<config::ReceiverSpec> receiver_specs;
-  std::vector<ReceiverTrack> more_receivers;  // receivers 1..N-1
   double sample_interval_s = 0;
   acoustics::IndicatorSpec indicators;
-  std::vector<std::array<MeanAcc, 3>> speed_kmh;           // [period][car, hgv, all]
-  std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
-  std::vector<std::int64_t> transitions;                   // [period]
+  std::vector<std::array<MeanAcc, 3>> speed_kmh;  // [period][car, hgv, all]
   traffic::ClassStability stability_car, stability_hgv;
   // Mobility and air per period p (0..P-1) and, at index P, the 24 h evaluated; mobility
   // by class kGroupCar, kGroupHgv, kGroupAll. A passage counts in the period of its exit.
@@ -171,7 +176,7 @@ struct RunResult {
   std::vector<double> evaluated_s;      // evaluated simulated time per period (and 24 h)
   std::array<double, 2> free_flow_s{};  // car, HGV: (E1 + E2 length) / stage-0 limit
   sim::Counters counters;
-  std::int64_t clamped_speeds = 0;  // receiver vehicle samples below 20 km/h
+  std::int64_t clamped_speeds = 0;  // E2 vehicle samples below 20 km/h (receiver clamp)
   double sim_time_s = 0;
 };
 
