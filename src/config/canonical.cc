@@ -144,7 +144,7 @@ std::string CanonicalText(const Scenario& s) {
   w.Num("control.outage.timeout_s", c.outage.timeout_s);
   w.Int("control.outage.failsafe_stage", c.outage.failsafe_stage);
 
-  if (!c.actuation.is_default()) {  // absent from the default configuration (hash unchanged)
+  if (!c.actuation.is_legacy()) {  // absent before issue #13 (those hashes unchanged)
     w.Str("control.actuation.mode",
           c.actuation.mode == control::ActuationMode::kLane ? "lane" : "gantry");
     w.Str("control.actuation.hgv_limit",

@@ -372,18 +372,14 @@ void ReadCorridor(TableReader r, CorridorSpec* c) {
 
 // [demand.station] (demand/station_stats.h): the annual statistics file, the station and its
 // options. The file is read and the station's values are checked here, at `config check`.
+// Every key is optional: without the table the station is the default's (the built-in
+// A 66 statistics, demand::kDefaultStationNumber).
 void ReadStation(TableReader t, demand::StationSpec* st, const std::string& direction,
                  const std::string& base_dir, Env* env) {
-  if (t.table() == nullptr) {
-    t.Finish();
-    return;
-  }
   std::string file = std::string(embedded::kStationsA66Name);
   t.String("file", &file, true);
-  const bool have_number = t.Integer("number", &st->number, 1, 999999999);
-  if (!have_number && !t.Has("number")) {
-    t.Error("number", "missing: the station's number (DZ_Nr), see `noisevsl demand stations`");
-  }
+  st->number = demand::kDefaultStationNumber;
+  const bool have_number = !t.Has("number") || t.Integer("number", &st->number, 1, 999999999);
   t.Int("day_start_h", &st->day_start_h, 0, 23);
   t.Int("evening_start_h", &st->evening_start_h, 0, 23);
   t.Int("night_start_h", &st->night_start_h, 0, 23);
@@ -571,7 +567,17 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
       d->arrivals = arrivals == "regular" ? demand::Arrivals::kRegular : demand::Arrivals::kPoisson;
     }
   }
-  ReadStation(r.Sub("station"), &d->station, d->direction, base_dir, env);
+  // Where the volumes come from (docs/demand.md): one station's annual statistics shaped by
+  // the hourly file (the default, the paper's A 66), or the hourly file alone.
+  static constexpr std::array<std::string_view, 2> kSources = {"station", "hourly"};
+  std::string source = "station";
+  r.Choice("source", &source, kSources);
+  if (source == "station") {
+    ReadStation(r.Sub("station"), &d->station, d->direction, base_dir, env);
+  } else if (r.Has("station")) {
+    r.Error("station", "given, but demand.source = \"hourly\" uses the hourly file alone "
+                       "(remove [demand.station], or set source = \"station\")");
+  }
   r.Finish();
 
   // Resolve and read the demand file (its digest enters the hash), and check that it is

@@ -82,7 +82,10 @@ TEST(PaperConfig, LoadsWithThePapersValues) {
   EXPECT_EQ(s.corridor.lanes, 3);
   EXPECT_EQ(s.demand.bast_file, embedded::kBastDefaultName);
   EXPECT_EQ(s.demand.direction, "R1");
-  EXPECT_EQ(s.demand.day_group, demand::DayGroup::kTueThu);
+  EXPECT_EQ(s.demand.day_group, demand::DayGroup::kAllDays);  // the Q_* means are over all days
+  EXPECT_EQ(s.demand.station.number, 6912);                   // the paper's A 66 (R1), 2023
+  EXPECT_EQ(s.demand.station.file, embedded::kStationsA66Name);
+  EXPECT_EQ(s.control.actuation.mode, control::ActuationMode::kGantry);
   EXPECT_EQ(s.demand.class_map.at("Lzg"), "3");
   EXPECT_EQ(s.demand.class_map.at("Son"), "share");
   EXPECT_EQ(s.demand.class_map.size(), 8u);

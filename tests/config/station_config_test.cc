@@ -36,20 +36,27 @@ TEST(StationConfig, BuiltinStationParsesWithDefaults) {
       std::string::npos);
 }
 
-TEST(StationConfig, AbsentSectionsKeepTheDefaultHash) {
+// The default (issue #24) is the A 66 station in gantry mode; the sections written out with
+// their defaults are the same study. The pre-#13 behaviour (hourly file, lane, factor)
+// writes no station and no actuation keys, so its configurations keep their hash.
+TEST(StationConfig, AbsentSectionsAreTheDefault) {
   auto empty = Parse("");
   auto paper = LoadScenario("", Env::Default());
   ASSERT_TRUE(empty.ok() && paper.ok());
   EXPECT_EQ(empty->hash, paper->hash);
-  EXPECT_EQ(CanonicalText(*empty).find("demand.station"), std::string::npos);
-  EXPECT_EQ(CanonicalText(*empty).find("control.actuation"), std::string::npos);
-  auto lane = Parse("[control.actuation]\nmode = \"lane\"\nhgv_limit = \"factor\"\n");
-  ASSERT_TRUE(lane.ok());
-  EXPECT_EQ(lane->hash, empty->hash);  // the defaults written out: the same study
-  auto gantry = Parse("[control.actuation]\nmode = \"gantry\"\n");
-  ASSERT_TRUE(gantry.ok());
-  EXPECT_NE(gantry->hash, empty->hash);
-  EXPECT_EQ(gantry->control.actuation.mode, control::ActuationMode::kGantry);
+  EXPECT_NE(CanonicalText(*empty).find("demand.station"), std::string::npos);
+  EXPECT_NE(CanonicalText(*empty).find("control.actuation"), std::string::npos);
+  auto written = Parse(
+      "[control.actuation]\nmode = \"gantry\"\nhgv_limit = \"factor\"\n[demand]\nsource = "
+      "\"station\"\n[demand.station]\nnumber = 6912\n");
+  ASSERT_TRUE(written.ok());
+  EXPECT_EQ(written->hash, empty->hash);
+  auto legacy = Parse("[control.actuation]\nmode = \"lane\"\n[demand]\nsource = \"hourly\"\n");
+  ASSERT_TRUE(legacy.ok());
+  EXPECT_NE(legacy->hash, empty->hash);
+  EXPECT_EQ(CanonicalText(*legacy).find("demand.station"), std::string::npos);
+  EXPECT_EQ(CanonicalText(*legacy).find("control.actuation"), std::string::npos);
+  EXPECT_EQ(legacy->control.actuation.mode, control::ActuationMode::kLane);
 }
 
 TEST(StationConfig, ArrivalsOption) {
@@ -64,7 +71,8 @@ TEST(StationConfig, ArrivalsOption) {
 }
 
 TEST(StationConfig, ErrorsNameTheKeyPath) {
-  EXPECT_NE(Errors("[demand.station]\n").find("demand.station.number: missing"), std::string::npos);
+  // An empty [demand.station] is the default station (every key optional).
+  EXPECT_TRUE(test_parse::Parse("[demand.station]\n").ok());
   const std::string empty_station = Errors("[demand.station]\nnumber = 6896\n");
   EXPECT_NE(empty_station.find("demand.station.number: Jawe2023_A66.csv:"), std::string::npos)
       << empty_station;
@@ -90,11 +98,29 @@ TEST(StationConfig, ErrorsNameTheKeyPath) {
             std::string::npos);
 }
 
-TEST(StationConfig, ShippedA66ConfigurationChecks) {
-  auto s = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/a66.toml", Env::Default());
-  ASSERT_TRUE(s.ok()) << s.status().ToString();
-  EXPECT_EQ(s->demand.station.number, 6912);
-  EXPECT_TRUE(s->control.actuation.is_default());
+// The A 66 is the default (issue #24): configs/a66.toml sets nothing and is the default;
+// configs/a4_5651.toml is the former default, with its hash of that time.
+TEST(StationConfig, ShippedA66IsTheDefaultAndA4KeepsItsHash) {
+  auto a66 = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/a66.toml", Env::Default());
+  ASSERT_TRUE(a66.ok()) << a66.status().ToString();
+  auto def = LoadScenario("", Env::Default());
+  ASSERT_TRUE(def.ok()) << def.status().ToString();
+  EXPECT_EQ(a66->demand.station.number, 6912);
+  EXPECT_EQ(def->demand.station.number, 6912);
+  EXPECT_EQ(a66->hash, def->hash);
+  EXPECT_EQ(def->control.actuation.mode, control::ActuationMode::kGantry);
+  auto a4 = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/a4_5651.toml", Env::Default());
+  ASSERT_TRUE(a4.ok()) << a4.status().ToString();
+  EXPECT_FALSE(a4->demand.station.enabled());
+  EXPECT_TRUE(a4->control.actuation.is_legacy());
+  EXPECT_EQ(a4->hash, "d5326f057bff1c12");  // the default's hash before issue #24
+}
+
+TEST(StationConfig, HourlySourceRefusesAStationTable) {
+  EXPECT_NE(Errors("[demand]\nsource = \"hourly\"\n[demand.station]\nnumber = 6912\n")
+                .find("demand.station"),
+            std::string::npos);
+  EXPECT_NE(Errors("[demand]\nsource = \"file\"\n").find("demand.source"), std::string::npos);
 }
 
 }  // namespace

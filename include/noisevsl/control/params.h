@@ -60,7 +60,7 @@ struct OutageSpec {
 };
 
 // [control.actuation]: how a stage's limits reach the simulated vehicles (paper Fig. 6;
-// docs/simulation.md §Actuation). Defaults are the behaviour before issue #13.
+// docs/simulation.md §Actuation).
 enum class ActuationMode : std::uint8_t {
   kLane,    // "lane": the passenger limit is the lane limit of E1 and E2, changed at once for
             // every vehicle there; drivers see it ahead and slow down before E1
@@ -71,10 +71,14 @@ enum class HgvLimitMode : std::uint8_t {
   kFactor,  // "factor": an HGV drives its speed factor × the HGV limit
   kCap,     // "cap": an HGV drives min(speed factor × passenger limit, HGV limit)
 };
+// Default gantry (issue #24): drivers take the limit at the sign, as on a real gantry and as
+// the paper's Fig. 6 behaves (docs/results.md §Actuation).
 struct ActuationSpec {
-  ActuationMode mode = ActuationMode::kLane;
+  ActuationMode mode = ActuationMode::kGantry;
   HgvLimitMode hgv_limit = HgvLimitMode::kFactor;
-  [[nodiscard]] bool is_default() const {
+  // Lane mode with factor HGVs: the behaviour before issue #13, which writes no actuation
+  // keys into the configuration hash (so configurations of that time keep their hash).
+  [[nodiscard]] bool is_legacy() const {
     return mode == ActuationMode::kLane && hgv_limit == HgvLimitMode::kFactor;
   }
 };

@@ -29,6 +29,10 @@ enum class HeavyShareKeep : std::uint8_t {
 // (Jawe<year>.csv, demand/station_stats.h): the station's mean hourly volumes per period and
 // class group, shaped within each period by the hourly file bast_file. Off when `file` is
 // empty (the hourly file alone is the demand). docs/demand.md §Station statistics.
+// The default station (demand.source = "station" without a number): 6912 F-Miquelallee,
+// BASt 2023, an inference from the paper's published numbers (configs/paper.toml says how).
+inline constexpr std::int64_t kDefaultStationNumber = 6912;
+
 struct StationSpec {
   std::string file;            // resolved (absolute) path or embedded::kStationsA66Name; "" = off
   std::uint64_t file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
@@ -51,7 +55,7 @@ struct DemandSpec {
   std::string bast_file;            // resolved (absolute) path, or embedded::kBastDefaultName
   std::uint64_t bast_file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
   std::string direction = "R1";     // "R1" or "R2"
-  DayGroup day_group = DayGroup::kTueThu;
+  DayGroup day_group = DayGroup::kAllDays;
   std::string date;  // "2021-06-15" when day_group == kDate
   // BASt class ("Pkw", "Lfw", "PmA", "Mot", "Bus", "LoA", "Lzg", "Son") → CNOSSOS category
   // name, or "share" (distributed over 1..3 in proportion). Empty = DefaultClassMap().
@@ -67,7 +71,8 @@ struct DemandSpec {
   // Optional calibration: rescale volumes per period so the S1 indicator means equal
   // these values (dB(A)); empty = off.
   std::map<std::string, double> calibrate_to_dba;
-  StationSpec station;  // off by default
+  // demand.source = "station" (the default): the station below; "hourly": off.
+  StationSpec station;
   Arrivals arrivals = Arrivals::kRegular;
 };
 
