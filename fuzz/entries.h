@@ -145,7 +145,7 @@ inline Status RunConfig(std::string_view input) {
     if (Status st = CheckName(p.name); !st.ok()) return st;
   }
   if (s.hash.size() != 16) return Invariant("hash: not 16 hex digits");
-  if (fmt::format("{:016x}", config::Fnv1a64(config::CanonicalText(s))) != s.hash) {
+  if (Fnv1a64Hex(config::CanonicalText(s)) != s.hash) {
     return Invariant("hash: CanonicalText is not deterministic");
   }
   return Status::Ok();

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# snapshot-outputs.sh BIN CONFIGDIR OUT: a one-hour window (07:00-08:00 after 15 min warm-up)
+# snapshot-outputs.sh BIN CONFIGDIR OUT: the window 07:00-08:00 (first 15 min discarded)
 # of every scenario configuration in CONFIGDIR (sweeps skipped), seed 1, no report: the
 # before/after evidence that a refactoring changes no result (compare-outputs.sh).
 set -uo pipefail

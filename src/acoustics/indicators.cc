@@ -2,11 +2,13 @@
 #include "noisevsl/acoustics/indicators.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "noisevsl/acoustics/levels.h"
+#include "noisevsl/common/clock.h"
 
 namespace noisevsl::acoustics {
 namespace {
@@ -16,8 +18,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A clock on the step grid may sit a rounding error below a whole hour.
 constexpr double kClockEpsS = 1e-6;
 
-bool InPeriod(int hour, int start_h, int end_h) {
-  return start_h <= end_h ? (hour >= start_h && hour < end_h) : (hour >= start_h || hour < end_h);
+// Day, evening, night of the indicator periods (0, 1, 2) and the 16. BImSchV day/night
+// (0, 1) of a whole clock hour, by common/clock.h's rule.
+std::size_t DenOfHour(const IndicatorSpec& spec, int hour) {
+  const std::array<double, 3> start_h = {static_cast<double>(spec.day_start_h),
+                                         static_cast<double>(spec.evening_start_h),
+                                         static_cast<double>(spec.night_start_h)};
+  return DailyIntervalOfHour(start_h, hour);
+}
+bool BImSchVDay(int hour) {
+  const std::array<double, 2> start_h = {kBImSchVDayStartH, kBImSchVNightStartH};
+  return DailyIntervalOfHour(start_h, hour) == 0;
 }
 
 double Energy(double level_db) { return level_db == -kInf ? 0.0 : std::pow(10.0, level_db / 10.0); }
@@ -79,16 +90,17 @@ DayIndicators ComputeIndicators(std::span<const double> clock_s, std::span<const
     by_hour[static_cast<std::size_t>(h)].push_back(l);
     hour_acc[static_cast<std::size_t>(h)].Add(l);
     all.Add(l);
-    const bool is_night = InPeriod(h, spec.night_start_h, spec.day_start_h);
-    if (InPeriod(h, spec.day_start_h, spec.evening_start_h)) {
+    const std::size_t den = DenOfHour(spec, h);
+    const bool is_night = den == 2;
+    if (den == 0) {
       day.Add(l);
-    } else if (InPeriod(h, spec.evening_start_h, spec.night_start_h)) {
+    } else if (den == 1) {
       evening.Add(l);
     } else {
       night.Add(l);
       night_levels.push_back(l);
     }
-    (InPeriod(h, kBImSchVDayStartH, kBImSchVNightStartH) ? lr_day : lr_night).Add(l);
+    (BImSchVDay(h) ? lr_day : lr_night).Add(l);
     if (l > spec.event_threshold_dba) {
       if (clock_s[i] - last_above_s > separation_s + kClockEpsS && is_night) ++events;
       last_above_s = clock_s[i];

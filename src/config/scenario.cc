@@ -1287,15 +1287,6 @@ std::vector<ReceiverSpec> EvaluationReceivers(const EvaluationSpec& e) {
   return {paper};
 }
 
-std::uint64_t Fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& source_name,
                                const std::string& base_dir, Env* env) {
   toml::table root;
@@ -1323,7 +1314,7 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   if (errors.empty()) CheckTimeGrid(s, root, &errors);
   if (errors.empty()) CrossChecks(s, r, &errors);
   if (!errors.empty()) return Status::InvalidInput(errors.Join());
-  s.hash = fmt::format("{:016x}", Fnv1a64(CanonicalText(s)));
+  s.hash = Fnv1a64Hex(CanonicalText(s));
   return s;
 }
 

@@ -425,7 +425,7 @@ std::string CalibrationKey(const Scenario& scenario) {
     }
     start = end + 1;
   }
-  return fmt::format("{:016x}", Fnv1a64(kept));
+  return Fnv1a64Hex(kept);
 }
 
 }  // namespace noisevsl::config

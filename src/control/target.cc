@@ -8,16 +8,12 @@
 #include <limits>
 #include <string>
 
+#include "noisevsl/common/clock.h"
+
 namespace noisevsl::control {
 namespace {
 
-double WrapDay(double clock_s) {
-  if (!std::isfinite(clock_s)) return 0.0;
-  double t = std::fmod(clock_s, kSecondsPerDay);
-  if (t < 0) t += kSecondsPerDay;
-  if (t >= kSecondsPerDay) t = 0.0;  // fmod of tiny negatives can round up to 86400
-  return t;
-}
+double WrapDay(double clock_s) { return SecondOfDay(clock_s); }
 
 // Period structure shared by TargetProfile and CalibratePeriodMeans.
 Status ValidatePeriods(const TargetSpec& spec, std::vector<double>* start_s) {
@@ -41,11 +37,10 @@ Status ValidatePeriods(const TargetSpec& spec, std::vector<double>* start_s) {
   return Status::Ok();
 }
 
+// The period of common/clock.h's rule over starts in seconds of the day.
 int PeriodOf(const std::vector<double>& start_s, double t) {
-  // Last period starting at or before t; before the first start: the last period (wraps).
-  const auto it = std::upper_bound(start_s.begin(), start_s.end(), t);
-  if (it == start_s.begin()) return static_cast<int>(start_s.size()) - 1;
-  return static_cast<int>(it - start_s.begin()) - 1;
+  return static_cast<int>(DailyIntervalAt(
+      start_s.size(), [&](std::size_t i) { return start_s[i] / 3600.0; }, t));
 }
 
 double PeriodLength(const std::vector<double>& start_s, int p) {
@@ -123,13 +118,8 @@ int TargetProfile::PeriodIndex(double clock_s) const {
 }
 
 int PeriodIndex(const TargetSpec& spec, double clock_s) {
-  // PeriodOf's rule on the starts (strictly increasing), without building them.
-  const double t = WrapDay(clock_s);
-  int found = static_cast<int>(spec.periods.size()) - 1;  // before the first start: the last
-  for (std::size_t p = 0; p < spec.periods.size(); ++p) {
-    if (spec.periods[p].start_h * 3600.0 <= t) found = static_cast<int>(p);
-  }
-  return found;
+  return static_cast<int>(DailyIntervalAt(
+      spec.periods.size(), [&](std::size_t i) { return spec.periods[i].start_h; }, clock_s));
 }
 
 double TargetProfile::TargetDba(double clock_s) const {

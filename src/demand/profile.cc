@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "noisevsl/common/text.h"
+#include "noisevsl/control/target.h"
 
 namespace noisevsl::demand {
 
@@ -242,14 +243,8 @@ double HourIndicatorDba(const std::array<double, acoustics::kCategories>& flow_v
 }
 
 int PeriodOfHour(const control::TargetSpec& periods, int hour) {
-  const auto& p = periods.periods;
-  if (p.empty()) return -1;
-  const double mid = hour + 0.5;
-  int found = static_cast<int>(p.size()) - 1;  // before the first start: the last period (cyclic)
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p[i].start_h <= mid) found = static_cast<int>(i);
-  }
-  return found;
+  if (periods.periods.empty()) return -1;
+  return control::PeriodIndex(periods, (hour + 0.5) * 3600.0);  // the hour's midpoint
 }
 
 Result<DailyProfile> CalibrateProfileWith(const DailyProfile& profile,

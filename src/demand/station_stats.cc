@@ -5,9 +5,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 
+#include "noisevsl/common/clock.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast_header.h"
@@ -365,13 +367,10 @@ Result<StationDemandInputs> StationInputs(const StationTable& table, const Stati
 }
 
 int StationPeriodOfHour(const StationSpec& spec, int hour) {
-  auto since = [&](int start) { return ((hour - start) % 24 + 24) % 24; };
-  const int d = since(spec.day_start_h), e = since(spec.evening_start_h),
-            n = since(spec.night_start_h);
-  // The period whose start is most recent.
-  if (d <= e && d <= n) return 0;
-  if (e <= n) return 1;
-  return 2;
+  const std::array<double, 3> start_h = {static_cast<double>(spec.day_start_h),
+                                         static_cast<double>(spec.evening_start_h),
+                                         static_cast<double>(spec.night_start_h)};
+  return static_cast<int>(DailyIntervalOfHour(start_h, hour));
 }
 
 std::map<std::string, std::string> StationShapeClassMap() {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "noisevsl/common/hash.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "results/json_read.h"
@@ -16,8 +17,6 @@ namespace {
 using json_read::Json;
 using json_read::K;
 using json_read::Quote;
-
-std::string Hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
 using receiver_json::NumberOrNull;
 using receiver_json::ParseValues;
@@ -121,7 +120,7 @@ std::string ParseSeal(Json root, RunSummary* run) {
     return "no \"digest\" (written by an older noisevsl, or edited)";
   run->digest = d->get<std::string>();
   root.erase("digest");
-  run->digest_matches = Hex64(config::Fnv1a64(root.dump())) == run->digest;
+  run->digest_matches = Fnv1a64Hex(root.dump()) == run->digest;
   if (!run->digest_matches) return "digest does not match its contents (edited)";
   auto f = root.find("files");
   if (f == root.end() || !f->is_object()) return "no \"files\"";
@@ -226,10 +225,10 @@ Result<std::string> SealRunJson(std::string_view run_json,
   j.erase("digest");
   Json f = Json::object();
   for (const auto& [name, text] : files) {
-    f[name] = {{"bytes", text.size()}, {"fnv1a64", Hex64(config::Fnv1a64(text))}};
+    f[name] = {{"bytes", text.size()}, {"fnv1a64", Fnv1a64Hex(text)}};
   }
   j["files"] = std::move(f);
-  j["digest"] = Hex64(config::Fnv1a64(j.dump()));
+  j["digest"] = Fnv1a64Hex(j.dump());
   return j.dump(2) + "\n";
 }
 
@@ -355,7 +354,7 @@ std::string RunSealProblem(const std::string& run_dir, const RunSummary& run, En
       return fmt::format("{}: {} bytes, run.json records {} (truncated or replaced after the run)",
                          path, text->size(), f.bytes);
     }
-    if (Hex64(config::Fnv1a64(*text)) != f.fnv1a64) {
+    if (Fnv1a64Hex(*text) != f.fnv1a64) {
       return path + ": contents differ from the digest in run.json (changed after the run)";
     }
   }

@@ -427,10 +427,5 @@ TEST(Hash, ChangesWithAnyValue) {
   EXPECT_EQ(d->hash, base);
 }
 
-TEST(Hash, KnownFnvVectors) {
-  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
-}
-
 }  // namespace
 }  // namespace noisevsl::config

@@ -205,7 +205,7 @@ TEST(ExperimentSummary, SealDetectsDeletedTruncatedReplacedFilesAndEditedRunJson
   nlohmann::ordered_json traversal = nlohmann::ordered_json::parse(sealed);
   traversal.erase("digest");
   traversal["files"]["../../etc/passwd"] = {{"bytes", 1}, {"fnv1a64", "0"}};
-  traversal["digest"] = fmt::format("{:016x}", config::Fnv1a64(traversal.dump()));
+  traversal["digest"] = Fnv1a64Hex(traversal.dump());
   test::WriteFile(run + "/run.json", traversal.dump(2));
   EXPECT_NE(results::IncompleteRunReason(run, "h1", "S1", 1, Env::Default())
                 .find("files: expected a name of letters"),

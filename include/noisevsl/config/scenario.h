@@ -14,6 +14,7 @@
 #include "noisevsl/acoustics/indicators.h"
 #include "noisevsl/acoustics/params.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/hash.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/control/comparators.h"
 #include "noisevsl/control/params.h"
@@ -132,7 +133,5 @@ Result<Scenario> LoadScenario(const std::string& path, Env* env);
 // line per parsed value in a fixed order, numbers as {:.17g}, the demand file as the
 // FNV-1a 64 digest of its bytes (not its path). See docs/configuration.md.
 std::string CanonicalText(const Scenario& scenario);
-// FNV-1a 64 of `bytes`.
-std::uint64_t Fnv1a64(std::string_view bytes);
 
 }  // namespace noisevsl::config

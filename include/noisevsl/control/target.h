@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "noisevsl/common/clock.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/control/params.h"
 
 namespace noisevsl::control {
 
-inline constexpr double kSecondsPerDay = 86400.0;
 
 class TargetProfile {
  public:
