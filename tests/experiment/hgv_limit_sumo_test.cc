@@ -45,6 +45,10 @@ discard_h = 0.25
 sample_interval_s = 1.0
 [demand]
 scale = 1.5
+source = "hourly"  # the A 4 study's demand (24 % HGVs), lane actuation: the defect's setting
+day = "tue-thu"
+[control.actuation]
+mode = "lane"
 [[scenarios]]
 name = "SX"
 kind = "static"

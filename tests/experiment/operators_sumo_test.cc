@@ -40,9 +40,6 @@ start_h = 21.0
 duration_h = 2.5
 discard_h = 0.5
 
-[demand]
-scale = 1.2
-
 [experiment]
 seeds = [1]
 )";
@@ -52,8 +49,13 @@ TEST(OperatorsPreset, RunsWithSumoAndTheReportShowsTheComparators) {
   const fs::path dir = tmp.path();
   {
     std::ofstream cfg(dir / "ops.toml");
-    cfg << noisevsl::test::ReadFile(fs::path(NOISEVSL_SOURCE_DIR) / "configs/operators.toml")
-        << kShort;
+    // configs/operators.toml's [demand] (the A 4 study's), 1.2 times denser.
+    std::string ops =
+        noisevsl::test::ReadFile(fs::path(NOISEVSL_SOURCE_DIR) / "configs/operators.toml");
+    const std::string demand = "[demand]\n";
+    ASSERT_NE(ops.find(demand), std::string::npos);
+    ops.insert(ops.find(demand) + demand.size(), "scale = 1.2\n");
+    cfg << ops << kShort;
   }
   const std::string cmd = fmt::format(
       "cd '{}' && SUMO_HOME=/usr/share/sumo '{}' experiment --config ops.toml --out out -j 2 "

@@ -27,6 +27,7 @@ config::Scenario TestScenario() {
   config::Scenario s;
   s.evaluation.start_h = 6;
   s.evaluation.duration_h = 25;
+  s.demand.day_group = demand::DayGroup::kTueThu;  // station 5651 alone (the A 4 study)
   auto cls = [](Category c, const char* vclass, double len, double vmax, double acc, double dec) {
     traffic::VehicleClassSpec v;
     v.category = c;
