@@ -42,7 +42,7 @@ noisevsl_layer(sim DEPS noisevsl_config
                SOURCES ${PROJECT_SOURCE_DIR}/src/sim/scripted_simulator.cc
                        ${PROJECT_SOURCE_DIR}/src/sim/sumo_files.cc)
 noisevsl_layer(experiment DEPS noisevsl_sim noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
-noisevsl_layer(report DEPS noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+noisevsl_layer(report DEPS noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # Every SUMO-free layer, for programs that use several (fuzz targets, benchmarks).
 add_library(noisevsl_core INTERFACE)

@@ -11,7 +11,7 @@ def load(p):
     j=json.load(open(p))
     def strip(x):
         if isinstance(x,dict):
-            return {k:strip(v) for k,v in x.items() if k not in ('wall_time_s','sumo_version','noisevsl_version','config_hash','digest','files','created','host','elapsed_s','wall_s')}
+            return {k:strip(v) for k,v in x.items() if k not in ('setup','wall_time_s','sumo_version','noisevsl_version','config_hash','digest','files','created','host','elapsed_s','wall_s')}
         if isinstance(x,list): return [strip(v) for v in x]
         return x
     return strip(j)

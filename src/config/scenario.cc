@@ -462,6 +462,7 @@ void ReadStation(TableReader t, demand::StationSpec* st, const std::string& dire
     t.Error("number", row.status().message());
     return;
   }
+  st->name = (*row)->name;
   auto in = demand::StationInputs(*table, **row, direction);
   if (!in.ok()) t.Error("number", in.status().message());
 }

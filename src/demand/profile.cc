@@ -28,6 +28,8 @@ bool ParseInt(std::string_view s, int& value) {
 
 constexpr int kShare = -1, kNone = -2, kUnmapped = -3;
 
+}  // namespace
+
 std::string_view DayGroupText(DayGroup g) {
   switch (g) {
     case DayGroup::kDate:
@@ -43,6 +45,8 @@ std::string_view DayGroupText(DayGroup g) {
   }
   return "?";
 }
+
+namespace {
 
 bool Selected(const BastRow& r, const DemandSpec& spec, int y, int m, int d) {
   switch (spec.day_group) {

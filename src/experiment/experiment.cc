@@ -373,6 +373,7 @@ Result<ExperimentResult> Finish(const config::Scenario& scenario, const Plan& pl
   input.runs = result.runs;
   input.calibration = schedule.calibration;
   input.receivers = true;  // every receiver's indicators, the paper's alone by default (#15)
+  input.setup = results::SetupOf(scenario);  // what the report states (issue #24)
   if (Status st = WriteSummary(dir, input, env); !st.ok()) {
     // One of the two may be written: neither may describe runs it does not.
     for (const char* f : {"summary.json", "summary_runs.csv"}) {

@@ -37,6 +37,7 @@ results::SummaryInput ResultsInput(const SummaryInput& input) {
   out.scenarios = input.scenarios;
   out.runs = input.runs;
   out.receivers = input.receivers;
+  out.setup = input.setup;
   if (input.calibration) out.calibration = CalibrationFile(*input.calibration, input.config_hash);
   return out;
 }

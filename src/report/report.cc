@@ -1,7 +1,6 @@
 #include "noisevsl/report/report.h"
 
 #include <fmt/core.h>
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -144,6 +143,23 @@ std::pair<std::string, std::string> RunsTable(const ExperimentResults& r) {
   return {md, html};
 }
 
+// The report's banner on the demand: against the paper's A 66 station data.
+std::string DemandNote(const ExperimentResults& results, const std::string& demand,
+                       const std::string& paper_demand) {
+  if (results.setup && results.setup->demand_source == "station") {
+    return fmt::format(
+        "**Demand:** {}. The paper used {}; which A 66 station it used is not stated (the "
+        "station here is an inference, see the configuration's comments and docs/results.md).",
+        demand, paper_demand);
+  }
+  return fmt::format(
+      "**Demand:** this experiment uses {}, not the paper's {}. Absolute levels and speeds depend "
+      "on the demand and the fleet; the differences between scenarios are the more comparable "
+      "numbers. The paper's own motorway is the default configuration (`noisevsl experiment` "
+      "without --config; docs/results.md).",
+      demand, paper_demand);
+}
+
 std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperResults& paper,
                                  const ReportTables& tables, const FigureSet& figures,
                                  const Tolerances& tol, const std::vector<std::string>& warnings) {
@@ -155,7 +171,7 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
     doc.push_back({Block::kList, "", "", "", std::move(items), -1});
   };
 
-  const std::string demand = DemandSourceLabel(results.config_toml);
+  const std::string demand = DemandSourceLabel(results);
   std::vector<std::string> seeds;
   for (auto s : results.seeds) seeds.push_back(std::to_string(s));
 
@@ -178,24 +194,13 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
       paper.title, paper.venue, paper.seeds));
   doc.push_back(
       {Block::kQuote,
-       demand == HourlyDemandLabel(results.config_toml)
-           ? fmt::format("**Demand:** this experiment uses {} hourly counts, not the paper's "
-                         "{}. Absolute levels and speeds depend on the demand and the fleet; "
-                         "the differences between scenarios are the more comparable numbers. "
-                         "The paper's own motorway: `noisevsl experiment --config "
-                         "configs/a66.toml` (an A 66 station's 2023 statistics; "
-                         "docs/results.md).",
-                         demand, paper.demand)
-           : fmt::format("**Demand:** {}. The paper used {}; which A 66 station it used is "
-                         "not stated (the station here is an inference, see the "
-                         "configuration's comments and docs/results.md).",
-                         demand, paper.demand),
+       DemandNote(results, demand, paper.demand),
        "",
        "",
        {},
        -1});
 
-  if (const std::string window = EvaluationWindowNote(results.config_toml); !window.empty()) {
+  if (const std::string window = EvaluationWindowNote(results); !window.empty()) {
     doc.push_back({Block::kQuote, window, "", "", {}, -1});
   }
 
@@ -386,64 +391,15 @@ std::string Base64(std::string_view bytes) {
   return out;
 }
 
-namespace {
-// "BASt annual statistics 2023 (Jawe2023_A66.csv), station 6912 F - Miquelallee, R1, hourly
-// shape of ..." when config.toml has [demand.station] (docs/demand.md), else "".
-std::string StationDemandLabel(const std::string& config_toml, const std::string& shape) {
-  toml::table root;
-  try {
-    root = toml::parse(config_toml);
-  } catch (const toml::parse_error&) {
-    return "";  // not this report's concern: the configuration was checked when it ran
-  }
-  const auto station = root["demand"]["station"];
-  if (!station.is_table()) return "";
-  const std::int64_t number = station["number"].value_or(std::int64_t{0});
-  const std::string file = station["file"].value_or(std::string(embedded::kStationsA66Name));
-  const std::string base = file.substr(file.find_last_of("/:") + 1);
-  std::string year;  // Jawe<year>...
-  if (base.rfind("Jawe", 0) == 0 && base.size() >= 8) year = " " + base.substr(4, 4);
-  std::string name;
-  if (file == embedded::kStationsA66Name) {
-    auto table = demand::ParseStationStatsCsv(embedded::StationsA66Csv(), base);
-    if (table.ok()) {
-      auto row = demand::FindStation(*table, number);
-      if (row.ok()) name = " " + EscapeInput((*row)->name, 80);
-    }
-  }
-  const std::string direction = root["demand"]["direction"].value_or(std::string("R1"));
-  const std::string day = root["demand"]["day"].value_or(std::string("tue-thu"));
-  const std::int64_t d = station["day_start_h"].value_or(std::int64_t{6});
-  const std::int64_t e = station["evening_start_h"].value_or(std::int64_t{18});
-  const std::int64_t n = station["night_start_h"].value_or(std::int64_t{22});
-  const bool flat = station["shape"].value_or(std::string("hourly")) == "flat";
-  return fmt::format(
-      "BASt annual statistics{} (Jahresauswertung, {}), station {}{}, direction {}: period means "
-      "per class group (D/E/N from {:02d}/{:02d}/{:02d} h, an assumption), {}",
-      EscapeInput(year, 8), EscapeInput(base, 80), number, name, EscapeInput(direction, 4), d, e, n,
-      flat ? std::string("flat within each period (every hour the period mean)")
-           : fmt::format("shaped within each period by {} ({})", shape, EscapeInput(day, 20)));
-}
-}  // namespace
-
-std::string DemandSourceLabel(const std::string& config_toml) {
-  const std::string hourly = HourlyDemandLabel(config_toml);
-  const std::string station = StationDemandLabel(config_toml, hourly + " hourly counts");
-  return station.empty() ? hourly : station;
+std::string DemandSourceLabel(const ExperimentResults& results) {
+  if (!results.setup) return "not recorded (a folder written before noisevsl recorded its setup)";
+  return EscapeInput(results.setup->demand_description, 400);
 }
 
-std::string EvaluationWindowNote(const std::string& config_toml) {
-  toml::table root;
-  try {
-    root = toml::parse(config_toml);
-  } catch (const toml::parse_error&) {
-    return "";  // the configuration was checked when it ran
-  }
-  const auto ev = root["evaluation"];
-  const double start_h = ev["start_h"].value_or(6.0);
-  const double duration_h = ev["duration_h"].value_or(25.0);
-  const double discard_h = ev["discard_h"].value_or(1.0);
-  const double window_h = duration_h - discard_h;
+std::string EvaluationWindowNote(const ExperimentResults& results) {
+  if (!results.setup) return "";
+  const double start_h = results.setup->start_h;
+  const double window_h = results.setup->duration_h - results.setup->discard_h;
   if (!(std::isfinite(window_h) && std::isfinite(start_h)) || std::abs(window_h - 24.0) < 1e-9) {
     return "";
   }
@@ -455,29 +411,8 @@ std::string EvaluationWindowNote(const std::string& config_toml) {
       "**Window:** this experiment evaluates {:.4g} h ({} to {}), not the paper's 24 h. Rows "
       "marked \"24 h\" cover the evaluated window, and a period covers only the hours of it "
       "inside the window; the comparison with the paper's 24 h numbers is indicative only.",
-      window_h, clock(start_h + discard_h), clock(start_h + duration_h));
-}
-
-std::string HourlyDemandLabel(const std::string& config_toml) {
-  // Finds `bast_file = "..."` (the [demand] key); the built-in file is the default.
-  std::string file;
-  std::size_t pos = 0;
-  while ((pos = config_toml.find("bast_file", pos)) != std::string::npos) {
-    const bool line_start = pos == 0 || config_toml[pos - 1] == '\n' ||
-                            config_toml[pos - 1] == ' ' || config_toml[pos - 1] == '.';
-    const std::size_t q1 = config_toml.find('"', pos);
-    const std::size_t eol = config_toml.find('\n', pos);
-    if (line_start && q1 != std::string::npos && (eol == std::string::npos || q1 < eol)) {
-      const std::size_t q2 = config_toml.find('"', q1 + 1);
-      if (q2 != std::string::npos) file = config_toml.substr(q1 + 1, q2 - q1 - 1);
-      break;
-    }
-    pos += 9;
-  }
-  if (file.empty() || file.find("zst5651_2021") != std::string::npos) {
-    return "BASt permanent counting station 5651 (A 4, 2021)";
-  }
-  return "BASt file " + file;
+      window_h, clock(start_h + results.setup->discard_h),
+      clock(start_h + results.setup->duration_h));
 }
 
 std::string RenderMarkdown(const ExperimentResults& results, const PaperResults& paper,

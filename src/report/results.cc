@@ -105,6 +105,7 @@ Result<ExperimentResults> LoadExperiment(const std::string& dir, Env* env) {
   out.anomalies = std::move(summary->anomalies);
   out.failed_runs = std::move(summary->failed_runs);
   out.warnings = std::move(summary->warnings);
+  out.setup = std::move(summary->setup);
   for (results::ScenarioSummary& s : summary->scenarios) {
     ScenarioResults sr;
     // The runs first: the statistics move below takes only the base part of `s`.

@@ -418,6 +418,42 @@ int ScenarioSummary::OkRuns() const {
   return n;
 }
 
+ExperimentSetup SetupOf(const config::Scenario& sc) {
+  ExperimentSetup out;
+  out.demand_source = sc.demand.station.enabled() ? "station" : "hourly";
+  out.demand_description = demand::DescribeDemandSource(sc.demand);
+  out.start_h = sc.evaluation.start_h;
+  out.duration_h = sc.evaluation.duration_h;
+  out.discard_h = sc.evaluation.discard_h;
+  return out;
+}
+
+namespace {
+
+Json SetupJson(const ExperimentSetup& s) {
+  return {{"demand_source", s.demand_source},
+          {"demand_description", s.demand_description},
+          {"start_h", s.start_h},
+          {"duration_h", s.duration_h},
+          {"discard_h", s.discard_h}};
+}
+
+Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) {
+  const std::string path = name + ": setup";
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  NOISEVSL_RETURN_IF_ERROR(json_read::String(j, "demand_source", path, &out->demand_source));
+  if (out->demand_source != "station" && out->demand_source != "hourly") {
+    return Status::InvalidInput(path + ".demand_source: expected \"station\" or \"hourly\"");
+  }
+  NOISEVSL_RETURN_IF_ERROR(
+      json_read::String(j, "demand_description", path, &out->demand_description));
+  NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "start_h", path, &out->start_h, true));
+  NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "duration_h", path, &out->duration_h, true));
+  return json_read::Number(j, "discard_h", path, &out->discard_h, true);
+}
+
+}  // namespace
+
 Result<ExperimentSummary> ParseSummaryJson(std::string_view text, const std::string& name) {
   auto parsed = json_read::Parse(text, name);
   if (!parsed.ok()) return parsed.status();
@@ -449,6 +485,11 @@ Result<ExperimentSummary> ParseSummaryJson(std::string_view text, const std::str
   }
   for (const auto& [sname, sj] : scen->items()) {
     NOISEVSL_RETURN_IF_ERROR(ParseScenario(sname, sj, name, &out));
+  }
+  if (auto it = root.find("setup"); it != root.end()) {
+    ExperimentSetup setup;
+    NOISEVSL_RETURN_IF_ERROR(ParseSetup(*it, name, &setup));
+    out.setup = std::move(setup);
   }
   if (auto it = root.find("calibration"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(*it, name + ": calibration"));
@@ -520,6 +561,7 @@ std::string SummaryJson(const SummaryInput& input, const std::vector<RunSummary>
   }
   s["anomalies"] = std::move(anomalies);
   s["failed_runs"] = failed;
+  if (input.setup) s["setup"] = SetupJson(*input.setup);
   return s.dump(2) + "\n";
 }
 

@@ -27,43 +27,30 @@ TEST(Base64, Rfc4648Vectors) {
   EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
 }
 
-TEST(DemandSource, NamesTheBastStation) {
-  EXPECT_EQ(DemandSourceLabel(""), "BASt permanent counting station 5651 (A 4, 2021)");
-  EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"builtin:zst5651_2021.csv\"\n"),
-            "BASt permanent counting station 5651 (A 4, 2021)");
-  EXPECT_EQ(DemandSourceLabel("[demand]\nbast_file = \"/data/zst7781_2023.csv\"\n"),
-            "BASt file /data/zst7781_2023.csv");
+ExperimentResults WithSetup(std::string source, std::string description, double start_h,
+                            double duration_h, double discard_h) {
+  ExperimentResults r;
+  r.setup = results::ExperimentSetup{std::move(source), std::move(description), start_h,
+                                     duration_h, discard_h};
+  return r;
 }
 
-TEST(DemandSource, NamesTheStationStatisticsAndTheShape) {
-  const std::string toml =
-      "[demand]\nday = \"all\"\n[demand.station]\nfile = \"builtin:Jawe2023_A66.csv\"\n"
-      "number = 6912\n";
-  EXPECT_EQ(DemandSourceLabel(toml),
-            "BASt annual statistics 2023 (Jahresauswertung, Jawe2023_A66.csv), station 6912 F - "
-            "Miquelallee, direction R1: period means per class group (D/E/N from 06/18/22 h, an "
-            "assumption), shaped within each period by BASt permanent counting station 5651 (A 4, "
-            "2021) hourly counts (all)");
-  EXPECT_EQ(HourlyDemandLabel(toml), "BASt permanent counting station 5651 (A 4, 2021)");
-}
-
-TEST(DemandSource, SaysWhenTheShapeIsFlat) {
-  const std::string toml = "[demand.station]\nnumber = 6912\nshape = \"flat\"\n";
-  EXPECT_NE(DemandSourceLabel(toml).find(
-                "an assumption), flat within each period (every hour the period mean)"),
-            std::string::npos)
-      << DemandSourceLabel(toml);
+TEST(DemandSource, IsTheRecordedSetupEscaped) {
+  EXPECT_EQ(DemandSourceLabel(WithSetup("hourly", "BASt hourly file zst7781_2023.csv", 6, 25, 1)),
+            "BASt hourly file zst7781_2023.csv");
+  const std::string bad = DemandSourceLabel(WithSetup("hourly", "x\x1b[2Jy", 6, 25, 1));
+  EXPECT_EQ(bad.find('\x1b'), std::string::npos) << bad;
+  EXPECT_NE(DemandSourceLabel(ExperimentResults{}).find("not recorded"), std::string::npos);
 }
 
 TEST(EvaluationWindow, WarnsOnlyWhenTheWindowIsNot24Hours) {
-  EXPECT_EQ(EvaluationWindowNote(""), "");  // the defaults: 25 h, 1 h discarded
-  EXPECT_EQ(EvaluationWindowNote("[evaluation]\nduration_h = 30.0\ndiscard_h = 6.0\n"), "");
-  const std::string shortw =
-      EvaluationWindowNote("[evaluation]\nstart_h = 6.5\nduration_h = 2.0\ndiscard_h = 0.5\n");
+  EXPECT_EQ(EvaluationWindowNote(WithSetup("station", "", 6, 25, 1)), "");
+  EXPECT_EQ(EvaluationWindowNote(WithSetup("station", "", 6, 30, 6)), "");
+  const std::string shortw = EvaluationWindowNote(WithSetup("station", "", 6.5, 2, 0.5));
   EXPECT_NE(shortw.find("evaluates 1.5 h (07:00 to 08:30), not the paper's 24 h"),
             std::string::npos)
       << shortw;
-  EXPECT_EQ(EvaluationWindowNote("not = [toml"), "");
+  EXPECT_EQ(EvaluationWindowNote(ExperimentResults{}), "");  // a folder without the setup
 }
 
 // Builds the report of the synthetic folder once for all tests of this fixture.
@@ -111,8 +98,8 @@ TEST_F(ReportTest, MarkdownAndHtmlContainEveryTableAndTheVerdicts) {
                      "**differs** | Table III |"),
             std::string::npos);
   // Demand provenance, seeds, versions, failures, anomalies, configuration.
-  EXPECT_NE(md_.find("BASt permanent counting station 5651 (A 4, 2021) hourly counts, not the "
-                     "paper's BASt permanent "
+  EXPECT_NE(md_.find("this experiment uses BASt station 5651 (A 4, 2021, zst5651_2021.csv) hourly "
+                     "counts, direction R1, Tue-Thu working days, not the paper's BASt permanent "
                      "counting data, A66 (R1), 2023"),
             std::string::npos);
   EXPECT_NE(md_.find("seeds 1, 2, 3"), std::string::npos);

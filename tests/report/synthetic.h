@@ -219,6 +219,13 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
   summary["anomalies"] = {{"teleports", 7},       {"collisions", 0},       {"emergency_brakes", 0},
                           {"clamped_speeds", 30}, {"unmapped_classes", 0}, {"demand_gaps", 0}};
   summary["failed_runs"] = {"S3_seed3"};
+  summary["setup"] = {{"demand_source", "hourly"},
+                      {"demand_description",
+                       "BASt station 5651 (A 4, 2021, zst5651_2021.csv) hourly counts, direction "
+                       "R1, Tue-Thu working days"},
+                      {"start_h", 6.0},
+                      {"duration_h", 25.0},
+                      {"discard_h", 1.0}};
   test::WriteFile(dir / "summary.json", summary.dump(2));
   nlohmann::ordered_json cal = {
       {"method", "mean of S1 indicator_obs_dba per period"},

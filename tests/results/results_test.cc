@@ -276,6 +276,34 @@ TEST(RunSummary, MalformedSectionsNameTheKeyPath) {
   EXPECT_NE(r.status().message().find("x/run.json: not valid JSON"), std::string::npos);
 }
 
+// The setup (issue #24): typed facts the report states instead of parsing config.toml.
+TEST(ExperimentSummary, SetupWrittenAndReadBackAndChecked) {
+  SummaryInput in;
+  in.config_hash = "h1";
+  in.seeds = {1};
+  in.scenarios = {"S2"};
+  in.runs = {{"S2", 1, true, "runs/S2_seed1", ""}};
+  const std::vector<RunSummary> runs = {SampleRun(1, 60)};
+  auto without = ParseSummaryJson(SummaryJson(in, runs), "summary.json");
+  ASSERT_TRUE(without.ok()) << without.status().ToString();
+  EXPECT_FALSE(without->setup.has_value());
+  in.setup = ExperimentSetup{"station", "BASt annual statistics 2023", 6, 25, 1};
+  const std::string text = SummaryJson(in, runs);
+  auto with = ParseSummaryJson(text, "summary.json");
+  ASSERT_TRUE(with.ok()) << with.status().ToString();
+  ASSERT_TRUE(with->setup.has_value());
+  EXPECT_EQ(with->setup->demand_source, "station");
+  EXPECT_EQ(with->setup->demand_description, "BASt annual statistics 2023");
+  EXPECT_EQ(with->setup->duration_h, 25);
+  std::string bad = text;
+  bad.replace(bad.find("\"station\""), 9, "\"file\"");
+  auto refused = ParseSummaryJson(bad, "summary.json");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("summary.json: setup.demand_source"),
+            std::string::npos)
+      << refused.status().message();
+}
+
 TEST(ExperimentSummary, WrittenAndReadBack) {
   SummaryInput in;
   in.config_hash = "h1";

@@ -37,6 +37,7 @@ struct StationSpec {
   std::string file;            // resolved (absolute) path or embedded::kStationsA66Name; "" = off
   std::uint64_t file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
   std::int64_t number = 0;     // DZ_Nr
+  std::string name;            // the station's name in the file (set by the loader)
   // Clock hours at which the periods D (12 h), E (4 h), N (8 h) of the Q_* columns start.
   // ASSUMPTION: the file does not state them; default the German Lden split 06/18/22.
   int day_start_h = 6;
@@ -75,6 +76,14 @@ struct DemandSpec {
   StationSpec station;
   Arrivals arrivals = Arrivals::kRegular;
 };
+
+// The days an hourly profile averages: "Tue-Thu working days", "all days", ...
+std::string_view DayGroupText(DayGroup g);
+
+// One line on where the demand comes from, for reports and figure titles: the station's
+// annual statistics and the hourly file that shapes them, or the hourly file alone; the
+// days, the direction and any scaling. File names only (no directories).
+std::string DescribeDemandSource(const DemandSpec& spec);
 
 // The default BASt class → CNOSSOS mapping (paper §III-A, docs/demand.md): Pkw, Lfw, PmA →
 // "1"; LoA, Bus → "2"; Lzg → "3"; Mot → "4b"; Son → "share".

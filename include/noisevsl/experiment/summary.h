@@ -80,6 +80,7 @@ struct SummaryInput {
   std::vector<RunRecord> runs;
   std::optional<Calibration> calibration;
   bool receivers = false;  // results::SummaryInput::receivers
+  std::optional<results::ExperimentSetup> setup;  // results::SummaryInput::setup
 };
 
 // summary.json text (results::SummaryJson): reads run.json of every ok run below `dir`. Holds no

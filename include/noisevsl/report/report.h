@@ -56,17 +56,12 @@ std::string RenderHtml(const ExperimentResults& results, const PaperResults& pap
 // Standard base64 (RFC 4648) with padding.
 std::string Base64(std::string_view bytes);
 
-// Where the demand comes from, for captions: "BASt permanent counting station 5651 (A 4,
-// 2021)" for the built-in file, else "BASt file <name>", from config.toml's demand.bast_file.
-// With [demand.station] (station statistics, docs/demand.md): the statistics file and
-// year, the station (its name for the embedded A 66 file), the direction, the D/E/N hours
-// and the hourly shape.
-std::string DemandSourceLabel(const std::string& config_toml);
-// The hourly file alone (the label without [demand.station]).
-std::string HourlyDemandLabel(const std::string& config_toml);
-// The report's warning when the evaluated window is not the paper's 24 h (config.toml's
-// evaluation.duration_h − discard_h, defaults 25 and 1): e.g. "**Window:** this experiment
-// evaluates 1.5 h ...". Empty for a 24 h window or an unreadable configuration.
-std::string EvaluationWindowNote(const std::string& config_toml);
+// Where the demand comes from, for captions (summary.json "setup", demand::
+// DescribeDemandSource), escaped; a folder written before the setup was recorded says so.
+std::string DemandSourceLabel(const ExperimentResults& results);
+// The report's warning when the evaluated window is not the paper's 24 h (the setup's
+// duration_h − discard_h): e.g. "**Window:** this experiment evaluates 1.5 h ...". Empty for
+// a 24 h window or a folder without the setup.
+std::string EvaluationWindowNote(const ExperimentResults& results);
 
 }  // namespace noisevsl::report

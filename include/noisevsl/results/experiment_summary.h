@@ -14,11 +14,23 @@
 #include <vector>
 
 #include "noisevsl/common/status.h"
+#include "noisevsl/config/scenario.h"
 #include "noisevsl/results/calibration.h"
 #include "noisevsl/results/run_summary.h"
 #include "noisevsl/results/stats.h"
 
 namespace noisevsl::results {
+
+// How the experiment was set up, as the report states it (summary.json "setup"): typed facts
+// of the configuration, so no reader parses config.toml again. The demand source is
+// "station" (annual statistics shaped by an hourly file) or "hourly" (the hourly file alone).
+struct ExperimentSetup {
+  std::string demand_source;
+  std::string demand_description;  // demand::DescribeDemandSource
+  double start_h = 0, duration_h = 0, discard_h = 0;  // [evaluation]
+};
+// The setup of a configuration.
+ExperimentSetup SetupOf(const config::Scenario& scenario);
 
 // One planned (scenario, seed) and its outcome: an entry of summary.json "runs".
 struct RunEntry {
@@ -70,6 +82,7 @@ struct ExperimentSummary {
   std::vector<std::pair<std::string, double>> anomalies;  // totals, file order
   std::vector<std::string> failed_runs;
   std::vector<std::string> warnings;  // missing optional sections (not fatal)
+  std::optional<ExperimentSetup> setup;  // absent in folders written before issue #24
 };
 
 // Reads summary.json text: errors name `name` and the key path. A run's "dir" must be
@@ -87,6 +100,7 @@ struct SummaryInput {
   // or receivers_preset). Off for the paper's receiver alone, so the default summary.json
   // keeps its bytes; its indicators are in every run.json.
   bool receivers = false;
+  std::optional<ExperimentSetup> setup;  // written as "setup" when present
 };
 
 // summary.json text; `run_summaries` is parallel to input.runs (the run.json of every ok
