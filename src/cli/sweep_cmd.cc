@@ -120,6 +120,12 @@ int Run(const SweepArgs& a) {
   if (!a.no_report) {
     report::SweepReportOptions ro;
     ro.env = env;
+    if (!points->empty()) {  // the base's grid: does the initial descent reach the window?
+      const config::Scenario& base_sc = points->front().scenario;
+      ro.control_interval_s = base_sc.control.interval_s;
+      ro.num_stages = static_cast<int>(base_sc.control.stages.size());
+      ro.discard_s = base_sc.evaluation.discard_h * 3600.0;
+    }
     if (Status rs = report::WriteSweepReport(a.out, ro); !rs.ok()) {
       fmt::print(stderr, "noisevsl sweep: report: {}\n", TerminalSafe(rs.message()));
       if (r->failed == 0) return rs.ExitCode();

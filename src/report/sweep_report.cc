@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -135,6 +136,472 @@ std::vector<bool> NonDominated(const std::vector<std::pair<double, double>>& pts
   return out;
 }
 
+namespace {
+
+bool IsOther(const SweepRow& r) { return r.scenario != "S1" && r.scenario != "S2" && r.scenario != "S3"; }
+
+// A sweep axis is a decision (what an operator sets: the controller's parameters, control.*)
+// or a condition (what the operator meets: demand, fleet, compliance, everything else). A
+// Pareto front compares decisions under one condition, so it is drawn per condition.
+bool IsDecisionAxis(std::string_view key) { return key.rfind("control.", 0) == 0; }
+
+// The rows a figure draws, by role; a static run shared by several points once.
+struct Rows {
+  std::vector<const SweepRow*> s2, s1, s3, others;
+  std::vector<std::size_t> condition;  // per s2 row: index into conditions
+  std::vector<std::string> conditions;  // "demand.heavy_share_pct = 3" ("" without any)
+};
+
+Rows RowsOf(const SweepTable& t) {
+  Rows out;
+  std::set<std::string> s1_seen, s3_seen, others_seen;
+  for (const SweepRow& r : t.rows) {
+    if (r.scenario == "S2") {
+      std::string cond;
+      for (std::size_t a = 0; a < t.axes.size(); ++a) {
+        if (IsDecisionAxis(t.axes[a])) continue;
+        cond += fmt::format("{}{} = {}", cond.empty() ? "" : ", ", t.axes[a], r.axis_values[a]);
+      }
+      auto it = std::find(out.conditions.begin(), out.conditions.end(), cond);
+      if (it == out.conditions.end()) it = out.conditions.insert(out.conditions.end(), cond);
+      out.s2.push_back(&r);
+      out.condition.push_back(static_cast<std::size_t>(it - out.conditions.begin()));
+    }
+    if (r.scenario == "S3" && s3_seen.insert(r.static_from).second) out.s3.push_back(&r);
+    if (r.scenario == "S1" && s1_seen.insert(r.static_from).second) out.s1.push_back(&r);
+    if (IsOther(r) && others_seen.insert(r.scenario + " " + r.static_from).second)
+      out.others.push_back(&r);
+  }
+  return out;
+}
+
+// The non-dominated S2 rows within each condition; x_better: the x metric's value with
+// "higher is better" (speed as is, travel time negated).
+std::vector<bool> FrontPerCondition(const Rows& rows, const std::function<double(const SweepRow&)>& x_better,
+                                    int dleq) {
+  std::vector<bool> front(rows.s2.size(), false);
+  for (std::size_t c = 0; c < rows.conditions.size(); ++c) {
+    std::vector<std::pair<double, double>> pts;
+    std::vector<std::size_t> index;
+    for (std::size_t i = 0; i < rows.s2.size(); ++i) {
+      if (rows.condition[i] != c) continue;
+      pts.emplace_back(x_better(*rows.s2[i]), Value(*rows.s2[i], dleq));
+      index.push_back(i);
+    }
+    const std::vector<bool> f = NonDominated(pts);
+    for (std::size_t k = 0; k < index.size(); ++k) front[index[k]] = f[k];
+  }
+  return front;
+}
+
+// What the Pareto figures share: the rows, the ΔLeq metric, the data folder.
+struct ParetoContext {
+  const SweepTable* table;
+  const Rows* rows;
+  int dleq;
+  std::string data_dir;
+  Env* env;
+};
+
+// "point,<x_name>,delta_leq_db" per row with finite values; a row's label is its point, with
+// its scenario for scenarios other than S1–S3.
+std::string XyCsv(const std::vector<const SweepRow*>& rows, int x_metric, std::string_view x_name,
+                  int dleq) {
+  std::string out = fmt::format("point,{},delta_leq_db\n", x_name);
+  for (const SweepRow* r : rows) {
+    const double x = Value(*r, x_metric), l = Value(*r, dleq);
+    if (!std::isfinite(x) || !std::isfinite(l)) continue;
+    out += fmt::format("{},{},{}\n", Field(IsOther(*r) ? r->scenario + " " + r->point : r->point),
+                       Num(x, 4), Num(l, 4));
+  }
+  return out;
+}
+
+// The front of every condition as one gnuplot data block each (sorted by x, blocks separated
+// by two blank lines: `index k`); one condition gives one block, as before conditions.
+std::string FrontCsv(const ParetoContext& c, const std::vector<bool>& front, int x_metric,
+                     std::string_view x_name) {
+  std::string out = fmt::format("point,{},delta_leq_db\n", x_name);
+  for (std::size_t k = 0; k < c.rows->conditions.size(); ++k) {
+    std::vector<std::pair<double, std::string>> lines;
+    for (std::size_t i = 0; i < c.rows->s2.size(); ++i) {
+      if (!front[i] || c.rows->condition[i] != k) continue;
+      const SweepRow& r = *c.rows->s2[i];
+      const double x = Value(r, x_metric), l = Value(r, c.dleq);
+      if (!std::isfinite(x) || !std::isfinite(l)) continue;
+      lines.emplace_back(x, fmt::format("{},{},{}\n", Field(r.point), Num(x, 4), Num(l, 4)));
+    }
+    std::sort(lines.begin(), lines.end());
+    if (k > 0) out += "\n\n";
+    for (const auto& [x, line] : lines) out += line;
+  }
+  return out;
+}
+
+// The name of condition k in figures and tables: its number (the report lists what it is;
+// no text of the input goes into a gnuplot script).
+std::string ConditionName(const Rows& rows, std::size_t k) {
+  return rows.conditions.size() > 1 ? fmt::format("condition {}", k + 1) : std::string();
+}
+
+// The gnuplot plot clauses of the fronts, one per condition (labelled by their points).
+std::string FrontPlot(const Rows& rows, const std::string& file) {
+  static constexpr const char* kColours[] = {"#d62728", "#9467bd", "#8c564b", "#e377c2",
+                                             "#17becf", "#bcbd22", "#1f77b4", "#7f7f7f"};
+  std::string out;
+  for (std::size_t k = 0; k < rows.conditions.size(); ++k) {
+    const std::string title = rows.conditions.size() > 1
+                                  ? "non-dominated S2, " + ConditionName(rows, k)
+                                  : std::string("non-dominated S2");
+    out += fmt::format(
+        "{}'{}' index {} using 2:3 with linespoints lw 2 pt 6 ps 2.2 lc rgb \"{}\" title {}, "
+        "\\\n  '{}' index {} using 2:3:1 with labels offset 1,0.7 font \",9\" notitle",
+        k == 0 ? "" : ", \\\n  ", file, k, kColours[k % 8], GpLabel(title), file, k);
+  }
+  return out;
+}
+
+// The other scenarios (configs/operators.toml's comparators), labelled, when there are any.
+std::string OthersPlot(const Rows& rows, const std::string& file) {
+  if (rows.others.empty()) return std::string();
+  return ", \\\n  '" + file + "' using 2:3 with points pt 4 ps 1.4 lc rgb \"#555555\" title " +
+         GpLabel("other scenarios") + ", \\\n  '" + file +
+         "' using 2:3:1 with labels offset 1,-0.7 font \",8\" tc rgb \"#555555\" notitle";
+}
+
+// The plot body of a Pareto figure over the files `<prefix>_{front,s2,s1,s3,other}.csv`.
+std::string ParetoBody(const Rows& rows, const std::string& prefix, const std::string& xlabel,
+                       const std::string& extra) {
+  return "set xlabel " + GpLabel(xlabel) + "\nset ylabel " + GpLabel("ΔLeq 24 h against S1 (dB)") +
+         "\nset key outside right top\nplot " + FrontPlot(rows, prefix + "_front.csv") +
+         ", \\\n  '" + prefix + "_s2.csv' using 2:3 with points pt 7 ps 1.3 lc rgb \"#ff7f0e\" title " +
+         GpLabel("S2 (per point)") + ", \\\n  '" + prefix +
+         "_s1.csv' using 2:3 with points pt 5 ps 1.6 lc rgb \"#1f77b4\" title " +
+         GpLabel("S1 (reference)") + ", \\\n  '" + prefix +
+         "_s3.csv' using 2:3 with points pt 9 ps 1.6 lc rgb \"#2ca02c\" title " +
+         GpLabel("S3 (static low)") + OthersPlot(rows, prefix + "_other.csv") + extra + "\n";
+}
+
+// Writes the data files of one Pareto figure.
+Status WriteParetoData(const ParetoContext& c, const std::string& prefix, const std::vector<bool>& front,
+                       int x_metric, std::string_view x_name) {
+  const Rows& r = *c.rows;
+  const std::string base = c.data_dir + "/" + prefix;
+  NOISEVSL_RETURN_IF_ERROR(
+      c.env->WriteFileAtomic(base + "_s2.csv", XyCsv(r.s2, x_metric, x_name, c.dleq)));
+  NOISEVSL_RETURN_IF_ERROR(
+      c.env->WriteFileAtomic(base + "_front.csv", FrontCsv(c, front, x_metric, x_name)));
+  NOISEVSL_RETURN_IF_ERROR(
+      c.env->WriteFileAtomic(base + "_s1.csv", XyCsv(r.s1, x_metric, x_name, c.dleq)));
+  NOISEVSL_RETURN_IF_ERROR(
+      c.env->WriteFileAtomic(base + "_s3.csv", XyCsv(r.s3, x_metric, x_name, c.dleq)));
+  return c.env->WriteFileAtomic(base + "_other.csv", XyCsv(r.others, x_metric, x_name, c.dleq));
+}
+
+struct PaperPoint {
+  double speed_kmh = results::kNaN, dleq_db = results::kNaN;
+};
+
+PaperPoint PaperS2(const PaperResults& paper) {
+  PaperPoint p;
+  if (paper.speed_kmh.count("all") != 0 && paper.speed_kmh.at("all").count("S2") != 0)
+    p.speed_kmh = paper.speed_kmh.at("all").at("S2");
+  if (paper.delta_leq_dba.count("S2") != 0) p.dleq_db = paper.delta_leq_dba.at("S2");
+  return p;
+}
+
+// ΔLeq against the mean speed, with the paper's S2 point.
+Result<Figure> SpeedPareto(const ParetoContext& c, const std::vector<bool>& front, int speed,
+                           const PaperPoint& paper) {
+  NOISEVSL_RETURN_IF_ERROR(WriteParetoData(c, "pareto", front, speed, "speed_kmh"));
+  NOISEVSL_RETURN_IF_ERROR(c.env->WriteFileAtomic(
+      c.data_dir + "/pareto_paper.csv",
+      fmt::format("point,speed_kmh,delta_leq_db\npaper,{},{}\n", Num(paper.speed_kmh, 4),
+                  Num(paper.dleq_db, 4))));
+  Figure f;
+  f.id = "pareto";
+  f.title = "Mobility-noise trade-off: ΔLeq 24 h against the mean speed";
+  f.caption =
+      "ΔLeq 24 h against S1 (dB, lower is quieter) and the mean speed of all vehicles over 24 h "
+      "(km/h), means over the seeds; S2 per point, the non-dominated S2 points of each "
+      "condition (the values of the axes that are not control.* decisions) joined and "
+      "labelled, S1 and S3 of the points as reference points, any other scenario of the points "
+      "(labelled with its name), and the paper's S2 point.";
+  for (const SweepRow* r : c.rows->s2)
+    f.has_data = f.has_data || (std::isfinite(Value(*r, speed)) && std::isfinite(Value(*r, c.dleq)));
+  const std::string paper_label =
+      fmt::format("paper S2 ({} dB at {} km/h)", Num(paper.dleq_db, 1), Num(paper.speed_kmh, 1));
+  const std::string extra =
+      ", \\\n  'pareto_paper.csv' using 2:3 with points pt 3 ps 2.5 lw 2 lc rgb \"black\" title " +
+      GpLabel(paper_label);
+  NOISEVSL_RETURN_IF_ERROR(c.env->WriteFileAtomic(
+      c.data_dir + "/pareto.gp",
+      Script("pareto", f.title,
+             ParetoBody(*c.rows, "pareto", "mean speed, all vehicles, 24 h (km/h)", extra))));
+  return f;
+}
+
+// ΔLeq against the travel time (runs with issue #15's mobility).
+Result<Figure> TravelTimePareto(const ParetoContext& c, const std::vector<bool>& front, int tt) {
+  NOISEVSL_RETURN_IF_ERROR(WriteParetoData(c, "pareto_tt", front, tt, "travel_time_s"));
+  Figure f;
+  f.id = "pareto_travel_time";
+  f.title = "Mobility-noise trade-off: ΔLeq 24 h against the travel time";
+  f.caption =
+      "ΔLeq 24 h against S1 (dB) and the mean travel time through E1 + E2 of all vehicles "
+      "(s), means over the seeds; S2 per point, the non-dominated S2 points of each condition "
+      "joined and labelled (no other S2 point of the condition both at most as slow and at "
+      "least as quiet), S1 and S3 as reference points, any other scenario labelled with its "
+      "name. The paper reports no travel time.";
+  for (const SweepRow* r : c.rows->s2)
+    f.has_data = f.has_data || (std::isfinite(Value(*r, tt)) && std::isfinite(Value(*r, c.dleq)));
+  NOISEVSL_RETURN_IF_ERROR(c.env->WriteFileAtomic(
+      c.data_dir + "/pareto_travel_time.gp",
+      Script("pareto_travel_time", f.title,
+             ParetoBody(*c.rows, "pareto_tt",
+                        "mean travel time through E1 + E2, all vehicles (s)", ""))));
+  return f;
+}
+
+// ΔLeq of S2 and S3 against the value of axis a.
+Result<Figure> SensitivityFigure(const SweepTable& t, std::size_t a, int dleq, int dspeed,
+                                 const std::string& data_dir, Env* env) {
+  bool numeric = true;
+  std::vector<std::string> values;
+  for (const SweepRow& r : t.rows) {
+    const std::string& v = r.axis_values[a];
+    char* end = nullptr;
+    std::strtod(v.c_str(), &end);
+    if (end == v.c_str() || *end != '\0') numeric = false;
+    if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
+  }
+  std::string data = "x,label,scenario,point,delta_leq_db,delta_speed_kmh\n";
+  Figure f;
+  for (const SweepRow& r : t.rows) {
+    if (r.scenario != "S2" && r.scenario != "S3") continue;
+    const std::string& v = r.axis_values[a];
+    const double x =
+        numeric ? std::strtod(v.c_str(), nullptr)
+                : static_cast<double>(std::find(values.begin(), values.end(), v) - values.begin());
+    const double l = Value(r, dleq);
+    if (!std::isfinite(l)) continue;
+    f.has_data = true;
+    data += fmt::format("{},{},{},{},{},{}\n", Num(x, 6), Field(v), r.scenario, Field(r.point),
+                        Num(l, 4), Num(Value(r, dspeed), 4));
+  }
+  f.id = fmt::format("sensitivity_{}", a);
+  f.title = "ΔLeq 24 h against " + t.axes[a];
+  f.caption = fmt::format(
+      "ΔLeq 24 h against S1 (dB) of S2 (orange) and S3 (green) at every point, against the "
+      "value of {} (the other axes vary among the points at one value).",
+      Md(t.axes[a]));
+  const std::string csv = f.id + ".csv";
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(fmt::format("{}/{}", data_dir, csv), data));
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
+      fmt::format("{}/{}.gp", data_dir, f.id),
+      Script(f.id, f.title,
+             fmt::format("set xlabel {}\nset ylabel {}\nset key outside right top\n"
+                         "set offsets graph 0.05, graph 0.05, 0, 0\n"
+                         "plot '{}' using (strcol(3) eq \"S2\" ? $1 : NaN):5{} with points "
+                         "pt 7 ps 1.4 lc rgb \"#ff7f0e\" title {}, \\\n"
+                         "  '{}' using (strcol(3) eq \"S3\" ? $1 : NaN):5 with points pt 9 "
+                         "ps 1.4 lc rgb \"#2ca02c\" title {}\n",
+                         GpLabel(t.axes[a]), GpLabel("ΔLeq 24 h against S1 (dB)"), csv,
+                         numeric ? "" : ":xtic(2)", GpLabel("S2"), csv, GpLabel("S3")))));
+  return f;
+}
+
+// The table of every point × scenario.
+void PointTable(const SweepTable& t, Doc* doc) {
+  const int leq = t.Metric("leq_24h_dba"), dleq = t.Metric("delta_leq_24h_db");
+  const int speed = t.Metric("speed_all_24h_kmh"), dspeed = t.Metric("delta_speed_all_24h_kmh");
+  const int trans = t.Metric("transitions_total");
+  std::vector<std::string> header = {"point", "scenario", "static runs of"};
+  for (const auto& a : t.axes) header.push_back(a);
+  for (const char* h : {"n", "Leq 24 h (dB(A))", "ΔLeq 24 h (dB)", "speed all 24 h (km/h)",
+                        "Δspeed (km/h)", "transitions (all periods)"}) {
+    header.emplace_back(h);
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const SweepRow& r : t.rows) {
+    std::vector<std::string> row = {r.point, r.scenario, r.static_from};
+    for (const auto& v : r.axis_values) row.push_back(v);
+    row.push_back(fmt::format("{}", r.n_ok));
+    const auto with_sd = [&](int m, int d) {
+      if (m < 0) return std::string();
+      const MeanSd& s = r.metrics[static_cast<std::size_t>(m)];
+      std::string out = Num(s.mean, d);
+      if (std::isfinite(s.sd)) out += " (" + Num(s.sd, d) + ")";
+      return out;
+    };
+    row.push_back(with_sd(leq, 2));
+    row.push_back(Num(Value(r, dleq), 2));
+    row.push_back(with_sd(speed, 1));
+    row.push_back(Num(Value(r, dspeed), 1));
+    row.push_back(with_sd(trans, 1));
+    rows.push_back(std::move(row));
+  }
+  doc->Table(header, rows);
+}
+
+// The non-dominated S2 points of each condition.
+void FrontSection(const SweepTable& t, const Rows& rows, const std::vector<bool>& front,
+                  int speed, int dleq, const PaperPoint& paper, Doc* doc) {
+  doc->H(2, "Pareto front (S2)");
+  std::vector<std::vector<std::string>> table;
+  for (std::size_t i = 0; i < rows.s2.size(); ++i) {
+    if (!front[i]) continue;
+    std::string values;
+    for (std::size_t a = 0; a < t.axes.size(); ++a)
+      values += fmt::format("{}{} = {}", a ? ", " : "", t.axes[a], rows.s2[i]->axis_values[a]);
+    table.push_back({rows.s2[i]->point, ConditionName(rows, rows.condition[i]), values,
+                     Num(Value(*rows.s2[i], speed), 1), Num(Value(*rows.s2[i], dleq), 2)});
+  }
+  const std::string conditions =
+      rows.conditions.size() > 1
+          ? fmt::format(" within its condition ({} conditions: the values of the axes that are "
+                        "not control.* decisions; points of different conditions are not compared)",
+                        rows.conditions.size())
+          : "";
+  const std::string text = fmt::format(
+      "{} of {} S2 points are non-dominated{} (no other S2 point is both at least as fast and at "
+      "least as quiet, and better in one). The paper's S2: ΔLeq {} dB at {} km/h.",
+      table.size(), rows.s2.size(), conditions, Num(paper.dleq_db, 1), Num(paper.speed_kmh, 1));
+  doc->P(Md(text), text);
+  if (rows.conditions.size() > 1) {
+    std::vector<std::vector<std::string>> names;
+    for (std::size_t k = 0; k < rows.conditions.size(); ++k)
+      names.push_back({ConditionName(rows, k), rows.conditions[k]});
+    doc->Table({"condition", "axis values"}, names);
+  }
+  doc->Table({"point", "condition", "axis values", "speed all 24 h (km/h)", "ΔLeq 24 h (dB)"},
+             table);
+}
+
+// Why "a longer N_persist never adds transitions" can fail in a window shorter than a day:
+// every run starts at stage 0 and the controller descends one stage per N_persist control
+// intervals; when that descent lasts past the warm-up, its steps are counted in the window,
+// and a longer N_persist moves more of them in. A violating pair is explained when the
+// descent of its longer N_persist reaches past the warm-up.
+bool DescentExplains(const results::Violation& v, const SweepReportOptions& o) {
+  const double descent_s = std::max(v.x_from, v.x_to) * o.control_interval_s * (o.num_stages - 1);
+  return o.num_stages > 1 && descent_s > o.discard_s;
+}
+
+void MonotonicSection(const SweepTable& t, const SweepReportOptions& o, Doc* doc) {
+  doc->H(2, "Monotonic sanity");
+  struct Check {
+    const char* axis;
+    const char* metric;
+    bool descent;  // the warm-up descent can explain a violation
+    const char* rule;
+  };
+  static constexpr Check kChecks[] = {
+      {"control.target.delta_l_db", "leq_24h_dba", false, "a larger ΔL never makes S2 louder"},
+      {"control.persist_intervals", "transitions_total", true,
+       "a longer N_persist never adds transitions"}};
+  bool any = false;
+  for (const Check& c : kChecks) {
+    if (std::find(t.axes.begin(), t.axes.end(), c.axis) == t.axes.end()) continue;
+    any = true;
+    const std::vector<results::Violation> v =
+        results::MonotonicViolationPairs(t, c.axis, c.metric, "S2", true);
+    std::size_t explained = 0;
+    std::vector<std::vector<std::string>> rows;
+    for (const results::Violation& x : v) {
+      const bool e = c.descent && DescentExplains(x, o);
+      explained += e ? 1 : 0;
+      rows.push_back({x.Message(c.axis, c.metric), e ? "the warm-up descent (below)" : "not explained"});
+    }
+    std::string line = fmt::format("{}: {}", c.rule, v.empty() ? "holds" : "does NOT hold");
+    if (!v.empty()) {
+      line += fmt::format(" in {} pair(s); {} of them explained by the warm-up descent", v.size(),
+                          explained);
+    }
+    doc->P(line, line);
+    if (explained > 0) {
+      const std::string why = fmt::format(
+          "Every run starts at stage 0 and the controller descends one stage per N_persist "
+          "control intervals ({} s each, {} stages): with the longer N_persist of an explained "
+          "pair that descent lasts past the warm-up ({} s), so its steps are counted in the "
+          "evaluated window, and a longer N_persist puts more of them there. It is a property of "
+          "short windows: over a full day (docs/studies.md, study b′) the check holds.",
+          Num(o.control_interval_s, 0), o.num_stages, Num(o.discard_s, 0));
+      doc->P(why, why);
+    }
+    if (!v.empty()) doc->Table({"pair (means over the seeds)", "cause"}, rows);
+  }
+  if (!any) doc->P("No ΔL or N_persist axis: nothing to check.", "No ΔL or N_persist axis.");
+}
+
+// The figures: each rendered PNG inline in the HTML, or why it is not drawn.
+void FiguresSection(const FigureSet& set, const std::string& render_note,
+                    const std::string& fig_dir, Env* env, Doc* doc) {
+  doc->H(2, "Figures");
+  if (!render_note.empty()) doc->P("Figures not rendered: " + Md(render_note), render_note);
+  for (const Figure& f : set.figures) {
+    doc->H(3, f.title);
+    doc->md += f.caption + "\n\n";
+    doc->html += "<p>" + HtmlEscape(f.caption) + "</p>\n";
+    if (f.rendered) {
+      doc->md += fmt::format("![{}]({}/{}.png)\n\n", Md(f.title), kFigDir, f.id);
+      Result<std::string> png = env->ReadFile(fig_dir + "/" + f.id + ".png");
+      if (png.ok()) {
+        doc->html += "<figure><img alt=\"" + HtmlEscape(f.title) +
+                     "\" src=\"data:image/png;base64," + Base64(*png) + "\"></figure>\n";
+      }
+    } else {
+      const std::string why =
+          f.has_data ? (f.missing_reason.empty() ? "not rendered" : f.missing_reason) : "no data";
+      doc->md += "(figure not drawn: " + Md(why) + ")\n\n";
+      doc->html += "<p><em>figure not drawn: " + HtmlEscape(why) + "</em></p>\n";
+    }
+  }
+}
+
+// Every figure's data and script (rendered when options.figures).
+Result<FigureSet> SweepFigures(const SweepTable& t, const Rows& rows, const PaperPoint& paper,
+                               const std::string& fig_dir, const SweepReportOptions& options,
+                               std::vector<bool>* speed_front, std::string* render_note) {
+  Env* env = options.env;
+  const int dleq = t.Metric("delta_leq_24h_db"), speed = t.Metric("speed_all_24h_kmh");
+  const std::string data_dir = fig_dir + "/data";
+  const ParetoContext c{&t, &rows, dleq, data_dir, env};
+  FigureSet set;
+  set.requested = options.figures;
+  *speed_front = FrontPerCondition(rows, [&](const SweepRow& r) { return Value(r, speed); }, dleq);
+  auto pareto = SpeedPareto(c, *speed_front, speed, paper);
+  if (!pareto.ok()) return pareto.status();
+  set.figures.push_back(*pareto);
+  if (const int tt = t.Metric("travel_time_all_24h_s"); tt >= 0) {
+    const std::vector<bool> tfront =
+        FrontPerCondition(rows, [&](const SweepRow& r) { return -Value(r, tt); }, dleq);
+    auto f = TravelTimePareto(c, tfront, tt);
+    if (!f.ok()) return f.status();
+    set.figures.push_back(*f);
+  }
+  for (std::size_t a = 0; a < t.axes.size(); ++a) {
+    auto f = SensitivityFigure(t, a, dleq, t.Metric("delta_speed_all_24h_kmh"), data_dir, env);
+    if (!f.ok()) return f.status();
+    set.figures.push_back(*f);
+  }
+  if (options.figures) {
+    if (Status st = RenderFigures(&set, fig_dir, options.gnuplot, env); !st.ok())
+      *render_note = st.message();
+  }
+  return set;
+}
+
+std::string Html(const std::string& body) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>noisevsl "
+         "sweep report</title>\n<style>\nbody{font-family:sans-serif;max-width:80em;margin:auto;}"
+         "table{border-collapse:collapse;}td,th{border:1px solid #ccc;padding:2px 6px;}"
+         "img{max-width:100%;}\n</style>\n</head>\n<body>\n" +
+         body + "</body>\n</html>\n";
+}
+
+}  // namespace
+
 Status WriteSweepReport(const std::string& dir, const SweepReportOptions& options) {
   Env* env = options.env;
   if (env == nullptr) return Status::Internal("WriteSweepReport: no Env");
@@ -144,349 +611,36 @@ Status WriteSweepReport(const std::string& dir, const SweepReportOptions& option
   Result<SweepTable> table = results::ParseSweepCsv(*text, csv_path);
   if (!table.ok()) return table.status();
   const SweepTable& t = *table;
-  Result<PaperResults> paper = EmbeddedPaperResults();
-  if (!paper.ok()) return paper.status();
-
-  const int dleq = t.Metric("delta_leq_24h_db"), leq = t.Metric("leq_24h_dba");
-  const int speed = t.Metric("speed_all_24h_kmh"), dspeed = t.Metric("delta_speed_all_24h_kmh");
-  const int trans = t.Metric("transitions_total");
+  Result<PaperResults> paper_results = EmbeddedPaperResults();
+  if (!paper_results.ok()) return paper_results.status();
+  const PaperPoint paper = PaperS2(*paper_results);
 
   NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(dir, std::string(kFigDir) + "/data"));
   const std::string fig_dir = dir + "/" + kFigDir;
-  const std::string data_dir = fig_dir + "/data";
-  FigureSet set;
-  set.requested = options.figures;
-
-  // ---- Pareto -------------------------------------------------------------------------
-  std::vector<const SweepRow*> s2, s1, s3, others;      // others: comparators and the like
-  std::set<std::string> s1_seen, s3_seen, others_seen;  // a shared static run once
-  for (const SweepRow& r : t.rows) {
-    if (r.scenario == "S2") s2.push_back(&r);
-    if (r.scenario == "S3" && s3_seen.insert(r.static_from).second) s3.push_back(&r);
-    if (r.scenario == "S1" && s1_seen.insert(r.static_from).second) s1.push_back(&r);
-    if (r.scenario != "S1" && r.scenario != "S2" && r.scenario != "S3" &&
-        others_seen.insert(r.scenario + " " + r.static_from).second)
-      others.push_back(&r);
-  }
-  // The other scenarios (configs/operators.toml's comparators), labelled, when there are any.
-  const auto others_plot = [&](const std::string& file) {
-    if (others.empty()) return std::string();
-    return ", \\\n  '" + file + "' using 2:3 with points pt 4 ps 1.4 lc rgb \"#555555\" title " +
-           GpLabel("other scenarios") + ", \\\n  '" + file +
-           "' using 2:3:1 with labels offset 1,-0.7 font \",8\" tc rgb \"#555555\" notitle";
-  };
-  std::vector<std::pair<double, double>> pts;
-  pts.reserve(s2.size());
-  for (const SweepRow* r : s2) pts.emplace_back(Value(*r, speed), Value(*r, dleq));
-  const std::vector<bool> front = NonDominated(pts);
-  // x against ΔLeq per row ("label,<x_name>,delta_leq_db"), only the rows `only` marks
-  // (sorted by x: the front as a line); a row's label is its point, with its scenario for
-  // scenarios other than S1–S3.
-  const auto xy_csv = [&](const std::vector<const SweepRow*>& rows, const std::vector<bool>* only,
-                          int x_metric, std::string_view x_name) {
-    std::string out = fmt::format("point,{},delta_leq_db\n", x_name);
-    std::vector<std::pair<double, std::string>> lines;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (only != nullptr && !(*only)[i]) continue;
-      const double x = Value(*rows[i], x_metric), l = Value(*rows[i], dleq);
-      if (!std::isfinite(x) || !std::isfinite(l)) continue;
-      const SweepRow& r = *rows[i];
-      const bool named = r.scenario != "S1" && r.scenario != "S2" && r.scenario != "S3";
-      lines.emplace_back(
-          x, fmt::format("{},{},{}\n", Field(named ? r.scenario + " " + r.point : r.point),
-                         Num(x, 4), Num(l, 4)));
-    }
-    if (only != nullptr) std::sort(lines.begin(), lines.end());
-    for (const auto& [x, line] : lines) out += line;
-    return out;
-  };
-  const auto point_csv = [&](const std::vector<const SweepRow*>& rows,
-                             const std::vector<bool>* only) {
-    return xy_csv(rows, only, speed, "speed_kmh");
-  };
-  const double paper_speed =
-      paper->speed_kmh.count("all") != 0 && paper->speed_kmh.at("all").count("S2") != 0
-          ? paper->speed_kmh.at("all").at("S2")
-          : results::kNaN;
-  const double paper_dleq =
-      paper->delta_leq_dba.count("S2") != 0 ? paper->delta_leq_dba.at("S2") : results::kNaN;
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(data_dir + "/pareto_s2.csv", point_csv(s2, nullptr)));
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(data_dir + "/pareto_front.csv", point_csv(s2, &front)));
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(data_dir + "/pareto_s1.csv", point_csv(s1, nullptr)));
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(data_dir + "/pareto_s3.csv", point_csv(s3, nullptr)));
-  NOISEVSL_RETURN_IF_ERROR(
-      env->WriteFileAtomic(data_dir + "/pareto_other.csv", point_csv(others, nullptr)));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-      data_dir + "/pareto_paper.csv", fmt::format("point,speed_kmh,delta_leq_db\npaper,{},{}\n",
-                                                  Num(paper_speed, 4), Num(paper_dleq, 4))));
-  const std::string paper_label =
-      fmt::format("paper S2 ({} dB at {} km/h)", Num(paper_dleq, 1), Num(paper_speed, 1));
-  Figure pareto;
-  pareto.id = "pareto";
-  pareto.title = "Mobility-noise trade-off: ΔLeq 24 h against the mean speed";
-  pareto.caption =
-      "ΔLeq 24 h against S1 (dB, lower is quieter) and the mean speed of all vehicles over 24 h "
-      "(km/h), means over the seeds; S2 per point (labelled), the non-dominated S2 points "
-      "joined, S1 and S3 of the points as reference points, any other scenario of the points "
-      "(labelled with its name), and the paper's S2 point.";
-  pareto.has_data = !pts.empty();
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-      data_dir + "/pareto.gp",
-      Script("pareto", pareto.title,
-             "set xlabel " + GpLabel("mean speed, all vehicles, 24 h (km/h)") + "\nset ylabel " +
-                 GpLabel("ΔLeq 24 h against S1 (dB)") +
-                 "\nset key outside right top\n"
-                 "plot 'pareto_front.csv' using 2:3 with linespoints lw 2 pt 6 ps 2.2 lc rgb "
-                 "\"#d62728\" title " +
-                 GpLabel("non-dominated S2") +
-                 ", \\\n  'pareto_s2.csv' using 2:3 with points pt 7 ps 1.3 lc rgb \"#ff7f0e\" "
-                 "title " +
-                 GpLabel("S2 (per point)") +
-                 ", \\\n  'pareto_s2.csv' using 2:3:1 with labels offset 1,0.7 font \",9\" "
-                 "notitle, \\\n  'pareto_s1.csv' using 2:3 with points pt 5 ps 1.6 lc rgb "
-                 "\"#1f77b4\" title " +
-                 GpLabel("S1 (reference)") +
-                 ", \\\n  'pareto_s3.csv' using 2:3 with points pt 9 ps 1.6 lc rgb \"#2ca02c\" "
-                 "title " +
-                 GpLabel("S3 (static low)") + others_plot("pareto_other.csv") +
-                 ", \\\n  'pareto_paper.csv' using 2:3 with points pt 3 ps 2.5 lw 2 lc rgb "
-                 "\"black\" title " +
-                 GpLabel(paper_label) + "\n")));
-  set.figures.push_back(pareto);
-
-  // ---- Pareto against travel time (runs with issue #15's mobility) ----------------------
-  if (const int tt = t.Metric("travel_time_all_24h_s"); tt >= 0) {
-    std::vector<std::pair<double, double>> tpts;  // (−travel time, ΔLeq): shorter is better
-    tpts.reserve(s2.size());
-    for (const SweepRow* r : s2) tpts.emplace_back(-Value(*r, tt), Value(*r, dleq));
-    const std::vector<bool> tfront = NonDominated(tpts);
-    const auto tt_csv = [&](const std::vector<const SweepRow*>& rows,
-                            const std::vector<bool>* only) {
-      return xy_csv(rows, only, tt, "travel_time_s");
-    };
-    NOISEVSL_RETURN_IF_ERROR(
-        env->WriteFileAtomic(data_dir + "/pareto_tt_s2.csv", tt_csv(s2, nullptr)));
-    NOISEVSL_RETURN_IF_ERROR(
-        env->WriteFileAtomic(data_dir + "/pareto_tt_front.csv", tt_csv(s2, &tfront)));
-    NOISEVSL_RETURN_IF_ERROR(
-        env->WriteFileAtomic(data_dir + "/pareto_tt_s1.csv", tt_csv(s1, nullptr)));
-    NOISEVSL_RETURN_IF_ERROR(
-        env->WriteFileAtomic(data_dir + "/pareto_tt_s3.csv", tt_csv(s3, nullptr)));
-    NOISEVSL_RETURN_IF_ERROR(
-        env->WriteFileAtomic(data_dir + "/pareto_tt_other.csv", tt_csv(others, nullptr)));
-    Figure f;
-    f.id = "pareto_travel_time";
-    f.title = "Mobility-noise trade-off: ΔLeq 24 h against the travel time";
-    f.caption =
-        "ΔLeq 24 h against S1 (dB) and the mean travel time through E1 + E2 of all vehicles "
-        "(s), means over the seeds; S2 per point (labelled), the non-dominated S2 points joined "
-        "(no other S2 point both at most as slow and at least as quiet), S1 and S3 as reference "
-        "points, any other scenario labelled with its name. The paper reports no travel time.";
-    for (const auto& [x, l] : tpts)
-      f.has_data = f.has_data || (std::isfinite(x) && std::isfinite(l));
-    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-        data_dir + "/pareto_travel_time.gp",
-        Script("pareto_travel_time", f.title,
-               "set xlabel " + GpLabel("mean travel time through E1 + E2, all vehicles (s)") +
-                   "\nset ylabel " + GpLabel("ΔLeq 24 h against S1 (dB)") +
-                   "\nset key outside right top\n"
-                   "plot 'pareto_tt_front.csv' using 2:3 with linespoints lw 2 pt 6 ps 2.2 lc "
-                   "rgb \"#d62728\" title " +
-                   GpLabel("non-dominated S2") +
-                   ", \\\n  'pareto_tt_s2.csv' using 2:3 with points pt 7 ps 1.3 lc rgb "
-                   "\"#ff7f0e\" title " +
-                   GpLabel("S2 (per point)") +
-                   ", \\\n  'pareto_tt_s2.csv' using 2:3:1 with labels offset 1,0.7 font \",9\" "
-                   "notitle, \\\n  'pareto_tt_s1.csv' using 2:3 with points pt 5 ps 1.6 lc rgb "
-                   "\"#1f77b4\" title " +
-                   GpLabel("S1 (reference)") +
-                   ", \\\n  'pareto_tt_s3.csv' using 2:3 with points pt 9 ps 1.6 lc rgb "
-                   "\"#2ca02c\" title " +
-                   GpLabel("S3 (static low)") + others_plot("pareto_tt_other.csv") + "\n")));
-    set.figures.push_back(f);
-  }
-
-  // ---- Sensitivity per axis -------------------------------------------------------------
-  for (std::size_t a = 0; a < t.axes.size(); ++a) {
-    bool numeric = true;
-    std::vector<std::string> values;
-    for (const SweepRow& r : t.rows) {
-      const std::string& v = r.axis_values[a];
-      char* end = nullptr;
-      std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0') numeric = false;
-      if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
-    }
-    std::string data = "x,label,scenario,point,delta_leq_db,delta_speed_kmh\n";
-    bool any = false;
-    for (const SweepRow& r : t.rows) {
-      if (r.scenario != "S2" && r.scenario != "S3") continue;
-      const std::string& v = r.axis_values[a];
-      const double x =
-          numeric
-              ? std::strtod(v.c_str(), nullptr)
-              : static_cast<double>(std::find(values.begin(), values.end(), v) - values.begin());
-      const double l = Value(r, dleq);
-      if (!std::isfinite(l)) continue;
-      any = true;
-      data += fmt::format("{},{},{},{},{},{}\n", Num(x, 6), Field(v), r.scenario, Field(r.point),
-                          Num(l, 4), Num(Value(r, dspeed), 4));
-    }
-    Figure f;
-    f.id = fmt::format("sensitivity_{}", a);
-    f.title = "ΔLeq 24 h against " + t.axes[a];
-    f.caption = fmt::format(
-        "ΔLeq 24 h against S1 (dB) of S2 (orange) and S3 (green) at every point, against the "
-        "value of {} (the other axes vary among the points at one value).",
-        Md(t.axes[a]));
-    f.has_data = any;
-    const std::string csv = f.id + ".csv";
-    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(fmt::format("{}/{}", data_dir, csv), data));
-    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-        fmt::format("{}/{}.gp", data_dir, f.id),
-        Script(f.id, f.title,
-               fmt::format("set xlabel {}\nset ylabel {}\nset key outside right top\n"
-                           "set offsets graph 0.05, graph 0.05, 0, 0\n"
-                           "plot '{}' using (strcol(3) eq \"S2\" ? $1 : NaN):5{} with points "
-                           "pt 7 ps 1.4 lc rgb \"#ff7f0e\" title {}, \\\n"
-                           "  '{}' using (strcol(3) eq \"S3\" ? $1 : NaN):5 with points pt 9 "
-                           "ps 1.4 lc rgb \"#2ca02c\" title {}\n",
-                           GpLabel(t.axes[a]), GpLabel("ΔLeq 24 h against S1 (dB)"), csv,
-                           numeric ? "" : ":xtic(2)", GpLabel("S2"), csv, GpLabel("S3")))));
-    set.figures.push_back(f);
-  }
+  const Rows rows = RowsOf(t);
+  std::vector<bool> front;
   std::string render_note;
-  if (options.figures) {
-    if (Status st = RenderFigures(&set, fig_dir, options.gnuplot, env); !st.ok())
-      render_note = st.message();
-  }
+  auto set = SweepFigures(t, rows, paper, fig_dir, options, &front, &render_note);
+  if (!set.ok()) return set.status();
 
-  // ---- The document ---------------------------------------------------------------------
   Doc doc;
   doc.H(1, "Sweep report");
-  doc.P(fmt::format(
-            "From `sweep.csv`: {} axes ({}), {} rows (point × scenario; means over the "
-            "seeds, sd in brackets). ΔLeq and Δspeed are against the point's S1 (column "
-            "S1 from).",
-            t.axes.size(),
-            [&] {
-              std::string s;
-              for (const auto& a : t.axes) s += (s.empty() ? "" : ", ") + Md(a);
-              return s;
-            }(),
-            t.rows.size()),
+  std::string axes;
+  for (const auto& a : t.axes) axes += (axes.empty() ? "" : ", ") + Md(a);
+  doc.P(fmt::format("From `sweep.csv`: {} axes ({}), {} rows (point × scenario; means over the "
+                    "seeds, sd in brackets). ΔLeq and Δspeed are against the point's S1 (column "
+                    "S1 from).",
+                    t.axes.size(), axes, t.rows.size()),
         fmt::format("From sweep.csv: {} axes, {} rows (point x scenario; means over the seeds, "
                     "sd in brackets). ΔLeq and Δspeed are against the point's S1.",
                     t.axes.size(), t.rows.size()));
-  {
-    std::vector<std::string> header = {"point", "scenario", "static runs of"};
-    for (const auto& a : t.axes) header.push_back(a);
-    for (const char* h : {"n", "Leq 24 h (dB(A))", "ΔLeq 24 h (dB)", "speed all 24 h (km/h)",
-                          "Δspeed (km/h)", "transitions (all periods)"}) {
-      header.emplace_back(h);
-    }
-    std::vector<std::vector<std::string>> rows;
-    for (const SweepRow& r : t.rows) {
-      std::vector<std::string> row = {r.point, r.scenario, r.static_from};
-      for (const auto& v : r.axis_values) row.push_back(v);
-      row.push_back(fmt::format("{}", r.n_ok));
-      const auto with_sd = [&](int m, int d) {
-        if (m < 0) return std::string();
-        const MeanSd& s = r.metrics[static_cast<std::size_t>(m)];
-        std::string out = Num(s.mean, d);
-        if (std::isfinite(s.sd)) out += " (" + Num(s.sd, d) + ")";
-        return out;
-      };
-      row.push_back(with_sd(leq, 2));
-      row.push_back(Num(Value(r, dleq), 2));
-      row.push_back(with_sd(speed, 1));
-      row.push_back(Num(Value(r, dspeed), 1));
-      row.push_back(with_sd(trans, 1));
-      rows.push_back(std::move(row));
-    }
-    doc.Table(header, rows);
-  }
-  doc.H(2, "Pareto front (S2)");
-  {
-    std::vector<std::vector<std::string>> rows;
-    for (std::size_t i = 0; i < s2.size(); ++i) {
-      if (!front[i]) continue;
-      std::string values;
-      for (std::size_t a = 0; a < t.axes.size(); ++a)
-        values += fmt::format("{}{} = {}", a ? ", " : "", t.axes[a], s2[i]->axis_values[a]);
-      rows.push_back({s2[i]->point, values, Num(pts[i].first, 1), Num(pts[i].second, 2)});
-    }
-    doc.P(fmt::format("{} of {} S2 points are non-dominated (no other S2 point is both at least "
-                      "as fast and at least as quiet, and better in one). The paper's S2: ΔLeq "
-                      "{} dB at {} km/h.",
-                      rows.size(), s2.size(), Num(paper_dleq, 1), Num(paper_speed, 1)),
-          fmt::format("{} of {} S2 points are non-dominated. The paper's S2: ΔLeq {} dB at {} "
-                      "km/h.",
-                      rows.size(), s2.size(), Num(paper_dleq, 1), Num(paper_speed, 1)));
-    doc.Table({"point", "axis values", "speed all 24 h (km/h)", "ΔLeq 24 h (dB)"}, rows);
-  }
-  doc.H(2, "Monotonic sanity");
-  {
-    struct Check {
-      const char* axis;
-      const char* metric;
-      const char* scenario;
-      bool non_increasing;
-      const char* rule;
-    };
-    const Check checks[] = {{"control.target.delta_l_db", "leq_24h_dba", "S2", true,
-                             "a larger ΔL never makes S2 louder"},
-                            {"control.persist_intervals", "transitions_total", "S2", true,
-                             "a longer N_persist never adds transitions"}};
-    bool any = false;
-    for (const Check& c : checks) {
-      if (std::find(t.axes.begin(), t.axes.end(), c.axis) == t.axes.end()) continue;
-      any = true;
-      const std::vector<std::string> v =
-          results::MonotonicViolations(t, c.axis, c.metric, c.scenario, c.non_increasing);
-      std::string line = fmt::format("{}: {}", c.rule, v.empty() ? "holds" : "does NOT hold:");
-      doc.P(line, line);
-      if (!v.empty()) {
-        std::vector<std::vector<std::string>> rows;
-        rows.reserve(v.size());
-        for (const std::string& s : v) rows.push_back({s});
-        doc.Table({"pair (means over the seeds)"}, rows);
-      }
-    }
-    if (!any) doc.P("No ΔL or N_persist axis: nothing to check.", "No ΔL or N_persist axis.");
-  }
-  doc.H(2, "Figures");
-  if (!render_note.empty()) doc.P("Figures not rendered: " + Md(render_note), render_note);
-  for (const Figure& f : set.figures) {
-    doc.H(3, f.title);
-    doc.md += f.caption + "\n\n";
-    doc.html += "<p>" + HtmlEscape(f.caption) + "</p>\n";
-    if (f.rendered) {
-      doc.md += fmt::format("![{}]({}/{}.png)\n\n", Md(f.title), kFigDir, f.id);
-      Result<std::string> png = env->ReadFile(fig_dir + "/" + f.id + ".png");
-      if (png.ok()) {
-        doc.html += "<figure><img alt=\"" + HtmlEscape(f.title) +
-                    "\" src=\"data:image/png;base64," + Base64(*png) + "\"></figure>\n";
-      }
-    } else {
-      const std::string why =
-          f.has_data ? (f.missing_reason.empty() ? "not rendered" : f.missing_reason) : "no data";
-      doc.md += "(figure not drawn: " + Md(why) + ")\n\n";
-      doc.html += "<p><em>figure not drawn: " + HtmlEscape(why) + "</em></p>\n";
-    }
-  }
+  PointTable(t, &doc);
+  FrontSection(t, rows, front, t.Metric("speed_all_24h_kmh"), t.Metric("delta_leq_24h_db"), paper,
+               &doc);
+  MonotonicSection(t, options, &doc);
+  FiguresSection(*set, render_note, fig_dir, env, &doc);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/sweep_report.md", doc.md));
-  const std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>noisevsl "
-      "sweep report</title>\n<style>\nbody{font-family:sans-serif;max-width:80em;margin:auto;}"
-      "table{border-collapse:collapse;}td,th{border:1px solid #ccc;padding:2px 6px;}"
-      "img{max-width:100%;}\n</style>\n</head>\n<body>\n" +
-      doc.html + "</body>\n</html>\n";
-  return env->WriteFileAtomic(dir + "/sweep_report.html", html);
+  return env->WriteFileAtomic(dir + "/sweep_report.html", Html(doc.html));
 }
 
 }  // namespace noisevsl::report

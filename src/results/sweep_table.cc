@@ -28,14 +28,22 @@ int SweepTable::Metric(std::string_view name) const {
   return it == metrics.end() ? -1 : static_cast<int>(it - metrics.begin());
 }
 
-std::vector<std::string> MonotonicViolations(const SweepTable& table, std::string_view axis,
-                                             std::string_view metric, std::string_view scenario,
-                                             bool non_increasing, double tolerance) {
-  std::vector<std::string> out;
+std::string Violation::Message(std::string_view axis, std::string_view metric) const {
+  return fmt::format("{} -> {}: {} {:.4f} -> {:.4f} as {} {} -> {}", from->point, to->point,
+                     metric, y_from, y_to, axis, from->axis_values[axis_index],
+                     to->axis_values[axis_index]);
+}
+
+std::vector<Violation> MonotonicViolationPairs(const SweepTable& table, std::string_view axis,
+                                               std::string_view metric,
+                                               std::string_view scenario, bool non_increasing,
+                                               double tolerance) {
+  std::vector<Violation> out;
   const auto a = std::find(table.axes.begin(), table.axes.end(), axis);
   const int m = table.Metric(metric);
-  if (a == table.axes.end() || m < 0) return {fmt::format("no axis {} or metric {}", axis, metric)};
+  if (a == table.axes.end() || m < 0) return out;
   const std::size_t ai = static_cast<std::size_t>(a - table.axes.begin());
+  const auto mean = [m](const SweepRow& r) { return r.metrics[static_cast<std::size_t>(m)].mean; };
   // group (the other axes' values) -> (axis value, row)
   std::map<std::vector<std::string>, std::vector<std::pair<double, const SweepRow*>>> groups;
   for (const SweepRow& r : table.rows) {
@@ -43,7 +51,7 @@ std::vector<std::string> MonotonicViolations(const SweepTable& table, std::strin
     char* end = nullptr;
     const double x = std::strtod(r.axis_values[ai].c_str(), &end);
     if (end == r.axis_values[ai].c_str() || *end != '\0' || !std::isfinite(x)) continue;
-    if (!std::isfinite(r.metrics[static_cast<std::size_t>(m)].mean)) continue;
+    if (!std::isfinite(mean(r))) continue;
     std::vector<std::string> key = r.axis_values;
     key.erase(key.begin() + static_cast<std::ptrdiff_t>(ai));
     groups[key].emplace_back(x, &r);
@@ -52,15 +60,28 @@ std::vector<std::string> MonotonicViolations(const SweepTable& table, std::strin
     std::stable_sort(rows.begin(), rows.end(),
                      [](const auto& l, const auto& r) { return l.first < r.first; });
     for (std::size_t k = 1; k < rows.size(); ++k) {
-      const double y0 = rows[k - 1].second->metrics[static_cast<std::size_t>(m)].mean;
-      const double y1 = rows[k].second->metrics[static_cast<std::size_t>(m)].mean;
+      const double y0 = mean(*rows[k - 1].second), y1 = mean(*rows[k].second);
       const bool wrong = non_increasing ? y1 > y0 + tolerance : y1 < y0 - tolerance;
-      if (!wrong) continue;
-      out.push_back(fmt::format("{} -> {}: {} {:.4f} -> {:.4f} as {} {} -> {}",
-                                rows[k - 1].second->point, rows[k].second->point, metric, y0, y1,
-                                axis, rows[k - 1].second->axis_values[ai],
-                                rows[k].second->axis_values[ai]));
+      if (wrong) {
+        out.push_back(
+            {rows[k - 1].second, rows[k].second, ai, rows[k - 1].first, rows[k].first, y0, y1});
+      }
     }
+  }
+  return out;
+}
+
+std::vector<std::string> MonotonicViolations(const SweepTable& table, std::string_view axis,
+                                             std::string_view metric, std::string_view scenario,
+                                             bool non_increasing, double tolerance) {
+  if (std::find(table.axes.begin(), table.axes.end(), axis) == table.axes.end() ||
+      table.Metric(metric) < 0) {
+    return {fmt::format("no axis {} or metric {}", axis, metric)};
+  }
+  std::vector<std::string> out;
+  for (const Violation& v :
+       MonotonicViolationPairs(table, axis, metric, scenario, non_increasing, tolerance)) {
+    out.push_back(v.Message(axis, metric));
   }
   return out;
 }

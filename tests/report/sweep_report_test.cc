@@ -140,6 +140,65 @@ TEST(SweepReport, OtherScenariosAreLabelledReferencePointsOnlyWhenPresent) {
             std::string::npos);
 }
 
+// Conditions (axes that are not control.* decisions, issue #24): the front is drawn per
+// condition. At 30 % heavy vehicles every point is slower and louder than at 3 %, so one front
+// over both would keep only the 3 % points; per condition each keeps its own.
+TEST(SweepReport, TheFrontIsPerCondition) {
+  const test::TempDir tmp("sweep_report_cond");
+  const std::string dir = tmp.path();
+  SweepTable t = Table("3");
+  t.axes[1] = "demand.heavy_share_pct";
+  const std::size_t n = t.rows.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    SweepRow r = t.rows[i];
+    r.point = "q" + r.point.substr(1);
+    r.axis_values[1] = "30";
+    r.metrics[1].mean -= 20;  // slower
+    r.metrics[3].mean += 1;   // louder
+    t.rows.push_back(r);
+  }
+  ASSERT_TRUE(ReportOf(dir, t).ok());
+  EXPECT_EQ(test::ReadFile(dir + "/sweep_figures/data/pareto_front.csv"),
+            "point,speed_kmh,delta_leq_db\n\"p01\",75.0000,-2.5000\n\"p00\",80.0000,-1.0000\n\n\n"
+            "\"q01\",55.0000,-1.5000\n\"q00\",60.0000,0.0000\n");
+  const std::string gp = test::ReadFile(dir + "/sweep_figures/data/pareto.gp");
+  EXPECT_NE(gp.find("'pareto_front.csv' index 1 using 2:3"), std::string::npos) << gp;
+  const std::string md = test::ReadFile(dir + "/sweep_report.md");
+  EXPECT_NE(md.find("4 of 6 S2 points are non-dominated within its condition (2 conditions"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| condition 2 | demand.heavy\\_share\\_pct = 30 |"), std::string::npos) << md;
+}
+
+// A longer N_persist adding transitions is explained when the initial descent from stage 0
+// (N_persist × T_ctrl per stage) lasts past the warm-up, and said to be so.
+TEST(SweepReport, NPersistViolationNamesTheWarmUpDescent) {
+  const test::TempDir tmp("sweep_report_persist");
+  const std::string dir = tmp.path();
+  SweepTable t = Table("plain");
+  t.axes[0] = "control.persist_intervals";
+  t.rows[1].axis_values[0] = "5";
+  t.rows[3].axis_values[0] = "10";
+  t.rows[4].axis_values[0] = "20";
+  t.rows[4].metrics[2] = {9, 1, 2};  // more transitions at N = 20 than at 10
+  test::WriteFile(dir + "/sweep.csv", results::SweepCsv(t));
+  SweepReportOptions o;
+  o.env = Env::Default();
+  o.figures = false;
+  o.discard_s = 1800;  // 4 stages × 20 × 60 s = 80 min > 30 min: explained
+  ASSERT_TRUE(WriteSweepReport(dir, o).ok());
+  std::string md = test::ReadFile(dir + "/sweep_report.md");
+  EXPECT_NE(md.find("does NOT hold in 1 pair(s); 1 of them explained by the warm-up descent"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("descends one stage per N_persist"), std::string::npos) << md;
+  o.discard_s = 6 * 3600.0;  // the descent ends in the warm-up: not explained
+  ASSERT_TRUE(WriteSweepReport(dir, o).ok());
+  md = test::ReadFile(dir + "/sweep_report.md");
+  EXPECT_NE(md.find("0 of them explained"), std::string::npos) << md;
+  EXPECT_NE(md.find("| not explained |"), std::string::npos) << md;
+}
+
 TEST(SweepReport, RendersThePngsIntoTheHtmlWhenGnuplotRuns) {
   if (!GnuplotAvailable("gnuplot")) GTEST_SKIP() << "gnuplot not installed";
   const test::TempDir tmp("sweep_report_png");

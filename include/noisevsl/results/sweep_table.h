@@ -43,6 +43,19 @@ struct SweepTable {
 // ("p01 -> p03: leq_24h_dba 71.2000 -> 71.5000 as control.target.delta_l_db 1 -> 3").
 // non_increasing: the metric must not grow with the axis (ΔL and the level of S2); else it
 // must not shrink. Rows with a NaN mean or a non-numeric axis value are skipped.
+struct Violation {
+  const SweepRow* from = nullptr;  // the neighbour pair, in axis order
+  const SweepRow* to = nullptr;
+  std::size_t axis_index = 0;   // of the checked axis in SweepTable::axes
+  double x_from = 0, x_to = 0;  // the axis values
+  double y_from = 0, y_to = 0;  // the metric's means
+  [[nodiscard]] std::string Message(std::string_view axis, std::string_view metric) const;
+};
+std::vector<Violation> MonotonicViolationPairs(const SweepTable& table, std::string_view axis,
+                                               std::string_view metric,
+                                               std::string_view scenario, bool non_increasing,
+                                               double tolerance = 0);
+// The pairs' messages; one message naming them when the axis or the metric is missing.
 std::vector<std::string> MonotonicViolations(const SweepTable& table, std::string_view axis,
                                              std::string_view metric, std::string_view scenario,
                                              bool non_increasing, double tolerance = 0);
