@@ -27,23 +27,19 @@ struct CollectArgs {
   bool no_report = false;
 };
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl collect: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "collect";
 
 int Run(const CollectArgs& a) {
   Env* env = Env::Default();  // the one place that picks the process's Env
   // One writer of the experiment-level files: not while a run, an experiment or a report
   // works in DIR (common/folder_lock.h).
   Result<FolderLock> lock = FolderLock::Acquire(a.dir, FolderLock::Mode::kExclusive, "collect");
-  if (!lock.ok()) return Fail(lock.status());
+  if (!lock.ok()) return Fail(kCommand, lock.status());
   Result<results::Manifest> manifest = experiment::ReadManifest(a.dir + "/manifest.tsv", env);
-  if (!manifest.ok()) return Fail(manifest.status());
+  if (!manifest.ok()) return Fail(kCommand, manifest.status());
   Result<experiment::CollectOutcome> out =
       experiment::Collect(a.dir, *manifest, a.calibration, env);
-  if (!out.ok()) return Fail(out.status());
+  if (!out.ok()) return Fail(kCommand, out.status());
   if (a.calibration) {
     if (!out->ready) {
       std::fflush(stdout);
@@ -52,7 +48,7 @@ int Run(const CollectArgs& a) {
       return experiment::kExitNotReady;
     }
     fmt::print("{}: calibration written\n", a.dir);
-    return 0;
+    return exit_code::kOk;
   }
   fmt::print("{}: {} runs, {} complete, {} not complete; summary.json written\n", a.dir, out->runs,
              out->complete, out->incomplete);
@@ -62,7 +58,7 @@ int Run(const CollectArgs& a) {
       Result<std::string> path =
           folder.empty() ? Result<std::string>(a.dir)
                          : JoinInside(a.dir, std::string_view(folder).substr(0, folder.size() - 1));
-      if (!path.ok()) return Fail(path.status());
+      if (!path.ok()) return Fail(kCommand, path.status());
       report::ReportOptions ro;
       ro.env = env;
       if (Status rs = report::WriteReport(*path, ro); !rs.ok()) {
@@ -74,7 +70,7 @@ int Run(const CollectArgs& a) {
   if (out->incomplete > 0) {
     fmt::print(stderr, "noisevsl collect: {} run(s) not complete (see {}/summary.json)\n",
                out->incomplete, a.dir);
-    return 4;
+    return exit_code::kExternal;
   }
   return rc;
 }

@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "noisevsl/common/status.h"
 #include "noisevsl/sim/backend.h"
@@ -28,6 +29,22 @@ Action AddExperimentCommand(CLI::App& root);  // experiment_cmd.cc: all runs in 
 Action AddPlanCommand(CLI::App& root);        // plan_cmd.cc: manifest and job scripts
 Action AddCollectCommand(CLI::App& root);     // collect_cmd.cc: calibration, summary, report
 Action AddSweepCommand(CLI::App& root);       // sweep_cmd.cc: a grid of configurations
+// Prints "noisevsl <command>: <message>" (terminal-safe) to stderr after flushing stdout and
+// returns the status's exit code: every command's one way to fail. fail.cc.
+int Fail(std::string_view command, const Status& s);
+
+// The options that choose an experiment's runs, shared by `experiment` and `plan`:
+// --config, --out, --seeds, --scenarios, --force. fail.cc.
+struct RunSelection {
+  std::string config;  // "" = the embedded configs/paper.toml
+  std::string out;
+  int seeds = 0;  // 0 = every seed of experiment.seeds
+  std::vector<std::string> scenarios;
+  bool force = false;
+};
+void AddRunSelectionOptions(CLI::App* cmd, RunSelection* s, const std::string& out_help,
+                            bool out_required);
+
 // The libsumo backend (sim/sumo_backend.h), or nullptr when built without SUMO (run_cmd.cc).
 sim::SimulatorBackend* SumoBackendOrNull();
 

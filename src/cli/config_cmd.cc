@@ -39,11 +39,11 @@ Action AddConfigCommand(CLI::App& root) {
         return s.status().ExitCode();
       }
       fmt::print("ok {}\n", s->hash);
-      return 0;
+      return exit_code::kOk;
     }
     if (show->parsed() && show_file->empty()) {
       fmt::print("{}", embedded::PaperConfigToml());
-      return 0;
+      return exit_code::kOk;
     }
     const std::string& path = show->parsed() ? *show_file : *canon_file;
     auto s = config::LoadScenario(path, Env::Default());
@@ -52,7 +52,7 @@ Action AddConfigCommand(CLI::App& root) {
       return s.status().ExitCode();
     }
     fmt::print("# {} hash {}\n{}", s->source_name, s->hash, config::CanonicalText(*s));
-    return 0;
+    return exit_code::kOk;
   };
 }
 

@@ -179,25 +179,25 @@ int Run(const Options& opt) {
     }
     go_on = splitter.Feed(std::string_view(buf.data(), static_cast<std::size_t>(n)), on_line);
   }
-  if (header_error) return 2;
-  if (write_state == WriteState::kPipeClosed) return 3;  // reader went away: quiet, I/O exit code
+  if (header_error) return exit_code::kUsage;
+  if (write_state == WriteState::kPipeClosed) return exit_code::kIo;  // reader went away: quiet, I/O exit code
   if (read_errno != 0) {
     std::fflush(stdout);
     fmt::print(stderr,
                "noisevsl control: cannot read stdin: {} (after line {}; the open interval is not "
                "decided)\n",
                std::strerror(read_errno), splitter.lines());
-    return 3;
+    return exit_code::kIo;
   }
   if (eof && exit_code == 0 && splitter.Finish(on_line) && !header_error && exit_code == 0) {
     report_all(lc->Finish());
   }
-  if (header_error) return 2;
-  if (write_state == WriteState::kPipeClosed) return 3;
+  if (header_error) return exit_code::kUsage;
+  if (write_state == WriteState::kPipeClosed) return exit_code::kIo;
   if (write_state == WriteState::kError) {
     fmt::print(stderr, "noisevsl control: cannot write to stdout: {}\n",
                std::strerror(write_errno));
-    return 3;
+    return exit_code::kIo;
   }
   const live::LiveStats& s = lc->stats();
   fmt::print(

@@ -32,11 +32,7 @@ struct StationsOptions {
   std::string sort = "file";
 };
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl demand stations: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "demand stations";
 
 std::string Opt(const std::optional<double>& v, const char* fmt_spec, int width) {
   if (!v) return fmt::format("{:>{}}", "-", width);
@@ -46,37 +42,37 @@ std::string Opt(const std::optional<double>& v, const char* fmt_spec, int width)
 int RunStations(const StationsOptions& o) {
   Env* env = Env::Default();
   auto sc = config::LoadScenario(o.config, env);
-  if (!sc.ok()) return Fail(sc.status());
+  if (!sc.ok()) return Fail(kCommand, sc.status());
   if (o.file != embedded::kStationsA66Name) {
     std::error_code ec;
     const auto st = std::filesystem::status(o.file, ec);
     if (ec || !std::filesystem::exists(st)) {
-      return Fail(Status::InvalidInput(fmt::format("{}: no such file", QuoteInput(o.file))));
+      return Fail(kCommand, Status::InvalidInput(fmt::format("{}: no such file", QuoteInput(o.file))));
     }
     if (!std::filesystem::is_regular_file(st)) {
-      return Fail(Status::InvalidInput(fmt::format("{}: not a regular file", QuoteInput(o.file))));
+      return Fail(kCommand, Status::InvalidInput(fmt::format("{}: not a regular file", QuoteInput(o.file))));
     }
     const auto size = std::filesystem::file_size(o.file, ec);
     if (!ec && size > demand::kMaxStationFileBytes) {
-      return Fail(
+      return Fail(kCommand, 
           Status::InvalidInput(fmt::format("{}: {} bytes, more than {} MB", QuoteInput(o.file),
                                            size, demand::kMaxStationFileBytes >> 20)));
     }
   }
   auto table = demand::LoadStationStats(o.file, env);
-  if (!table.ok()) return Fail(table.status());
+  if (!table.ok()) return Fail(kCommand, table.status());
   auto shape = demand::LoadBast(sc->demand.bast_file, env);
-  if (!shape.ok()) return Fail(shape.status());
+  if (!shape.ok()) return Fail(kCommand, shape.status());
   auto model = acoustics::EmissionModel::Create(sc->acoustics.coefficients, sc->acoustics.road);
-  if (!model.ok()) return Fail(model.status());
+  if (!model.ok()) return Fail(kCommand, model.status());
   control::StageSpec speeds = sc->control.stages.front();
   if (o.pass_kmh > 0) speeds.pass_kmh = o.pass_kmh;
   if (o.hgv_kmh > 0) speeds.hgv_kmh = o.hgv_kmh;
   auto paper = report::ParsePaperResults(embedded::PaperResultsJson(), "paper_results.json");
-  if (!paper.ok()) return Fail(paper.status());
+  if (!paper.ok()) return Fail(kCommand, paper.status());
   auto sums = demand::SummariseStations(*table, *shape, sc->demand, sc->control.target, *model,
                                         speeds, sc->control.groups);
-  if (!sums.ok()) return Fail(sums.status());
+  if (!sums.ok()) return Fail(kCommand, sums.status());
 
   const auto& periods = sc->control.target.periods;
   std::vector<std::optional<double>> paper_levels;
@@ -154,7 +150,7 @@ int RunStations(const StationsOptions& o) {
     }
     fmt::print("{}\n", line);
   }
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace

@@ -32,11 +32,7 @@ struct EmissionOptions {
   double temperature_c = 20;
 };
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl emission: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "emission";
 
 std::string Cell(double db) {
   return std::isfinite(db) ? fmt::format("{:8.2f}", db) : fmt::format("{:>8}", "-");
@@ -48,28 +44,28 @@ constexpr std::size_t kMaxCaseBytes = 16 << 20;
 int RunCase(const EmissionOptions& o) {
   std::string source;
   auto text = ReadCaseInput(o.input, kMaxCaseBytes, "an emission case", &source);
-  if (!text.ok()) return Fail(text.status());
+  if (!text.ok()) return Fail(kCommand, text.status());
   auto c = acoustics::ParseEmissionCase(*text, source);
-  if (!c.ok()) return Fail(c.status());
+  if (!c.ok()) return Fail(kCommand, c.status());
   auto result = acoustics::EvaluateEmissionCase(*c);
-  if (!result.ok()) return Fail(result.status().WithContext(source));
+  if (!result.ok()) return Fail(kCommand, result.status().WithContext(source));
   const std::string out = acoustics::EmissionResultToJson(*result);  // whole output first
   fmt::print("{}", out);
-  return 0;
+  return exit_code::kOk;
 }
 
 int RunVehicle(const EmissionOptions& o) {
   auto cat = acoustics::ParseCategory(o.category);
   if (!cat)
-    return Fail(Status::InvalidInput(
+    return Fail(kCommand, Status::InvalidInput(
         fmt::format("--category: expected 1, 2, 3, 4a or 4b, got \"{}\"", o.category)));
   if (!(o.speed_kmh > 0 && o.speed_kmh <= 300)) {
-    return Fail(Status::InvalidInput(
+    return Fail(kCommand, Status::InvalidInput(
         fmt::format("--speed: expected a number in (0, 300] km/h, got {}", o.speed_kmh)));
   }
   auto set = acoustics::ParseCoefficientSet(o.coefficients);
   if (!set)
-    return Fail(Status::InvalidInput(
+    return Fail(kCommand, Status::InvalidInput(
         fmt::format("--coefficients: expected 2015 or 2021, got \"{}\"", o.coefficients)));
   acoustics::RoadConditions road;
   road.surface = o.surface;
@@ -80,7 +76,7 @@ int RunVehicle(const EmissionOptions& o) {
     std::string msg = model.status().message();
     if (msg.rfind("surface:", 0) == 0) msg = "--" + msg;
     if (msg.rfind("temperature_c:", 0) == 0) msg = "--temperature:" + msg.substr(14);
-    return Fail(Status::InvalidInput(msg));
+    return Fail(kCommand, Status::InvalidInput(msg));
   }
   const auto spec = model->VehicleComponents(*cat, o.speed_kmh);
   std::string out = fmt::format(
@@ -101,7 +97,7 @@ int RunVehicle(const EmissionOptions& o) {
   }
   out += fmt::format("LW,A = {:.2f} dB(A)\n", model->VehicleLwA(*cat, o.speed_kmh));
   fmt::print("{}", out);
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace
@@ -127,7 +123,7 @@ Action AddEmissionCommand(CLI::App& root) {
   return [o, input, category]() -> int {
     if (input->count() > 0) return RunCase(*o);
     if (category->count() > 0) return RunVehicle(*o);
-    return Fail(Status::InvalidInput("expected --input FILE, or --category C --speed V"));
+    return Fail(kCommand, Status::InvalidInput("expected --input FILE, or --category C --speed V"));
   };
 }
 

@@ -27,34 +27,26 @@
 namespace noisevsl::cli {
 namespace {
 
-struct ExperimentArgs {
-  std::string config;
-  std::string out = "results";
-  int seeds = 0;
+struct ExperimentArgs : RunSelection {
+  ExperimentArgs() { out = "results"; }
   int jobs = 0;
-  std::vector<std::string> scenarios;
-  bool force = false;
   bool no_report = false;
 };
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl experiment: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "experiment";
 
 int Run(const ExperimentArgs& a) {
   sim::SimulatorBackend* backend = SumoBackendOrNull();
-  if (backend == nullptr) return Fail(Status::InvalidInput("this noisevsl was built without SUMO"));
+  if (backend == nullptr) return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
   Result<config::Scenario> scenario = config::LoadScenario(a.config, env);
-  if (!scenario.ok()) return Fail(scenario.status());
+  if (!scenario.ok()) return Fail(kCommand, scenario.status());
   std::string text;
   if (a.config.empty()) {
     text = std::string(embedded::PaperConfigToml());
   } else {
     Result<std::string> r = env->ReadFile(a.config);
-    if (!r.ok()) return Fail(r.status());
+    if (!r.ok()) return Fail(kCommand, r.status());
     text = std::move(*r);
   }
 
@@ -98,8 +90,8 @@ int Run(const ExperimentArgs& a) {
 
   Result<experiment::ExperimentResult> r =
       experiment::RunExperiment(*scenario, text, o, &experiment::RunOne);
-  if (!r.ok()) return Fail(r.status());
-  if (r->cancelled) return 130;
+  if (!r.ok()) return Fail(kCommand, r.status());
+  if (r->cancelled) return exit_code::kCancelled;
 
   if (!a.no_report) {
     report::ReportOptions ro;
@@ -113,9 +105,9 @@ int Run(const ExperimentArgs& a) {
   if (r->failed > 0) {
     fmt::print(stderr, "noisevsl experiment: {} run(s) failed (see {}/summary.json)\n", r->failed,
                a.out);
-    return 4;
+    return exit_code::kExternal;
   }
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace
@@ -125,19 +117,9 @@ Action AddExperimentCommand(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "experiment",
       "Run every (scenario, seed) of a configuration in parallel processes (resumable)");
-  cmd->add_option("--config", args->config,
-                  "Configuration TOML (default: the embedded configs/paper.toml)");
-  cmd->add_option("--out", args->out, "Experiment folder (default: results)");
-  cmd->add_option("--seeds", args->seeds, "Use only the first N seeds of experiment.seeds")
-      ->check(CLI::Range(1, 1000000));  // PositiveNumber's message shows a 300-digit bound
+  AddRunSelectionOptions(cmd, args.get(), "Experiment folder (default: results)", false);
   cmd->add_option("--jobs,-j", args->jobs, "Runs at a time (default: number of cores)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--scenarios", args->scenarios,
-                  "Only these scenarios (comma-separated; a controller scenario pulls in the "
-                  "calibration scenario)")
-      ->delimiter(',');
-  cmd->add_flag("--force", args->force,
-                "If DIR holds another configuration's results, delete its runs and start anew");
   cmd->add_flag("--no-report", args->no_report, "Do not write the report after the summary");
   return [args] { return Run(*args); };
 }

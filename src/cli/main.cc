@@ -66,11 +66,11 @@ int Main(int argc, char** argv) {
           stderr,
           "noisevsl: unknown subcommand \"{}\" (expected one of: {}; see noisevsl {}--help)\n",
           noisevsl::EscapeInput(argv[i]), names, cur == &app ? "" : cur->get_name() + " ");
-      return 2;
+      return noisevsl::exit_code::kUsage;
     }
     fmt::print(stderr, "noisevsl: {}\n",
                noisevsl::EscapeInput(e.what(), 500));  // CLI11 echoes argv raw
-    return 2;
+    return noisevsl::exit_code::kUsage;
   }
   for (auto& [sub, action] : commands) {
     if (!sub->parsed()) continue;
@@ -83,7 +83,7 @@ int Main(int argc, char** argv) {
       if (!std::ferror(stdout)) throw;
       std::clearerr(stdout);
       fmt::print(stderr, "noisevsl: cannot write to stdout: {}\n", e.code().message());
-      return 3;
+      return noisevsl::exit_code::kIo;
     }
     errno = 0;
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
@@ -96,7 +96,7 @@ int Main(int argc, char** argv) {
     }
     return rc;
   }
-  return 2;
+  return noisevsl::exit_code::kUsage;
 }
 
 }  // namespace
@@ -112,5 +112,5 @@ int main(int argc, char** argv) {
   } catch (...) {
     std::fprintf(stderr, "noisevsl: internal error: unknown exception\n");
   }
-  return 70;
+  return noisevsl::exit_code::kInternal;
 }

@@ -32,35 +32,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct PlanArgs {
-  std::string config, out;
-  int seeds = 0;
-  std::vector<std::string> scenarios;
-  bool force = false;
+struct PlanArgs : RunSelection {
   EmitArgs emit;
 };
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl plan: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "plan";
 
 int Run(const PlanArgs& a) {
   sim::SimulatorBackend* backend = SumoBackendOrNull();
-  if (backend == nullptr) return Fail(Status::InvalidInput("this noisevsl was built without SUMO"));
+  if (backend == nullptr) return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
   const std::string dir = AbsolutePath(a.out);
   Result<experiment::EmitOptions> eo = EmitOptionsFor(a.emit, dir, "");  // before any write
-  if (!eo.ok()) return Fail(eo.status());
+  if (!eo.ok()) return Fail(kCommand, eo.status());
   Result<config::Scenario> scenario = config::LoadScenario(a.config, env);
-  if (!scenario.ok()) return Fail(scenario.status());
+  if (!scenario.ok()) return Fail(kCommand, scenario.status());
   std::string text, base;
   if (a.config.empty()) {
     text = std::string(embedded::PaperConfigToml());
   } else {
     Result<std::string> r = env->ReadFile(a.config);
-    if (!r.ok()) return Fail(r.status());
+    if (!r.ok()) return Fail(kCommand, r.status());
     text = std::move(*r);
     base = fs::path(AbsolutePath(a.config)).parent_path().string();
   }
@@ -82,11 +74,11 @@ int Run(const PlanArgs& a) {
     return Status::Ok();
   };
   Result<results::Manifest> manifest = experiment::WritePlan(*scenario, text, o);
-  if (!manifest.ok()) return Fail(manifest.status());
+  if (!manifest.ok()) return Fail(kCommand, manifest.status());
 
   fmt::print("{}/manifest.tsv: {} runs\n", dir, manifest->rows.size());
-  if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok()) return Fail(st);
-  return 0;
+  if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok()) return Fail(kCommand, st);
+  return exit_code::kOk;
 }
 
 }  // namespace
@@ -97,17 +89,7 @@ Action AddPlanCommand(CLI::App& root) {
       "plan",
       "Write an experiment folder's inputs and DIR/manifest.tsv (one row per run) for a "
       "cluster; --emit writes Slurm or GNU parallel job scripts (docs/cluster.md)");
-  cmd->add_option("--config", a->config,
-                  "Configuration TOML (default: the embedded configs/paper.toml)");
-  cmd->add_option("--out", a->out, "Experiment folder DIR (shared by the nodes)")->required();
-  cmd->add_option("--seeds", a->seeds, "Use only the first N seeds of experiment.seeds")
-      ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--scenarios", a->scenarios,
-                  "Only these scenarios (comma-separated; a controller scenario pulls in the "
-                  "calibration scenario)")
-      ->delimiter(',');
-  cmd->add_flag("--force", a->force,
-                "If DIR holds another configuration's results, delete its runs and start anew");
+  AddRunSelectionOptions(cmd, a.get(), "Experiment folder DIR (shared by the nodes)", true);
   AddEmitOptions(cmd, &a->emit);
   return [a] { return Run(*a); };
 }

@@ -16,23 +16,19 @@ namespace {
 // Largest case read: 10 000 terrain points and ground spans are well under 1 MiB.
 constexpr std::size_t kMaxCaseBytes = 4 << 20;
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl propagation: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "propagation";
 
 int RunCase(const std::string& input) {
   std::string source;
   auto text = ReadCaseInput(input, kMaxCaseBytes, "a propagation case", &source);
-  if (!text.ok()) return Fail(text.status());
+  if (!text.ok()) return Fail(kCommand, text.status());
   auto c = acoustics::ParsePropagationCase(*text, source);
-  if (!c.ok()) return Fail(c.status());
+  if (!c.ok()) return Fail(kCommand, c.status());
   auto result = acoustics::EvaluatePropagationCase(*c);
-  if (!result.ok()) return Fail(result.status().WithContext(source));
+  if (!result.ok()) return Fail(kCommand, result.status().WithContext(source));
   const std::string out = acoustics::PropagationResultToJson(*result);  // whole output first
   fmt::print("{}", out);
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ Action AddReportCommand(CLI::App& root) {
       const Status& why = !outcome.ok() ? outcome.status() : outcome->figures_status;
       fmt::print(stderr, "noisevsl report: interrupted{}\n",
                  why.ok() ? "" : ": " + TerminalSafe(why.message()));
-      return 130;
+      return exit_code::kCancelled;
     }
     if (!outcome.ok()) {
       fmt::print(stderr, "noisevsl report: {}\n", TerminalSafe(outcome.status().ToString()));
@@ -85,9 +85,9 @@ Action AddReportCommand(CLI::App& root) {
     if (const auto missing = outcome->figures.Missing(); !missing.empty()) {
       fmt::print(stderr, "noisevsl report: {} of {} figures missing; the report is incomplete\n",
                  missing.size(), outcome->figures.figures.size());
-      return 4;
+      return exit_code::kExternal;
     }
-    return 0;
+    return exit_code::kOk;
   };
 }
 

@@ -201,7 +201,7 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
 
   if (experiment::IsCompleteRun(run_path, scenario->hash, row.scenario, row.seed, env)) {
     fmt::print("{}: complete, skipped\n", row.run_dir);
-    return 0;
+    return exit_code::kOk;
   }
   if (std::string why = experiment::RowNotReady(dir, *manifest, row, *scenario, env);
       !why.empty()) {
@@ -236,7 +236,7 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
     return st.ExitCode();
   }
   fmt::print("{}: done\n", row.run_dir);
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace
@@ -300,13 +300,13 @@ Action AddRunCommand(CLI::App& root) {
       if (opt->count() == 0) {  // as CLI11 says it for a required option
         fmt::print(stderr, "noisevsl: {} is required (or --manifest and --index)\n",
                    opt->get_name());
-        return 2;
+        return exit_code::kUsage;
       }
     }
     sim::SimulatorBackend* backend = SumoBackendOrNull();
     if (backend == nullptr) {
       fmt::print(stderr, "noisevsl run: this noisevsl was built without SUMO\n");
-      return 2;
+      return exit_code::kUsage;
     }
     Env* env = Env::Default();  // the one place that picks the process's Env
     auto scenario = config::LoadScenario(o->config, env);
@@ -322,7 +322,7 @@ Action AddRunCommand(CLI::App& root) {
       fmt::print(stderr,
                  "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
                  QuoteInput(o->scenario), names);
-      return 2;
+      return exit_code::kUsage;
     }
     experiment::RunRequest req;
     req.scenario = &scenario.value();
@@ -338,7 +338,7 @@ Action AddRunCommand(CLI::App& root) {
       auto m = ParsePeriodMeans(o->period_means, target);
       if (!m.ok()) {
         fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(m.status().message()));
-        return 2;
+        return exit_code::kUsage;
       }
       req.period_means_dba = m.value();
       means_source = "--period-means";
@@ -358,7 +358,7 @@ Action AddRunCommand(CLI::App& root) {
                  "but {}/calibration.json does not exist; run the calibration scenario first "
                  "(noisevsl experiment --scenarios {} --out {}), or pass --period-means\n",
                  o->scenario, o->out, scenario->experiment.calibration_scenario, o->out);
-      return 2;
+      return exit_code::kUsage;
     }
     const double duration_h = scenario->evaluation.duration_h;
     bool progress_shown = false;  // end the progress line only if one was started
@@ -411,7 +411,7 @@ Action AddRunCommand(CLI::App& root) {
       return st.ExitCode();
     }
     fmt::print("{} (period means: {})\n", req.out_dir, means_source);
-    return 0;
+    return exit_code::kOk;
   };
 }
 

@@ -39,30 +39,26 @@ struct SweepArgs {
   EmitArgs emit;
 };
 
-int Fail(const Status& s) {
-  std::fflush(stdout);
-  fmt::print(stderr, "noisevsl sweep: {}\n", TerminalSafe(s.message()));
-  return s.ExitCode();
-}
+constexpr std::string_view kCommand = "sweep";
 
 int Run(const SweepArgs& a) {
   if (!a.emit.emit.empty() && !a.plan_only)
-    return Fail(Status::InvalidInput("--emit: needs --plan-only (the scripts run the sweep)"));
+    return Fail(kCommand, Status::InvalidInput("--emit: needs --plan-only (the scripts run the sweep)"));
   Env* env = Env::Default();  // the one place that picks the process's Env
   std::error_code ec;
   if (std::filesystem::file_size(a.config, ec) > config::kMaxSweepBytes && !ec) {
-    return Fail(
+    return Fail(kCommand, 
         Status::InvalidInput(fmt::format("{}: longer than {} bytes: not a sweep file",
                                          QuoteInput(a.config, 200), config::kMaxSweepBytes)));
   }
   Result<std::string> text = env->ReadFile(a.config);
-  if (!text.ok()) return Fail(Status::InvalidInput(text.status().message()));
+  if (!text.ok()) return Fail(kCommand, Status::InvalidInput(text.status().message()));
   Result<config::SweepSpec> spec = config::ParseSweep(*text, a.config);
-  if (!spec.ok()) return Fail(spec.status());
+  if (!spec.ok()) return Fail(kCommand, spec.status());
   Result<config::SweepBase> base = config::LoadSweepBase(*spec, a.config, env);
-  if (!base.ok()) return Fail(base.status());
+  if (!base.ok()) return Fail(kCommand, base.status());
   Result<std::vector<config::SweepPoint>> points = config::ExpandSweep(*spec, *base, env);
-  if (!points.ok()) return Fail(points.status());
+  if (!points.ok()) return Fail(kCommand, points.status());
   const std::vector<std::size_t> owners = experiment::CalibrationOwners(*points);
   std::size_t groups = 0;
   for (std::size_t i = 0; i < owners.size(); ++i) groups += owners[i] == i ? 1 : 0;
@@ -76,14 +72,14 @@ int Run(const SweepArgs& a) {
         labels += fmt::format("{}{} = {}", k ? ", " : "", spec->axes[k].key, p.labels[k]);
       fmt::print("  {}  {}  S1 from {}\n", p.name, TerminalSafe(labels), (*points)[owners[i]].name);
     }
-    return 0;
+    return exit_code::kOk;
   }
-  if (a.out.empty()) return Fail(Status::InvalidInput("--out: an output folder is required"));
+  if (a.out.empty()) return Fail(kCommand, Status::InvalidInput("--out: an output folder is required"));
   Result<experiment::EmitOptions> eo =  // before anything is written
       EmitOptionsFor(a.emit, AbsolutePath(a.out), AbsolutePath(a.config));
-  if (!eo.ok()) return Fail(eo.status());
+  if (!eo.ok()) return Fail(kCommand, eo.status());
   sim::SimulatorBackend* backend = SumoBackendOrNull();
-  if (backend == nullptr) return Fail(Status::InvalidInput("this noisevsl was built without SUMO"));
+  if (backend == nullptr) return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   SetToolTimeout((*points)[0].scenario.experiment.tool_timeout_s, "experiment.tool_timeout_s");
 
   experiment::SweepOptions o;
@@ -107,16 +103,16 @@ int Run(const SweepArgs& a) {
   };
   Result<experiment::SweepResult> r =
       experiment::RunSweep(*spec, *text, *points, o, &experiment::RunOne);
-  if (!r.ok()) return Fail(r.status());
+  if (!r.ok()) return Fail(kCommand, r.status());
   if (a.plan_only) {
     fmt::print("{}/manifest.tsv: {} runs\n", a.out, r->planned_runs);
-    if (a.emit.emit.empty()) return 0;
+    if (a.emit.emit.empty()) return exit_code::kOk;
     Result<results::Manifest> manifest = experiment::ReadManifest(eo->dir + "/manifest.tsv", env);
-    if (!manifest.ok()) return Fail(manifest.status());
-    if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok()) return Fail(st);
-    return 0;
+    if (!manifest.ok()) return Fail(kCommand, manifest.status());
+    if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok()) return Fail(kCommand, st);
+    return exit_code::kOk;
   }
-  if (r->cancelled) return 130;
+  if (r->cancelled) return exit_code::kCancelled;
   if (!a.no_report) {
     report::SweepReportOptions ro;
     ro.env = env;
@@ -133,7 +129,7 @@ int Run(const SweepArgs& a) {
   }
   fmt::print("sweep: {} runs: {} done now, {} already complete, {} failed; {}/sweep.csv\n",
              r->planned_runs, r->completed, r->skipped, r->failed, a.out);
-  return r->failed > 0 ? 4 : 0;
+  return r->failed > 0 ? exit_code::kExternal : exit_code::kOk;
 }
 
 }  // namespace

@@ -32,20 +32,20 @@ std::string Status::ToString() const {
 int Status::ExitCode() const {
   switch (code_) {
     case StatusCode::kOk:
-      return 0;
+      return exit_code::kOk;
     case StatusCode::kInvalidInput:
     case StatusCode::kNotFound:
-      return 2;
+      return exit_code::kUsage;
     case StatusCode::kIoError:
-      return 3;
+      return exit_code::kIo;
     case StatusCode::kExternal:
-      return 4;
+      return exit_code::kExternal;
     case StatusCode::kCancelled:
-      return 130;
+      return exit_code::kCancelled;
     case StatusCode::kInternal:
       break;
   }
-  return 70;
+  return exit_code::kInternal;
 }
 
 Status Status::WithContext(std::string_view context) const {

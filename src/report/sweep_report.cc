@@ -218,22 +218,24 @@ std::string XyCsv(const std::vector<const SweepRow*>& rows, int x_metric, std::s
 }
 
 // The front of every condition as one gnuplot data block each (sorted by x, blocks separated
-// by two blank lines: `index k`); one condition gives one block, as before conditions.
+// by two blank lines: `index k`, each with its header line); one condition gives one block.
 std::string FrontCsv(const ParetoContext& c, const std::vector<bool>& front, int x_metric,
                      std::string_view x_name) {
   std::string out = fmt::format("point,{},delta_leq_db\n", x_name);
   for (std::size_t k = 0; k < c.rows->conditions.size(); ++k) {
-    std::vector<std::pair<double, std::string>> lines;
+    // Points at the same place (as written) share one line and one label "p06/p08".
+    std::map<std::pair<double, std::string>, std::string> at;  // (x, "x,l") -> points
     for (std::size_t i = 0; i < c.rows->s2.size(); ++i) {
       if (!front[i] || c.rows->condition[i] != k) continue;
       const SweepRow& r = *c.rows->s2[i];
       const double x = Value(r, x_metric), l = Value(r, c.dleq);
       if (!std::isfinite(x) || !std::isfinite(l)) continue;
-      lines.emplace_back(x, fmt::format("{},{},{}\n", Field(r.point), Num(x, 4), Num(l, 4)));
+      std::string& label = at[{x, fmt::format("{},{}", Num(x, 4), Num(l, 4))}];
+      label += (label.empty() ? "" : "/") + r.point;  // no comma: the CSV separator
     }
-    std::sort(lines.begin(), lines.end());
-    if (k > 0) out += "\n\n";
-    for (const auto& [x, line] : lines) out += line;
+    // gnuplot's `set datafile columnheaders` reads the first line of every block as a header.
+    if (k > 0) out += fmt::format("\n\npoint,{},delta_leq_db\n", x_name);
+    for (const auto& [key, label] : at) out += fmt::format("{},{}\n", Field(label), key.second);
   }
   return out;
 }
@@ -253,10 +255,13 @@ std::string FrontPlot(const Rows& rows, const std::string& file) {
     const std::string title = rows.conditions.size() > 1
                                   ? "non-dominated S2, " + ConditionName(rows, k)
                                   : std::string("non-dominated S2");
+    // Labels alternate above and below along the front, so neighbours do not overlap.
     out += fmt::format(
-        "{}'{}' index {} using 2:3 with linespoints lw 2 pt 6 ps 2.2 lc rgb \"{}\" title {}, "
-        "\\\n  '{}' index {} using 2:3:1 with labels offset 1,0.7 font \",9\" notitle",
-        k == 0 ? "" : ", \\\n  ", file, k, kColours[k % 8], GpLabel(title), file, k);
+        "{0}'{1}' index {2} using 2:3 with linespoints lw 2 pt 6 ps 2.2 lc rgb \"{3}\" title {4}, "
+        "\\\n  '{1}' index {2} using 2:3:(int($0) % 2 == 0 ? stringcolumn(1) : \"\") with labels "
+        "offset 1,0.8 font \",9\" notitle, \\\n  '{1}' index {2} using 2:3:(int($0) % 2 == 1 ? "
+        "stringcolumn(1) : \"\") with labels offset 1,-0.9 font \",9\" notitle",
+        k == 0 ? "" : ", \\\n  ", file, k, kColours[k % 8], GpLabel(title));
   }
   return out;
 }
@@ -273,7 +278,9 @@ std::string OthersPlot(const Rows& rows, const std::string& file) {
 std::string ParetoBody(const Rows& rows, const std::string& prefix, const std::string& xlabel,
                        const std::string& extra) {
   return "set xlabel " + GpLabel(xlabel) + "\nset ylabel " + GpLabel("ΔLeq 24 h against S1 (dB)") +
-         "\nset key outside right top\nplot " + FrontPlot(rows, prefix + "_front.csv") +
+         "\nset key outside right top\n"
+         "set offsets graph 0.08, graph 0.08, graph 0.06, graph 0.06\nplot " +
+         FrontPlot(rows, prefix + "_front.csv") +
          ", \\\n  '" + prefix + "_s2.csv' using 2:3 with points pt 7 ps 1.3 lc rgb \"#ff7f0e\" title " +
          GpLabel("S2 (per point)") + ", \\\n  '" + prefix +
          "_s1.csv' using 2:3 with points pt 5 ps 1.6 lc rgb \"#1f77b4\" title " +
@@ -459,13 +466,14 @@ void FrontSection(const SweepTable& t, const Rows& rows, const std::vector<bool>
   }
   const std::string conditions =
       rows.conditions.size() > 1
-          ? fmt::format(" within its condition ({} conditions: the values of the axes that are "
-                        "not control.* decisions; points of different conditions are not compared)",
+          ? fmt::format(" The {} conditions are the values of the axes that are not control.* "
+                        "decisions; points of different conditions are not compared.",
                         rows.conditions.size())
           : "";
   const std::string text = fmt::format(
-      "{} of {} S2 points are non-dominated{} (no other S2 point is both at least as fast and at "
-      "least as quiet, and better in one). The paper's S2: ΔLeq {} dB at {} km/h.",
+      "{} of {} S2 points are non-dominated: no other S2 point of the same condition is both "
+      "at least as fast and at least as quiet, and better in one.{} The paper's S2: ΔLeq {} dB "
+      "at {} km/h.",
       table.size(), rows.s2.size(), conditions, Num(paper.dleq_db, 1), Num(paper.speed_kmh, 1));
   doc->P(Md(text), text);
   if (rows.conditions.size() > 1) {
@@ -513,20 +521,28 @@ void MonotonicSection(const SweepTable& t, const SweepReportOptions& o, Doc* doc
       explained += e ? 1 : 0;
       rows.push_back({x.Message(c.axis, c.metric), e ? "the warm-up descent (below)" : "not explained"});
     }
-    std::string line = fmt::format("{}: {}", c.rule, v.empty() ? "holds" : "does NOT hold");
-    if (!v.empty()) {
-      line += fmt::format(" in {} pair(s); {} of them explained by the warm-up descent", v.size(),
-                          explained);
+    std::string line = fmt::format("{}: holds", c.rule);
+    if (!v.empty() && explained == v.size()) {
+      line = fmt::format("{}: {} pair(s) break it, all explained by the warm-up descent (below)",
+                         c.rule, v.size());
+    } else if (!v.empty()) {
+      line = fmt::format("{}: does NOT hold: {} pair(s) break it, {} explained by the warm-up "
+                         "descent, {} not explained",
+                         c.rule, v.size(), explained, v.size() - explained);
     }
     doc->P(line, line);
     if (explained > 0) {
+      double longest = 0;
+      for (const results::Violation& x : v) longest = std::max({longest, x.x_from, x.x_to});
       const std::string why = fmt::format(
           "Every run starts at stage 0 and the controller descends one stage per N_persist "
-          "control intervals ({} s each, {} stages): with the longer N_persist of an explained "
-          "pair that descent lasts past the warm-up ({} s), so its steps are counted in the "
-          "evaluated window, and a longer N_persist puts more of them there. It is a property of "
-          "short windows: over a full day (docs/studies.md, study b′) the check holds.",
-          Num(o.control_interval_s, 0), o.num_stages, Num(o.discard_s, 0));
+          "control intervals ({} s each, {} stages): with N_persist = {} the descent takes up to "
+          "{} min, longer than the warm-up ({} min), so its steps are counted in the evaluated "
+          "window, and a longer N_persist puts more of them there. It is a property of short "
+          "windows: over a full day (docs/studies.md, study b′) the check holds.",
+          Num(o.control_interval_s, 0), o.num_stages, Num(longest, 0),
+          Num(longest * o.control_interval_s * (o.num_stages - 1) / 60.0, 0),
+          Num(o.discard_s / 60.0, 0));
       doc->P(why, why);
     }
     if (!v.empty()) doc->Table({"pair (means over the seeds)", "cause"}, rows);

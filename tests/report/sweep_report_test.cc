@@ -160,11 +160,12 @@ TEST(SweepReport, TheFrontIsPerCondition) {
   ASSERT_TRUE(ReportOf(dir, t).ok());
   EXPECT_EQ(test::ReadFile(dir + "/sweep_figures/data/pareto_front.csv"),
             "point,speed_kmh,delta_leq_db\n\"p01\",75.0000,-2.5000\n\"p00\",80.0000,-1.0000\n\n\n"
-            "\"q01\",55.0000,-1.5000\n\"q00\",60.0000,0.0000\n");
+            "point,speed_kmh,delta_leq_db\n\"q01\",55.0000,-1.5000\n\"q00\",60.0000,0.0000\n");
   const std::string gp = test::ReadFile(dir + "/sweep_figures/data/pareto.gp");
   EXPECT_NE(gp.find("'pareto_front.csv' index 1 using 2:3"), std::string::npos) << gp;
   const std::string md = test::ReadFile(dir + "/sweep_report.md");
-  EXPECT_NE(md.find("4 of 6 S2 points are non-dominated within its condition (2 conditions"),
+  EXPECT_NE(md.find("4 of 6 S2 points are non-dominated: no other S2 point of the same "
+                    "condition"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| condition 2 | demand.heavy\\_share\\_pct = 30 |"), std::string::npos) << md;
@@ -188,14 +189,21 @@ TEST(SweepReport, NPersistViolationNamesTheWarmUpDescent) {
   o.discard_s = 1800;  // 4 stages × 20 × 60 s = 80 min > 30 min: explained
   ASSERT_TRUE(WriteSweepReport(dir, o).ok());
   std::string md = test::ReadFile(dir + "/sweep_report.md");
-  EXPECT_NE(md.find("does NOT hold in 1 pair(s); 1 of them explained by the warm-up descent"),
+  EXPECT_NE(md.find("1 pair(s) break it, all explained by the warm-up descent"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("with N_persist = 20 the descent takes up to 80 min, longer than the warm-up "
+                    "(30 min)"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("descends one stage per N_persist"), std::string::npos) << md;
   o.discard_s = 6 * 3600.0;  // the descent ends in the warm-up: not explained
   ASSERT_TRUE(WriteSweepReport(dir, o).ok());
   md = test::ReadFile(dir + "/sweep_report.md");
-  EXPECT_NE(md.find("0 of them explained"), std::string::npos) << md;
+  EXPECT_NE(md.find("does NOT hold: 1 pair(s) break it, 0 explained by the warm-up descent, 1 not "
+                    "explained"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| not explained |"), std::string::npos) << md;
 }
 
