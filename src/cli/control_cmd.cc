@@ -180,7 +180,8 @@ int Run(const Options& opt) {
     go_on = splitter.Feed(std::string_view(buf.data(), static_cast<std::size_t>(n)), on_line);
   }
   if (header_error) return exit_code::kUsage;
-  if (write_state == WriteState::kPipeClosed) return exit_code::kIo;  // reader went away: quiet, I/O exit code
+  if (write_state == WriteState::kPipeClosed)
+    return exit_code::kIo;  // reader went away: quiet, I/O exit code
   if (read_errno != 0) {
     std::fflush(stdout);
     fmt::print(stderr,

@@ -47,16 +47,18 @@ int RunStations(const StationsOptions& o) {
     std::error_code ec;
     const auto st = std::filesystem::status(o.file, ec);
     if (ec || !std::filesystem::exists(st)) {
-      return Fail(kCommand, Status::InvalidInput(fmt::format("{}: no such file", QuoteInput(o.file))));
+      return Fail(kCommand,
+                  Status::InvalidInput(fmt::format("{}: no such file", QuoteInput(o.file))));
     }
     if (!std::filesystem::is_regular_file(st)) {
-      return Fail(kCommand, Status::InvalidInput(fmt::format("{}: not a regular file", QuoteInput(o.file))));
+      return Fail(kCommand,
+                  Status::InvalidInput(fmt::format("{}: not a regular file", QuoteInput(o.file))));
     }
     const auto size = std::filesystem::file_size(o.file, ec);
     if (!ec && size > demand::kMaxStationFileBytes) {
-      return Fail(kCommand, 
-          Status::InvalidInput(fmt::format("{}: {} bytes, more than {} MB", QuoteInput(o.file),
-                                           size, demand::kMaxStationFileBytes >> 20)));
+      return Fail(kCommand, Status::InvalidInput(fmt::format("{}: {} bytes, more than {} MB",
+                                                             QuoteInput(o.file), size,
+                                                             demand::kMaxStationFileBytes >> 20)));
     }
   }
   auto table = demand::LoadStationStats(o.file, env);

@@ -57,16 +57,17 @@ int RunCase(const EmissionOptions& o) {
 int RunVehicle(const EmissionOptions& o) {
   auto cat = acoustics::ParseCategory(o.category);
   if (!cat)
-    return Fail(kCommand, Status::InvalidInput(
-        fmt::format("--category: expected 1, 2, 3, 4a or 4b, got \"{}\"", o.category)));
+    return Fail(kCommand, Status::InvalidInput(fmt::format(
+                              "--category: expected 1, 2, 3, 4a or 4b, got \"{}\"", o.category)));
   if (!(o.speed_kmh > 0 && o.speed_kmh <= 300)) {
-    return Fail(kCommand, Status::InvalidInput(
-        fmt::format("--speed: expected a number in (0, 300] km/h, got {}", o.speed_kmh)));
+    return Fail(kCommand, Status::InvalidInput(fmt::format(
+                              "--speed: expected a number in (0, 300] km/h, got {}", o.speed_kmh)));
   }
   auto set = acoustics::ParseCoefficientSet(o.coefficients);
   if (!set)
-    return Fail(kCommand, Status::InvalidInput(
-        fmt::format("--coefficients: expected 2015 or 2021, got \"{}\"", o.coefficients)));
+    return Fail(kCommand,
+                Status::InvalidInput(fmt::format(
+                    "--coefficients: expected 2015 or 2021, got \"{}\"", o.coefficients)));
   acoustics::RoadConditions road;
   road.surface = o.surface;
   road.temperature_c = o.temperature_c;

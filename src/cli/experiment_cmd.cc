@@ -37,18 +37,13 @@ constexpr std::string_view kCommand = "experiment";
 
 int Run(const ExperimentArgs& a) {
   sim::SimulatorBackend* backend = SumoBackendOrNull();
-  if (backend == nullptr) return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
+  if (backend == nullptr)
+    return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
-  Result<config::Scenario> scenario = config::LoadScenario(a.config, env);
-  if (!scenario.ok()) return Fail(kCommand, scenario.status());
-  std::string text;
-  if (a.config.empty()) {
-    text = std::string(embedded::PaperConfigToml());
-  } else {
-    Result<std::string> r = env->ReadFile(a.config);
-    if (!r.ok()) return Fail(kCommand, r.status());
-    text = std::move(*r);
-  }
+  Result<config::LoadedConfig> loaded = config::LoadConfig(a.config, env);
+  if (!loaded.ok()) return Fail(kCommand, loaded.status());
+  const config::Scenario* scenario = &loaded->scenario;
+  const std::string& text = loaded->text;
 
   SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
 
@@ -72,11 +67,7 @@ int Run(const ExperimentArgs& a) {
   o.resume_command = resume;
   o.env = env;
   o.backend = backend;
-  if (!a.config.empty()) {  // manifest.tsv: where the configuration's relative paths resolve
-    std::error_code ec;
-    const std::filesystem::path abs = std::filesystem::absolute(a.config, ec);
-    if (!ec) o.config_base = abs.lexically_normal().parent_path().string();
-  }
+  if (!a.config.empty()) o.config_base = loaded->base_dir;  // manifest.tsv: where paths resolve
   // One experiment per folder (common/folder_lock.h): a second one, a `run` or a `report`
   // on the same --out is refused until this process (and its run children) ends. Taken
   // once the options are valid (a usage error writes nothing), held through the report.

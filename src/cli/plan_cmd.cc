@@ -40,22 +40,17 @@ constexpr std::string_view kCommand = "plan";
 
 int Run(const PlanArgs& a) {
   sim::SimulatorBackend* backend = SumoBackendOrNull();
-  if (backend == nullptr) return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
+  if (backend == nullptr)
+    return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
   const std::string dir = AbsolutePath(a.out);
   Result<experiment::EmitOptions> eo = EmitOptionsFor(a.emit, dir, "");  // before any write
   if (!eo.ok()) return Fail(kCommand, eo.status());
-  Result<config::Scenario> scenario = config::LoadScenario(a.config, env);
-  if (!scenario.ok()) return Fail(kCommand, scenario.status());
-  std::string text, base;
-  if (a.config.empty()) {
-    text = std::string(embedded::PaperConfigToml());
-  } else {
-    Result<std::string> r = env->ReadFile(a.config);
-    if (!r.ok()) return Fail(kCommand, r.status());
-    text = std::move(*r);
-    base = fs::path(AbsolutePath(a.config)).parent_path().string();
-  }
+  Result<config::LoadedConfig> loaded = config::LoadConfig(a.config, env);
+  if (!loaded.ok()) return Fail(kCommand, loaded.status());
+  const config::Scenario* scenario = &loaded->scenario;
+  const std::string& text = loaded->text;
+  const std::string base = a.config.empty() ? std::string() : loaded->base_dir;
   SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
 
   experiment::ExperimentOptions o;
@@ -77,7 +72,8 @@ int Run(const PlanArgs& a) {
   if (!manifest.ok()) return Fail(kCommand, manifest.status());
 
   fmt::print("{}/manifest.tsv: {} runs\n", dir, manifest->rows.size());
-  if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok()) return Fail(kCommand, st);
+  if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok())
+    return Fail(kCommand, st);
   return exit_code::kOk;
 }
 

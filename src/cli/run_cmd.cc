@@ -309,11 +309,12 @@ Action AddRunCommand(CLI::App& root) {
       return exit_code::kUsage;
     }
     Env* env = Env::Default();  // the one place that picks the process's Env
-    auto scenario = config::LoadScenario(o->config, env);
-    if (!scenario.ok()) {
-      fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(scenario.status().message()));
-      return scenario.status().ExitCode();
+    auto loaded = config::LoadConfig(o->config, env);
+    if (!loaded.ok()) {
+      fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(loaded.status().message()));
+      return loaded.status().ExitCode();
     }
+    const config::Scenario* scenario = &loaded->scenario;
     // The scenario name becomes a folder name: only a scenario of the configuration (whose
     // names are safe names, checked at load) gets that far.
     if (!HasScenario(*scenario, o->scenario)) {
@@ -325,7 +326,7 @@ Action AddRunCommand(CLI::App& root) {
       return exit_code::kUsage;
     }
     experiment::RunRequest req;
-    req.scenario = &scenario.value();
+    req.scenario = scenario;
     req.scenario_name = o->scenario;
     req.seed = o->seed;
     req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
@@ -384,11 +385,8 @@ Action AddRunCommand(CLI::App& root) {
       if (!l.ok()) return fail(l.status());
       dir_lock.emplace(std::move(*l));
       // The folder's configuration guard, as for `experiment` (config_hash.txt, the runs).
-      Result<std::string> text = o->config.empty()
-                                     ? Result<std::string>(std::string(embedded::PaperConfigToml()))
-                                     : env->ReadFile(o->config);
-      if (!text.ok()) return fail(text.status());
-      if (Status st = experiment::ClaimFolder(o->out, *scenario, *text, o->force, env); !st.ok()) {
+      if (Status st = experiment::ClaimFolder(o->out, *scenario, loaded->text, o->force, env);
+          !st.ok()) {
         fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(st.message()));
         return st.ExitCode();
       }

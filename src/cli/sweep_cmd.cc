@@ -43,13 +43,14 @@ constexpr std::string_view kCommand = "sweep";
 
 int Run(const SweepArgs& a) {
   if (!a.emit.emit.empty() && !a.plan_only)
-    return Fail(kCommand, Status::InvalidInput("--emit: needs --plan-only (the scripts run the sweep)"));
+    return Fail(kCommand,
+                Status::InvalidInput("--emit: needs --plan-only (the scripts run the sweep)"));
   Env* env = Env::Default();  // the one place that picks the process's Env
   std::error_code ec;
   if (std::filesystem::file_size(a.config, ec) > config::kMaxSweepBytes && !ec) {
-    return Fail(kCommand, 
-        Status::InvalidInput(fmt::format("{}: longer than {} bytes: not a sweep file",
-                                         QuoteInput(a.config, 200), config::kMaxSweepBytes)));
+    return Fail(kCommand, Status::InvalidInput(
+                              fmt::format("{}: longer than {} bytes: not a sweep file",
+                                          QuoteInput(a.config, 200), config::kMaxSweepBytes)));
   }
   Result<std::string> text = env->ReadFile(a.config);
   if (!text.ok()) return Fail(kCommand, Status::InvalidInput(text.status().message()));
@@ -74,12 +75,14 @@ int Run(const SweepArgs& a) {
     }
     return exit_code::kOk;
   }
-  if (a.out.empty()) return Fail(kCommand, Status::InvalidInput("--out: an output folder is required"));
+  if (a.out.empty())
+    return Fail(kCommand, Status::InvalidInput("--out: an output folder is required"));
   Result<experiment::EmitOptions> eo =  // before anything is written
       EmitOptionsFor(a.emit, AbsolutePath(a.out), AbsolutePath(a.config));
   if (!eo.ok()) return Fail(kCommand, eo.status());
   sim::SimulatorBackend* backend = SumoBackendOrNull();
-  if (backend == nullptr) return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
+  if (backend == nullptr)
+    return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   SetToolTimeout((*points)[0].scenario.experiment.tool_timeout_s, "experiment.tool_timeout_s");
 
   experiment::SweepOptions o;
@@ -109,7 +112,8 @@ int Run(const SweepArgs& a) {
     if (a.emit.emit.empty()) return exit_code::kOk;
     Result<results::Manifest> manifest = experiment::ReadManifest(eo->dir + "/manifest.tsv", env);
     if (!manifest.ok()) return Fail(kCommand, manifest.status());
-    if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok()) return Fail(kCommand, st);
+    if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok())
+      return Fail(kCommand, st);
     return exit_code::kOk;
   }
   if (r->cancelled) return exit_code::kCancelled;

@@ -576,8 +576,9 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
   if (source == "station") {
     ReadStation(r.Sub("station"), &d->station, d->direction, base_dir, env);
   } else if (r.Has("station")) {
-    r.Error("station", "given, but demand.source = \"hourly\" uses the hourly file alone "
-                       "(remove [demand.station], or set source = \"station\")");
+    r.Error("station",
+            "given, but demand.source = \"hourly\" uses the hourly file alone "
+            "(remove [demand.station], or set source = \"station\")");
   }
   r.Finish();
 
@@ -1319,15 +1320,19 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   return s;
 }
 
-Result<Scenario> LoadScenario(const std::string& path, Env* env) {
+Result<LoadedConfig> LoadConfig(const std::string& path, Env* env) {
+  LoadedConfig out;
+  std::error_code ec;
   if (path.empty()) {
-    std::error_code ec;
-    const std::string cwd = std::filesystem::current_path(ec).string();
-    return ParseScenario(embedded::PaperConfigToml(), "builtin:paper.toml", cwd, env);
+    out.text = std::string(embedded::PaperConfigToml());
+    out.base_dir = std::filesystem::current_path(ec).string();
+    auto s = ParseScenario(out.text, "builtin:paper.toml", out.base_dir, env);
+    if (!s.ok()) return s.status();
+    out.scenario = std::move(s).value();
+    return out;
   }
   {  // Bounded: a configuration is a few kB; a huge file is refused unread.
     constexpr std::uintmax_t kMaxConfigBytes = 16 << 20;
-    std::error_code ec;
     if (std::filesystem::is_regular_file(path, ec) &&
         std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
       return Status::InvalidInput(
@@ -1340,10 +1345,19 @@ Result<Scenario> LoadScenario(const std::string& path, Env* env) {
     return WithMessage(text.status(),
                        EscapeInput(text.status().message(), internal::kMaxPathChars + 100));
   }
-  std::filesystem::path p(path);
-  std::error_code ec;
-  std::filesystem::path dir = std::filesystem::absolute(p, ec).parent_path();
-  return ParseScenario(*text, path, dir.string(), env);
+  out.text = std::move(text).value();
+  out.base_dir =
+      std::filesystem::absolute(std::filesystem::path(path), ec).lexically_normal().parent_path().string();
+  auto s = ParseScenario(out.text, path, out.base_dir, env);
+  if (!s.ok()) return s.status();
+  out.scenario = std::move(s).value();
+  return out;
+}
+
+Result<Scenario> LoadScenario(const std::string& path, Env* env) {
+  auto c = LoadConfig(path, env);
+  if (!c.ok()) return c.status();
+  return std::move(c->scenario);
 }
 
 }  // namespace noisevsl::config

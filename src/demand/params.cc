@@ -27,14 +27,14 @@ std::string DescribeDemandSource(const DemandSpec& spec) {
   if (spec.station.enabled()) {
     const std::string base = BaseName(spec.station.file);
     std::string year;  // Jawe<year>...
-    if (base.rfind("Jawe", 0) == 0 && base.size() >= 8) year = fmt::format(" {}", base.substr(4, 4));
+    if (base.rfind("Jawe", 0) == 0 && base.size() >= 8)
+      year = fmt::format(" {}", base.substr(4, 4));
     const StationSpec& st = spec.station;
     out = fmt::format(
         "BASt annual statistics{} ({}), station {}{}, direction {}: period means per class group "
         "(D/E/N from {:02d}/{:02d}/{:02d} h, an assumption), {}",
         year, base, st.number, st.name.empty() ? std::string() : fmt::format(" {}", st.name),
-        spec.direction,
-        st.day_start_h, st.evening_start_h, st.night_start_h,
+        spec.direction, st.day_start_h, st.evening_start_h, st.night_start_h,
         st.flat_shape ? std::string("flat within each period (every hour the period mean)")
                       : fmt::format("shaped within each period by the hourly counts of {}, {}",
                                     HourlyFileText(spec), DaysText(spec)));
@@ -43,7 +43,8 @@ std::string DescribeDemandSource(const DemandSpec& spec) {
                       DaysText(spec));
   }
   if (spec.scale != 1.0) out += fmt::format(", scaled x{}", spec.scale);
-  if (spec.heavy_share_pct >= 0) out += fmt::format(", heavy share set to {} %", spec.heavy_share_pct);
+  if (spec.heavy_share_pct >= 0)
+    out += fmt::format(", heavy share set to {} %", spec.heavy_share_pct);
   return out;
 }
 

@@ -129,8 +129,9 @@ class TrafficPolicy final : public LimitPolicy {
     const control::TrafficDecision t = vsl_.Decide(state, time_s);
     d.aspect = levels_[static_cast<std::size_t>(t.level + 1)];
     d.desired_stage = d.aspect.stage;
-    d.reason = t.level < 0 ? std::string_view("baseline")
-                           : std::string_view(vsl_.spec().levels[static_cast<std::size_t>(t.level)].name);
+    d.reason = t.level < 0
+                   ? std::string_view("baseline")
+                   : std::string_view(vsl_.spec().levels[static_cast<std::size_t>(t.level)].name);
     return d;
   }
 
@@ -163,7 +164,8 @@ Result<std::unique_ptr<LimitPolicy>> MakeLimitPolicy(
       std::vector<Aspect> entries;
       for (const control::ScheduleEntry& e : run.schedule.entries)
         entries.push_back(aspect({e.pass_kmh, e.hgv_kmh}));
-      return std::unique_ptr<LimitPolicy>(new SchedulePolicy(run.schedule, std::move(entries), rec));
+      return std::unique_ptr<LimitPolicy>(
+          new SchedulePolicy(run.schedule, std::move(entries), rec));
     }
     case config::ScenarioKind::kTraffic: {
       auto vsl = control::TrafficVsl::Create(run.traffic, lanes);

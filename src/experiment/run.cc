@@ -104,7 +104,8 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   if (!record.ok()) return record.status();
   std::vector<sim::LaneLimitStep> replay;
   replay.reserve(record->gantries.front().limit_changes.size());
-  for (const LimitChange& c : record->gantries.front().limit_changes) replay.push_back({c.time_s, c.pass_kmh});
+  for (const LimitChange& c : record->gantries.front().limit_changes)
+    replay.push_back({c.time_s, c.pass_kmh});
   auto replay_config = sim::WriteReplayFiles(files, replay, sim_dir, env);
   if (!replay_config.ok()) return replay_config.status();
 

@@ -131,7 +131,6 @@ class MobilityTracker {
   std::vector<State> state_;
 };
 
-
 // The loop's time grid in steps (checked at load: config's time-grid check,
 // common/time_grid.h).
 struct Grid {
@@ -288,7 +287,8 @@ Status Loop::PrepareReceivers() {
                                                           ev.source_height_m, spec_.road)
                      : acoustics::Receiver::Create(*spec_.model, lr.position, ev.source_height_m);
     if (!r.ok()) return r.status();
-    receivers_.push_back({std::move(r).value(), lr.mirror, acoustics::SlidingLeq(grid_.window_samples)});
+    receivers_.push_back(
+        {std::move(r).value(), lr.mirror, acoustics::SlidingLeq(grid_.window_samples)});
     any_mirror_ = any_mirror_ || lr.mirror;
   }
   mirror_y_m_ = loop_receivers_.front().mirror_y_m;  // the centreline, alike for all

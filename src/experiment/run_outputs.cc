@@ -99,7 +99,8 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   s.wall_time_s = meta.wall_time_s;
   s.sim_time_s = r.sim_time_s;
   s.leq_dba.emplace_back("24h", r.receivers.front().leq[P].LeqDb());
-  for (std::size_t p = 0; p < P; ++p) s.leq_dba.emplace_back(r.period_names[p], r.receivers.front().leq[p].LeqDb());
+  for (std::size_t p = 0; p < P; ++p)
+    s.leq_dba.emplace_back(r.period_names[p], r.receivers.front().leq[p].LeqDb());
   if (r.receiver_model != acoustics::ReceiverModel::kPaper) {
     s.receiver_model = acoustics::ReceiverModelName(r.receiver_model);
     s.leq_paper_dba.emplace();

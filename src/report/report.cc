@@ -192,13 +192,7 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
       "section "
       "(source: `data/paper/paper_results.json`). All differences are *this run − paper*.",
       paper.title, paper.venue, paper.seeds));
-  doc.push_back(
-      {Block::kQuote,
-       DemandNote(results, demand, paper.demand),
-       "",
-       "",
-       {},
-       -1});
+  doc.push_back({Block::kQuote, DemandNote(results, demand, paper.demand), "", "", {}, -1});
 
   if (const std::string window = EvaluationWindowNote(results); !window.empty()) {
     doc.push_back({Block::kQuote, window, "", "", {}, -1});

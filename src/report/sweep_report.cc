@@ -138,7 +138,9 @@ std::vector<bool> NonDominated(const std::vector<std::pair<double, double>>& pts
 
 namespace {
 
-bool IsOther(const SweepRow& r) { return r.scenario != "S1" && r.scenario != "S2" && r.scenario != "S3"; }
+bool IsOther(const SweepRow& r) {
+  return r.scenario != "S1" && r.scenario != "S2" && r.scenario != "S3";
+}
 
 // A sweep axis is a decision (what an operator sets: the controller's parameters, control.*)
 // or a condition (what the operator meets: demand, fleet, compliance, everything else). A
@@ -148,7 +150,7 @@ bool IsDecisionAxis(std::string_view key) { return key.rfind("control.", 0) == 0
 // The rows a figure draws, by role; a static run shared by several points once.
 struct Rows {
   std::vector<const SweepRow*> s2, s1, s3, others;
-  std::vector<std::size_t> condition;  // per s2 row: index into conditions
+  std::vector<std::size_t> condition;   // per s2 row: index into conditions
   std::vector<std::string> conditions;  // "demand.heavy_share_pct = 3" ("" without any)
 };
 
@@ -177,7 +179,8 @@ Rows RowsOf(const SweepTable& t) {
 
 // The non-dominated S2 rows within each condition; x_better: the x metric's value with
 // "higher is better" (speed as is, travel time negated).
-std::vector<bool> FrontPerCondition(const Rows& rows, const std::function<double(const SweepRow&)>& x_better,
+std::vector<bool> FrontPerCondition(const Rows& rows,
+                                    const std::function<double(const SweepRow&)>& x_better,
                                     int dleq) {
   std::vector<bool> front(rows.s2.size(), false);
   for (std::size_t c = 0; c < rows.conditions.size(); ++c) {
@@ -280,8 +283,8 @@ std::string ParetoBody(const Rows& rows, const std::string& prefix, const std::s
   return "set xlabel " + GpLabel(xlabel) + "\nset ylabel " + GpLabel("ΔLeq 24 h against S1 (dB)") +
          "\nset key outside right top\n"
          "set offsets graph 0.08, graph 0.08, graph 0.06, graph 0.06\nplot " +
-         FrontPlot(rows, prefix + "_front.csv") +
-         ", \\\n  '" + prefix + "_s2.csv' using 2:3 with points pt 7 ps 1.3 lc rgb \"#ff7f0e\" title " +
+         FrontPlot(rows, prefix + "_front.csv") + ", \\\n  '" + prefix +
+         "_s2.csv' using 2:3 with points pt 7 ps 1.3 lc rgb \"#ff7f0e\" title " +
          GpLabel("S2 (per point)") + ", \\\n  '" + prefix +
          "_s1.csv' using 2:3 with points pt 5 ps 1.6 lc rgb \"#1f77b4\" title " +
          GpLabel("S1 (reference)") + ", \\\n  '" + prefix +
@@ -290,8 +293,8 @@ std::string ParetoBody(const Rows& rows, const std::string& prefix, const std::s
 }
 
 // Writes the data files of one Pareto figure.
-Status WriteParetoData(const ParetoContext& c, const std::string& prefix, const std::vector<bool>& front,
-                       int x_metric, std::string_view x_name) {
+Status WriteParetoData(const ParetoContext& c, const std::string& prefix,
+                       const std::vector<bool>& front, int x_metric, std::string_view x_name) {
   const Rows& r = *c.rows;
   const std::string base = c.data_dir + "/" + prefix;
   NOISEVSL_RETURN_IF_ERROR(
@@ -321,10 +324,10 @@ PaperPoint PaperS2(const PaperResults& paper) {
 Result<Figure> SpeedPareto(const ParetoContext& c, const std::vector<bool>& front, int speed,
                            const PaperPoint& paper) {
   NOISEVSL_RETURN_IF_ERROR(WriteParetoData(c, "pareto", front, speed, "speed_kmh"));
-  NOISEVSL_RETURN_IF_ERROR(c.env->WriteFileAtomic(
-      c.data_dir + "/pareto_paper.csv",
-      fmt::format("point,speed_kmh,delta_leq_db\npaper,{},{}\n", Num(paper.speed_kmh, 4),
-                  Num(paper.dleq_db, 4))));
+  NOISEVSL_RETURN_IF_ERROR(
+      c.env->WriteFileAtomic(c.data_dir + "/pareto_paper.csv",
+                             fmt::format("point,speed_kmh,delta_leq_db\npaper,{},{}\n",
+                                         Num(paper.speed_kmh, 4), Num(paper.dleq_db, 4))));
   Figure f;
   f.id = "pareto";
   f.title = "Mobility-noise trade-off: ΔLeq 24 h against the mean speed";
@@ -335,7 +338,8 @@ Result<Figure> SpeedPareto(const ParetoContext& c, const std::vector<bool>& fron
       "labelled, S1 and S3 of the points as reference points, any other scenario of the points "
       "(labelled with its name), and the paper's S2 point.";
   for (const SweepRow* r : c.rows->s2)
-    f.has_data = f.has_data || (std::isfinite(Value(*r, speed)) && std::isfinite(Value(*r, c.dleq)));
+    f.has_data =
+        f.has_data || (std::isfinite(Value(*r, speed)) && std::isfinite(Value(*r, c.dleq)));
   const std::string paper_label =
       fmt::format("paper S2 ({} dB at {} km/h)", Num(paper.dleq_db, 1), Num(paper.speed_kmh, 1));
   const std::string extra =
@@ -365,8 +369,8 @@ Result<Figure> TravelTimePareto(const ParetoContext& c, const std::vector<bool>&
   NOISEVSL_RETURN_IF_ERROR(c.env->WriteFileAtomic(
       c.data_dir + "/pareto_travel_time.gp",
       Script("pareto_travel_time", f.title,
-             ParetoBody(*c.rows, "pareto_tt",
-                        "mean travel time through E1 + E2, all vehicles (s)", ""))));
+             ParetoBody(*c.rows, "pareto_tt", "mean travel time through E1 + E2, all vehicles (s)",
+                        ""))));
   return f;
 }
 
@@ -452,8 +456,8 @@ void PointTable(const SweepTable& t, Doc* doc) {
 }
 
 // The non-dominated S2 points of each condition.
-void FrontSection(const SweepTable& t, const Rows& rows, const std::vector<bool>& front,
-                  int speed, int dleq, const PaperPoint& paper, Doc* doc) {
+void FrontSection(const SweepTable& t, const Rows& rows, const std::vector<bool>& front, int speed,
+                  int dleq, const PaperPoint& paper, Doc* doc) {
   doc->H(2, "Pareto front (S2)");
   std::vector<std::vector<std::string>> table;
   for (std::size_t i = 0; i < rows.s2.size(); ++i) {
@@ -466,9 +470,10 @@ void FrontSection(const SweepTable& t, const Rows& rows, const std::vector<bool>
   }
   const std::string conditions =
       rows.conditions.size() > 1
-          ? fmt::format(" The {} conditions are the values of the axes that are not control.* "
-                        "decisions; points of different conditions are not compared.",
-                        rows.conditions.size())
+          ? fmt::format(
+                " The {} conditions are the values of the axes that are not control.* "
+                "decisions; points of different conditions are not compared.",
+                rows.conditions.size())
           : "";
   const std::string text = fmt::format(
       "{} of {} S2 points are non-dominated: no other S2 point of the same condition is both "
@@ -519,16 +524,18 @@ void MonotonicSection(const SweepTable& t, const SweepReportOptions& o, Doc* doc
     for (const results::Violation& x : v) {
       const bool e = c.descent && DescentExplains(x, o);
       explained += e ? 1 : 0;
-      rows.push_back({x.Message(c.axis, c.metric), e ? "the warm-up descent (below)" : "not explained"});
+      rows.push_back(
+          {x.Message(c.axis, c.metric), e ? "the warm-up descent (below)" : "not explained"});
     }
     std::string line = fmt::format("{}: holds", c.rule);
     if (!v.empty() && explained == v.size()) {
       line = fmt::format("{}: {} pair(s) break it, all explained by the warm-up descent (below)",
                          c.rule, v.size());
     } else if (!v.empty()) {
-      line = fmt::format("{}: does NOT hold: {} pair(s) break it, {} explained by the warm-up "
-                         "descent, {} not explained",
-                         c.rule, v.size(), explained, v.size() - explained);
+      line = fmt::format(
+          "{}: does NOT hold: {} pair(s) break it, {} explained by the warm-up "
+          "descent, {} not explained",
+          c.rule, v.size(), explained, v.size() - explained);
     }
     doc->P(line, line);
     if (explained > 0) {
@@ -585,13 +592,14 @@ Result<FigureSet> SweepFigures(const SweepTable& t, const Rows& rows, const Pape
   const ParetoContext c{&t, &rows, dleq, data_dir, env};
   FigureSet set;
   set.requested = options.figures;
-  *speed_front = FrontPerCondition(rows, [&](const SweepRow& r) { return Value(r, speed); }, dleq);
+  *speed_front = FrontPerCondition(
+      rows, [&](const SweepRow& r) { return Value(r, speed); }, dleq);
   auto pareto = SpeedPareto(c, *speed_front, speed, paper);
   if (!pareto.ok()) return pareto.status();
   set.figures.push_back(*pareto);
   if (const int tt = t.Metric("travel_time_all_24h_s"); tt >= 0) {
-    const std::vector<bool> tfront =
-        FrontPerCondition(rows, [&](const SweepRow& r) { return -Value(r, tt); }, dleq);
+    const std::vector<bool> tfront = FrontPerCondition(
+        rows, [&](const SweepRow& r) { return -Value(r, tt); }, dleq);
     auto f = TravelTimePareto(c, tfront, tt);
     if (!f.ok()) return f.status();
     set.figures.push_back(*f);

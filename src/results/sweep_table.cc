@@ -29,15 +29,14 @@ int SweepTable::Metric(std::string_view name) const {
 }
 
 std::string Violation::Message(std::string_view axis, std::string_view metric) const {
-  return fmt::format("{} -> {}: {} {:.4f} -> {:.4f} as {} {} -> {}", from->point, to->point,
-                     metric, y_from, y_to, axis, from->axis_values[axis_index],
+  return fmt::format("{} -> {}: {} {:.4f} -> {:.4f} as {} {} -> {}", from->point, to->point, metric,
+                     y_from, y_to, axis, from->axis_values[axis_index],
                      to->axis_values[axis_index]);
 }
 
 std::vector<Violation> MonotonicViolationPairs(const SweepTable& table, std::string_view axis,
-                                               std::string_view metric,
-                                               std::string_view scenario, bool non_increasing,
-                                               double tolerance) {
+                                               std::string_view metric, std::string_view scenario,
+                                               bool non_increasing, double tolerance) {
   std::vector<Violation> out;
   const auto a = std::find(table.axes.begin(), table.axes.end(), axis);
   const int m = table.Metric(metric);

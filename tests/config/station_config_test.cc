@@ -109,7 +109,8 @@ TEST(StationConfig, ShippedA66IsTheDefaultAndA4KeepsItsHash) {
   EXPECT_EQ(def->demand.station.number, 6912);
   EXPECT_EQ(a66->hash, def->hash);
   EXPECT_EQ(def->control.actuation.mode, control::ActuationMode::kGantry);
-  auto a4 = LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/a4_5651.toml", Env::Default());
+  auto a4 =
+      LoadScenario(std::string(NOISEVSL_SOURCE_DIR) + "/configs/a4_5651.toml", Env::Default());
   ASSERT_TRUE(a4.ok()) << a4.status().ToString();
   EXPECT_FALSE(a4->demand.station.enabled());
   EXPECT_TRUE(a4->control.actuation.is_legacy());

@@ -87,7 +87,8 @@ TEST(OperatorsRunLoopTest, ScheduleChangesTheLimitsAtTheConfiguredHour) {
     EXPECT_DOUBLE_EQ(calls[1].pass_kmh, night.pass_kmh);
     EXPECT_DOUBLE_EQ(calls[1].hgv_kmh, night.hgv_kmh);
     ASSERT_EQ(r->gantries.front().limit_changes.size(), 2u);
-    EXPECT_EQ(r->gantries.front().limit_changes[1].stage, name == std::string("A66") ? 0 : -1);  // 80/60: off table
+    EXPECT_EQ(r->gantries.front().limit_changes[1].stage,
+              name == std::string("A66") ? 0 : -1);  // 80/60: off table
     EXPECT_EQ(r->gantries.front().limit_changes[0].stage, name == std::string("A66") ? -1 : 0);
     for (const ControlRow& row : r->gantries.front().control) {
       const control::StageSpec want = row.clock_s < 22 * 3600 ? day : night;

@@ -117,12 +117,14 @@ TEST(RunLoopTest, LimitChangesRecordEveryActuationWarmUpIncluded) {
     EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].clock_s, 6 * 3600 + calls[i].time_s) << i;
     EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].pass_kmh, calls[i].pass_kmh) << i;
     EXPECT_DOUBLE_EQ(r->gantries.front().limit_changes[i].hgv_kmh, calls[i].hgv_kmh) << i;
-    EXPECT_EQ(r->gantries.front().limit_changes[i].stage, static_cast<int>(i)) << i;  // one stage down each time
+    EXPECT_EQ(r->gantries.front().limit_changes[i].stage, static_cast<int>(i))
+        << i;  // one stage down each time
   }
   // Stage 0 at t = 0, then down by one every 5 intervals: the first changes fall in the
   // discarded quarter hour, before the first control row.
   ASSERT_GE(calls.size(), 3u);
-  EXPECT_LT(r->gantries.front().limit_changes[1].time_s, r->gantries.front().control.front().time_s);
+  EXPECT_LT(r->gantries.front().limit_changes[1].time_s,
+            r->gantries.front().control.front().time_s);
   const std::string csv = LimitsCsv(*r);
   std::size_t three_lines = 0;
   for (int k = 0; k < 3; ++k) three_lines = csv.find('\n', three_lines) + 1;

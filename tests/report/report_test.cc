@@ -30,8 +30,8 @@ TEST(Base64, Rfc4648Vectors) {
 ExperimentResults WithSetup(std::string source, std::string description, double start_h,
                             double duration_h, double discard_h) {
   ExperimentResults r;
-  r.setup = results::ExperimentSetup{std::move(source), std::move(description), start_h,
-                                     duration_h, discard_h};
+  r.setup = results::ExperimentSetup{std::move(source), std::move(description), start_h, duration_h,
+                                     discard_h};
   return r;
 }
 

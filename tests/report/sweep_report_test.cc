@@ -189,8 +189,7 @@ TEST(SweepReport, NPersistViolationNamesTheWarmUpDescent) {
   o.discard_s = 1800;  // 4 stages × 20 × 60 s = 80 min > 30 min: explained
   ASSERT_TRUE(WriteSweepReport(dir, o).ok());
   std::string md = test::ReadFile(dir + "/sweep_report.md");
-  EXPECT_NE(md.find("1 pair(s) break it, all explained by the warm-up descent"),
-            std::string::npos)
+  EXPECT_NE(md.find("1 pair(s) break it, all explained by the warm-up descent"), std::string::npos)
       << md;
   EXPECT_NE(md.find("with N_persist = 20 the descent takes up to 80 min, longer than the warm-up "
                     "(30 min)"),

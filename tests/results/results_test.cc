@@ -299,8 +299,7 @@ TEST(ExperimentSummary, SetupWrittenAndReadBackAndChecked) {
   bad.replace(bad.find("\"station\""), 9, "\"file\"");
   auto refused = ParseSummaryJson(bad, "summary.json");
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("summary.json: setup.demand_source"),
-            std::string::npos)
+  EXPECT_NE(refused.status().message().find("summary.json: setup.demand_source"), std::string::npos)
       << refused.status().message();
 }
 

@@ -39,7 +39,8 @@ std::size_t DailyIntervalAt(std::size_t n, StartHourOf start_h_of, double clock_
 }
 
 inline std::size_t DailyIntervalAt(std::span<const double> start_h, double clock_s) {
-  return DailyIntervalAt(start_h.size(), [&](std::size_t i) { return start_h[i]; }, clock_s);
+  return DailyIntervalAt(
+      start_h.size(), [&](std::size_t i) { return start_h[i]; }, clock_s);
 }
 
 // The interval of a whole clock hour (0..23), taken at the start of the hour.

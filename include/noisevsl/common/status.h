@@ -16,10 +16,10 @@ namespace noisevsl {
 // The process exit codes of the CLI (Status::ExitCode and every command).
 namespace exit_code {
 inline constexpr int kOk = 0;
-inline constexpr int kUsage = 2;      // user error: configuration, data file, argument, record
-inline constexpr int kIo = 3;         // reading or writing failed (a closed pipe included)
-inline constexpr int kExternal = 4;   // a tool or a run failed (SUMO, netconvert, gnuplot)
-inline constexpr int kInternal = 70;  // a bug (EX_SOFTWARE)
+inline constexpr int kUsage = 2;        // user error: configuration, data file, argument, record
+inline constexpr int kIo = 3;           // reading or writing failed (a closed pipe included)
+inline constexpr int kExternal = 4;     // a tool or a run failed (SUMO, netconvert, gnuplot)
+inline constexpr int kInternal = 70;    // a bug (EX_SOFTWARE)
 inline constexpr int kCancelled = 130;  // stopped by SIGINT / SIGTERM (128 + 2)
 }  // namespace exit_code
 

@@ -125,8 +125,18 @@ struct Scenario {
 // The demand file (demand.bast_file) is read through `env`.
 Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& source_name,
                                const std::string& base_dir, Env* env);
-// Reads a file (or, for an empty path, the embedded configs/paper.toml) through `env` and
-// parses it.
+// A configuration as loaded: the parsed scenario, the exact text it was parsed from and the
+// folder its relative paths resolve against. The one place that decides "built-in copy or
+// file": an empty path is the embedded configs/paper.toml (resolved against the working
+// directory), anything else a file read once through `env` (so the text written into an
+// experiment folder is the text that was parsed).
+struct LoadedConfig {
+  Scenario scenario;
+  std::string text;
+  std::string base_dir;
+};
+Result<LoadedConfig> LoadConfig(const std::string& path, Env* env);
+// LoadConfig's scenario.
 Result<Scenario> LoadScenario(const std::string& path, Env* env);
 
 // The canonical serialisation Scenario::hash is computed from: one "key.path=value"

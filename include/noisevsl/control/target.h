@@ -15,7 +15,6 @@
 
 namespace noisevsl::control {
 
-
 class TargetProfile {
  public:
   // L̄_p per period: spec.periods[p].mean_level_dba when given, otherwise

@@ -79,7 +79,7 @@ struct SummaryInput {
   std::vector<std::string> scenarios;  // in configuration order
   std::vector<RunRecord> runs;
   std::optional<Calibration> calibration;
-  bool receivers = false;  // results::SummaryInput::receivers
+  bool receivers = false;                         // results::SummaryInput::receivers
   std::optional<results::ExperimentSetup> setup;  // results::SummaryInput::setup
 };
 

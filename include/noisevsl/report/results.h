@@ -67,9 +67,9 @@ struct ExperimentResults {
   std::vector<std::pair<std::string, double>> anomalies;  // totals, summary.json order
   std::vector<std::string> failed_runs;
   Calibration calibration;
-  std::string config_toml;            // DIR/config.toml verbatim (shown), empty if absent
+  std::string config_toml;  // DIR/config.toml verbatim (shown), empty if absent
   std::optional<results::ExperimentSetup> setup;  // summary.json "setup"
-  std::vector<std::string> warnings;  // inconsistencies found while loading (not fatal)
+  std::vector<std::string> warnings;              // inconsistencies found while loading (not fatal)
 
   [[nodiscard]] const ScenarioResults* Find(std::string_view scenario) const;
 };

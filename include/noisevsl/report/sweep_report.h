@@ -5,9 +5,10 @@
 // S2 points of each condition marked, the paper's S2 point), one sensitivity figure per axis
 // (ΔLeq 24 h of S2 and S3 against the axis value) and the monotonic sanity checks with the
 // cause of a failure where it is known. Conditions: the values of the axes that are not
-// control.* decisions (demand, fleet, compliance); fronts compare decisions within one. Figures: gnuplot scripts
-// and their data files in DIR/sweep_figures/data/ (every text from the input is a data field
-// or an inert literal, report/figures.h GnuplotLiteral), rendered as report/figures.h does.
+// control.* decisions (demand, fleet, compliance); fronts compare decisions within one. Figures:
+// gnuplot scripts and their data files in DIR/sweep_figures/data/ (every text from the input is a
+// data field or an inert literal, report/figures.h GnuplotLiteral), rendered as report/figures.h
+// does.
 #pragma once
 
 #include <string>

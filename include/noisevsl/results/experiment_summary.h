@@ -26,7 +26,7 @@ namespace noisevsl::results {
 // "station" (annual statistics shaped by an hourly file) or "hourly" (the hourly file alone).
 struct ExperimentSetup {
   std::string demand_source;
-  std::string demand_description;  // demand::DescribeDemandSource
+  std::string demand_description;                     // demand::DescribeDemandSource
   double start_h = 0, duration_h = 0, discard_h = 0;  // [evaluation]
 };
 // The setup of a configuration.
@@ -81,7 +81,7 @@ struct ExperimentSummary {
   std::map<std::string, double> calibration;  // "calibration": period → L̄_p
   std::vector<std::pair<std::string, double>> anomalies;  // totals, file order
   std::vector<std::string> failed_runs;
-  std::vector<std::string> warnings;  // missing optional sections (not fatal)
+  std::vector<std::string> warnings;     // missing optional sections (not fatal)
   std::optional<ExperimentSetup> setup;  // absent in folders written before issue #24
 };
 

@@ -52,9 +52,8 @@ struct Violation {
   [[nodiscard]] std::string Message(std::string_view axis, std::string_view metric) const;
 };
 std::vector<Violation> MonotonicViolationPairs(const SweepTable& table, std::string_view axis,
-                                               std::string_view metric,
-                                               std::string_view scenario, bool non_increasing,
-                                               double tolerance = 0);
+                                               std::string_view metric, std::string_view scenario,
+                                               bool non_increasing, double tolerance = 0);
 // The pairs' messages; one message naming them when the axis or the metric is missing.
 std::vector<std::string> MonotonicViolations(const SweepTable& table, std::string_view axis,
                                              std::string_view metric, std::string_view scenario,
