@@ -22,6 +22,17 @@ std::string DaysText(const DemandSpec& spec) {
 
 }  // namespace
 
+std::string DemandSourceTitle(const DemandSpec& spec) {
+  if (!spec.station.enabled()) return fmt::format("{}, {}", HourlyFileText(spec), spec.direction);
+  const std::string base = BaseName(spec.station.file);
+  const std::string year =
+      base.rfind("Jawe", 0) == 0 && base.size() >= 8 ? fmt::format("{} ", base.substr(4, 4)) : "";
+  return fmt::format(
+      "BASt station {}{}, {} ({}annual statistics)", spec.station.number,
+      spec.station.name.empty() ? std::string() : fmt::format(" {}", spec.station.name),
+      spec.direction, year);
+}
+
 std::string DescribeDemandSource(const DemandSpec& spec) {
   std::string out;
   if (spec.station.enabled()) {

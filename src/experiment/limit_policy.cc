@@ -127,7 +127,8 @@ class TrafficPolicy final : public LimitPolicy {
     PolicyDecision d;
     rec_.Fill(state, &d);
     const control::TrafficDecision t = vsl_.Decide(state, time_s);
-    d.aspect = levels_[static_cast<std::size_t>(t.level + 1)];
+    const int shown = t.level + 1;  // 0: the baseline
+    d.aspect = levels_[static_cast<std::size_t>(shown)];
     d.desired_stage = d.aspect.stage;
     d.reason = t.level < 0
                    ? std::string_view("baseline")

@@ -344,7 +344,7 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
   const std::string& shade = ctx.shade;
   Figure f;
   f.id = "fig2_demand";
-  f.title = "Fig. 2 — Diurnal traffic demand, " + DemandSourceLabel(results);
+  f.title = "Fig. 2 — Diurnal traffic demand, " + DemandSourceTitle(results);
   std::string csv = "clock_h,total_vph,hgv_share_pct\n";
   const std::string path = results.dir + "/demand_hourly.csv";
   double dmin = min_h, dmax = max_h, max_total = 0, max_share = 0;

@@ -390,6 +390,11 @@ std::string DemandSourceLabel(const ExperimentResults& results) {
   return EscapeInput(results.setup->demand_description, 400);
 }
 
+std::string DemandSourceTitle(const ExperimentResults& results) {
+  if (!results.setup || results.setup->demand_title.empty()) return "demand source not recorded";
+  return EscapeInput(results.setup->demand_title, 120);
+}
+
 std::string EvaluationWindowNote(const ExperimentResults& results) {
   if (!results.setup) return "";
   const double start_h = results.setup->start_h;

@@ -422,6 +422,7 @@ ExperimentSetup SetupOf(const config::Scenario& sc) {
   ExperimentSetup out;
   out.demand_source = sc.demand.station.enabled() ? "station" : "hourly";
   out.demand_description = demand::DescribeDemandSource(sc.demand);
+  out.demand_title = demand::DemandSourceTitle(sc.demand);
   out.start_h = sc.evaluation.start_h;
   out.duration_h = sc.evaluation.duration_h;
   out.discard_h = sc.evaluation.discard_h;
@@ -431,11 +432,9 @@ ExperimentSetup SetupOf(const config::Scenario& sc) {
 namespace {
 
 Json SetupJson(const ExperimentSetup& s) {
-  return {{"demand_source", s.demand_source},
-          {"demand_description", s.demand_description},
-          {"start_h", s.start_h},
-          {"duration_h", s.duration_h},
-          {"discard_h", s.discard_h}};
+  return {{"demand_source", s.demand_source}, {"demand_description", s.demand_description},
+          {"demand_title", s.demand_title},   {"start_h", s.start_h},
+          {"duration_h", s.duration_h},       {"discard_h", s.discard_h}};
 }
 
 Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) {
@@ -447,6 +446,7 @@ Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) 
   }
   NOISEVSL_RETURN_IF_ERROR(
       json_read::String(j, "demand_description", path, &out->demand_description));
+  NOISEVSL_RETURN_IF_ERROR(json_read::String(j, "demand_title", path, &out->demand_title));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "start_h", path, &out->start_h, true));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "duration_h", path, &out->duration_h, true));
   return json_read::Number(j, "discard_h", path, &out->discard_h, true);

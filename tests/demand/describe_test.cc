@@ -34,6 +34,7 @@ TEST(DescribeDemandSource, NamesTheStationStatisticsAndTheShape) {
             "direction R1: period means per class group (D/E/N from 06/18/22 h, an assumption), "
             "shaped within each period by the hourly counts of BASt station 5651 (A 4, 2021, "
             "zst5651_2021.csv), all days");
+  EXPECT_EQ(DemandSourceTitle(d), "BASt station 6912 F - Miquelallee, R1 (2023 annual statistics)");
   d.station.flat_shape = true;
   EXPECT_NE(DescribeDemandSource(d).find(
                 "an assumption), flat within each period (every hour the period mean)"),

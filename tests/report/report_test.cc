@@ -30,8 +30,8 @@ TEST(Base64, Rfc4648Vectors) {
 ExperimentResults WithSetup(std::string source, std::string description, double start_h,
                             double duration_h, double discard_h) {
   ExperimentResults r;
-  r.setup = results::ExperimentSetup{std::move(source), std::move(description), start_h, duration_h,
-                                     discard_h};
+  r.setup = results::ExperimentSetup{
+      std::move(source), std::move(description), "a title", start_h, duration_h, discard_h};
   return r;
 }
 
@@ -41,6 +41,13 @@ TEST(DemandSource, IsTheRecordedSetupEscaped) {
   const std::string bad = DemandSourceLabel(WithSetup("hourly", "x\x1b[2Jy", 6, 25, 1));
   EXPECT_EQ(bad.find('\x1b'), std::string::npos) << bad;
   EXPECT_NE(DemandSourceLabel(ExperimentResults{}).find("not recorded"), std::string::npos);
+}
+
+TEST(DemandSource, TheTitleIsTheShortFormEscaped) {
+  ExperimentResults r = WithSetup("station", "long", 6, 25, 1);
+  r.setup->demand_title = "BASt station 6912\x1b[2J";
+  EXPECT_EQ(DemandSourceTitle(r).find('\x1b'), std::string::npos);
+  EXPECT_EQ(DemandSourceTitle(ExperimentResults{}), "demand source not recorded");
 }
 
 TEST(EvaluationWindow, WarnsOnlyWhenTheWindowIsNot24Hours) {

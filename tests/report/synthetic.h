@@ -223,6 +223,7 @@ inline void WriteSyntheticExperiment(const std::filesystem::path& dir, bool with
                       {"demand_description",
                        "BASt station 5651 (A 4, 2021, zst5651_2021.csv) hourly counts, direction "
                        "R1, Tue-Thu working days"},
+                      {"demand_title", "BASt station 5651 (A 4, 2021, zst5651_2021.csv), R1"},
                       {"start_h", 6.0},
                       {"duration_h", 25.0},
                       {"discard_h", 1.0}};

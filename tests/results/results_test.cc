@@ -287,7 +287,8 @@ TEST(ExperimentSummary, SetupWrittenAndReadBackAndChecked) {
   auto without = ParseSummaryJson(SummaryJson(in, runs), "summary.json");
   ASSERT_TRUE(without.ok()) << without.status().ToString();
   EXPECT_FALSE(without->setup.has_value());
-  in.setup = ExperimentSetup{"station", "BASt annual statistics 2023", 6, 25, 1};
+  in.setup =
+      ExperimentSetup{"station", "BASt annual statistics 2023", "BASt station 6912", 6, 25, 1};
   const std::string text = SummaryJson(in, runs);
   auto with = ParseSummaryJson(text, "summary.json");
   ASSERT_TRUE(with.ok()) << with.status().ToString();

@@ -84,6 +84,9 @@ std::string_view DayGroupText(DayGroup g);
 // annual statistics and the hourly file that shapes them, or the hourly file alone; the
 // days, the direction and any scaling. File names only (no directories).
 std::string DescribeDemandSource(const DemandSpec& spec);
+// The same in a few words, for figure titles: "BASt station 6912 F - Miquelallee, R1 (2023
+// annual statistics)", "BASt station 5651 (A 4, 2021), R1".
+std::string DemandSourceTitle(const DemandSpec& spec);
 
 // The default BASt class → CNOSSOS mapping (paper §III-A, docs/demand.md): Pkw, Lfw, PmA →
 // "1"; LoA, Bus → "2"; Lzg → "3"; Mot → "4b"; Son → "share".

@@ -59,6 +59,8 @@ std::string Base64(std::string_view bytes);
 // Where the demand comes from, for captions (summary.json "setup", demand::
 // DescribeDemandSource), escaped; a folder written before the setup was recorded says so.
 std::string DemandSourceLabel(const ExperimentResults& results);
+// Its short form, for figure titles (the long one goes into the caption).
+std::string DemandSourceTitle(const ExperimentResults& results);
 // The report's warning when the evaluated window is not the paper's 24 h (the setup's
 // duration_h − discard_h): e.g. "**Window:** this experiment evaluates 1.5 h ...". Empty for
 // a 24 h window or a folder without the setup.

@@ -27,6 +27,7 @@ namespace noisevsl::results {
 struct ExperimentSetup {
   std::string demand_source;
   std::string demand_description;                     // demand::DescribeDemandSource
+  std::string demand_title;                           // demand::DemandSourceTitle
   double start_h = 0, duration_h = 0, discard_h = 0;  // [evaluation]
 };
 // The setup of a configuration.
