@@ -1346,8 +1346,10 @@ Result<LoadedConfig> LoadConfig(const std::string& path, Env* env) {
                        EscapeInput(text.status().message(), internal::kMaxPathChars + 100));
   }
   out.text = std::move(text).value();
-  out.base_dir =
-      std::filesystem::absolute(std::filesystem::path(path), ec).lexically_normal().parent_path().string();
+  out.base_dir = std::filesystem::absolute(std::filesystem::path(path), ec)
+                     .lexically_normal()
+                     .parent_path()
+                     .string();
   auto s = ParseScenario(out.text, path, out.base_dir, env);
   if (!s.ok()) return s.status();
   out.scenario = std::move(s).value();
