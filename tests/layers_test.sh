@@ -1,27 +1,42 @@
 #!/usr/bin/env bash
 # Layer rule (docs/conventions.md §Layers): a file of layer L includes noisevsl headers of
-# L and of the layers below L only, and only the libsumo adapter includes libsumo.
+# L and of the layers L declares it uses (the graph below) only, and only the libsumo
+# adapter includes libsumo.
 #   bash tests/layers_test.sh [SOURCE_DIR]     exit 0 clean, 1 with one line per violation
 set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 cd "$root"
 
-# Layer → the layers it may include (itself and everything below it).
-declare -A below=(
-  [common]="common"
-  [acoustics]="common acoustics"
-  [traffic]="common acoustics traffic"
-  [control]="common acoustics traffic control"
-  [demand]="common acoustics traffic control demand"
-  [config]="common acoustics traffic control demand config"
-  [live]="common acoustics traffic control demand config live"
-  [sim]="common acoustics traffic control demand config sim"
-  [results]="common acoustics traffic control demand config results"
-  [experiment]="common acoustics traffic control demand config sim results experiment"
-  [report]="common acoustics traffic control demand config results report"
-  [sumo]="common acoustics traffic control demand config sim sumo"
-  [cli]="common acoustics traffic control demand config live sim results experiment report sumo"
+# The declared graph: layer → the layers it uses directly (issue #24). A file of a layer
+# includes noisevsl headers of its own layer and of these only, so a new use (say, report
+# reading the configuration instead of the results layer's types) must be declared here,
+# and every declared use must point to a layer earlier in `order` (no cycle).
+order=(common acoustics traffic control demand config live sim results experiment report sumo cli)
+declare -A uses=(
+  [common]=""
+  [acoustics]="common"
+  [traffic]="common acoustics"
+  [control]="common acoustics traffic"
+  [demand]="common acoustics traffic control"
+  [config]="common acoustics traffic control demand"
+  [live]="common acoustics traffic control config"
+  [sim]="common acoustics traffic config"
+  [results]="common control config"
+  [experiment]="common acoustics traffic control demand config sim results"
+  [report]="common results"
+  [sumo]="common acoustics config sim"
+  [cli]="common acoustics control demand config live sim results experiment report sumo"
 )
+declare -A below
+for l in "${order[@]}"; do below[$l]="$l ${uses[$l]}"; done
+# The graph itself: every use names a layer declared before the user.
+for ((i = 0; i < ${#order[@]}; i++)); do
+  for u in ${uses[${order[$i]}]}; do
+    ok=0
+    for ((j = 0; j < i; j++)); do [ "${order[$j]}" = "$u" ] && ok=1; done
+    [ $ok = 1 ] || { echo "tests/layers_test.sh: ${order[$i]} uses $u, which is not below it"; exit 1; }
+  done
+done
 
 # The layer of a header or source file ("" = not layered).
 layer_of() {

@@ -19,6 +19,7 @@
 #include "noisevsl/demand/profile.h"
 #include "noisevsl/demand/station_stats.h"
 #include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/results/run_tables.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"
 
@@ -153,22 +154,24 @@ Result<std::vector<std::array<double, 5>>> SimulatedHourlyDemand(const config::S
 
 namespace {
 
+// demand_hourly.csv (results::DemandHourlyCsv, the one writer of the file): hour h of the
+// simulation at clock hour (start_h + h) mod 24.
 std::string DemandHourlyCsv(const config::Scenario& sc,
                             const std::vector<std::array<double, 5>>& hourly) {
-  std::string csv =
-      "hour,clock_h,flow_1_vph,flow_2_vph,flow_3_vph,flow_4a_vph,flow_4b_vph,total_vph,hgv_share_"
-      "pct\n";
+  results::DemandSeries s;
   for (std::size_t h = 0; h < hourly.size(); ++h) {
     const auto& f = hourly[h];
     double total = 0;
     for (double x : f) total += x;
     const double hgv =
         f[acoustics::Index(acoustics::Category::k2)] + f[acoustics::Index(acoustics::Category::k3)];
-    const double clock_h = std::fmod(sc.evaluation.start_h + static_cast<double>(h), 24.0);
-    csv += fmt::format("{},{:.0f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", h, clock_h,
-                       f[0], f[1], f[2], f[3], f[4], total, total > 0 ? 100.0 * hgv / total : 0.0);
+    s.hour.push_back(static_cast<double>(h));
+    s.clock_h.push_back(std::fmod(sc.evaluation.start_h + static_cast<double>(h), 24.0));
+    for (std::size_t k = 0; k < f.size(); ++k) s.flow_vph[k].push_back(f[k]);
+    s.total_vph.push_back(total);
+    s.hgv_share_pct.push_back(total > 0 ? 100.0 * hgv / total : 0.0);
   }
-  return csv;
+  return results::DemandHourlyCsv(s);
 }
 
 }  // namespace

@@ -11,7 +11,6 @@
 
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/text.h"
-#include "noisevsl/demand/station_stats.h"
 #include "noisevsl/report/paper.h"
 #include "noisevsl/report/results.h"
 
