@@ -119,8 +119,11 @@ class SchedulePolicy final : public LimitPolicy {
 // row found once (index 0: the baseline, i + 1: level i).
 class TrafficPolicy final : public LimitPolicy {
  public:
-  TrafficPolicy(control::TrafficVsl vsl, std::vector<Aspect> levels, IndicatorRecorder rec)
-      : vsl_(std::move(vsl)), levels_(std::move(levels)), rec_(rec) {}
+  // spec: the configuration's (it outlives the run result, whose control rows keep the
+  // level names as string_views); vsl holds its own copy.
+  TrafficPolicy(const control::TrafficVslSpec& spec, control::TrafficVsl vsl,
+                std::vector<Aspect> levels, IndicatorRecorder rec)
+      : spec_(&spec), vsl_(std::move(vsl)), levels_(std::move(levels)), rec_(rec) {}
   [[nodiscard]] Aspect Initial(double /*clock0_s*/) const override { return levels_.front(); }
   PolicyDecision Decide(const traffic::TrafficState& state, double time_s,
                         double /*clock_s*/) override {
@@ -132,11 +135,12 @@ class TrafficPolicy final : public LimitPolicy {
     d.desired_stage = d.aspect.stage;
     d.reason = t.level < 0
                    ? std::string_view("baseline")
-                   : std::string_view(vsl_.spec().levels[static_cast<std::size_t>(t.level)].name);
+                   : std::string_view(spec_->levels[static_cast<std::size_t>(t.level)].name);
     return d;
   }
 
  private:
+  const control::TrafficVslSpec* spec_;
   control::TrafficVsl vsl_;
   std::vector<Aspect> levels_;
   IndicatorRecorder rec_;
@@ -175,7 +179,7 @@ Result<std::unique_ptr<LimitPolicy>> MakeLimitPolicy(
       for (const control::TrafficLevelSpec& l : run.traffic.levels)
         levels.push_back(aspect({l.pass_kmh, l.hgv_kmh}));
       return std::unique_ptr<LimitPolicy>(
-          new TrafficPolicy(std::move(vsl).value(), std::move(levels), rec));
+          new TrafficPolicy(run.traffic, std::move(vsl).value(), std::move(levels), rec));
     }
   }
   return Status::Internal("MakeLimitPolicy: unknown scenario kind");

@@ -51,7 +51,8 @@ class LimitPolicy {
 
 // The policy of `run`'s kind. `target` is required for controller scenarios (the loop
 // checks); lanes: of the cross-section (the traffic VSL's per-lane thresholds). The model,
-// control and run outlive the policy. Errors: the controller's and the traffic VSL's.
+// control and run outlive the policy and every decision's reason (it may point into run).
+// Errors: the controller's and the traffic VSL's.
 Result<std::unique_ptr<LimitPolicy>> MakeLimitPolicy(
     const config::ScenarioSpec& run, const control::ControlSpec& control,
     const acoustics::EmissionModel& model, const std::optional<control::TargetProfile>& target,
