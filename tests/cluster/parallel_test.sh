@@ -35,10 +35,11 @@ same_results "$W/local" "$W/a"
 
 # 2. a run killed mid-way, then the script again
 plan "$W/b"
-"$NOISEVSL" run --manifest "$W/b/manifest.tsv" --index 0 --quiet >/dev/null 2>&1 &
+# killed once its progress line says the simulation is under way (not after a fixed sleep:
+# a 2 h run takes about a second here, and a sleep raced it to the end)
+"$NOISEVSL" run --manifest "$W/b/manifest.tsv" --index 0 >/dev/null 2>"$W/b_run.err" &
 pid=$!
-for _ in $(seq 600); do [ -f "$W/b/runs/S1_seed1/sumo/corridor.sumocfg" ] && break; sleep 0.1; done
-sleep 1
+for _ in $(seq 3000); do grep -q ' h simulated' "$W/b_run.err" 2>/dev/null && break; sleep 0.02; done
 kill -TERM "$pid"
 rc=0; wait "$pid" || rc=$?
 [ "$rc" -eq 130 ] || fail "a run killed with SIGTERM exited $rc, expected 130"

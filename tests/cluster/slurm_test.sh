@@ -153,9 +153,11 @@ say "chain done ($(elapsed) s)"
 plan "$W/b"
 read -r j1 j2 j3 j4 < <(submit_chain "$W/b")
 run="$W/b/runs/S1_seed1"
-for _ in $(seq 600); do [ -f "$run/sumo/corridor.sumocfg" ] && break; sleep 0.1; done
+# A 2 h run of this configuration takes about 1.3 s here and its SUMO files are written
+# just before SUMO starts: 0.3 s after they appear it is simulating (a 1 s sleep raced it)
+for _ in $(seq 1200); do [ -f "$run/sumo/corridor.sumocfg" ] && break; sleep 0.05; done
 [ -f "$run/sumo/corridor.sumocfg" ] || fail "task ${j1}_0 did not start its run"
-sleep 1
+sleep 0.3
 scancel "${j1}_0"
 for _ in $(seq 100); do
   case "$(job_state "${j1}_0")" in CANCELLED*|FAILED|COMPLETED) break ;; esac
@@ -176,8 +178,8 @@ say "scancel + resubmit done ($(elapsed) s)"
 plan "$W/c"
 read -r j1 j2 j3 j4 < <(submit_chain "$W/c")
 run="$W/c/runs/S1_seed2"
-for _ in $(seq 600); do [ -f "$run/sumo/corridor.sumocfg" ] && break; sleep 0.1; done
-sleep 1
+for _ in $(seq 1200); do [ -f "$run/sumo/corridor.sumocfg" ] && break; sleep 0.05; done
+sleep 0.3
 grep -q '"ok": *true' "$run/run.json" 2>/dev/null && fail "the run completed before the requeue"
 scontrol requeue "${j1}_1" || fail "scontrol requeue ${j1}_1 failed"
 # Slurm holds a requeued job for about two minutes (EligibleTime); release it sooner, but not
