@@ -3,7 +3,8 @@
 # to link, and tests/layers_test.sh fails on an include that goes upward.
 #
 #   common ← acoustics ← traffic ← control ← demand ← config ← {live, sim, results}
-#   sim, results ← experiment;  results ← report;  sim ← sumo (libsumo, the only SUMO code)
+#   sim, results ← run ← experiment ← campaign;  results ← report;
+#   sim ← sumo (libsumo, the only SUMO code)
 #
 # Everything but `sumo` builds and is tested without SUMO (-DNOISEVSL_WITH_SUMO=OFF).
 function(noisevsl_layer name)
@@ -41,12 +42,14 @@ noisevsl_layer(results DEPS noisevsl_config PRIVATE_DEPS nlohmann_json::nlohmann
 noisevsl_layer(sim DEPS noisevsl_config
                SOURCES ${PROJECT_SOURCE_DIR}/src/sim/scripted_simulator.cc
                        ${PROJECT_SOURCE_DIR}/src/sim/sumo_files.cc)
-noisevsl_layer(experiment DEPS noisevsl_sim noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
+noisevsl_layer(run DEPS noisevsl_sim noisevsl_results)
+noisevsl_layer(experiment DEPS noisevsl_run PRIVATE_DEPS nlohmann_json::nlohmann_json)
+noisevsl_layer(campaign DEPS noisevsl_experiment)
 noisevsl_layer(report DEPS noisevsl_results PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # Every SUMO-free layer, for programs that use several (fuzz targets, benchmarks).
 add_library(noisevsl_core INTERFACE)
-target_link_libraries(noisevsl_core INTERFACE noisevsl_live noisevsl_experiment noisevsl_report)
+target_link_libraries(noisevsl_core INTERFACE noisevsl_live noisevsl_campaign noisevsl_report)
 
 # The SUMO edge: the libsumo adapter (the only code that includes libsumo).
 if(NOISEVSL_WITH_SUMO)

@@ -42,18 +42,18 @@ function(noisevsl_test_suite name)
   endif()
 endfunction()
 
-foreach(suite common acoustics traffic control demand config live results sim experiment report)
+foreach(suite common acoustics traffic control demand config live results sim run experiment campaign report)
   noisevsl_test_suite(${suite} noisevsl_${suite})
 endforeach()
 noisevsl_test_suite(cli noisevsl_core)
 noisevsl_test_suite(fuzz noisevsl_core)  # replays the fuzz corpora through every parser
 if(NOISEVSL_WITH_SUMO)
-  # tests/sim reads SUMO's net.xml with pugixml; tests/experiment checks SUMO's state
-  # through libsumo around the adapter (hgv_limit_sumo_test.cc).
+  # tests/sim reads SUMO's net.xml with pugixml; tests/run checks SUMO's state through
+  # libsumo around the adapter (hgv_limit_sumo_test.cc).
   find_package(pugixml REQUIRED)
   find_package(SUMO REQUIRED PATHS /usr/share/sumo/cmake NO_DEFAULT_PATH)
   target_link_libraries(test_sim_sumo PRIVATE pugixml::pugixml)
-  target_link_libraries(test_experiment_sumo PRIVATE SUMO::libsumocpp)
+  target_link_libraries(test_run_sumo PRIVATE SUMO::libsumocpp)
 endif()
 
 # Every public header compiles alone (libosmium rule): one translation unit per header,

@@ -11,7 +11,7 @@ cd "$root"
 # includes noisevsl headers of its own layer and of these only, so a new use (say, report
 # reading the configuration instead of the results layer's types) must be declared here,
 # and every declared use must point to a layer earlier in `order` (no cycle).
-order=(common acoustics traffic control demand config live sim results experiment report sumo cli)
+order=(common acoustics traffic control demand config live sim results run experiment campaign report sumo cli)
 declare -A uses=(
   [common]=""
   [acoustics]="common"
@@ -22,10 +22,12 @@ declare -A uses=(
   [live]="common acoustics traffic control config"
   [sim]="common acoustics traffic config"
   [results]="common control config"
-  [experiment]="common acoustics traffic control demand config sim results"
+  [run]="common acoustics traffic control demand config sim results"
+  [experiment]="common control config sim results run"
+  [campaign]="common config results run experiment"
   [report]="common results"
   [sumo]="common acoustics config sim"
-  [cli]="common acoustics control demand config live sim results experiment report sumo"
+  [cli]="common acoustics control demand config live sim results run experiment campaign report sumo"
 )
 declare -A below
 for l in "${order[@]}"; do below[$l]="$l ${uses[$l]}"; done

@@ -11,11 +11,11 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "noisevsl/campaign/cluster.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/folder_lock.h"
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
-#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/report/report.h"
 
 namespace noisevsl::cli {
@@ -35,17 +35,16 @@ int Run(const CollectArgs& a) {
   // works in DIR (common/folder_lock.h).
   Result<FolderLock> lock = FolderLock::Acquire(a.dir, FolderLock::Mode::kExclusive, "collect");
   if (!lock.ok()) return Fail(kCommand, lock.status());
-  Result<results::Manifest> manifest = experiment::ReadManifest(a.dir + "/manifest.tsv", env);
+  Result<results::Manifest> manifest = campaign::ReadManifest(a.dir + "/manifest.tsv", env);
   if (!manifest.ok()) return Fail(kCommand, manifest.status());
-  Result<experiment::CollectOutcome> out =
-      experiment::Collect(a.dir, *manifest, a.calibration, env);
+  Result<campaign::CollectOutcome> out = campaign::Collect(a.dir, *manifest, a.calibration, env);
   if (!out.ok()) return Fail(kCommand, out.status());
   if (a.calibration) {
     if (!out->ready) {
       std::fflush(stdout);
       fmt::print(stderr, "noisevsl collect: cannot calibrate yet: {}\n",
                  TerminalSafe(out->not_ready));
-      return experiment::kExitNotReady;
+      return campaign::kExitNotReady;
     }
     fmt::print("{}: calibration written\n", a.dir);
     return exit_code::kOk;

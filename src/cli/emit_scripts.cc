@@ -45,27 +45,27 @@ std::string AbsolutePath(const std::string& path) {
   return out;
 }
 
-Result<experiment::EmitOptions> EmitOptionsFor(const EmitArgs& args, const std::string& dir,
-                                               const std::string& sweep_file) {
-  experiment::EmitOptions eo = args.options;
+Result<campaign::EmitOptions> EmitOptionsFor(const EmitArgs& args, const std::string& dir,
+                                             const std::string& sweep_file) {
+  campaign::EmitOptions eo = args.options;
   eo.noisevsl = args.noisevsl.empty() ? SelfPath() : args.noisevsl;
   eo.dir = dir;
   eo.sweep_file = sweep_file;
-  if (!args.emit.empty()) NOISEVSL_RETURN_IF_ERROR(experiment::CheckEmitOptions(eo));
+  if (!args.emit.empty()) NOISEVSL_RETURN_IF_ERROR(campaign::CheckEmitOptions(eo));
   return eo;
 }
 
-Status WriteEmittedScripts(const EmitArgs& args, const experiment::EmitOptions& eo,
+Status WriteEmittedScripts(const EmitArgs& args, const campaign::EmitOptions& eo,
                            const results::Manifest& manifest, Env* env) {
-  std::vector<experiment::EmittedFile> files;
+  std::vector<campaign::EmittedFile> files;
   for (const std::string& kind : args.emit) {
-    const auto more = kind == "slurm" ? experiment::EmitSlurm(manifest, eo)
-                                      : experiment::EmitParallel(manifest, eo);
+    const auto more =
+        kind == "slurm" ? campaign::EmitSlurm(manifest, eo) : campaign::EmitParallel(manifest, eo);
     files.insert(files.end(), more.begin(), more.end());
   }
   // The scripts' logs: DIR/logs/ (an experiment folder has it; a sweep folder gets it here).
   if (!files.empty()) NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(eo.dir, "logs"));
-  for (const experiment::EmittedFile& f : files) {
+  for (const campaign::EmittedFile& f : files) {
     const fs::path rel(f.name);
     if (rel.has_parent_path()) {
       NOISEVSL_RETURN_IF_ERROR(CreateDirsInside(eo.dir, rel.parent_path().string()));
@@ -74,7 +74,7 @@ Status WriteEmittedScripts(const EmitArgs& args, const experiment::EmitOptions& 
     if (!path.ok()) return path.status();
     NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(*path, f.text));
   }
-  for (const experiment::EmittedFile& f : files) fmt::print("{}/{}\n", eo.dir, f.name);
+  for (const campaign::EmittedFile& f : files) fmt::print("{}/{}\n", eo.dir, f.name);
   for (const std::string& kind : args.emit) {
     if (kind == "slurm") fmt::print("submit: sh {}/slurm/submit.sh\n", eo.dir);
     if (kind == "parallel") fmt::print("run: sh {}/parallel.sh\n", eo.dir);

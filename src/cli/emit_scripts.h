@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "noisevsl/campaign/cluster.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
-#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/results/manifest.h"
 
 namespace noisevsl::cli {
@@ -17,7 +17,7 @@ namespace noisevsl::cli {
 struct EmitArgs {
   std::vector<std::string> emit;  // "slurm", "parallel"
   std::string noisevsl;           // --noisevsl; empty: this program's absolute path
-  experiment::EmitOptions options;
+  campaign::EmitOptions options;
 };
 
 // Registers --emit, --noisevsl, --slurm-cpus/-mem/-time/-partition/-account and
@@ -28,13 +28,13 @@ void AddEmitOptions(CLI::App* cmd, EmitArgs* args);
 std::string AbsolutePath(const std::string& path);
 
 // args.options with noisevsl (the default filled in), dir (absolute) and sweep_file set,
-// checked by experiment::CheckEmitOptions: call before anything is written.
-Result<experiment::EmitOptions> EmitOptionsFor(const EmitArgs& args, const std::string& dir,
-                                               const std::string& sweep_file);
+// checked by campaign::CheckEmitOptions: call before anything is written.
+Result<campaign::EmitOptions> EmitOptionsFor(const EmitArgs& args, const std::string& dir,
+                                             const std::string& sweep_file);
 
 // Writes the scripts of every kind in args.emit for `manifest` into options.dir (atomically,
 // inside DIR) and prints their paths and the command that starts them.
-Status WriteEmittedScripts(const EmitArgs& args, const experiment::EmitOptions& options,
+Status WriteEmittedScripts(const EmitArgs& args, const campaign::EmitOptions& options,
                            const results::Manifest& manifest, Env* env);
 
 }  // namespace noisevsl::cli

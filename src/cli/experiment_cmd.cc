@@ -21,8 +21,8 @@
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/experiment.h"
-#include "noisevsl/experiment/run.h"
 #include "noisevsl/report/report.h"
+#include "noisevsl/run/run.h"
 
 namespace noisevsl::cli {
 namespace {
@@ -80,7 +80,7 @@ int Run(const ExperimentArgs& a) {
   };
 
   Result<experiment::ExperimentResult> r =
-      experiment::RunExperiment(*scenario, text, o, &experiment::RunOne);
+      experiment::RunExperiment(*scenario, text, o, &run::RunOne);
   if (!r.ok()) return Fail(kCommand, r.status());
   if (r->cancelled) return exit_code::kCancelled;
 

@@ -17,6 +17,7 @@
 
 #include "cli/commands.h"
 #include "cli/emit_scripts.h"
+#include "noisevsl/campaign/cluster.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/folder_lock.h"
@@ -24,7 +25,6 @@
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
-#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/experiment/experiment.h"
 
 namespace noisevsl::cli {
@@ -44,7 +44,7 @@ int Run(const PlanArgs& a) {
     return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
   const std::string dir = AbsolutePath(a.out);
-  Result<experiment::EmitOptions> eo = EmitOptionsFor(a.emit, dir, "");  // before any write
+  Result<campaign::EmitOptions> eo = EmitOptionsFor(a.emit, dir, "");  // before any write
   if (!eo.ok()) return Fail(kCommand, eo.status());
   Result<config::LoadedConfig> loaded = config::LoadConfig(a.config, env);
   if (!loaded.ok()) return Fail(kCommand, loaded.status());

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "noisevsl/campaign/cluster.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/folder_lock.h"
@@ -27,12 +28,11 @@
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/control/params.h"
-#include "noisevsl/experiment/cancel.h"
-#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/experiment/experiment.h"
-#include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 #include "noisevsl/results/manifest.h"
+#include "noisevsl/run/cancel.h"
+#include "noisevsl/run/run.h"
 #if NOISEVSL_WITH_SUMO
 #include "noisevsl/sim/sumo_backend.h"
 #endif
@@ -99,26 +99,20 @@ Result<std::vector<double>> ParsePeriodMeans(const std::string& text,
 }
 
 bool HasScenario(const config::Scenario& sc, const std::string& name) {
-  for (const auto& s : sc.scenarios) {
-    if (s.name == name) return true;
-  }
-  return false;
+  return config::FindScenario(sc, name) != nullptr;
 }
 
 bool IsControllerScenario(const config::Scenario& sc, const std::string& name) {
-  for (const auto& s : sc.scenarios) {
-    if (s.name == name) return s.kind == config::ScenarioKind::kController;
-  }
-  return false;
+  return config::IsScenarioOfKind(sc, name, config::ScenarioKind::kController);
 }
 
 // RunOne under the watchdog: libsumo steps in this process, so the watchdog enforces
 // experiment.run_timeout_s and ends a run that ignores a signal (second signal, or 10 s
 // after the first). The caller installs the cancel signal handlers.
-Status RunWatched(const experiment::RunRequest& req, const std::string& label) {
+Status RunWatched(const run::RunRequest& req, const std::string& label) {
   const double limit_s = req.scenario->experiment.run_timeout_s;
-  experiment::RunWatchdog watchdog(limit_s, 10.0, label);
-  Status st = experiment::RunOne(req);
+  run::RunWatchdog watchdog(limit_s, 10.0, label);
+  Status st = run::RunOne(req);
   if (watchdog.timed_out() && st.code() == StatusCode::kCancelled) {
     st = Status::External(fmt::format(
         "the run exceeded its time limit of {:g} s (experiment.run_timeout_s) and was stopped",
@@ -135,7 +129,7 @@ Result<FolderLock> LockWaiting(const std::string& dir, const std::string& label)
   for (;;) {
     Result<FolderLock> l = FolderLock::Acquire(dir, FolderLock::Mode::kExclusive, "run");
     if (l.ok() || l.status().code() != StatusCode::kInvalidInput) return l;
-    if (experiment::CancelRequested()) return Status::Cancelled("interrupted while waiting");
+    if (run::CancelRequested()) return Status::Cancelled("interrupted while waiting");
     if (!told) {
       fmt::print(stderr, "{}: waiting: {}\n", label, TerminalSafe(l.status().message()));
       told = true;
@@ -158,7 +152,7 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
   sim::SimulatorBackend* backend = SumoBackendOrNull();
   if (backend == nullptr) return fail(Status::InvalidInput("this noisevsl was built without SUMO"));
   Env* env = Env::Default();  // the one place that picks the process's Env
-  Result<results::Manifest> manifest = experiment::ReadManifest(manifest_path, env);
+  Result<results::Manifest> manifest = campaign::ReadManifest(manifest_path, env);
   if (!manifest.ok()) return fail(manifest.status());
   if (index >= manifest->rows.size()) {
     return fail(Status::InvalidInput(fmt::format("--index {}: {} has rows 0 to {}", index,
@@ -169,7 +163,7 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
   label = fmt::format("noisevsl run --index {} ({} seed {})", index, row.scenario, row.seed);
   std::string dir = std::filesystem::path(manifest_path).parent_path().string();
   if (dir.empty()) dir = ".";
-  Result<config::Scenario> scenario = experiment::LoadRowScenario(dir, *manifest, row, env);
+  Result<config::Scenario> scenario = campaign::LoadRowScenario(dir, *manifest, row, env);
   if (!scenario.ok()) return fail(scenario.status());
   SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
   const std::string folder_rel = row.Folder();
@@ -181,9 +175,9 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
   const std::string run_rel = row.run_dir.substr(folder_rel.size());
   const std::string run_path = *folder + "/" + run_rel;
 
-  experiment::InstallCancelSignalHandlers();
+  run::InstallCancelSignalHandlers();
   struct Restore {
-    ~Restore() { experiment::RestoreCancelSignalHandlers(); }
+    ~Restore() { run::RestoreCancelSignalHandlers(); }
   } restore;
   // DIR shared (the row's siblings run beside it; never with experiment, collect or report),
   // the run folder exclusive (two tasks of one row run it once).
@@ -203,16 +197,15 @@ int RunManifestRow(const std::string& manifest_path, std::size_t index, bool qui
     fmt::print("{}: complete, skipped\n", row.run_dir);
     return exit_code::kOk;
   }
-  if (std::string why = experiment::RowNotReady(dir, *manifest, row, *scenario, env);
-      !why.empty()) {
+  if (std::string why = campaign::RowNotReady(dir, *manifest, row, *scenario, env); !why.empty()) {
     std::fflush(stdout);
     fmt::print(stderr, "{}: cannot start yet: {}\n", label, TerminalSafe(why));
-    return experiment::kExitNotReady;
+    return campaign::kExitNotReady;
   }
-  Result<std::vector<double>> means = experiment::RowPeriodMeans(dir, row, *scenario, env);
+  Result<std::vector<double>> means = campaign::RowPeriodMeans(dir, row, *scenario, env);
   if (!means.ok()) return fail(means.status());
 
-  experiment::RunRequest req;
+  run::RunRequest req;
   req.scenario = &scenario.value();
   req.scenario_name = row.scenario;
   req.seed = row.seed;
@@ -325,11 +318,11 @@ Action AddRunCommand(CLI::App& root) {
                  QuoteInput(o->scenario), names);
       return exit_code::kUsage;
     }
-    experiment::RunRequest req;
+    run::RunRequest req;
     req.scenario = scenario;
     req.scenario_name = o->scenario;
     req.seed = o->seed;
-    req.out_dir = o->out + "/runs/" + experiment::RunDirName(o->scenario, o->seed);
+    req.out_dir = o->out + "/runs/" + run::RunDirName(o->scenario, o->seed);
     req.backend = backend;
     req.env = env;
     SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
@@ -390,8 +383,7 @@ Action AddRunCommand(CLI::App& root) {
         fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(st.message()));
         return st.ExitCode();
       }
-      if (Status st =
-              CreateDirsInside(o->out, "runs/" + experiment::RunDirName(o->scenario, o->seed));
+      if (Status st = CreateDirsInside(o->out, "runs/" + run::RunDirName(o->scenario, o->seed));
           !st.ok()) {
         return fail(st);
       }
@@ -399,9 +391,9 @@ Action AddRunCommand(CLI::App& root) {
       if (!l.ok()) return fail(l.status());
       run_lock.emplace(std::move(*l));
     }
-    experiment::InstallCancelSignalHandlers();
+    run::InstallCancelSignalHandlers();
     const Status st = RunWatched(req, fmt::format("noisevsl run {} seed {}", o->scenario, o->seed));
-    experiment::RestoreCancelSignalHandlers();
+    run::RestoreCancelSignalHandlers();
     if (progress_shown) fmt::print(stderr, "\n");
     if (!st.ok()) {
       fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed,

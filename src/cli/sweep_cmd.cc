@@ -16,15 +16,15 @@
 
 #include "cli/commands.h"
 #include "cli/emit_scripts.h"
+#include "noisevsl/campaign/cluster.h"
+#include "noisevsl/campaign/sweep.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/folder_lock.h"
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/config/sweep.h"
-#include "noisevsl/experiment/cluster.h"
-#include "noisevsl/experiment/run.h"
-#include "noisevsl/experiment/sweep.h"
 #include "noisevsl/report/sweep_report.h"
+#include "noisevsl/run/run.h"
 
 namespace noisevsl::cli {
 namespace {
@@ -60,7 +60,7 @@ int Run(const SweepArgs& a) {
   if (!base.ok()) return Fail(kCommand, base.status());
   Result<std::vector<config::SweepPoint>> points = config::ExpandSweep(*spec, *base, env);
   if (!points.ok()) return Fail(kCommand, points.status());
-  const std::vector<std::size_t> owners = experiment::CalibrationOwners(*points);
+  const std::vector<std::size_t> owners = campaign::CalibrationOwners(*points);
   std::size_t groups = 0;
   for (std::size_t i = 0; i < owners.size(); ++i) groups += owners[i] == i ? 1 : 0;
   fmt::print("{}: {} points, {} calibration group(s)\n", TerminalSafe(a.config), points->size(),
@@ -77,7 +77,7 @@ int Run(const SweepArgs& a) {
   }
   if (a.out.empty())
     return Fail(kCommand, Status::InvalidInput("--out: an output folder is required"));
-  Result<experiment::EmitOptions> eo =  // before anything is written
+  Result<campaign::EmitOptions> eo =  // before anything is written
       EmitOptionsFor(a.emit, AbsolutePath(a.out), AbsolutePath(a.config));
   if (!eo.ok()) return Fail(kCommand, eo.status());
   sim::SimulatorBackend* backend = SumoBackendOrNull();
@@ -85,7 +85,7 @@ int Run(const SweepArgs& a) {
     return Fail(kCommand, Status::InvalidInput("this noisevsl was built without SUMO"));
   SetToolTimeout((*points)[0].scenario.experiment.tool_timeout_s, "experiment.tool_timeout_s");
 
-  experiment::SweepOptions o;
+  campaign::SweepOptions o;
   o.out_dir = a.out;
   o.jobs = a.jobs;
   o.force = a.force;
@@ -104,13 +104,12 @@ int Run(const SweepArgs& a) {
     lock.emplace(std::move(*l));
     return Status::Ok();
   };
-  Result<experiment::SweepResult> r =
-      experiment::RunSweep(*spec, *text, *points, o, &experiment::RunOne);
+  Result<campaign::SweepResult> r = campaign::RunSweep(*spec, *text, *points, o, &run::RunOne);
   if (!r.ok()) return Fail(kCommand, r.status());
   if (a.plan_only) {
     fmt::print("{}/manifest.tsv: {} runs\n", a.out, r->planned_runs);
     if (a.emit.emit.empty()) return exit_code::kOk;
-    Result<results::Manifest> manifest = experiment::ReadManifest(eo->dir + "/manifest.tsv", env);
+    Result<results::Manifest> manifest = campaign::ReadManifest(eo->dir + "/manifest.tsv", env);
     if (!manifest.ok()) return Fail(kCommand, manifest.status());
     if (Status st = WriteEmittedScripts(a.emit, *eo, *manifest, env); !st.ok())
       return Fail(kCommand, st);

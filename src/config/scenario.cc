@@ -900,7 +900,7 @@ void ReadEvaluation(TableReader r, EvaluationSpec* e, const CorridorSpec& corrid
   r.Finish();
 }
 
-// The time grid the run loop (experiment/run_loop.cc) and SUMO need, checked once every
+// The time grid the run loop (run/run_loop.cc) and SUMO need, checked once every
 // key is valid on its own: SUMO counts whole milliseconds, the loop whole steps, samples
 // and control intervals fall on steps, the Leq window on samples, and the evaluated span
 // holds at least one control interval and one Leq window.
@@ -1220,7 +1220,7 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
     std::vector<bool> reached(target.periods.size(), false);
     std::size_t missing = 0;
     for (const auto& p : target.periods) missing += p.mean_level_dba ? 0 : 1;
-    // The run loop's instants (experiment/run_loop.cc): steps n = k · control_steps up to
+    // The run loop's instants (run/run_loop.cc): steps n = k · control_steps up to
     // end_steps, t = n · dt, evaluated when t > discard + 1e-9 s.
     const double dt = e.step_length_s;
     const double discard_s = e.discard_h * 3600.0;
@@ -1278,6 +1278,18 @@ std::string_view ScenarioKindName(ScenarioKind kind) {
       return "traffic";
   }
   return "static";
+}
+
+const ScenarioSpec* FindScenario(const Scenario& scenario, std::string_view name) {
+  for (const ScenarioSpec& s : scenario.scenarios) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+bool IsScenarioOfKind(const Scenario& scenario, std::string_view name, ScenarioKind kind) {
+  const ScenarioSpec* s = FindScenario(scenario, name);
+  return s != nullptr && s->kind == kind;
 }
 
 std::vector<ReceiverSpec> EvaluationReceivers(const EvaluationSpec& e) {

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "noisevsl/common/env.h"
-#include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/experiment.h"
+#include "noisevsl/run/cancel.h"
 
 namespace noisevsl::experiment {
 namespace {
@@ -101,12 +101,12 @@ class Scheduler {
   }
 
   std::string LogPath(const PlannedRun& p) const {
-    return dir_ + "/logs/" + RunDirName(p.scenario, p.seed) + ".log";
+    return dir_ + "/logs/" + run::RunDirName(p.scenario, p.seed) + ".log";
   }
 
   Status StartRun(std::size_t i) {
     const PlannedRun& p = plan_.runs[i];
-    RunRequest request;
+    run::RunRequest request;
     request.scenario = &sc_;
     request.scenario_name = p.scenario;
     request.seed = p.seed;
@@ -119,7 +119,7 @@ class Scheduler {
     const RunFn& run_fn = run_fn_;
     Result<int> id = pool_.Start(
         [&run_fn, request](const ProcessPool::ProgressFn& progress) {
-          RunRequest r = request;
+          run::RunRequest r = request;
           r.progress = progress;
           return run_fn(r);
         },
@@ -266,7 +266,7 @@ class Scheduler {
   const config::Scenario& sc_;
   const ExperimentOptions& options_;
   const RunFn& run_fn_;
-  const RunInputs* inputs_;
+  const run::RunInputs* inputs_;
   Env* env_;
   const std::string& dir_;
   ScheduleResult result_;

@@ -244,7 +244,7 @@ TEST(RangeBoundaryRuns, FarthestReceiverGetsFiniteLevels) {
 // tests/live/config_boundary_test.cc.
 
 // The longest accepted duration at the shortest step is a step count the run loop's
-// int64 arithmetic holds exactly (experiment/run_loop.cc: llround(duration·3600/dt)).
+// int64 arithmetic holds exactly (run/run_loop.cc: llround(duration·3600/dt)).
 TEST(RangeBoundaryRuns, LongestDurationAtShortestStepFitsTheStepCounter) {
   auto s = Parse("[evaluation]\nduration_h = 336\nstep_length_s = 0.001\n");
   ASSERT_TRUE(s.ok()) << s.status().message();

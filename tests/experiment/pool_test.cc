@@ -22,12 +22,13 @@
 #include <string>
 #include <thread>
 
-#include "noisevsl/experiment/cancel.h"
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/results/run_summary.h"
+#include "noisevsl/run/cancel.h"
 #include "testing/fixtures.h"
 
 namespace noisevsl::experiment {
+using namespace run;  // NOLINT: the experiment runs the run layer's runs
 namespace {
 
 namespace fs = std::filesystem;

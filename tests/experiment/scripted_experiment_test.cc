@@ -9,15 +9,16 @@
 #include <string>
 #include <vector>
 
-#include "experiment/scripted_backend.h"
 #include "noisevsl/common/fault_env.h"
 #include "noisevsl/experiment/experiment.h"
-#include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
 #include "noisevsl/results/run_summary.h"
+#include "noisevsl/run/run.h"
 #include "testing/fixtures.h"
+#include "testing/scripted_backend.h"
 
 namespace noisevsl::experiment {
+using namespace run;  // NOLINT: the experiment runs the run layer's runs
 namespace {
 
 namespace fs = std::filesystem;

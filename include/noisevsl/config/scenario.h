@@ -117,6 +117,11 @@ struct Scenario {
   std::string hash;         // hex digest of the normalised configuration (resume key)
 };
 
+// The scenario named `name` of `scenario`, nullptr when it has none; and whether it is one
+// of kind `kind` (the one lookup of a scenario by name).
+const ScenarioSpec* FindScenario(const Scenario& scenario, std::string_view name);
+bool IsScenarioOfKind(const Scenario& scenario, std::string_view name, ScenarioKind kind);
+
 // Parses and validates TOML text. All errors are collected and reported in one
 // InvalidInput status, one per line, each naming its key path and what was expected:
 //   "paper.toml: control.stages[2].hgv_kmh: must be <= stages[1].hgv_kmh (80), got 90"

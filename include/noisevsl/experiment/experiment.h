@@ -27,13 +27,14 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/experiment/pool.h"
-#include "noisevsl/experiment/run.h"
 #include "noisevsl/experiment/summary.h"
+#include "noisevsl/results/manifest.h"
+#include "noisevsl/run/run.h"
 
 namespace noisevsl::experiment {
 
 // What runs one (scenario, seed), in the child process: RunOne, or a fake in tests.
-using RunFn = std::function<Status(const RunRequest&)>;
+using RunFn = std::function<Status(const run::RunRequest&)>;
 
 class ExperimentObserver;
 
@@ -67,7 +68,7 @@ struct ExperimentOptions {
   // is read or changed; an error ends the experiment. The CLI takes the folder lock here
   // (common/folder_lock.h) and keeps it until the report is written. Empty = nothing.
   std::function<Status(const std::string& dir)> lock_folder;
-  // DIR/manifest.tsv's config_base (experiment/cluster.h): the absolute folder the
+  // DIR/manifest.tsv's config_base (campaign/cluster.h): the absolute folder the
   // configuration's relative paths resolve against; "" for the embedded configuration.
   std::string config_base;
 };
@@ -111,6 +112,11 @@ using CompleteFn = std::function<bool(const PlannedRun& run)>;
 // The resume rule in DIR: IsCompleteRun (run.json ok, this configuration, seal verifies).
 CompleteFn CompleteRunsIn(const std::string& dir, const config::Scenario& scenario, Env* env);
 
+// Run `seed` of scenario `s` as a plan holds it (dir, calibration roles, `complete`).
+PlannedRun PlannedRunOf(const config::ScenarioSpec& s, std::uint32_t seed, bool baseline,
+                        const std::string& calibration_scenario, const CompleteFn& complete);
+// kInvalidInput unless experiment.calibration_scenario names a static scenario.
+Status CheckCalibrationScenario(const config::Scenario& scenario);
 // Which runs (options.seeds, options.scenarios; a controller scenario under "baseline"
 // pulls in the calibration scenario), which are complete (`complete`; runs of scenarios
 // not selected are kept only when complete, so the summary still describes them), in which
@@ -118,6 +124,21 @@ CompleteFn CompleteRunsIn(const std::string& dir, const config::Scenario& scenar
 // scenarios, an unusable calibration scenario, unsafe scenario names.
 Result<Plan> PlanExperiment(const config::Scenario& scenario, const ExperimentOptions& options,
                             const CompleteFn& complete);
+
+// ---- The manifest (campaign/cluster.h runs its rows) -----------------------------------
+// Appends one row per run of `plan` to `manifest` (indices continue), calibration sources
+// first (plan.start_order), each waiting run listing the calibration sources' rows.
+// `folder` is the plan's experiment folder relative to DIR ("" or "points/p03/"),
+// `sweep_point` its name ("" for a plain experiment). Errors: kInvalidInput (an unsafe
+// sweep point or folder).
+Status AppendPlanRows(const Plan& plan, const config::Scenario& scenario,
+                      std::string_view sweep_point, std::string_view folder,
+                      results::Manifest* manifest);
+// options.out_dir/manifest.tsv of `plan` (config_base = options.config_base, which must be
+// absolute or empty). RunExperiment writes it too: an experiment's folder can be continued
+// by a scheduler's tasks.
+Result<results::Manifest> WriteManifest(const Plan& plan, const config::Scenario& scenario,
+                                        const ExperimentOptions& options);
 
 // ---- Progress ------------------------------------------------------------------------
 
@@ -174,10 +195,13 @@ Status ClaimFolder(const std::string& dir, const config::Scenario& scenario,
 // The folder: created, locked (options.lock_folder), claimed (ClaimFolder), runs/ and
 // logs/, and the runs' inputs built once (WriteExperimentInputs with options.backend;
 // nullopt without a backend).
-Result<std::optional<RunInputs>> PrepareFolder(const config::Scenario& scenario,
-                                               std::string_view config_text,
-                                               const ExperimentOptions& options);
+Result<std::optional<run::RunInputs>> PrepareFolder(const config::Scenario& scenario,
+                                                    std::string_view config_text,
+                                                    const ExperimentOptions& options);
 
+// DIR/config_hash.txt: the hash of the configuration whose results DIR holds (the file's
+// text without its line end).
+Result<std::string> ReadFolderHash(const std::string& path, Env* env);
 // Plan::start_order of `runs`: calibration sources, then the runs waiting for the
 // calibration, then the rest (each group in the order of `runs`).
 std::vector<std::size_t> StartOrder(const std::vector<PlannedRun>& runs);
@@ -204,7 +228,7 @@ struct ScheduleContext {
   const config::Scenario* scenario = nullptr;
   const ExperimentOptions* options = nullptr;
   const RunFn* run_fn = nullptr;
-  const RunInputs* inputs = nullptr;  // passed to every run (may be nullptr)
+  const run::RunInputs* inputs = nullptr;  // passed to every run (may be nullptr)
   // Known before any run (calibrate = "config"); else calibrated from the runs.
   std::optional<Calibration> calibration;
 };
@@ -226,8 +250,40 @@ Result<ExperimentResult> Finish(const config::Scenario& scenario, const Plan& pl
                                 const ScheduleResult& schedule, const ExperimentOptions& options,
                                 ExperimentObserver& observer);
 
+// ---- The prologue every experiment folder goes through ---------------------------------
+// The options checked (PlanExperiment with nothing complete, so a usage error writes
+// nothing; an empty out_dir or no env is one too).
+Status CheckExperimentOptions(const config::Scenario& scenario, const ExperimentOptions& options);
+// The folder prepared (PrepareFolder) and planned again with the resume rule in it
+// (CompleteRunsIn). RunSweep calls it per point.
+struct OpenedFolder {
+  Plan plan;
+  std::optional<run::RunInputs> inputs;
+};
+Result<OpenedFolder> OpenFolder(const config::Scenario& scenario, std::string_view config_text,
+                                const ExperimentOptions& options);
+// What RunExperiment and `noisevsl plan` (WritePlan) do before the first run:
+// CheckExperimentOptions → OpenFolder → (kDelete: the partial folders of runs to redo
+// deleted) → CalibrationBeforeRuns → WriteManifest.
+enum class PartialRuns { kKeep, kDelete };
+struct Prologue {
+  Plan plan;
+  std::optional<run::RunInputs> inputs;
+  std::optional<Calibration> calibration;  // calibrate = "config": known before any run
+  results::Manifest manifest;
+};
+Result<Prologue> RunPrologue(const config::Scenario& scenario, std::string_view config_text,
+                             const ExperimentOptions& options, PartialRuns partial);
+// `noisevsl plan`: RunPrologue keeping partial runs (a scheduler's tasks may be running
+// them): RunExperiment up to its first run. Writes the folder's fixed inputs (lock,
+// configuration guard, config.toml, config_hash.txt, runs/, logs/ and, with a backend,
+// demand_hourly.csv and sumo/), calibration.json when control.target.calibrate = "config",
+// and DIR/manifest.tsv.
+Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::string_view config_text,
+                                    const ExperimentOptions& options);
+
 // Runs the experiment into options.out_dir, writing config.toml (= config_text),
-// config_hash.txt, manifest.tsv (the plan, as `noisevsl plan` writes it: experiment/cluster.h),
+// config_hash.txt, manifest.tsv (the plan, as `noisevsl plan` writes it),
 // calibration.json, runs/*, logs/<run>.log (each child's stdout/stderr),
 // summary.json and summary_runs.csv. Errors (non-OK Result): bad options or a config
 // hash mismatch (kInvalidInput), I/O errors. Failed runs are NOT errors: they are listed

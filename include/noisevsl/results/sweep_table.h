@@ -3,7 +3,7 @@
 // and sample sd over the seeds (results/stats.h): leq_<period>_dba (dB(A)),
 // speed_<class>_24h_kmh (km/h), transitions_<period> (stage changes per run) and
 // transitions_total (their sum; sd empty), and against the point's
-// reference (its S1, or its owner's: experiment/sweep.h) delta_leq_<period>_db (dB) and
+// reference (its S1, or its owner's: campaign/sweep.h) delta_leq_<period>_db (dB) and
 // delta_speed_<class>_24h_kmh (km/h), the difference of the means (sd empty).
 //
 // Text: header point,scenario,static_from,<axis keys...>,n_ok,<metric>_mean,<metric>_sd,...;

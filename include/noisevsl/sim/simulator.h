@@ -1,6 +1,6 @@
 // Simulator: the narrow interface between the run loop and a microscopic traffic
 // simulator (paper §III-A: warm-up, E1 perception/adjustment, E2 evaluation). The run
-// loop (experiment/run_loop.h) needs nothing more than this, so the loop, the receiver and
+// loop (run/run_loop.h) needs nothing more than this, so the loop, the receiver and
 // the stability metrics are tested without SUMO against ScriptedSimulator; StartSumo
 // (sim/sumo_simulator.h) is the libsumo implementation. Units: s, m, m/s, m/s², km/h.
 // What is read from SUMO how often: docs/simulation.md.

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "noisevsl/config/scenario.h"
-#include "noisevsl/experiment/run.h"
+#include "noisevsl/run/run.h"
 #include "noisevsl/sim/sumo_backend.h"
 #include "testing/fixtures.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -234,9 +234,9 @@ TEST(RunSumoErrors, UnknownScenarioIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 // A ',' in --out: netconvert's --node-files/--edge-files and SUMO's file options are
@@ -255,4 +255,4 @@ TEST(RunSumo, CommaInTheOutputFolderRuns) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -1,4 +1,4 @@
-#include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/run/run_loop.h"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "experiment/test_scenario.h"
+#include "testing/test_scenario.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 using acoustics::Category;
@@ -217,9 +217,9 @@ TEST(RunLoopTest, RejectsIntervalsOffTheStepGrid) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 // [control.actuation] mode: in lane mode a limit change reaches the vehicles already in
@@ -254,4 +254,4 @@ TEST(ScriptedActuation, GantryVehiclesKeepTheLimitsTheyPassed) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

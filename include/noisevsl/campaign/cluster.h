@@ -21,40 +21,19 @@
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/results/manifest.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::campaign {
 
 // Exit code of `run --manifest` and `collect --calibration` when a row or step it waits for
 // is not complete yet (EX_TEMPFAIL: retry once they are).
 inline constexpr int kExitNotReady = 75;
 
-// Appends one row per run of `plan` to `manifest` (indices continue), calibration sources
-// first (plan.start_order), each waiting run listing the calibration sources' rows.
-// `folder` is the plan's experiment folder relative to DIR ("" or "points/p03/"),
-// `sweep_point` its name ("" for a plain experiment). Errors: kInvalidInput (an unsafe
-// sweep point or folder).
-Status AppendPlanRows(const Plan& plan, const config::Scenario& scenario,
-                      std::string_view sweep_point, std::string_view folder,
-                      results::Manifest* manifest);
-
-// options.out_dir/manifest.tsv of `plan` (config_base = options.config_base, which must be
-// absolute or empty). RunExperiment writes it too: an experiment's folder can be continued
-// by a scheduler's tasks.
-Result<results::Manifest> WriteManifest(const Plan& plan, const config::Scenario& scenario,
-                                        const ExperimentOptions& options);
-
-// `noisevsl plan`: PlanExperiment (options.seeds, options.scenarios), PrepareFolder (lock,
-// configuration guard, config.toml, config_hash.txt, runs/, logs/ and, with a backend,
-// demand_hourly.csv and sumo/), calibration.json when control.target.calibrate = "config"
-// (as RunExperiment writes it), then WriteManifest: RunExperiment up to its first run.
-Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::string_view config_text,
-                                    const ExperimentOptions& options);
-
 // The plan of one folder's rows, as PlanExperiment gives it: runs in configuration order,
 // seeds those of experiment.seeds with a row, `complete` per run. Errors (kInvalidInput,
 // naming `name`): a row of a scenario or seed the configuration lacks, a duplicate row.
-Result<Plan> PlanFromRows(const config::Scenario& scenario,
-                          const std::vector<results::ManifestRow>& rows, const CompleteFn& complete,
-                          const std::string& name);
+Result<experiment::Plan> PlanFromRows(const config::Scenario& scenario,
+                                      const std::vector<results::ManifestRow>& rows,
+                                      const experiment::CompleteFn& complete,
+                                      const std::string& name);
 
 // Reads and parses `path` (bounded: results::kMaxManifestBytes before reading).
 Result<results::Manifest> ReadManifest(const std::string& path, Env* env);
@@ -137,4 +116,4 @@ std::vector<EmittedFile> EmitParallel(const results::Manifest& manifest,
 // `s` in single quotes for a POSIX shell ('\'' for a quote).
 std::string ShellSingleQuote(std::string_view s);
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::campaign

@@ -12,7 +12,7 @@
 
 #include "noisevsl/common/cancel.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 using noisevsl::CancelRequested;
 using noisevsl::CancelSignalHandlersInstalled;
@@ -48,4 +48,4 @@ class RunWatchdog {
   struct sigaction old_action_ {};
 };
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -1,5 +1,5 @@
 // One LimitPolicy per scenario kind (limit_policy.h).
-#include "noisevsl/experiment/limit_policy.h"
+#include "noisevsl/run/limit_policy.h"
 
 #include <utility>
 #include <vector>
@@ -7,7 +7,7 @@
 #include "noisevsl/control/comparators.h"
 #include "noisevsl/control/controller.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 bool AspectChanged(const Aspect& a, const Aspect& b) {
   return a.stage != b.stage || a.limits.pass_kmh != b.limits.pass_kmh ||
@@ -185,4 +185,4 @@ Result<std::unique_ptr<LimitPolicy>> MakeLimitPolicy(
   return Status::Internal("MakeLimitPolicy: unknown scenario kind");
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

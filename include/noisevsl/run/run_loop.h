@@ -29,7 +29,7 @@
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/traffic/stability.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 // One receiver of the run: its configuration (along_m resolved) and where the loop samples
 // it. A receiver left of the driving direction is evaluated as its mirror image on the
@@ -218,4 +218,4 @@ results::NamedValues IndicatorSettings(const RunResult& record);
 Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::string& dir,
                        Env* env);
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

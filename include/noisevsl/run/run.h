@@ -25,7 +25,7 @@
 #include "noisevsl/sim/backend.h"
 #include "noisevsl/sim/sumo_files.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 // What the runs of an experiment share, built once before they start.
 struct RunInputs {
@@ -74,4 +74,4 @@ Result<RunInputs> WriteExperimentInputs(const config::Scenario& scenario, const 
 // Name of the folder of one run inside an experiment folder: "S2_seed3".
 std::string RunDirName(const std::string& scenario_name, std::uint32_t seed);
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -26,12 +26,12 @@
 #include <utility>
 #include <vector>
 
-#include "experiment/sumo_loop.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"
 #include "noisevsl/sim/sumo_simulator.h"
 #include "testing/fixtures.h"
+#include "testing/sumo_loop.h"
 
 namespace noisevsl::sim {
 namespace {

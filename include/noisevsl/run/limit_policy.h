@@ -18,7 +18,7 @@
 #include "noisevsl/control/target.h"
 #include "noisevsl/traffic/estimator.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 // The aspect a gantry shows: its limits and, when they are a row of the stage table, that
 // row (-1: limits off the table, e.g. a comparator's 120 km/h).
@@ -58,4 +58,4 @@ Result<std::unique_ptr<LimitPolicy>> MakeLimitPolicy(
     const acoustics::EmissionModel& model, const std::optional<control::TargetProfile>& target,
     int lanes);
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "experiment/test_scenario.h"
-#include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/run/run_loop.h"
+#include "testing/test_scenario.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 using acoustics::Category;
@@ -119,4 +119,4 @@ INSTANTIATE_TEST_SUITE_P(Models, ReceiversLoop,
                          });
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

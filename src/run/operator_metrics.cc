@@ -1,12 +1,12 @@
 // Operator metrics of a run: see operator_metrics.h.
-#include "noisevsl/experiment/operator_metrics.h"
+#include "noisevsl/run/operator_metrics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -67,4 +67,4 @@ void AddOperatorMetrics(const RunResult& r, results::RunSummary* s) {
   }
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

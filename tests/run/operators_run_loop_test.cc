@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "experiment/test_scenario.h"
-#include "noisevsl/experiment/operator_metrics.h"
-#include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/run/operator_metrics.h"
+#include "noisevsl/run/run_loop.h"
+#include "testing/test_scenario.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 using acoustics::Category;
@@ -222,4 +222,4 @@ TEST(OperatorsRunLoopTest, Percentile95IsTheNearestRank) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -1,6 +1,6 @@
 // RunSweep: the points of a sweep, each an experiment folder, run with the experiment's
-// steps; S1 shared within a calibration group (experiment/sweep.h, docs/sweeps.md).
-#include "noisevsl/experiment/sweep.h"
+// steps; S1 shared within a calibration group (campaign/sweep.h, docs/sweeps.md).
+#include "noisevsl/campaign/sweep.h"
 
 #include <fmt/core.h>
 
@@ -12,13 +12,15 @@
 #include <set>
 #include <utility>
 
+#include "noisevsl/campaign/cluster.h"
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
-#include "noisevsl/experiment/cancel.h"
-#include "noisevsl/experiment/cluster.h"
 #include "noisevsl/results/experiment_summary.h"
+#include "noisevsl/run/cancel.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::campaign {
+
+using namespace experiment;  // NOLINT: the campaign runs experiments
 namespace {
 
 bool Baseline(const config::Scenario& sc) {
@@ -28,17 +30,11 @@ bool Baseline(const config::Scenario& sc) {
 // A static scenario (fixed limits) reads no ControllerOnlyKeys: shared within a group. Any
 // other kind (the controller, and kinds added later) runs at every point.
 bool IsStatic(const config::Scenario& sc, const std::string& name) {
-  for (const config::ScenarioSpec& s : sc.scenarios) {
-    if (s.name == name) return s.kind == config::ScenarioKind::kStatic;
-  }
-  return false;
+  return config::IsScenarioOfKind(sc, name, config::ScenarioKind::kStatic);
 }
 
 bool IsController(const config::Scenario& sc, const std::string& name) {
-  for (const config::ScenarioSpec& s : sc.scenarios) {
-    if (s.name == name) return s.kind == config::ScenarioKind::kController;
-  }
-  return false;
+  return config::IsScenarioOfKind(sc, name, config::ScenarioKind::kController);
 }
 
 // Progress over every run of the sweep: the current point's snapshot plus the other points'
@@ -131,7 +127,7 @@ struct PointState {
   std::string dir;  // DIR/points/<name>
   std::size_t owner = 0;
   bool baseline = false;
-  std::optional<RunInputs> inputs;
+  std::optional<run::RunInputs> inputs;
   Plan plan;
   std::vector<std::size_t> s1_rows;  // manifest rows of this point's S1 runs (owners)
 };
@@ -214,11 +210,8 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
   const std::string& dir = options.out_dir;
   // The options of every point first, so that a usage error writes nothing.
   for (const config::SweepPoint& p : points) {
-    Result<Plan> checked = PlanExperiment(p.scenario, PointOptions(options, spec, dir),
-                                          [](const PlannedRun&) { return false; });
-    if (!checked.ok()) {
-      return checked.status().WithContext("point " + p.name);
-    }
+    if (Status st = CheckExperimentOptions(p.scenario, PointOptions(options, spec, dir)); !st.ok())
+      return st.WithContext("point " + p.name);
   }
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
   if (options.lock_folder) NOISEVSL_RETURN_IF_ERROR(options.lock_folder(dir));
@@ -236,13 +229,10 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
     st.owner = owners[i];
     st.baseline = Baseline(point.scenario);
     ExperimentOptions eo = PointOptions(options, spec, st.dir);
-    Result<std::optional<RunInputs>> inputs = PrepareFolder(point.scenario, point.config_text, eo);
-    if (!inputs.ok()) return inputs.status();
-    st.inputs = std::move(*inputs);
-    Result<Plan> plan =
-        PlanExperiment(point.scenario, eo, CompleteRunsIn(st.dir, point.scenario, env));
-    if (!plan.ok()) return plan.status();
-    st.plan = std::move(*plan);
+    Result<OpenedFolder> opened = OpenFolder(point.scenario, point.config_text, eo);
+    if (!opened.ok()) return opened.status();
+    st.inputs = std::move(opened->inputs);
+    st.plan = std::move(opened->plan);
     const std::string& cal_name = point.scenario.experiment.calibration_scenario;
     if (st.owner != i) {  // the static scenarios (S1, S3) are the owner's: not run here
       std::vector<PlannedRun> kept;
@@ -536,4 +526,4 @@ Result<results::SweepTable> SweepTableFromPoints(const config::SweepSpec& spec,
   return table;
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::campaign

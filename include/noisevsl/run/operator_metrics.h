@@ -5,10 +5,10 @@
 
 #include <vector>
 
-#include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/results/run_summary.h"
+#include "noisevsl/run/run_loop.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 // Nearest-rank 95th percentile (the smallest value with at least 95 % of the values at or
 // below it); NaN for none. `values` is reordered.
@@ -17,4 +17,4 @@ double Percentile95(std::vector<double> values);
 // Fills summary->mobility and summary->air from `record` ("24h" first, then each period).
 void AddOperatorMetrics(const RunResult& record, results::RunSummary* summary);
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -2,7 +2,7 @@
 // experiment, or here) → the backend's simulator → RunLoop → run folder (docs/outputs.md).
 // SUMO-free: the simulator comes from RunRequest::backend. On failure the CSV files are
 // removed and a run.json with "ok": false is written, so nothing looks complete.
-#include "noisevsl/experiment/run.h"
+#include "noisevsl/run/run.h"
 
 #include <fmt/core.h>
 
@@ -18,12 +18,12 @@
 #include "noisevsl/demand/bast.h"
 #include "noisevsl/demand/profile.h"
 #include "noisevsl/demand/station_stats.h"
-#include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/results/run_tables.h"
+#include "noisevsl/run/run_loop.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 namespace {
 
@@ -228,4 +228,4 @@ Status RunOne(const RunRequest& req) {
   return st;
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

@@ -1,5 +1,5 @@
 // The SUMO-independent run loop of one (scenario, seed): see run_loop.h for the phases.
-#include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/run/run_loop.h"
 
 #include <fmt/core.h>
 
@@ -13,11 +13,11 @@
 #include "noisevsl/common/time_grid.h"
 #include "noisevsl/control/controller.h"
 #include "noisevsl/control/target.h"
-#include "noisevsl/experiment/cancel.h"
-#include "noisevsl/experiment/limit_policy.h"
+#include "noisevsl/run/cancel.h"
+#include "noisevsl/run/limit_policy.h"
 #include "noisevsl/traffic/estimator.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 acoustics::ReceiverPosition ReceiverAtE2Midpoint(const sim::CorridorGeometry& geometry,
                                                  double offset_m, double height_m) {
@@ -545,4 +545,4 @@ Result<RunResult> RunLoop(sim::Simulator& simulator, const LoopSpec& spec) {
   return loop.Run();
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

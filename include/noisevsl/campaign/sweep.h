@@ -31,7 +31,7 @@
 #include "noisevsl/experiment/experiment.h"
 #include "noisevsl/results/sweep_table.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::campaign {
 
 struct SweepOptions {
   std::string out_dir;     // DIR
@@ -43,9 +43,10 @@ struct SweepOptions {
   std::FILE* progress = stderr;
   double progress_interval_s = 30;
   std::string resume_command;
-  ExperimentObserver* observer = nullptr;  // tests
+  experiment::ExperimentObserver* observer = nullptr;  // tests
   double cancel_grace_s = 10;
-  std::function<void(const RunRecord&)> on_run_finished;      // tests (e.g. to send a signal)
+  std::function<void(const experiment::RunRecord&)>
+      on_run_finished;                                        // tests (e.g. to send a signal)
   std::function<Status(const std::string& dir)> lock_folder;  // DIR, held by the caller
   std::string config_base;  // manifest.tsv's config_base (the base configuration's folder)
 };
@@ -53,7 +54,7 @@ struct SweepOptions {
 struct SweepPointOutcome {
   std::string name;   // "p03"
   std::string owner;  // the point whose S1 runs this one uses (itself for an owner)
-  ExperimentResult result;
+  experiment::ExperimentResult result;
 };
 
 struct SweepResult {
@@ -71,7 +72,7 @@ std::vector<std::size_t> CalibrationOwners(const std::vector<config::SweepPoint>
 // their statistics out, as summary.json does).
 Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view sweep_text,
                              const std::vector<config::SweepPoint>& points,
-                             const SweepOptions& options, const RunFn& run_fn);
+                             const SweepOptions& options, const experiment::RunFn& run_fn);
 
 // sweep.csv's table from the points' summary.json files (each point's scenarios in
 // configuration order; a point's static scenarios from its owner's summary).
@@ -79,4 +80,4 @@ Result<results::SweepTable> SweepTableFromPoints(const config::SweepSpec& spec,
                                                  const std::vector<config::SweepPoint>& points,
                                                  const std::string& dir, Env* env);
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::campaign

@@ -1,5 +1,5 @@
 // Test helpers for checks of the libsumo adapter inside a real run: RunWithSumo does what
-// RunOne does (src/experiment/run.cc: demand, SUMO files, StartSumo, RunLoop) for the last
+// RunOne does (src/run/run.cc: demand, SUMO files, StartSumo, RunLoop) for the last
 // scenario of a TOML text, with a caller's checking Simulator around the adapter;
 // ForwardingSimulator forwards every call so a check overrides only what it inspects;
 // InChild runs a body in a forked child (libsumo holds one simulation per process).
@@ -18,8 +18,8 @@
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
-#include "noisevsl/experiment/run.h"
-#include "noisevsl/experiment/run_loop.h"
+#include "noisevsl/run/run.h"
+#include "noisevsl/run/run_loop.h"
 #include "noisevsl/sim/simulator.h"
 #include "noisevsl/sim/sumo_files.h"
 #include "noisevsl/sim/sumo_simulator.h"
@@ -63,7 +63,7 @@ inline Status RunWithSumo(const std::string& toml, const std::string& dir,
   if (!sc.ok()) return sc.status();
   auto model = acoustics::EmissionModel::Create(sc->acoustics.coefficients, sc->acoustics.road);
   if (!model.ok()) return model.status();
-  auto hourly = experiment::SimulatedHourlyDemand(sc.value(), Env::Default());
+  auto hourly = run::SimulatedHourlyDemand(sc.value(), Env::Default());
   if (!hourly.ok()) return hourly.status();
   auto files = sim::WriteSumoFiles(sc.value(), hourly.value(), dir + "/sumo", Env::Default());
   if (!files.ok()) return files.status();
@@ -80,15 +80,15 @@ inline Status RunWithSumo(const std::string& toml, const std::string& dir,
   if (!adapter.ok()) return adapter.status();
   sim::Simulator* checked = wrap(std::move(adapter).value(), sc.value(), files.value());
 
-  experiment::LoopSpec loop;
+  run::LoopSpec loop;
   loop.scenario = &sc.value();
   loop.run = &sc->scenarios.back();
   loop.model = &model.value();
   const sim::CorridorGeometry geo{files->e1_start_m, files->e2_start_m, files->e2_end_m,
                                   files->centreline_y_m};
-  loop.receiver = experiment::ReceiverAtE2Midpoint(geo, sc->evaluation.receiver_offset_m,
-                                                   sc->evaluation.receiver_height_m);
-  auto record = experiment::RunLoop(*checked, loop);
+  loop.receiver = run::ReceiverAtE2Midpoint(geo, sc->evaluation.receiver_offset_m,
+                                            sc->evaluation.receiver_height_m);
+  auto record = run::RunLoop(*checked, loop);
   return record.ok() ? Status::Ok() : record.status();
 }
 

@@ -2,7 +2,7 @@
 // within a calibration group (and the same S2 bits as a plain experiment of the point), the
 // manifest, sweep.csv, and a sweep interrupted at several points and resumed giving the same
 // bytes as an uninterrupted one.
-#include "noisevsl/experiment/sweep.h"
+#include "noisevsl/campaign/sweep.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,16 +13,18 @@
 #include <string>
 #include <vector>
 
-#include "experiment/scripted_backend.h"
-#include "noisevsl/experiment/cancel.h"
-#include "noisevsl/experiment/cluster.h"
+#include "noisevsl/campaign/cluster.h"
 #include "noisevsl/experiment/experiment.h"
-#include "noisevsl/experiment/run.h"
 #include "noisevsl/results/calibration.h"
 #include "noisevsl/results/manifest.h"
+#include "noisevsl/run/cancel.h"
+#include "noisevsl/run/run.h"
 #include "testing/fixtures.h"
+#include "testing/scripted_backend.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::campaign {
+using namespace experiment;  // NOLINT: campaigns are made of experiments
+using namespace run;         // NOLINT
 namespace {
 
 namespace fs = std::filesystem;
@@ -314,4 +316,4 @@ TEST(Sweep, PlanOnlyWritesTheFoldersAndTheManifestAndRunsNothing) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::campaign

@@ -1,4 +1,4 @@
-#include "noisevsl/experiment/cancel.h"
+#include "noisevsl/run/cancel.h"
 
 #include <fmt/core.h>
 #include <sys/time.h>
@@ -9,7 +9,7 @@
 #include <ctime>
 #include <utility>
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 namespace {
 
@@ -99,4 +99,4 @@ RunWatchdog::~RunWatchdog() {
 
 bool RunWatchdog::timed_out() const { return g_watchdog.timed_out.load(); }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

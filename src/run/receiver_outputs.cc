@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "noisevsl/acoustics/indicators.h"
-#include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/results/run_tables.h"
+#include "noisevsl/run/run_loop.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 namespace {
 
 const std::vector<ReceiverRow>& RowsOf(const RunResult& r, std::size_t i) {
@@ -106,4 +106,4 @@ results::NamedValues IndicatorSettings(const RunResult& r) {
           {"sample_interval_s", r.sample_interval_s}};
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run

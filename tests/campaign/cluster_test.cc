@@ -1,8 +1,8 @@
-// The scale-out path without SUMO (experiment/cluster.h): the manifest rows of a plan and
+// The scale-out path without SUMO (campaign/cluster.h): the manifest rows of a plan and
 // the plan read back from them; WritePlan, the rows run one by one as `run --manifest` does
 // (the configuration guard, what a row waits for, its period means), Collect, and the same
 // bytes as RunExperiment; the emitters' shell quoting, run by a real shell.
-#include "noisevsl/experiment/cluster.h"
+#include "noisevsl/campaign/cluster.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,12 +14,14 @@
 #include <string>
 #include <vector>
 
-#include "experiment/scripted_backend.h"
 #include "noisevsl/experiment/experiment.h"
-#include "noisevsl/experiment/run.h"
 #include "noisevsl/results/manifest.h"
+#include "noisevsl/run/run.h"
+#include "testing/scripted_backend.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::campaign {
+using namespace experiment;  // NOLINT: campaigns are made of experiments
+using namespace run;         // NOLINT
 namespace {
 
 namespace fs = std::filesystem;
@@ -391,4 +393,4 @@ TEST(Emit, WithoutWaitingRowsOneArrayAndTheCollectJob) {
 }
 
 }  // namespace
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::campaign

@@ -1,5 +1,5 @@
-// The plan, the manifest's tasks, collect and the job-script emitters (experiment/cluster.h).
-#include "noisevsl/experiment/cluster.h"
+// The manifest's tasks, collect and the job-script emitters (campaign/cluster.h).
+#include "noisevsl/campaign/cluster.h"
 
 #include <fmt/core.h>
 
@@ -16,16 +16,13 @@
 #include "noisevsl/results/calibration.h"
 #include "noisevsl/results/run_summary.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::campaign {
+
+using namespace experiment;  // NOLINT: the campaign runs experiments
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string Trimmed(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
-  return s;
-}
 
 // DIR/<folder> for a row's folder ("" or "points/p03/").
 Result<std::string> FolderPath(const std::string& dir, const std::string& folder) {
@@ -39,10 +36,7 @@ std::string InFolder(const results::ManifestRow& row) {
 }
 
 bool IsController(const config::Scenario& sc, const std::string& name) {
-  for (const config::ScenarioSpec& s : sc.scenarios) {
-    if (s.name == name) return s.kind == config::ScenarioKind::kController;
-  }
-  return false;
+  return config::IsScenarioOfKind(sc, name, config::ScenarioKind::kController);
 }
 
 bool NeedsCalibration(const config::Scenario& sc, const results::ManifestRow& row) {
@@ -60,65 +54,58 @@ std::string Listed(const std::vector<std::string>& items) {
 
 }  // namespace
 
-Status AppendPlanRows(const Plan& plan, const config::Scenario& scenario,
-                      std::string_view sweep_point, std::string_view folder,
-                      results::Manifest* manifest) {
-  if (!sweep_point.empty() && !IsSafeName(sweep_point))
-    return Status::InvalidInput("sweep point: " + SafeNameProblem(sweep_point));
-  if (!folder.empty()) {
-    if (folder.back() != '/')
-      return Status::InvalidInput(fmt::format("folder {}: must end in '/'", QuoteInput(folder)));
-    if (std::string p = RelativePathProblem(folder.substr(0, folder.size() - 1)); !p.empty())
-      return Status::InvalidInput("folder: " + p);
+Result<Plan> PlanFromRows(const config::Scenario& scenario,
+                          const std::vector<results::ManifestRow>& rows, const CompleteFn& complete,
+                          const std::string& name) {
+  const bool baseline = scenario.control.target.calibrate == config::TargetCalibration::kBaseline;
+  const std::vector<std::uint32_t>& all_seeds = scenario.experiment.seeds;
+  std::set<std::pair<std::string, std::uint32_t>> have;
+  bool any_cal = false;
+  for (const results::ManifestRow& r : rows) {
+    const auto spec =
+        std::find_if(scenario.scenarios.begin(), scenario.scenarios.end(),
+                     [&](const config::ScenarioSpec& s) { return s.name == r.scenario; });
+    if (spec == scenario.scenarios.end()) {
+      return Status::InvalidInput(fmt::format("{}: row {}: scenario {} is not one of {}", name,
+                                              r.index, QuoteInput(r.scenario),
+                                              scenario.source_name));
+    }
+    if (std::find(all_seeds.begin(), all_seeds.end(), r.seed) == all_seeds.end()) {
+      return Status::InvalidInput(
+          fmt::format("{}: row {}: seed {} is not in experiment.seeds of {}", name, r.index, r.seed,
+                      scenario.source_name));
+    }
+    if (!have.emplace(r.scenario, r.seed).second) {
+      return Status::InvalidInput(
+          fmt::format("{}: row {}: a second row of {} seed {}", name, r.index, r.scenario, r.seed));
+    }
+    if (spec->kind == config::ScenarioKind::kController ||
+        r.scenario == scenario.experiment.calibration_scenario)
+      any_cal = true;
   }
-  const std::size_t base = manifest->rows.size();
-  std::vector<std::size_t> sources;  // manifest indices of the calibration sources
-  for (std::size_t k = 0; k < plan.start_order.size(); ++k) {
-    if (plan.runs[plan.start_order[k]].calibration_source) sources.push_back(base + k);
+  if (baseline && any_cal) NOISEVSL_RETURN_IF_ERROR(CheckCalibrationScenario(scenario));
+  Plan plan;
+  plan.calibration_scenario = scenario.experiment.calibration_scenario;
+  for (std::uint32_t seed : all_seeds) {
+    const bool used = std::any_of(rows.begin(), rows.end(),
+                                  [&](const results::ManifestRow& r) { return r.seed == seed; });
+    if (used && std::find(plan.seeds.begin(), plan.seeds.end(), seed) == plan.seeds.end())
+      plan.seeds.push_back(seed);
   }
-  for (std::size_t k = 0; k < plan.start_order.size(); ++k) {
-    const PlannedRun& p = plan.runs[plan.start_order[k]];
-    results::ManifestRow row;
-    row.index = base + k;
-    row.scenario = p.scenario;
-    row.seed = p.seed;
-    row.sweep_point = std::string(sweep_point);
-    row.run_dir = std::string(folder) + p.dir;
-    if (p.needs_calibration) row.waits_for = sources;
-    row.config_hash = scenario.hash;
-    manifest->rows.push_back(std::move(row));
+  for (const config::ScenarioSpec& s : scenario.scenarios) {
+    bool any = false;
+    for (std::uint32_t seed : plan.seeds) {
+      if (have.count({s.name, seed}) == 0) continue;
+      PlannedRun p = PlannedRunOf(s, seed, baseline, plan.calibration_scenario, complete);
+      if (s.kind == config::ScenarioKind::kController) plan.any_controller = true;
+      plan.runs.push_back(std::move(p));
+      any = true;
+    }
+    if (any) plan.scenarios.push_back(s.name);
   }
-  return Status::Ok();
-}
-
-Result<results::Manifest> WriteManifest(const Plan& plan, const config::Scenario& scenario,
-                                        const ExperimentOptions& options) {
-  if (!options.config_base.empty() && options.config_base.front() != '/')
-    return Status::Internal("WriteManifest: config_base is not absolute");
-  results::Manifest manifest;
-  manifest.config_base = options.config_base;
-  NOISEVSL_RETURN_IF_ERROR(AppendPlanRows(plan, scenario, "", "", &manifest));
-  NOISEVSL_RETURN_IF_ERROR(options.env->WriteFileAtomic(options.out_dir + "/manifest.tsv",
-                                                        results::ManifestTsv(manifest)));
-  return manifest;
-}
-
-Result<results::Manifest> WritePlan(const config::Scenario& scenario, std::string_view config_text,
-                                    const ExperimentOptions& options) {
-  if (options.out_dir.empty()) return Status::InvalidInput("--out: an output folder is required");
-  if (options.env == nullptr) return Status::Internal("WritePlan: no Env");
-  Env* env = options.env;
-  const std::string& dir = options.out_dir;
-  // The options first, so that a usage error writes nothing.
-  Result<Plan> checked = PlanExperiment(scenario, options, [](const PlannedRun&) { return false; });
-  if (!checked.ok()) return checked.status();
-  Result<std::optional<RunInputs>> inputs = PrepareFolder(scenario, config_text, options);
-  if (!inputs.ok()) return inputs.status();
-  Result<Plan> plan = PlanExperiment(scenario, options, CompleteRunsIn(dir, scenario, env));
-  if (!plan.ok()) return plan.status();
-  // As RunExperiment: the configured means, before any run.
-  if (auto cal = CalibrationBeforeRuns(scenario, *plan, dir, env); !cal.ok()) return cal.status();
-  return WriteManifest(*plan, scenario, options);
+  plan.calibrate_from_runs = baseline;
+  plan.start_order = StartOrder(plan.runs);
+  return plan;
 }
 
 Result<results::Manifest> ReadManifest(const std::string& path, Env* env) {
@@ -161,13 +148,13 @@ Result<config::Scenario> LoadRowScenario(const std::string& dir, const results::
         row.index, row.config_hash, config_path, sc->hash));
   }
   const std::string hash_path = *folder + "/config_hash.txt";
-  Result<std::string> stored = env->ReadFile(hash_path);
+  Result<std::string> stored = ReadFolderHash(hash_path, env);
   if (!stored.ok()) return stored.status();
-  if (Trimmed(*stored) != sc->hash) {
+  if (*stored != sc->hash) {
     return Status::InvalidInput(fmt::format(
         "{}: this folder holds the results of another configuration (hash {}), but {} has hash "
         "{}; refused",
-        hash_path, QuoteInput(Trimmed(*stored), 40), config_path, sc->hash));
+        hash_path, QuoteInput(*stored, 40), config_path, sc->hash));
   }
   Result<Plan> plan = PlanFromRows(
       *sc, {row}, [](const PlannedRun&) { return false; }, dir + "/manifest.tsv");
@@ -525,4 +512,4 @@ std::vector<EmittedFile> EmitParallel(const results::Manifest& m, const EmitOpti
   return {{"parallel.sh", s}};
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::campaign

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <string>
 
-#include "noisevsl/experiment/operator_metrics.h"
-#include "noisevsl/experiment/run_loop.h"
 #include "noisevsl/results/run_summary.h"
 #include "noisevsl/results/run_tables.h"
+#include "noisevsl/run/operator_metrics.h"
+#include "noisevsl/run/run_loop.h"
 
-namespace noisevsl::experiment {
+namespace noisevsl::run {
 
 namespace {
 
@@ -175,4 +175,4 @@ Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::
   return env->WriteFileAtomic(dir + "/run.json", *sealed);
 }
 
-}  // namespace noisevsl::experiment
+}  // namespace noisevsl::run
