@@ -200,6 +200,158 @@ std::vector<std::size_t> CalibrationOwners(const std::vector<config::SweepPoint>
   return owners;
 }
 
+namespace {
+
+// Drops from a point that shares its owner's static scenarios (S1, S3) their runs (deleting
+// what an earlier sweep left of them in its folder): they are the owner's.
+Status DropSharedRuns(const config::SweepPoint& point, PointState& st, Env* env) {
+  std::vector<PlannedRun> kept;
+  for (PlannedRun& r : st.plan.runs) {
+    if (IsStatic(point.scenario, r.scenario)) {
+      NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(st.dir, r.dir, env));
+      continue;
+    }
+    r.calibration_source = false;  // needs_calibration stays: the owner's S1 calibrates
+    kept.push_back(std::move(r));
+  }
+  st.plan.runs = std::move(kept);
+  st.plan.scenarios.erase(
+      std::remove_if(st.plan.scenarios.begin(), st.plan.scenarios.end(),
+                     [&](const std::string& name) { return IsStatic(point.scenario, name); }),
+      st.plan.scenarios.end());
+  st.plan.calibrate_from_runs = false;
+  st.plan.start_order = StartOrder(st.plan.runs);
+  return Status::Ok();
+}
+
+// Point i's folder opened and planned, its partial runs deleted, its rows appended to
+// `manifest` (a controller row of a sharing point waits for its owner's S1 rows).
+Status PlanPoint(const config::SweepSpec& spec, const std::vector<config::SweepPoint>& points,
+                 std::size_t i, const std::vector<std::size_t>& owners,
+                 const SweepOptions& options, std::vector<PointState>& states,
+                 results::Manifest& manifest) {
+  Env* env = options.env;
+  const config::SweepPoint& point = points[i];
+  PointState& st = states[i];
+  st.dir = options.out_dir + "/points/" + point.name;
+  st.owner = owners[i];
+  st.baseline = Baseline(point.scenario);
+  Result<OpenedFolder> opened =
+      OpenFolder(point.scenario, point.config_text, PointOptions(options, spec, st.dir));
+  if (!opened.ok()) return opened.status();
+  st.inputs = std::move(opened->inputs);
+  st.plan = std::move(opened->plan);
+  if (st.owner != i) NOISEVSL_RETURN_IF_ERROR(DropSharedRuns(point, st, env));
+  for (const PlannedRun& r : st.plan.runs) {
+    if (!r.complete) NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(st.dir, r.dir, env));
+  }
+  const std::size_t first_row = manifest.rows.size();
+  NOISEVSL_RETURN_IF_ERROR(AppendPlanRows(st.plan, point.scenario, point.name,
+                                          "points/" + point.name + "/", &manifest));
+  const std::string& cal_name = point.scenario.experiment.calibration_scenario;
+  for (std::size_t k = first_row; k < manifest.rows.size(); ++k) {
+    results::ManifestRow& row = manifest.rows[k];
+    if (st.owner == i && row.scenario == cal_name) st.s1_rows.push_back(k);
+    if (st.owner != i && st.baseline && IsController(point.scenario, row.scenario))
+      row.waits_for = states[st.owner].s1_rows;
+  }
+  return Status::Ok();
+}
+
+// Point i's calibration as far as it can be known now: an owner's configured means (or,
+// --plan-only between a scheduler's arrays, its S1 rows' calibration once they are
+// complete, as its experiment would compute it); a sharing point's from its owner's S1.
+Result<std::optional<Calibration>> PointCalibration(const std::vector<config::SweepPoint>& points,
+                                                    const std::vector<PointState>& states,
+                                                    std::size_t i, bool plan_only, Env* env) {
+  const PointState& st = states[i];
+  if (plan_only && st.owner == i && st.baseline)
+    return SharedCalibration(points[i], st, points[i], st, env);
+  if (st.owner == i || !st.baseline)
+    return CalibrationBeforeRuns(points[i].scenario, st.plan, st.dir, env);
+  return SharedCalibration(points[i], st, points[st.owner], states[st.owner], env);
+}
+
+// The runs and simulated hours still to do and the runs skipped, per point.
+std::vector<ProgressSnapshot> WorkPerPoint(const std::vector<config::SweepPoint>& points,
+                                           const std::vector<PointState>& states) {
+  std::vector<ProgressSnapshot> todo(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (const PlannedRun& r : states[i].plan.runs) {
+      if (r.complete) {
+        ++todo[i].skipped;
+      } else {
+        ++todo[i].waiting;
+        todo[i].total_h += points[i].scenario.evaluation.duration_h;
+      }
+    }
+  }
+  return todo;
+}
+
+// A point's schedule back on its whole plan: the runs left out (controller runs of a point
+// whose owner's S1 is not complete) failed for want of a calibration.
+ScheduleResult OnWholePlan(const ScheduleResult& sched, const std::vector<std::size_t>& in_run,
+                           const Plan& plan, const std::string& why_not_run) {
+  ScheduleResult merged;
+  merged.cancelled = sched.cancelled;
+  merged.error = sched.error;
+  merged.calibration = sched.calibration;
+  merged.states.assign(plan.runs.size(), RunState::kFailed);
+  for (const PlannedRun& p : plan.runs) {
+    RunRecord rec;
+    rec.scenario = p.scenario;
+    rec.seed = p.seed;
+    rec.dir = p.dir;
+    rec.error = why_not_run;
+    merged.records.push_back(std::move(rec));
+  }
+  for (std::size_t k = 0; k < in_run.size(); ++k) {
+    merged.states[in_run[k]] = sched.states[k];
+    merged.records[in_run[k]] = sched.records[k];
+  }
+  return merged;
+}
+
+// Point i scheduled and finished (its summary written) as an experiment of its own.
+Result<ExperimentResult> RunPoint(const config::SweepSpec& spec,
+                                  const std::vector<config::SweepPoint>& points, std::size_t i,
+                                  const PointState& st, const std::optional<Calibration>& cal,
+                                  const SweepOptions& options, const RunFn& run_fn,
+                                  ExperimentObserver& observer) {
+  const config::SweepPoint& point = points[i];
+  ExperimentOptions eo = PointOptions(options, spec, st.dir);
+  // A point whose owner's S1 is not complete (a failed S1 run) cannot calibrate: its
+  // controller runs fail, the others run.
+  const bool no_calibration = st.owner != i && st.baseline && !cal.has_value();
+  Plan run_plan = st.plan;
+  std::vector<std::size_t> in_run;  // st.plan index of each run_plan run
+  run_plan.runs.clear();
+  for (std::size_t k = 0; k < st.plan.runs.size(); ++k) {
+    if (no_calibration && IsController(point.scenario, st.plan.runs[k].scenario)) continue;
+    run_plan.runs.push_back(st.plan.runs[k]);
+    in_run.push_back(k);
+  }
+  run_plan.start_order = StartOrder(run_plan.runs);
+  ScheduleContext ctx;
+  ctx.scenario = &point.scenario;
+  ctx.options = &eo;
+  ctx.run_fn = &run_fn;
+  ctx.inputs = st.inputs.has_value() ? &*st.inputs : nullptr;
+  ctx.calibration = cal;
+  ProcessPool pool;
+  Result<ScheduleResult> sched = Schedule(run_plan, pool, observer, ctx);
+  if (!sched.ok()) return sched.status();
+  const std::string why = fmt::format(
+      "not run: the {} runs of point {}, which this point's calibration needs, are not all "
+      "complete",
+      point.scenario.experiment.calibration_scenario, points[st.owner].name);
+  InstallCancelSignalHandlers();  // Schedule restored the old ones
+  return Finish(point.scenario, st.plan, OnWholePlan(*sched, in_run, st.plan, why), eo, observer);
+}
+
+}  // namespace
+
 Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view sweep_text,
                              const std::vector<config::SweepPoint>& points,
                              const SweepOptions& options, const RunFn& run_fn) {
@@ -222,50 +374,8 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
   std::vector<PointState> states(points.size());
   results::Manifest manifest;
   manifest.config_base = options.config_base;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const config::SweepPoint& point = points[i];
-    PointState& st = states[i];
-    st.dir = dir + "/points/" + point.name;
-    st.owner = owners[i];
-    st.baseline = Baseline(point.scenario);
-    ExperimentOptions eo = PointOptions(options, spec, st.dir);
-    Result<OpenedFolder> opened = OpenFolder(point.scenario, point.config_text, eo);
-    if (!opened.ok()) return opened.status();
-    st.inputs = std::move(opened->inputs);
-    st.plan = std::move(opened->plan);
-    const std::string& cal_name = point.scenario.experiment.calibration_scenario;
-    if (st.owner != i) {  // the static scenarios (S1, S3) are the owner's: not run here
-      std::vector<PlannedRun> kept;
-      for (PlannedRun& r : st.plan.runs) {
-        if (IsStatic(point.scenario, r.scenario)) {
-          // A folder of an earlier sweep may hold one: it is not this point's.
-          NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(st.dir, r.dir, env));
-          continue;
-        }
-        r.calibration_source = false;  // needs_calibration stays: the owner's S1 calibrates
-        kept.push_back(std::move(r));
-      }
-      st.plan.runs = std::move(kept);
-      st.plan.scenarios.erase(
-          std::remove_if(st.plan.scenarios.begin(), st.plan.scenarios.end(),
-                         [&](const std::string& name) { return IsStatic(point.scenario, name); }),
-          st.plan.scenarios.end());
-      st.plan.calibrate_from_runs = false;
-      st.plan.start_order = StartOrder(st.plan.runs);
-    }
-    for (const PlannedRun& r : st.plan.runs) {
-      if (!r.complete) NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(st.dir, r.dir, env));
-    }
-    const std::size_t first_row = manifest.rows.size();
-    NOISEVSL_RETURN_IF_ERROR(AppendPlanRows(st.plan, point.scenario, point.name,
-                                            "points/" + point.name + "/", &manifest));
-    for (std::size_t k = first_row; k < manifest.rows.size(); ++k) {
-      results::ManifestRow& row = manifest.rows[k];
-      if (st.owner == i && row.scenario == cal_name) st.s1_rows.push_back(k);
-      if (st.owner != i && st.baseline && IsController(point.scenario, row.scenario))
-        row.waits_for = states[st.owner].s1_rows;
-    }
-  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+    NOISEVSL_RETURN_IF_ERROR(PlanPoint(spec, points, i, owners, options, states, manifest));
   NOISEVSL_RETURN_IF_ERROR(
       env->WriteFileAtomic(dir + "/manifest.tsv", results::ManifestTsv(manifest)));
 
@@ -273,47 +383,18 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
   result.planned_runs = manifest.rows.size();
   // The calibrations computable now (all a --plan-only sweep does besides the folders).
   std::vector<std::optional<Calibration>> calibrations(points.size());
-  const auto calibrate = [&](std::size_t i) -> Status {
-    const PointState& st = states[i];
-    // --plan-only between a scheduler's arrays: an owner's calibration from its S1 rows once
-    // they are complete, as its experiment would compute it (RunSweep computes it in Schedule).
-    if (options.plan_only && st.owner == i && st.baseline) {
-      Result<std::optional<Calibration>> cal = SharedCalibration(points[i], st, points[i], st, env);
-      if (!cal.ok()) return cal.status();
-      calibrations[i] = *cal;
-      return Status::Ok();
-    }
-    if (st.owner == i || !st.baseline) {
-      Result<std::optional<Calibration>> cal =
-          CalibrationBeforeRuns(points[i].scenario, st.plan, st.dir, env);
-      if (!cal.ok()) return cal.status();
-      calibrations[i] = *cal;
-      return Status::Ok();
-    }
+  for (std::size_t i = 0; i < points.size(); ++i) {
     Result<std::optional<Calibration>> cal =
-        SharedCalibration(points[i], st, points[st.owner], states[st.owner], env);
+        PointCalibration(points, states, i, options.plan_only, env);
     if (!cal.ok()) return cal.status();
     calibrations[i] = *cal;
-    return Status::Ok();
-  };
-  for (std::size_t i = 0; i < points.size(); ++i) NOISEVSL_RETURN_IF_ERROR(calibrate(i));
+  }
   if (options.plan_only) return result;
 
   std::unique_ptr<ExperimentObserver> stream =
       NewStreamObserver(options.progress, options.progress_interval_s, options.resume_command);
   SweepObserver observer(stream.get(), options.observer, env);
-  // Per point: the runs to do and the simulated hours they hold.
-  std::vector<ProgressSnapshot> todo(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    for (const PlannedRun& r : states[i].plan.runs) {
-      if (r.complete) {
-        ++todo[i].skipped;
-      } else {
-        ++todo[i].waiting;
-        todo[i].total_h += points[i].scenario.evaluation.duration_h;
-      }
-    }
-  }
+  const std::vector<ProgressSnapshot> todo = WorkPerPoint(points, states);
   ProgressSnapshot before;
   ResetCancel();
   // Between points too (each Schedule installs and restores its own).
@@ -321,9 +402,8 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
   struct Restore {
     ~Restore() { RestoreCancelSignalHandlers(); }
   } restore;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const config::SweepPoint& point = points[i];
-    PointState& st = states[i];
+  for (std::size_t i = 0; i < points.size() && !result.cancelled; ++i) {
+    const PointState& st = states[i];
     if (CancelRequested()) {
       result.cancelled = true;
       break;
@@ -335,68 +415,25 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
       after.total_h += todo[j].total_h;
     }
     observer.SetOthers(before, after);
-    observer.SetPoint("points/" + point.name + "/");
-    if (st.owner != i && st.baseline) NOISEVSL_RETURN_IF_ERROR(calibrate(i));
-    ExperimentOptions eo = PointOptions(options, spec, st.dir);
-
-    // A point whose owner's S1 is not complete (a failed S1 run) cannot calibrate: its
-    // controller runs fail, the others run.
-    Plan run_plan = st.plan;
-    std::vector<std::size_t> in_run;  // st.plan index of each run_plan run
-    const bool no_calibration = st.owner != i && st.baseline && !calibrations[i].has_value();
-    run_plan.runs.clear();
-    for (std::size_t k = 0; k < st.plan.runs.size(); ++k) {
-      if (no_calibration && IsController(point.scenario, st.plan.runs[k].scenario)) continue;
-      run_plan.runs.push_back(st.plan.runs[k]);
-      in_run.push_back(k);
+    observer.SetPoint("points/" + points[i].name + "/");
+    if (st.owner != i && st.baseline) {  // the owner's S1 has run by now
+      Result<std::optional<Calibration>> cal = PointCalibration(points, states, i, false, env);
+      if (!cal.ok()) return cal.status();
+      calibrations[i] = *cal;
     }
-    run_plan.start_order = StartOrder(run_plan.runs);
-    ScheduleContext ctx;
-    ctx.scenario = &point.scenario;
-    ctx.options = &eo;
-    ctx.run_fn = &run_fn;
-    ctx.inputs = st.inputs.has_value() ? &*st.inputs : nullptr;
-    ctx.calibration = calibrations[i];
-    ProcessPool pool;
-    Result<ScheduleResult> sched = Schedule(run_plan, pool, observer, ctx);
-    if (!sched.ok()) return sched.status();
-    // Back to the point's whole plan: the runs not started failed for want of a calibration.
-    ScheduleResult merged;
-    merged.cancelled = sched->cancelled;
-    merged.error = sched->error;
-    merged.calibration = sched->calibration;
-    merged.states.assign(st.plan.runs.size(), RunState::kFailed);
-    for (const PlannedRun& p : st.plan.runs) {
-      RunRecord rec;
-      rec.scenario = p.scenario;
-      rec.seed = p.seed;
-      rec.dir = p.dir;
-      rec.error = fmt::format(
-          "not run: the {} runs of point {}, which this point's calibration "
-          "needs, are not all complete",
-          point.scenario.experiment.calibration_scenario, points[st.owner].name);
-      merged.records.push_back(std::move(rec));
-    }
-    for (std::size_t k = 0; k < in_run.size(); ++k) {
-      merged.states[in_run[k]] = sched->states[k];
-      merged.records[in_run[k]] = sched->records[k];
-    }
-    InstallCancelSignalHandlers();  // Schedule restored the old ones
-    Result<ExperimentResult> finished = Finish(point.scenario, st.plan, merged, eo, observer);
+    Result<ExperimentResult> finished =
+        RunPoint(spec, points, i, st, calibrations[i], options, run_fn, observer);
     if (!finished.ok()) return finished.status();
     result.completed += finished->completed;
     result.skipped += finished->skipped;
     result.failed += finished->failed;
-    result.points.push_back({point.name, points[st.owner].name, *finished});
+    result.points.push_back({points[i].name, points[st.owner].name, *finished});
     before.done += finished->completed;
     before.failed += finished->failed;
     before.skipped += finished->skipped;
     before.done_h += todo[i].total_h;
     before.total_h += todo[i].total_h;
-    if (finished->cancelled) {
-      result.cancelled = true;
-      break;
-    }
+    result.cancelled = finished->cancelled;
   }
   if (result.cancelled) return result;
   Result<results::SweepTable> table = SweepTableFromPoints(spec, points, dir, env);
@@ -406,8 +443,7 @@ Result<SweepResult> RunSweep(const config::SweepSpec& spec, std::string_view swe
 }
 
 namespace {
-// The 24 h mean travel time through E1 + E2 of all vehicles (summary.json "mobility"), or an
-// empty MeanSd (n = 0) when the summary has none.
+
 results::MeanSd TravelTimeOfAll(const results::ScenarioSummary& sc) {
   const auto p = sc.mobility.find("24h");
   if (p == sc.mobility.end()) return {};
