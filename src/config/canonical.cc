@@ -85,10 +85,10 @@ std::string_view FlaggedName(FlaggedPolicy f) {
 
 }  // namespace
 
-std::string CanonicalText(const Scenario& s) {
-  Writer w;
-  w.Int("canonical_version", kCanonicalVersion);
-  const auto& a = s.acoustics;
+namespace {
+
+// One writer per section, in the order of the canonical text.
+void WriteAcoustics(Writer& w, const acoustics::AcousticsSpec& a) {
   w.Str("acoustics.coefficients", acoustics::CoefficientSetName(a.coefficients));
   w.Str("acoustics.surface", a.road.surface);
   w.Num("acoustics.temperature_c", a.road.temperature_c);
@@ -114,8 +114,9 @@ std::string CanonicalText(const Scenario& s) {
     w.Num("acoustics.propagation.atmosphere.humidity_pct", p.atmosphere.humidity_pct);
     w.Num("acoustics.propagation.atmosphere.pressure_pa", p.atmosphere.pressure_pa);
   }
+}
 
-  const auto& c = s.control;
+void WriteControl(Writer& w, const control::ControlSpec& c) {
   w.Num("control.window_s", c.window_s);
   w.Num("control.interval_s", c.interval_s);
   w.Int("control.persist_intervals", c.persist_intervals);
@@ -150,16 +151,18 @@ std::string CanonicalText(const Scenario& s) {
     w.Str("control.actuation.hgv_limit",
           c.actuation.hgv_limit == control::HgvLimitMode::kFactor ? "factor" : "cap");
   }
+}
 
-  const auto& co = s.corridor;
+void WriteCorridor(Writer& w, const CorridorSpec& co) {
   w.Num("corridor.warmup_m", co.warmup_m);
   w.Num("corridor.e1_m", co.e1_m);
   w.Num("corridor.e2_m", co.e2_m);
   w.Int("corridor.lanes", co.lanes);
   w.Num("corridor.lane_width_m", co.lane_width_m);
   w.Num("corridor.entry_speed_kmh", co.entry_speed_kmh);
+}
 
-  const auto& d = s.demand;
+void WriteDemand(Writer& w, const demand::DemandSpec& d) {
   w.Str("demand.bast_file_fnv1a64", fmt::format("{:016x}", d.bast_file_fnv));
   w.Str("demand.direction", d.direction);
   w.Str("demand.day", DayName(d));
@@ -185,9 +188,11 @@ std::string CanonicalText(const Scenario& s) {
     if (d.station.flat_shape) w.Str("demand.station.shape", "flat");
     for (const auto& [k, v] : d.station.class_map) w.Str("demand.station.class_map." + k, v);
   }
+}
 
-  for (std::size_t i = 0; i < s.fleet.classes.size(); ++i) {
-    const auto& v = s.fleet.classes[i];
+void WriteFleet(Writer& w, const traffic::FleetSpec& fleet) {
+  for (std::size_t i = 0; i < fleet.classes.size(); ++i) {
+    const auto& v = fleet.classes[i];
     const std::string p = fmt::format("fleet.classes[{}].", i);
     w.Str(p + "category", acoustics::CategoryName(v.category));
     w.Str(p + "vclass", v.vclass);
@@ -198,8 +203,8 @@ std::string CanonicalText(const Scenario& s) {
     // Only when set: configurations without it keep their hash.
     if (!v.emission_class.empty()) w.Str(p + "emission_class", v.emission_class);
   }
-  for (std::size_t i = 0; i < s.fleet.profiles.size(); ++i) {
-    const auto& v = s.fleet.profiles[i];
+  for (std::size_t i = 0; i < fleet.profiles.size(); ++i) {
+    const auto& v = fleet.profiles[i];
     const std::string p = fmt::format("fleet.profiles[{}].", i);
     w.Str(p + "name", v.name);
     w.Num(p + "probability", v.probability);
@@ -215,12 +220,13 @@ std::string CanonicalText(const Scenario& s) {
     w.Num(p + "lc_cooperative", v.lc_cooperative);
     w.Num(p + "lc_assertive", v.lc_assertive);
   }
-  if (!s.fleet.compliance.is_default()) {  // off (the default) writes nothing
-    w.Num("fleet.compliance.share_pct", s.fleet.compliance.share_pct);
-    w.Num("fleet.compliance.excess_pct", s.fleet.compliance.excess_pct);
+  if (!fleet.compliance.is_default()) {  // off (the default) writes nothing
+    w.Num("fleet.compliance.share_pct", fleet.compliance.share_pct);
+    w.Num("fleet.compliance.excess_pct", fleet.compliance.excess_pct);
   }
+}
 
-  const auto& e = s.evaluation;
+void WriteEvaluation(Writer& w, const EvaluationSpec& e) {
   w.Num("evaluation.receiver_offset_m", e.receiver_offset_m);
   w.Num("evaluation.receiver_height_m", e.receiver_height_m);
   w.Num("evaluation.source_height_m", e.source_height_m);
@@ -256,9 +262,11 @@ std::string CanonicalText(const Scenario& s) {
     w.Num("evaluation.indicators.event_separation_s", ind.event_separation_s);
     w.Num("evaluation.indicators.ir_k_db", ind.ir_k_db);
   }
+}
 
-  for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
-    const auto& sc = s.scenarios[i];
+void WriteScenarios(Writer& w, const std::vector<ScenarioSpec>& scenarios) {
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const auto& sc = scenarios[i];
     const std::string p = fmt::format("scenarios[{}].", i);
     w.Str(p + "name", sc.name);
     // description is cosmetic: not part of the hash.
@@ -297,12 +305,29 @@ std::string CanonicalText(const Scenario& s) {
       }
     }
   }
+}
 
-  for (std::size_t i = 0; i < s.experiment.seeds.size(); ++i) {
-    w.Int(fmt::format("experiment.seeds[{}]", i), s.experiment.seeds[i]);
+void WriteExperiment(Writer& w, const ExperimentSpec& x) {
+  for (std::size_t i = 0; i < x.seeds.size(); ++i) {
+    w.Int(fmt::format("experiment.seeds[{}]", i), x.seeds[i]);
   }
-  w.Str("experiment.calibration_scenario", s.experiment.calibration_scenario);
-  w.Int("experiment.max_teleports", s.experiment.max_teleports);
+  w.Str("experiment.calibration_scenario", x.calibration_scenario);
+  w.Int("experiment.max_teleports", x.max_teleports);
+}
+
+}  // namespace
+
+std::string CanonicalText(const Scenario& s) {
+  Writer w;
+  w.Int("canonical_version", kCanonicalVersion);
+  WriteAcoustics(w, s.acoustics);
+  WriteControl(w, s.control);
+  WriteCorridor(w, s.corridor);
+  WriteDemand(w, s.demand);
+  WriteFleet(w, s.fleet);
+  WriteEvaluation(w, s.evaluation);
+  WriteScenarios(w, s.scenarios);
+  WriteExperiment(w, s.experiment);
   return w.Take();
 }
 
