@@ -158,15 +158,15 @@ std::string TypeId(acoustics::Category category, std::string_view profile) {
   return fmt::format("c{}_{}", acoustics::CategoryName(category), profile);
 }
 
-Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
-                                 const std::vector<std::array<double, 5>>& hourly_flows_vph,
-                                 const std::string& dir, Env* env,
-                                 const std::string& netconvert_program) {
-  const config::CorridorSpec& c = scenario.corridor;
+namespace {
+
+// The few things the SUMO files need beyond the config loader's invariants; the vehicle
+// class of each CNOSSOS category (nullptr: none, and then no demand of it).
+using ClassByCategory = std::array<const traffic::VehicleClassSpec*, acoustics::kCategories>;
+Result<ClassByCategory> CheckSumoInputs(const config::Scenario& scenario,
+                                        const std::vector<std::array<double, 5>>& hourly_flows_vph) {
   const traffic::FleetSpec& fleet = scenario.fleet;
   const config::EvaluationSpec& ev = scenario.evaluation;
-
-  // Checks the few things the SUMO files need beyond the config loader's invariants.
   if (fleet.profiles.empty())
     return Status::InvalidInput("fleet.profiles: at least one driver profile is required");
   for (std::size_t i = 0; i < fleet.profiles.size(); ++i) {
@@ -176,7 +176,7 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                       i, fleet.profiles[i].name));
     }
   }
-  std::array<const traffic::VehicleClassSpec*, acoustics::kCategories> by_cat{};
+  ClassByCategory by_cat{};
   for (std::size_t i = 0; i < fleet.classes.size(); ++i) {
     const auto k = static_cast<std::size_t>(acoustics::Index(fleet.classes[i].category));
     if (by_cat[k] != nullptr) {
@@ -209,21 +209,13 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
     }
   }
 
-  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
-  SumoFiles out;
-  out.dir = dir;
-  out.net_file = Join(dir, kNet);
-  out.route_file = Join(dir, kRoutes);
-  out.vtype_file = Join(dir, kVtypes);
-  out.config_file = Join(dir, kConfig);
-  out.e1_start_m = c.warmup_m;
-  out.e2_start_m = c.warmup_m + c.e1_m;
-  out.e2_end_m = c.warmup_m + c.e1_m + c.e2_m;
-  out.lanes = c.lanes;
-  out.centreline_y_m = -0.5 * c.lanes * c.lane_width_m;
-  out.end_s = end_s;
+  return by_cat;
+}
 
-  // Network: plain XML, then netconvert.
+// The corridor's network: plain XML nodes and edges, then netconvert into a private
+// temporary folder and the net file moved into place (its generated comment stripped).
+Status WriteNetwork(const config::CorridorSpec& c, const std::string& dir, Env* env,
+                    const std::string& netconvert_program, SumoFiles& out) {
   const double speed_mps = c.entry_speed_kmh / 3.6;
   std::string nodes = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nodes>\n";
   const std::array<double, 4> xs = {0, out.e1_start_m, out.e2_start_m, out.e2_end_m};
@@ -280,7 +272,11 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   NOISEVSL_RETURN_IF_ERROR(
       env->WriteFileAtomic(out.net_file, StripGeneratedComment(std::move(*net))));
 
-  // Vehicle types: one distribution per category of the fleet, one vType per profile.
+  return Status::Ok();
+}
+
+// Vehicle types: one distribution per category of the fleet, one vType per profile.
+std::string VtypesXml(const traffic::FleetSpec& fleet, const ClassByCategory& by_cat) {
   std::string vt =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl fleet: one vTypeDistribution per "
       "CNOSSOS "
@@ -307,10 +303,18 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
     vt += "    </vTypeDistribution>\n";
   }
   vt += "</additional>\n";
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.vtype_file, vt));
+  return vt;
+}
 
-  // Demand: per simulated hour and category `number` vehicles evenly spaced; rounding
-  // carries the remainder so the cumulative count tracks the cumulative demand.
+// Demand: per simulated hour and category `number` vehicles evenly spaced; rounding
+// carries the remainder so the cumulative count tracks the cumulative demand (Poisson
+// arrivals: probability flows of the same expected count). Counts into
+// out.vehicles_per_category.
+std::string RoutesXml(const config::Scenario& scenario,
+                      const std::vector<std::array<double, 5>>& hourly_flows_vph, SumoFiles& out) {
+  const config::EvaluationSpec& ev = scenario.evaluation;
+  const double end_s = out.end_s;
+  const std::size_t hours = hourly_flows_vph.size();
   std::string rou = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl demand: simulation second 0 = "
       "{:02d}:{:02d} local "
@@ -355,10 +359,39 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
     }
   }
   rou += "</routes>\n";
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.route_file, rou));
+  return rou;
+}
 
+}  // namespace
+
+Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
+                                 const std::vector<std::array<double, 5>>& hourly_flows_vph,
+                                 const std::string& dir, Env* env,
+                                 const std::string& netconvert_program) {
+  const config::CorridorSpec& c = scenario.corridor;
+  const config::EvaluationSpec& ev = scenario.evaluation;
+  Result<ClassByCategory> by_cat = CheckSumoInputs(scenario, hourly_flows_vph);
+  if (!by_cat.ok()) return by_cat.status();
+
+  NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
+  SumoFiles out;
+  out.dir = dir;
+  out.net_file = Join(dir, kNet);
+  out.route_file = Join(dir, kRoutes);
+  out.vtype_file = Join(dir, kVtypes);
+  out.config_file = Join(dir, kConfig);
+  out.e1_start_m = c.warmup_m;
+  out.e2_start_m = c.warmup_m + c.e1_m;
+  out.e2_end_m = c.warmup_m + c.e1_m + c.e2_m;
+  out.lanes = c.lanes;
+  out.centreline_y_m = -0.5 * c.lanes * c.lane_width_m;
+  out.end_s = ev.duration_h * 3600.0;
+  NOISEVSL_RETURN_IF_ERROR(WriteNetwork(c, dir, env, netconvert_program, out));
+  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.vtype_file, VtypesXml(scenario.fleet, *by_cat)));
+  NOISEVSL_RETURN_IF_ERROR(
+      env->WriteFileAtomic(out.route_file, RoutesXml(scenario, hourly_flows_vph, out)));
   out.step_length_s = ev.step_length_s;
-  const std::string cfg = ConfigXml(kConfig, "", kVtypes, end_s, ev.step_length_s);
+  const std::string cfg = ConfigXml(kConfig, "", kVtypes, out.end_s, ev.step_length_s);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.config_file, cfg));
   return out;
 }
