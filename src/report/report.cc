@@ -159,44 +159,64 @@ std::string DemandNote(const ExperimentResults& results, const std::string& dema
       demand, paper_demand);
 }
 
-std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperResults& paper,
-                                 const ReportTables& tables, const FigureSet& figures,
-                                 const Tolerances& tol, const std::vector<std::string>& warnings) {
-  std::vector<Block> doc;
-  auto para = [&](std::string t) { doc.push_back({Block::kPara, std::move(t), "", "", {}, -1}); };
-  auto h2 = [&](std::string t) { doc.push_back({Block::kH2, std::move(t), "", "", {}, -1}); };
-  auto h3 = [&](std::string t) { doc.push_back({Block::kH3, std::move(t), "", "", {}, -1}); };
-  auto list = [&](std::vector<std::string> items) {
-    doc.push_back({Block::kList, "", "", "", std::move(items), -1});
-  };
+// The document as it is built: one method per kind of block.
+class Doc {
+ public:
+  void H1(std::string t) { Add(Block::kH1, std::move(t)); }
+  void H2(std::string t) { Add(Block::kH2, std::move(t)); }
+  void H3(std::string t) { Add(Block::kH3, std::move(t)); }
+  void Para(std::string t) { Add(Block::kPara, std::move(t)); }
+  void Quote(std::string t) { Add(Block::kQuote, std::move(t)); }
+  void Code(std::string t) { Add(Block::kCode, std::move(t)); }
+  void Table(std::string md, std::string html) {
+    blocks_.push_back({Block::kTable, "", std::move(md), std::move(html), {}, -1});
+  }
+  void List(std::vector<std::string> items) {
+    blocks_.push_back({Block::kList, "", "", "", std::move(items), -1});
+  }
+  void Figure(int index) { blocks_.push_back({Block::kFigure, "", "", "", {}, index}); }
+  std::vector<Block> Take() { return std::move(blocks_); }
 
-  const std::string demand = DemandSourceLabel(results);
-  std::vector<std::string> seeds;
-  for (auto s : results.seeds) seeds.push_back(std::to_string(s));
+ private:
+  void Add(Block::Kind kind, std::string text) {
+    blocks_.push_back({kind, std::move(text), "", "", {}, -1});
+  }
+  std::vector<Block> blocks_;
+};
 
-  doc.push_back({Block::kH1, "noisevsl results report", "", "", {}, -1});
-  std::filesystem::path folder = std::filesystem::path(results.dir).lexically_normal();
+// The experiment folder's name as a reader knows it ("." and "dir/" resolved).
+std::string FolderName(const std::string& dir) {
+  std::filesystem::path folder = std::filesystem::path(dir).lexically_normal();
   if (folder.filename().empty() || folder.filename() == ".")
     folder = std::filesystem::absolute(folder).lexically_normal();
-  std::string folder_name = folder.filename().string();
-  if (folder_name.empty()) folder_name = folder.parent_path().filename().string();
-  para(
+  std::string name = folder.filename().string();
+  if (name.empty()) name = folder.parent_path().filename().string();
+  return name;
+}
+
+void Banner(Doc& doc, const ExperimentResults& results, const PaperResults& paper,
+            const std::string& demand) {
+  std::vector<std::string> seeds;
+  for (auto s : results.seeds) seeds.push_back(std::to_string(s));
+  doc.H1("noisevsl results report");
+  doc.Para(
       fmt::format("Experiment folder `{}` · noisevsl {} · {} · configuration hash `{}` · seeds {}.",
-                  folder_name, results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
+                  FolderName(results.dir),
+                  results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
                   results.sumo_version.empty() ? "SUMO n/a" : results.sumo_version,
                   results.config_hash.empty() ? "n/a" : results.config_hash,
                   seeds.empty() ? "n/a" : Join(seeds, ", ")));
-  para(fmt::format(
+  doc.Para(fmt::format(
       "Compared with *{}*, {}; {} seeds in the paper. Every paper value is cited by table or "
       "section "
       "(source: `data/paper/paper_results.json`). All differences are *this run − paper*.",
       paper.title, paper.venue, paper.seeds));
-  doc.push_back({Block::kQuote, DemandNote(results, demand, paper.demand), "", "", {}, -1});
+  doc.Quote(DemandNote(results, demand, paper.demand));
+  if (const std::string window = EvaluationWindowNote(results); !window.empty()) doc.Quote(window);
+}
 
-  if (const std::string window = EvaluationWindowNote(results); !window.empty()) {
-    doc.push_back({Block::kQuote, window, "", "", {}, -1});
-  }
-
+// What a reader must see first: missing figures and failed scenarios.
+void Alerts(Doc& doc, const ExperimentResults& results, const FigureSet& figures) {
   std::vector<std::string> failed_scenarios;
   for (const auto& s : results.scenarios) {
     if (!s.failed) continue;
@@ -212,36 +232,25 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
                     why.empty() ? "" : "; first error: " + EscapeInput(why, 200)));
   }
   if (const std::vector<std::string> missing = figures.Missing(); !missing.empty()) {
-    doc.push_back(
-        {Block::kQuote,
-         fmt::format(
-             "**INCOMPLETE: {} of {} figures were asked for but are missing** ({}). Re-make "
-             "them with `noisevsl report` on this folder once the cause is fixed.",
-             missing.size(), figures.figures.size(), EscapeInput(Join(missing, "; "), 600)),
-         "",
-         "",
-         {},
-         -1});
+    doc.Quote(fmt::format(
+        "**INCOMPLETE: {} of {} figures were asked for but are missing** ({}). Re-make "
+        "them with `noisevsl report` on this folder once the cause is fixed.",
+        missing.size(), figures.figures.size(), EscapeInput(Join(missing, "; "), 600)));
   }
   if (!failed_scenarios.empty()) {
-    doc.push_back(
-        {Block::kQuote,
-         "**FAILED scenarios:** " + Join(failed_scenarios, ", ") +
-             ". They have no statistics: their rows show n/a and they enter no comparison.",
-         "",
-         "",
-         {},
-         -1});
+    doc.Quote("**FAILED scenarios:** " + Join(failed_scenarios, ", ") +
+              ". They have no statistics: their rows show n/a and they enter no comparison.");
   }
+}
 
-  // ---- against the paper ----
-  h2("Against the paper");
+void AgainstPaper(Doc& doc, const ReportTables& tables, const Tolerances& tol) {
+  doc.H2("Against the paper");
   int reproduced = 0, available = 0;
   for (const auto& h : tables.headlines) {
     if (h.verdict != Verdict::kNotAvailable) ++available;
     if (h.verdict == Verdict::kReproduces) ++reproduced;
   }
-  para(fmt::format(
+  doc.Para(fmt::format(
       "A headline number *reproduces* when |this run − paper| ≤ the tolerance: {:.1f} dB for ΔLeq, "
       "{:.1f} km/h for mean speeds and the S2 − S3 speed difference, {:.1f} percentage points for "
       "every stage share of a period (the table shows the largest |Δ| over the stages). The seed "
@@ -249,68 +258,70 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
       "is shown for judgement but does not enter the verdict. **{} of {} headline numbers "
       "reproduce.**",
       tol.level_db, tol.speed_kmh, tol.share_pp, reproduced, available));
-  doc.push_back({Block::kTable,
-                 "",
-                 HeadlinesMarkdown(tables.headlines),
-                 HeadlinesHtml(tables.headlines),
-                 {},
-                 -1});
+  doc.Table(HeadlinesMarkdown(tables.headlines), HeadlinesHtml(tables.headlines));
+}
 
-  // ---- runs ----
-  h2("Runs, anomalies and failures");
+void RunsSection(Doc& doc, const ExperimentResults& results) {
+  doc.H2("Runs, anomalies and failures");
   auto [runs_md, runs_html] = RunsTable(results);
-  doc.push_back({Block::kTable, "", runs_md, runs_html, {}, -1});
-  para(results.failed_runs.empty() ? "Failed runs: none."
-                                   : "Failed runs (left out of every mean and sd): " +
-                                         Join(results.failed_runs, ", ") + ".");
+  doc.Table(runs_md, runs_html);
+  doc.Para(results.failed_runs.empty() ? "Failed runs: none."
+                                       : "Failed runs (left out of every mean and sd): " +
+                                             Join(results.failed_runs, ", ") + ".");
   std::vector<std::string> anomalies;
   for (const auto& [name, count] : results.anomalies)
     anomalies.push_back(fmt::format("{}: {:.0f}", name, count));
-  para("Anomaly counts over all runs (summary.json): " +
-       (anomalies.empty() ? std::string("none reported") : Join(anomalies, ", ")) + ".");
+  doc.Para("Anomaly counts over all runs (summary.json): " +
+           (anomalies.empty() ? std::string("none reported") : Join(anomalies, ", ")) + ".");
+}
 
-  // ---- tables ----
-  h2("Tables");
-  para(
+void TablesSection(Doc& doc, const ReportTables& tables) {
+  doc.H2("Tables");
+  doc.Para(
       "Each table is also written as CSV and Markdown in `tables/`. Mean ± sample sd (n − 1) over "
       "the successful "
       "seeds; n = number of seeds (for differences: seed pairs).");
   for (const auto& t : tables.tables) {
-    h3(t.title);
+    doc.H3(t.title);
     if (t.rows.empty()) {
-      para("*No data in this experiment folder.*");
+      doc.Para("*No data in this experiment folder.*");
     } else {
-      doc.push_back({Block::kTable, "", t.ToMarkdown(), t.ToHtml(), {}, -1});
+      doc.Table(t.ToMarkdown(), t.ToHtml());
     }
-    para(t.note + fmt::format(" Files: `tables/{0}.csv`, `tables/{0}.md`.", t.id));
+    doc.Para(t.note + fmt::format(" Files: `tables/{0}.csv`, `tables/{0}.md`.", t.id));
   }
+}
 
-  // ---- figures ----
-  h2("Figures");
-  para(
+void FiguresSection(Doc& doc, const FigureSet& figures, const std::string& demand,
+                    const PaperResults& paper) {
+  doc.H2("Figures");
+  doc.Para(
       "Made with gnuplot from the data files in `figures/data/` (each figure's `.gp` script is "
       "next to its data; "
       "re-make a figure with `cd figures/data && gnuplot <name>.gp`). Colours: S1 blue, S2 orange, "
       "S3 green.");
   for (std::size_t i = 0; i < figures.figures.size(); ++i) {
     const auto& f = figures.figures[i];
-    h3(f.title);
-    doc.push_back({Block::kFigure, "", "", "", {}, static_cast<int>(i)});
+    doc.H3(f.title);
+    doc.Figure(static_cast<int>(i));
     std::string caption = f.caption;
     if (f.id == "fig2_demand")
       caption += fmt::format(" Source: {} (the paper used {}).", demand, paper.demand);
-    para(caption);
+    doc.Para(caption);
   }
+}
 
-  // ---- configuration and software ----
-  h2("Configuration");
+// The configuration, the software versions, and the notes from building the report.
+void Provenance(Doc& doc, const ExperimentResults& results,
+                const std::vector<std::string>& warnings) {
+  doc.H2("Configuration");
   if (results.config_toml.empty()) {
-    para("*config.toml is missing from the experiment folder.*");
+    doc.Para("*config.toml is missing from the experiment folder.*");
   } else {
-    para("The configuration used (`config.toml`, normalised copy written by the experiment):");
-    doc.push_back({Block::kCode, results.config_toml, "", "", {}, -1});
+    doc.Para("The configuration used (`config.toml`, normalised copy written by the experiment):");
+    doc.Code(results.config_toml);
   }
-  h2("Software");
+  doc.H2("Software");
   std::set<std::string> nv, sv;
   for (const auto& s : results.scenarios) {
     for (const auto& r : s.runs) {
@@ -318,23 +329,36 @@ std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperRe
       if (!r.sumo_version.empty()) sv.insert(r.sumo_version);
     }
   }
-  list({fmt::format("noisevsl: {} (summary.json); in run.json: {}",
-                    results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
-                    nv.empty() ? "n/a" : Join({nv.begin(), nv.end()}, ", ")),
-        fmt::format("SUMO: {} (summary.json); in run.json: {}",
-                    results.sumo_version.empty() ? "n/a" : results.sumo_version,
-                    sv.empty() ? "n/a" : Join({sv.begin(), sv.end()}, ", ")),
-        fmt::format("Report written by noisevsl {}", NOISEVSL_VERSION)});
+  doc.List({fmt::format("noisevsl: {} (summary.json); in run.json: {}",
+                        results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
+                        nv.empty() ? "n/a" : Join({nv.begin(), nv.end()}, ", ")),
+            fmt::format("SUMO: {} (summary.json); in run.json: {}",
+                        results.sumo_version.empty() ? "n/a" : results.sumo_version,
+                        sv.empty() ? "n/a" : Join({sv.begin(), sv.end()}, ", ")),
+            fmt::format("Report written by noisevsl {}", NOISEVSL_VERSION)});
   if (nv.size() > 1 || sv.size() > 1)
-    para("**Warning:** the runs were made with different software versions.");
-
-  h2("Notes from building this report");
+    doc.Para("**Warning:** the runs were made with different software versions.");
+  doc.H2("Notes from building this report");
   if (warnings.empty()) {
-    para("None: every expected file was present and consistent.");
+    doc.Para("None: every expected file was present and consistent.");
   } else {
-    list(warnings);
+    doc.List(warnings);
   }
-  return doc;
+}
+
+std::vector<Block> BuildDocument(const ExperimentResults& results, const PaperResults& paper,
+                                 const ReportTables& tables, const FigureSet& figures,
+                                 const Tolerances& tol, const std::vector<std::string>& warnings) {
+  Doc doc;
+  const std::string demand = DemandSourceLabel(results);
+  Banner(doc, results, paper, demand);
+  Alerts(doc, results, figures);
+  AgainstPaper(doc, tables, tol);
+  RunsSection(doc, results);
+  TablesSection(doc, tables);
+  FiguresSection(doc, figures, demand, paper);
+  Provenance(doc, results, warnings);
+  return doc.Take();
 }
 
 std::string FigureMarkdown(const Figure& f) {
