@@ -176,102 +176,89 @@ std::string ToolOutputForMessage(std::string_view output, std::size_t max_chars)
   return "..." + EscapeInput(tail, max_chars);
 }
 
-Result<ToolResult> RunTool(const ToolRun& run) {
-  if (run.argv.empty()) return Status::Internal("RunTool: no program");
-  const std::string& name = run.argv[0];
-  double timeout_s = run.timeout_s;
-  std::string timeout_source;
-  if (timeout_s < 0) {
-    std::lock_guard<std::mutex> lock(g_timeout_mu);
-    timeout_s = g_timeout_s;
-    timeout_source = g_timeout_source;
-  }
-  const auto cannot_run = [&](int err) {
-    std::string msg = fmt::format("cannot run {}: {}", name, std::strerror(err));
-    if (!run.not_found_hint.empty()) msg += " " + run.not_found_hint;
-    return Status::External(std::move(msg));
-  };
-  std::string path;
-  if (const int err = Resolve(name, &path); err != 0) return cannot_run(err);
+namespace {
 
-  // Everything the child needs, built before fork (no allocation after it).
-  std::vector<std::string> argv_store = run.argv;
-  argv_store[0] = name;
-  std::vector<char*> argv;
-  argv.reserve(argv_store.size() + 1);
-  for (std::string& a : argv_store) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_store;
+// Everything the child needs, built before fork (no allocation after it). Filled in place:
+// argv and envp point into the stores.
+struct ChildImage {
+  std::vector<std::string> argv_store, env_store;
+  std::vector<char*> argv, envp;
+};
+
+void BuildChildImage(const ToolRun& run, ChildImage& image) {
+  image.argv_store = run.argv;
+  image.argv.reserve(image.argv_store.size() + 1);
+  for (std::string& a : image.argv_store) image.argv.push_back(a.data());
+  image.argv.push_back(nullptr);
   for (const std::string& e : run.default_env) {
     const std::string var = e.substr(0, e.find('='));
-    if (std::getenv(var.c_str()) == nullptr) env_store.push_back(e);
+    if (std::getenv(var.c_str()) == nullptr) image.env_store.push_back(e);
   }
-  std::vector<char*> envp;
-  for (char** e = environ; e != nullptr && *e != nullptr; ++e) envp.push_back(*e);
-  for (std::string& e : env_store) envp.push_back(e.data());
-  envp.push_back(nullptr);
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) image.envp.push_back(*e);
+  for (std::string& e : image.env_store) image.envp.push_back(e.data());
+  image.envp.push_back(nullptr);
+}
 
-  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-  if (null_fd < 0) return Status::IoError(fmt::format("/dev/null: {}", std::strerror(errno)));
-  int out[2], errp[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) {
+// /dev/null for the child's stdin, and the output and exec-error pipes (CLOEXEC).
+struct ChildFds {
+  int null_fd = -1;
+  int out[2] = {-1, -1};
+  int err[2] = {-1, -1};
+  void CloseAll() {
+    for (int* fd : {&null_fd, &out[0], &out[1], &err[0], &err[1]}) {
+      if (*fd >= 0) ::close(*fd);
+      *fd = -1;
+    }
+  }
+};
+
+Status OpenChildFds(const std::string& name, ChildFds& fds) {
+  fds.null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (fds.null_fd < 0) return Status::IoError(fmt::format("/dev/null: {}", std::strerror(errno)));
+  if (::pipe2(fds.out, O_CLOEXEC) != 0 || ::pipe2(fds.err, O_CLOEXEC) != 0) {
     const int err = errno;
-    ::close(null_fd);
+    fds.CloseAll();
     return Status::IoError(
         fmt::format("cannot create a pipe for {}: {}", name, std::strerror(err)));
   }
-  if (::pipe2(errp, O_CLOEXEC) != 0) {
-    const int err = errno;
-    ::close(null_fd);
-    ::close(out[0]);
-    ::close(out[1]);
-    return Status::IoError(
-        fmt::format("cannot create a pipe for {}: {}", name, std::strerror(err)));
-  }
-  ScopedCancelHandlers handlers;
-  if (CancelRequested()) {
-    ::close(null_fd);
-    for (int fd : {out[0], out[1], errp[0], errp[1]}) ::close(fd);
-    return Status::Cancelled(fmt::format("{} not started: interrupted", name));
-  }
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ExecChild(path.c_str(), argv.data(), envp.data(), run.cwd.empty() ? nullptr : run.cwd.c_str(),
-              null_fd, out[1], errp[1], parent);
-  }
-  const int fork_err = errno;
-  ::close(null_fd);
-  ::close(out[1]);
-  ::close(errp[1]);
-  if (pid < 0) {
-    ::close(out[0]);
-    ::close(errp[0]);
-    return Status::IoError(fmt::format("cannot start {}: fork: {}", name, std::strerror(fork_err)));
-  }
-  ::setpgid(pid, pid);  // also in the child: whichever runs first
+  return Status::Ok();
+}
 
-  // exec failed? The error pipe closes at exec (CLOEXEC) or carries the errno.
+// exec failed? The error pipe closes at exec (CLOEXEC) or carries the errno (0: it ran).
+int ExecError(int err_fd) {
   int exec_err = 0;
   for (;;) {
-    const ssize_t n = ::read(errp[0], &exec_err, sizeof exec_err);
+    const ssize_t n = ::read(err_fd, &exec_err, sizeof exec_err);
     if (n < 0 && errno == EINTR) continue;
     if (n != static_cast<ssize_t>(sizeof exec_err)) exec_err = 0;
     break;
   }
-  ::close(errp[0]);
-  if (exec_err != 0) {
-    int ws = 0;
-    (void)Reap(pid, &ws, true);
-    ::close(out[0]);
-    return cannot_run(exec_err);
-  }
+  return exec_err;
+}
 
-  BoundedOutput output(run.max_output_bytes);
+// What is left in the pipe, without waiting for a grandchild that keeps it open.
+void DrainOutput(int out_fd, BoundedOutput& output) {
+  ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
+  char buf[4096];
+  for (;;) {
+    const ssize_t r = ::read(out_fd, buf, sizeof buf);
+    if (r > 0) {
+      output.Append(buf, static_cast<std::size_t>(r));
+      continue;
+    }
+    if (r < 0 && errno == EINTR) continue;
+    break;
+  }
+}
+
+enum class Stop { kNone, kTimeout, kCancel };
+
+// Reads the tool's output until it exits (its wait status in *ws); past timeout_s (> 0) or
+// on a cancel request its process group gets SIGTERM, kToolKillGrace_s later SIGKILL.
+// Closes out_fd. A signal wins over a time-out that is already being handled.
+Stop Supervise(pid_t pid, int out_fd, double timeout_s, BoundedOutput& output, int* ws) {
   const double start = Now();
-  int out_fd = out[0];
-  int ws = 0;
-  enum class Stop { kNone, kTimeout, kCancel } stop = Stop::kNone;
+  Stop stop = Stop::kNone;
   double term_sent_at = 0;
   bool killed = false;
   for (;;) {
@@ -296,8 +283,7 @@ Result<ToolResult> RunTool(const ToolRun& run) {
       // is run once per run or figure: no busy loop, no 100 ms added to each).
       ::poll(nullptr, 0, std::min(wait_ms, 2));  // returns early on a signal (EINTR)
     }
-    if (Reap(pid, &ws, false)) break;
-    // A signal wins over a time-out that is already being handled.
+    if (Reap(pid, ws, false)) break;
     const Stop want = CancelRequested()                             ? Stop::kCancel
                       : timeout_s > 0 && Now() - start >= timeout_s ? Stop::kTimeout
                                                                     : Stop::kNone;
@@ -311,23 +297,71 @@ Result<ToolResult> RunTool(const ToolRun& run) {
       killed = true;
     }
   }
-  // Drain what is left without waiting for a grandchild that keeps the pipe open.
   if (out_fd >= 0) {
-    ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
-    char buf[4096];
-    for (;;) {
-      const ssize_t r = ::read(out_fd, buf, sizeof buf);
-      if (r > 0) {
-        output.Append(buf, static_cast<std::size_t>(r));
-        continue;
-      }
-      if (r < 0 && errno == EINTR) continue;
-      break;
-    }
+    DrainOutput(out_fd, output);
     ::close(out_fd);
   }
-  ::kill(-pid, SIGKILL);  // nothing of the tool outlives it
+  return stop;
+}
 
+}  // namespace
+
+Result<ToolResult> RunTool(const ToolRun& run) {
+  if (run.argv.empty()) return Status::Internal("RunTool: no program");
+  const std::string& name = run.argv[0];
+  double timeout_s = run.timeout_s;
+  std::string timeout_source;
+  if (timeout_s < 0) {
+    std::lock_guard<std::mutex> lock(g_timeout_mu);
+    timeout_s = g_timeout_s;
+    timeout_source = g_timeout_source;
+  }
+  const auto cannot_run = [&](int err) {
+    std::string msg = fmt::format("cannot run {}: {}", name, std::strerror(err));
+    if (!run.not_found_hint.empty()) msg += " " + run.not_found_hint;
+    return Status::External(std::move(msg));
+  };
+  std::string path;
+  if (const int err = Resolve(name, &path); err != 0) return cannot_run(err);
+  ChildImage image;
+  BuildChildImage(run, image);
+  ChildFds fds;
+  NOISEVSL_RETURN_IF_ERROR(OpenChildFds(name, fds));
+  ScopedCancelHandlers handlers;
+  if (CancelRequested()) {
+    fds.CloseAll();
+    return Status::Cancelled(fmt::format("{} not started: interrupted", name));
+  }
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ExecChild(path.c_str(), image.argv.data(), image.envp.data(),
+              run.cwd.empty() ? nullptr : run.cwd.c_str(), fds.null_fd, fds.out[1], fds.err[1],
+              parent);
+  }
+  const int fork_err = errno;
+  const int out_fd = fds.out[0], err_fd = fds.err[0];
+  fds.out[0] = fds.err[0] = -1;
+  fds.CloseAll();  // the child's ends
+  if (pid < 0) {
+    ::close(out_fd);
+    ::close(err_fd);
+    return Status::IoError(fmt::format("cannot start {}: fork: {}", name, std::strerror(fork_err)));
+  }
+  ::setpgid(pid, pid);  // also in the child: whichever runs first
+  const int exec_err = ExecError(err_fd);
+  ::close(err_fd);
+  if (exec_err != 0) {
+    int ws = 0;
+    (void)Reap(pid, &ws, true);
+    ::close(out_fd);
+    return cannot_run(exec_err);
+  }
+
+  BoundedOutput output(run.max_output_bytes);
+  int ws = 0;
+  const Stop stop = Supervise(pid, out_fd, timeout_s, output, &ws);
+  ::kill(-pid, SIGKILL);  // nothing of the tool outlives it
   if (stop == Stop::kCancel) {
     const int sig = g_cancel_signal.load();
     return Status::Cancelled(fmt::format("{} stopped: interrupted{}", name,
