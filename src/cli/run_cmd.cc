@@ -242,18 +242,139 @@ sim::SimulatorBackend* SumoBackendOrNull() {
 #endif
 }
 
+namespace {
+
+struct RunOptions {
+  std::string scenario, out, config, period_means;
+  std::uint32_t seed = 1;
+  bool quiet = false;
+  bool force = false;
+  std::string manifest;
+  std::size_t index = 0;
+};
+
+// The L̄_p a direct run's controller gets into req->period_means_dba, and where they came
+// from: --period-means, else DIR/calibration.json, else the configuration's. A controller
+// scenario under calibrate = "baseline" without either is refused: the paper calibrates the
+// S2 targets from the S1 runs, and a run does not guess them.
+Result<std::string> PeriodMeansOfRun(const RunOptions& o, const config::Scenario& scenario,
+                                     Env* env, run::RunRequest* req) {
+  const control::TargetSpec& target = scenario.control.target;
+  if (!o.period_means.empty()) {
+    auto m = ParsePeriodMeans(o.period_means, target);
+    if (!m.ok()) return Status::InvalidInput(m.status().message());
+    req->period_means_dba = m.value();
+    return std::string("--period-means");
+  }
+  if (env->FileExists(o.out + "/calibration.json")) {
+    auto m = experiment::LoadCalibration(o.out, target, scenario.hash, env);
+    if (!m.ok()) return m.status();
+    req->period_means_dba = m.value();
+    return o.out + "/calibration.json";
+  }
+  if (target.calibrate == control::TargetCalibration::kBaseline &&
+      IsControllerScenario(scenario, o.scenario)) {
+    return Status::InvalidInput(fmt::format(
+        "scenario {} needs targets: control.target.calibrate = \"baseline\" but "
+        "{}/calibration.json does not exist; run the calibration scenario first (noisevsl "
+        "experiment --scenarios {} --out {}), or pass --period-means",
+        o.scenario, o.out, scenario.experiment.calibration_scenario, o.out));
+  }
+  return std::string("configuration");
+}
+
+// The locks of a direct run (common/folder_lock.h): DIR shared (several runs may share it,
+// never with an `experiment` or `report` on it), the run folder exclusive (one run of it at
+// a time); between them the folder's configuration guard, as for `experiment`. 0 or the
+// exit code (the message printed).
+int LockRunFolders(const RunOptions& o, const config::LoadedConfig& loaded, Env* env,
+                   const std::string& run_dir, std::optional<FolderLock>* dir_lock,
+                   std::optional<FolderLock>* run_lock) {
+  const auto fail = [&](const Status& st) {
+    fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o.scenario, o.seed,
+               TerminalSafe(st.ToString()));
+    return st.ExitCode();
+  };
+  if (Status st = env->CreateDirs(o.out); !st.ok()) return fail(st);
+  Result<FolderLock> l = FolderLock::Acquire(o.out, FolderLock::Mode::kShared, "run");
+  if (!l.ok()) return fail(l.status());
+  dir_lock->emplace(std::move(*l));
+  if (Status st = experiment::ClaimFolder(o.out, loaded.scenario, loaded.text, o.force, env);
+      !st.ok()) {
+    return Fail("run", st);
+  }
+  if (Status st = CreateDirsInside(o.out, "runs/" + run::RunDirName(o.scenario, o.seed));
+      !st.ok()) {
+    return fail(st);
+  }
+  l = FolderLock::Acquire(run_dir, FolderLock::Mode::kExclusive, "run");
+  if (!l.ok()) return fail(l.status());
+  run_lock->emplace(std::move(*l));
+  return exit_code::kOk;
+}
+
+// `noisevsl run --scenario S --seed N --out DIR` (arguments present and checked by CLI11).
+int RunDirect(const RunOptions& o) {
+  sim::SimulatorBackend* backend = SumoBackendOrNull();
+  if (backend == nullptr) {
+    fmt::print(stderr, "noisevsl run: this noisevsl was built without SUMO\n");
+    return exit_code::kUsage;
+  }
+  Env* env = Env::Default();  // the one place that picks the process's Env
+  auto loaded = config::LoadConfig(o.config, env);
+  if (!loaded.ok()) return Fail("run", loaded.status());
+  const config::Scenario* scenario = &loaded->scenario;
+  // The scenario name becomes a folder name: only a scenario of the configuration (whose
+  // names are safe names, checked at load) gets that far.
+  if (!HasScenario(*scenario, o.scenario)) {
+    std::string names;
+    for (const auto& s : scenario->scenarios) names += (names.empty() ? "" : ", ") + s.name;
+    fmt::print(stderr, "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
+               QuoteInput(o.scenario), names);
+    return exit_code::kUsage;
+  }
+  run::RunRequest req;
+  req.scenario = scenario;
+  req.scenario_name = o.scenario;
+  req.seed = o.seed;
+  req.out_dir = o.out + "/runs/" + run::RunDirName(o.scenario, o.seed);
+  req.backend = backend;
+  req.env = env;
+  SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
+  Result<std::string> means_source = PeriodMeansOfRun(o, *scenario, env, &req);
+  if (!means_source.ok()) return Fail("run", means_source.status());
+  const double duration_h = scenario->evaluation.duration_h;
+  bool progress_shown = false;  // end the progress line only if one was started
+  if (!o.quiet) {
+    req.progress = [duration_h, &progress_shown](double h) {
+      progress_shown = true;
+      fmt::print(stderr, "\r  {:5.2f} / {:.2f} h simulated", h, duration_h);
+      std::fflush(stderr);
+    };
+  }
+  // Taken after the arguments are checked (a usage error writes nothing).
+  std::optional<FolderLock> dir_lock, run_lock;
+  if (int rc = LockRunFolders(o, *loaded, env, req.out_dir, &dir_lock, &run_lock); rc != 0)
+    return rc;
+  run::InstallCancelSignalHandlers();
+  const Status st = RunWatched(req, fmt::format("noisevsl run {} seed {}", o.scenario, o.seed));
+  run::RestoreCancelSignalHandlers();
+  if (progress_shown) fmt::print(stderr, "\n");
+  if (!st.ok()) {
+    fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o.scenario, o.seed,
+               TerminalSafe(st.ToString()));
+    return st.ExitCode();
+  }
+  fmt::print("{} (period means: {})\n", req.out_dir, *means_source);
+  return exit_code::kOk;
+}
+
+}  // namespace
+
 Action AddRunCommand(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "run", "Run one (scenario, seed) with SUMO into DIR/runs/<scenario>_seed<seed>/");
-  struct Options {
-    std::string scenario, out, config, period_means;
-    std::uint32_t seed = 1;
-    bool quiet = false;
-    bool force = false;
-    std::string manifest;
-    std::size_t index = 0;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<RunOptions>();
   // Either --scenario, --seed and --out, or a manifest row (--manifest, --index).
   CLI::Option* scenario_opt =
       cmd->add_option("--scenario", o->scenario, "scenario name (S1, S2, S3, ...)");
@@ -269,22 +390,19 @@ Action AddRunCommand(CLI::App& root) {
           ->check(CLI::Range(std::size_t{0}, results::kMaxManifestRows));
   manifest_opt->excludes(scenario_opt)->excludes(seed_opt)->excludes(out_opt)->needs(index_opt);
   index_opt->needs(manifest_opt);
-  cmd->add_option("--config", o->config,
-                  "configuration TOML (default: the embedded configs/paper.toml)");
+  CLI::Option* config_opt = cmd->add_option(
+      "--config", o->config, "configuration TOML (default: the embedded configs/paper.toml)");
   std::string paper_means;  // the paper's L̄_p (control::PaperPeriods) as the example
   for (const control::PeriodSpec& p : control::PaperPeriods()) {
     paper_means += fmt::format("{}{}={:.2f}", paper_means.empty() ? "" : ",", p.name,
                                p.mean_level_dba.value_or(0));
   }
-  cmd->add_option("--period-means", o->period_means,
-                  "L̄_p per period for controller scenarios, e.g. " + paper_means);
+  CLI::Option* period_opt = cmd->add_option(
+      "--period-means", o->period_means,
+      "L̄_p per period for controller scenarios, e.g. " + paper_means);
   cmd->add_flag("--quiet", o->quiet, "no progress output");
-  cmd->add_flag("--force", o->force,
-                "DIR holds another configuration's results: delete them and start anew");
-
-  CLI::Option* period_opt = cmd->get_option("--period-means");
-  CLI::Option* force_opt = cmd->get_option("--force");
-  CLI::Option* config_opt = cmd->get_option("--config");
+  CLI::Option* force_opt = cmd->add_flag(
+      "--force", o->force, "DIR holds another configuration's results: delete them and start anew");
   manifest_opt->excludes(period_opt)->excludes(force_opt)->excludes(config_opt);
 
   return [o, scenario_opt, seed_opt, out_opt]() -> int {
@@ -296,112 +414,7 @@ Action AddRunCommand(CLI::App& root) {
         return exit_code::kUsage;
       }
     }
-    sim::SimulatorBackend* backend = SumoBackendOrNull();
-    if (backend == nullptr) {
-      fmt::print(stderr, "noisevsl run: this noisevsl was built without SUMO\n");
-      return exit_code::kUsage;
-    }
-    Env* env = Env::Default();  // the one place that picks the process's Env
-    auto loaded = config::LoadConfig(o->config, env);
-    if (!loaded.ok()) {
-      fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(loaded.status().message()));
-      return loaded.status().ExitCode();
-    }
-    const config::Scenario* scenario = &loaded->scenario;
-    // The scenario name becomes a folder name: only a scenario of the configuration (whose
-    // names are safe names, checked at load) gets that far.
-    if (!HasScenario(*scenario, o->scenario)) {
-      std::string names;
-      for (const auto& s : scenario->scenarios) names += (names.empty() ? "" : ", ") + s.name;
-      fmt::print(stderr,
-                 "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
-                 QuoteInput(o->scenario), names);
-      return exit_code::kUsage;
-    }
-    run::RunRequest req;
-    req.scenario = scenario;
-    req.scenario_name = o->scenario;
-    req.seed = o->seed;
-    req.out_dir = o->out + "/runs/" + run::RunDirName(o->scenario, o->seed);
-    req.backend = backend;
-    req.env = env;
-    SetToolTimeout(scenario->experiment.tool_timeout_s, "experiment.tool_timeout_s");
-    const control::TargetSpec& target = scenario->control.target;
-    std::string means_source = "configuration";
-    if (!o->period_means.empty()) {
-      auto m = ParsePeriodMeans(o->period_means, target);
-      if (!m.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(m.status().message()));
-        return exit_code::kUsage;
-      }
-      req.period_means_dba = m.value();
-      means_source = "--period-means";
-    } else if (env->FileExists(o->out + "/calibration.json")) {
-      auto m = experiment::LoadCalibration(o->out, target, scenario->hash, env);
-      if (!m.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(m.status().message()));
-        return m.status().ExitCode();
-      }
-      req.period_means_dba = m.value();
-      means_source = o->out + "/calibration.json";
-    } else if (target.calibrate == control::TargetCalibration::kBaseline &&
-               IsControllerScenario(*scenario, o->scenario)) {
-      // The paper calibrates the S2 targets from the S1 runs: refuse to guess.
-      fmt::print(stderr,
-                 "noisevsl run: scenario {} needs targets: control.target.calibrate = \"baseline\" "
-                 "but {}/calibration.json does not exist; run the calibration scenario first "
-                 "(noisevsl experiment --scenarios {} --out {}), or pass --period-means\n",
-                 o->scenario, o->out, scenario->experiment.calibration_scenario, o->out);
-      return exit_code::kUsage;
-    }
-    const double duration_h = scenario->evaluation.duration_h;
-    bool progress_shown = false;  // end the progress line only if one was started
-    if (!o->quiet) {
-      req.progress = [duration_h, &progress_shown](double h) {
-        progress_shown = true;
-        fmt::print(stderr, "\r  {:5.2f} / {:.2f} h simulated", h, duration_h);
-        std::fflush(stderr);
-      };
-    }
-    // Locks (common/folder_lock.h): DIR shared (several runs may share it, never with an
-    // `experiment` or `report` on it), the run folder exclusive (one run of it at a time).
-    // Taken after the arguments are checked (a usage error writes nothing).
-    std::optional<FolderLock> dir_lock, run_lock;
-    {
-      const auto fail = [&](const Status& st) {
-        fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed,
-                   TerminalSafe(st.ToString()));
-        return st.ExitCode();
-      };
-      if (Status st = env->CreateDirs(o->out); !st.ok()) return fail(st);
-      Result<FolderLock> l = FolderLock::Acquire(o->out, FolderLock::Mode::kShared, "run");
-      if (!l.ok()) return fail(l.status());
-      dir_lock.emplace(std::move(*l));
-      // The folder's configuration guard, as for `experiment` (config_hash.txt, the runs).
-      if (Status st = experiment::ClaimFolder(o->out, *scenario, loaded->text, o->force, env);
-          !st.ok()) {
-        fmt::print(stderr, "noisevsl run: {}\n", TerminalSafe(st.message()));
-        return st.ExitCode();
-      }
-      if (Status st = CreateDirsInside(o->out, "runs/" + run::RunDirName(o->scenario, o->seed));
-          !st.ok()) {
-        return fail(st);
-      }
-      l = FolderLock::Acquire(req.out_dir, FolderLock::Mode::kExclusive, "run");
-      if (!l.ok()) return fail(l.status());
-      run_lock.emplace(std::move(*l));
-    }
-    run::InstallCancelSignalHandlers();
-    const Status st = RunWatched(req, fmt::format("noisevsl run {} seed {}", o->scenario, o->seed));
-    run::RestoreCancelSignalHandlers();
-    if (progress_shown) fmt::print(stderr, "\n");
-    if (!st.ok()) {
-      fmt::print(stderr, "noisevsl run {} seed {}: {}\n", o->scenario, o->seed,
-                 TerminalSafe(st.ToString()));
-      return st.ExitCode();
-    }
-    fmt::print("{} (period means: {})\n", req.out_dir, means_source);
-    return exit_code::kOk;
+    return RunDirect(*o);
   };
 }
 
