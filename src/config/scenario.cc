@@ -374,6 +374,62 @@ void ReadCorridor(TableReader r, CorridorSpec* c) {
 // options. The file is read and the station's values are checked here, at `config check`.
 // Every key is optional: without the table the station is the default's (the built-in
 // A 66 statistics, demand::kDefaultStationNumber).
+// A data file a configuration names (the one rule "built-in copy or file" for data files):
+// the built-in copy when the name is `builtin_name`, else the file resolved against
+// base_dir, checked with stat before it is opened (a FIFO would block, a device never end),
+// at most max_bytes, and read through env. An error is reported at `key` of `r`; nullopt.
+struct DataFileRule {
+  std::string_view what;  // "the demand file"
+  std::string_view builtin_name;
+  std::string_view builtin_contents;
+  std::uintmax_t max_bytes = 0;
+  std::string_view too_large_note;  // appended to the size message ("" = none)
+};
+struct DataFile {
+  std::string path;  // the resolved path, or builtin_name
+  std::string contents;
+};
+
+std::optional<DataFile> ReadDataFile(TableReader& r, std::string_view key,
+                                     const std::string& name, const DataFileRule& rule,
+                                     const std::string& base_dir, Env* env) {
+  if (name == rule.builtin_name) return DataFile{name, std::string(rule.builtin_contents)};
+  std::filesystem::path p(name);
+  if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+  p = p.lexically_normal();
+  const std::string shown =
+      fmt::format("{} (resolved against {})", QuoteInput(p.string(), internal::kMaxPathChars),
+                  QuoteInput(base_dir, internal::kMaxPathChars));
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(p, ec);
+  if (ec || !std::filesystem::exists(st)) {
+    r.Error(key, fmt::format("cannot read {} {}: no such file", rule.what, shown));
+    return std::nullopt;
+  }
+  if (!std::filesystem::is_regular_file(st)) {
+    const char* what = std::filesystem::is_directory(st) ? "a folder"
+                       : std::filesystem::is_fifo(st)    ? "a FIFO (named pipe)"
+                       : std::filesystem::is_socket(st)  ? "a socket"
+                                                         : "a device";
+    r.Error(key, fmt::format("cannot read {} {}: it is {}, not a regular file", rule.what, shown,
+                             what));
+    return std::nullopt;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(p, ec);
+  if (!ec && size > rule.max_bytes) {
+    r.Error(key, fmt::format("{} {} has {} bytes, more than {} MB{}", rule.what, shown, size,
+                             rule.max_bytes >> 20, rule.too_large_note));
+    return std::nullopt;
+  }
+  auto contents = env->ReadFile(p.string());
+  if (!contents.ok()) {
+    r.Error(key, fmt::format("cannot read {} {}: {}", rule.what, shown,
+                             EscapeInput(contents.status().message(), 2 * internal::kMaxPathChars)));
+    return std::nullopt;
+  }
+  return DataFile{p.string(), std::move(contents).value()};
+}
+
 void ReadStation(TableReader t, demand::StationSpec* st, const std::string& direction,
                  const std::string& base_dir, Env* env) {
   std::string file = std::string(embedded::kStationsA66Name);
@@ -408,45 +464,12 @@ void ReadStation(TableReader t, demand::StationSpec* st, const std::string& dire
   }
   t.Finish();
 
-  std::string contents;
-  if (file == embedded::kStationsA66Name) {
-    st->file = file;
-    contents = std::string(embedded::StationsA66Csv());
-  } else {
-    std::filesystem::path p(file);
-    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    p = p.lexically_normal();
-    const std::string shown =
-        fmt::format("{} (resolved against {})", QuoteInput(p.string(), internal::kMaxPathChars),
-                    QuoteInput(base_dir, internal::kMaxPathChars));
-    std::error_code ec;
-    const std::filesystem::file_status fst = std::filesystem::status(p, ec);
-    if (ec || !std::filesystem::exists(fst)) {
-      t.Error("file",
-              fmt::format("cannot read the station statistics file {}: no such file", shown));
-      return;
-    }
-    if (!std::filesystem::is_regular_file(fst)) {
-      t.Error("file",
-              fmt::format("cannot read the station statistics file {}: not a regular file", shown));
-      return;
-    }
-    const std::uintmax_t size = std::filesystem::file_size(p, ec);
-    if (!ec && size > demand::kMaxStationFileBytes) {
-      t.Error("file", fmt::format("the station statistics file {} has {} bytes, more than {} MB",
-                                  shown, size, demand::kMaxStationFileBytes >> 20));
-      return;
-    }
-    auto read = env->ReadFile(p.string());
-    if (!read.ok()) {
-      t.Error("file",
-              fmt::format("cannot read the station statistics file {}: {}", shown,
-                          EscapeInput(read.status().message(), 2 * internal::kMaxPathChars)));
-      return;
-    }
-    st->file = p.string();
-    contents = std::move(read).value();
-  }
+  const DataFileRule rule{"the station statistics file", embedded::kStationsA66Name,
+                          embedded::StationsA66Csv(), demand::kMaxStationFileBytes, ""};
+  std::optional<DataFile> data = ReadDataFile(t, "file", file, rule, base_dir, env);
+  if (!data) return;
+  st->file = data->path;
+  const std::string& contents = data->contents;
   st->file_fnv = Fnv1a64(contents);
   auto table = demand::ParseStationStatsCsv(
       contents, st->file == embedded::kStationsA66Name
@@ -467,12 +490,7 @@ void ReadStation(TableReader t, demand::StationSpec* st, const std::string& dire
   if (!in.ok()) t.Error("number", in.status().message());
 }
 
-void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* env) {
-  d->bast_file = std::string(embedded::kBastDefaultName);
-  std::string file;
-  if (r.String("bast_file", &file, true)) d->bast_file = file;
-  static constexpr std::array<std::string_view, 2> kDirs = {"R1", "R2"};
-  r.Choice("direction", &d->direction, kDirs);
+void ReadDemandDay(TableReader& r, DemandSpec* d) {
   std::string day;
   if (r.String("day", &day)) {
     if (day == "tue-thu") {
@@ -496,18 +514,11 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
                           QuoteInput(day)));
     }
   }
-  static constexpr std::array<std::string_view, 3> kFlagged = {"use", "skip", "fail"};
-  std::string flagged;
-  if (r.Choice("flagged", &flagged, kFlagged)) {
-    d->flagged = flagged == "use"    ? FlaggedPolicy::kUse
-                 : flagged == "skip" ? FlaggedPolicy::kSkip
-                                     : FlaggedPolicy::kFail;
-  }
-  // ≥ 0.01: a smaller scale empties the road (every level null); ≤ 10: ten times the
-  // measured demand already exceeds any corridor's capacity (8 lanes) many times over.
-  r.Number("scale", &d->scale, Range::Closed(0.01, 10));
-  // Heavy share (docs/demand.md §Heavy-vehicle share): 0..95 % (under "light" a share of
-  // 100 % would need infinitely many heavy vehicles).
+}
+
+// Heavy share (docs/demand.md §Heavy-vehicle share): 0..95 % (under "light" a share of 100 %
+// would need infinitely many heavy vehicles).
+void ReadHeavyShare(TableReader& r, DemandSpec* d) {
   if (r.Has("heavy_share_pct")) {
     double pct = 0;
     if (r.Number("heavy_share_pct", &pct, Range::Closed(0, 95))) d->heavy_share_pct = pct;
@@ -520,6 +531,9 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
     if (!r.Has("heavy_share_pct"))
       r.Error("heavy_share_keep", "only with heavy_share_pct (what the share keeps constant)");
   }
+}
+
+void ReadClassMap(TableReader& r, DemandSpec* d) {
   d->class_map = demand::DefaultClassMap();
   if (r.Has("class_map")) {
     TableReader m = r.Sub("class_map");
@@ -549,6 +563,47 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
     }
     m.Finish();
   }
+}
+
+// The hourly demand file: the built-in copy or a BASt hourly file (its header checked now,
+// at `config check` time); its digest enters the hash.
+void ReadBastFile(TableReader& r, DemandSpec* d, const std::string& base_dir, Env* env) {
+  const DataFileRule rule{"the demand file", embedded::kBastDefaultName,
+                          embedded::BastDefaultCsv(), kMaxBastFileBytes,
+                          ": not a BASt hourly file of one station"};
+  std::optional<DataFile> data = ReadDataFile(r, "bast_file", d->bast_file, rule, base_dir, env);
+  if (!data) return;
+  d->bast_file = data->path;
+  if (d->bast_file != embedded::kBastDefaultName) {
+    const std::string file_name = std::filesystem::path(d->bast_file).filename().string();
+    if (std::string problem = demand::BastHeaderProblem(data->contents, file_name);
+        !problem.empty()) {
+      r.Error("bast_file", fmt::format("not a BASt hourly file: {}", problem));
+      return;
+    }
+  }
+  d->bast_file_fnv = Fnv1a64(data->contents);
+}
+
+void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* env) {
+  d->bast_file = std::string(embedded::kBastDefaultName);
+  std::string file;
+  if (r.String("bast_file", &file, true)) d->bast_file = file;
+  static constexpr std::array<std::string_view, 2> kDirs = {"R1", "R2"};
+  r.Choice("direction", &d->direction, kDirs);
+  ReadDemandDay(r, d);
+  static constexpr std::array<std::string_view, 3> kFlagged = {"use", "skip", "fail"};
+  std::string flagged;
+  if (r.Choice("flagged", &flagged, kFlagged)) {
+    d->flagged = flagged == "use"    ? FlaggedPolicy::kUse
+                 : flagged == "skip" ? FlaggedPolicy::kSkip
+                                     : FlaggedPolicy::kFail;
+  }
+  // ≥ 0.01: a smaller scale empties the road (every level null); ≤ 10: ten times the
+  // measured demand already exceeds any corridor's capacity (8 lanes) many times over.
+  r.Number("scale", &d->scale, Range::Closed(0.01, 10));
+  ReadHeavyShare(r, d);
+  ReadClassMap(r, d);
   {
     TableReader c = r.Sub("calibrate_to_dba");
     if (c.table() != nullptr) {
@@ -582,58 +637,7 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
   }
   r.Finish();
 
-  // Resolve and read the demand file (its digest enters the hash), and check that it is
-  // BASt hourly data (its header) now, at `config check` time.
-  if (d->bast_file == embedded::kBastDefaultName) {
-    d->bast_file_fnv = Fnv1a64(embedded::BastDefaultCsv());
-    return;
-  }
-  std::filesystem::path p(d->bast_file);
-  if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-  p = p.lexically_normal();
-  d->bast_file = p.string();
-  const std::string shown =
-      fmt::format("{} (resolved against {})", QuoteInput(d->bast_file, internal::kMaxPathChars),
-                  QuoteInput(base_dir, internal::kMaxPathChars));
-  // stat, not open: opening a FIFO for reading blocks until a writer comes, and a device
-  // such as /dev/zero never ends.
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(p, ec);
-  if (ec || !std::filesystem::exists(st)) {
-    r.Error("bast_file", fmt::format("cannot read the demand file {}: no such file", shown));
-    return;
-  }
-  if (!std::filesystem::is_regular_file(st)) {
-    const char* what = std::filesystem::is_directory(st) ? "a folder"
-                       : std::filesystem::is_fifo(st)    ? "a FIFO (named pipe)"
-                       : std::filesystem::is_socket(st)  ? "a socket"
-                                                         : "a device";
-    r.Error("bast_file", fmt::format("cannot read the demand file {}: it is {}, not a regular file",
-                                     shown, what));
-    return;
-  }
-  const std::uintmax_t size = std::filesystem::file_size(p, ec);
-  if (!ec && size > kMaxBastFileBytes) {
-    r.Error("bast_file",
-            fmt::format(
-                "the demand file {} has {} bytes, more than {} MB: not a BASt hourly file of one "
-                "station",
-                shown, size, kMaxBastFileBytes >> 20));
-    return;
-  }
-  auto contents = env->ReadFile(d->bast_file);
-  if (!contents.ok()) {
-    r.Error("bast_file",
-            fmt::format("cannot read the demand file {}: {}", shown,
-                        EscapeInput(contents.status().message(), 2 * internal::kMaxPathChars)));
-    return;
-  }
-  if (std::string problem = demand::BastHeaderProblem(*contents, p.filename().string());
-      !problem.empty()) {
-    r.Error("bast_file", fmt::format("not a BASt hourly file: {}", problem));
-    return;
-  }
-  d->bast_file_fnv = Fnv1a64(*contents);
+  ReadBastFile(r, d, base_dir, env);
 }
 
 void ReadFleet(TableReader r, FleetSpec* f) {
