@@ -227,9 +227,8 @@ Status DropSharedRuns(const config::SweepPoint& point, PointState& st, Env* env)
 // Point i's folder opened and planned, its partial runs deleted, its rows appended to
 // `manifest` (a controller row of a sharing point waits for its owner's S1 rows).
 Status PlanPoint(const config::SweepSpec& spec, const std::vector<config::SweepPoint>& points,
-                 std::size_t i, const std::vector<std::size_t>& owners,
-                 const SweepOptions& options, std::vector<PointState>& states,
-                 results::Manifest& manifest) {
+                 std::size_t i, const std::vector<std::size_t>& owners, const SweepOptions& options,
+                 std::vector<PointState>& states, results::Manifest& manifest) {
   Env* env = options.env;
   const config::SweepPoint& point = points[i];
   PointState& st = states[i];
@@ -246,8 +245,8 @@ Status PlanPoint(const config::SweepSpec& spec, const std::vector<config::SweepP
     if (!r.complete) NOISEVSL_RETURN_IF_ERROR(RemoveTreeInside(st.dir, r.dir, env));
   }
   const std::size_t first_row = manifest.rows.size();
-  NOISEVSL_RETURN_IF_ERROR(AppendPlanRows(st.plan, point.scenario, point.name,
-                                          "points/" + point.name + "/", &manifest));
+  NOISEVSL_RETURN_IF_ERROR(
+      AppendPlanRows(st.plan, point.scenario, point.name, "points/" + point.name + "/", &manifest));
   const std::string& cal_name = point.scenario.experiment.calibration_scenario;
   for (std::size_t k = first_row; k < manifest.rows.size(); ++k) {
     results::ManifestRow& row = manifest.rows[k];

@@ -329,7 +329,8 @@ int RunDirect(const RunOptions& o) {
   if (!HasScenario(*scenario, o.scenario)) {
     std::string names;
     for (const auto& s : scenario->scenarios) names += (names.empty() ? "" : ", ") + s.name;
-    fmt::print(stderr, "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
+    fmt::print(stderr,
+               "noisevsl run: --scenario: unknown scenario {} (the configuration has: {})\n",
                QuoteInput(o.scenario), names);
     return exit_code::kUsage;
   }
@@ -397,9 +398,9 @@ Action AddRunCommand(CLI::App& root) {
     paper_means += fmt::format("{}{}={:.2f}", paper_means.empty() ? "" : ",", p.name,
                                p.mean_level_dba.value_or(0));
   }
-  CLI::Option* period_opt = cmd->add_option(
-      "--period-means", o->period_means,
-      "L̄_p per period for controller scenarios, e.g. " + paper_means);
+  CLI::Option* period_opt =
+      cmd->add_option("--period-means", o->period_means,
+                      "L̄_p per period for controller scenarios, e.g. " + paper_means);
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   CLI::Option* force_opt = cmd->add_flag(
       "--force", o->force, "DIR holds another configuration's results: delete them and start anew");

@@ -390,9 +390,9 @@ struct DataFile {
   std::string contents;
 };
 
-std::optional<DataFile> ReadDataFile(TableReader& r, std::string_view key,
-                                     const std::string& name, const DataFileRule& rule,
-                                     const std::string& base_dir, Env* env) {
+std::optional<DataFile> ReadDataFile(TableReader& r, std::string_view key, const std::string& name,
+                                     const DataFileRule& rule, const std::string& base_dir,
+                                     Env* env) {
   if (name == rule.builtin_name) return DataFile{name, std::string(rule.builtin_contents)};
   std::filesystem::path p(name);
   if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
@@ -411,8 +411,8 @@ std::optional<DataFile> ReadDataFile(TableReader& r, std::string_view key,
                        : std::filesystem::is_fifo(st)    ? "a FIFO (named pipe)"
                        : std::filesystem::is_socket(st)  ? "a socket"
                                                          : "a device";
-    r.Error(key, fmt::format("cannot read {} {}: it is {}, not a regular file", rule.what, shown,
-                             what));
+    r.Error(key,
+            fmt::format("cannot read {} {}: it is {}, not a regular file", rule.what, shown, what));
     return std::nullopt;
   }
   const std::uintmax_t size = std::filesystem::file_size(p, ec);
@@ -423,8 +423,9 @@ std::optional<DataFile> ReadDataFile(TableReader& r, std::string_view key,
   }
   auto contents = env->ReadFile(p.string());
   if (!contents.ok()) {
-    r.Error(key, fmt::format("cannot read {} {}: {}", rule.what, shown,
-                             EscapeInput(contents.status().message(), 2 * internal::kMaxPathChars)));
+    r.Error(key,
+            fmt::format("cannot read {} {}: {}", rule.what, shown,
+                        EscapeInput(contents.status().message(), 2 * internal::kMaxPathChars)));
     return std::nullopt;
   }
   return DataFile{p.string(), std::move(contents).value()};
@@ -568,9 +569,8 @@ void ReadClassMap(TableReader& r, DemandSpec* d) {
 // The hourly demand file: the built-in copy or a BASt hourly file (its header checked now,
 // at `config check` time); its digest enters the hash.
 void ReadBastFile(TableReader& r, DemandSpec* d, const std::string& base_dir, Env* env) {
-  const DataFileRule rule{"the demand file", embedded::kBastDefaultName,
-                          embedded::BastDefaultCsv(), kMaxBastFileBytes,
-                          ": not a BASt hourly file of one station"};
+  const DataFileRule rule{"the demand file", embedded::kBastDefaultName, embedded::BastDefaultCsv(),
+                          kMaxBastFileBytes, ": not a BASt hourly file of one station"};
   std::optional<DataFile> data = ReadDataFile(r, "bast_file", d->bast_file, rule, base_dir, env);
   if (!data) return;
   d->bast_file = data->path;

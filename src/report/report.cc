@@ -199,13 +199,12 @@ void Banner(Doc& doc, const ExperimentResults& results, const PaperResults& pape
   std::vector<std::string> seeds;
   for (auto s : results.seeds) seeds.push_back(std::to_string(s));
   doc.H1("noisevsl results report");
-  doc.Para(
-      fmt::format("Experiment folder `{}` · noisevsl {} · {} · configuration hash `{}` · seeds {}.",
-                  FolderName(results.dir),
-                  results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
-                  results.sumo_version.empty() ? "SUMO n/a" : results.sumo_version,
-                  results.config_hash.empty() ? "n/a" : results.config_hash,
-                  seeds.empty() ? "n/a" : Join(seeds, ", ")));
+  doc.Para(fmt::format(
+      "Experiment folder `{}` · noisevsl {} · {} · configuration hash `{}` · seeds {}.",
+      FolderName(results.dir), results.noisevsl_version.empty() ? "n/a" : results.noisevsl_version,
+      results.sumo_version.empty() ? "SUMO n/a" : results.sumo_version,
+      results.config_hash.empty() ? "n/a" : results.config_hash,
+      seeds.empty() ? "n/a" : Join(seeds, ", ")));
   doc.Para(fmt::format(
       "Compared with *{}*, {}; {} seeds in the paper. Every paper value is cited by table or "
       "section "
@@ -232,10 +231,10 @@ void Alerts(Doc& doc, const ExperimentResults& results, const FigureSet& figures
                     why.empty() ? "" : "; first error: " + EscapeInput(why, 200)));
   }
   if (const std::vector<std::string> missing = figures.Missing(); !missing.empty()) {
-    doc.Quote(fmt::format(
-        "**INCOMPLETE: {} of {} figures were asked for but are missing** ({}). Re-make "
-        "them with `noisevsl report` on this folder once the cause is fixed.",
-        missing.size(), figures.figures.size(), EscapeInput(Join(missing, "; "), 600)));
+    doc.Quote(
+        fmt::format("**INCOMPLETE: {} of {} figures were asked for but are missing** ({}). Re-make "
+                    "them with `noisevsl report` on this folder once the cause is fixed.",
+                    missing.size(), figures.figures.size(), EscapeInput(Join(missing, "; "), 600)));
   }
   if (!failed_scenarios.empty()) {
     doc.Quote("**FAILED scenarios:** " + Join(failed_scenarios, ", ") +

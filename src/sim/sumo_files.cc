@@ -163,8 +163,8 @@ namespace {
 // The few things the SUMO files need beyond the config loader's invariants; the vehicle
 // class of each CNOSSOS category (nullptr: none, and then no demand of it).
 using ClassByCategory = std::array<const traffic::VehicleClassSpec*, acoustics::kCategories>;
-Result<ClassByCategory> CheckSumoInputs(const config::Scenario& scenario,
-                                        const std::vector<std::array<double, 5>>& hourly_flows_vph) {
+Result<ClassByCategory> CheckSumoInputs(
+    const config::Scenario& scenario, const std::vector<std::array<double, 5>>& hourly_flows_vph) {
   const traffic::FleetSpec& fleet = scenario.fleet;
   const config::EvaluationSpec& ev = scenario.evaluation;
   if (fleet.profiles.empty())
@@ -387,7 +387,8 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   out.centreline_y_m = -0.5 * c.lanes * c.lane_width_m;
   out.end_s = ev.duration_h * 3600.0;
   NOISEVSL_RETURN_IF_ERROR(WriteNetwork(c, dir, env, netconvert_program, out));
-  NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.vtype_file, VtypesXml(scenario.fleet, *by_cat)));
+  NOISEVSL_RETURN_IF_ERROR(
+      env->WriteFileAtomic(out.vtype_file, VtypesXml(scenario.fleet, *by_cat)));
   NOISEVSL_RETURN_IF_ERROR(
       env->WriteFileAtomic(out.route_file, RoutesXml(scenario, hourly_flows_vph, out)));
   out.step_length_s = ev.step_length_s;
