@@ -38,7 +38,9 @@
 #include "noisevsl/demand/profile.h"
 #include "noisevsl/demand/station_stats.h"
 #include "noisevsl/live/csv_records.h"
+#include "noisevsl/live/line_reader.h"
 #include "noisevsl/live/records.h"
+#include "noisevsl/live/stream.h"
 #include "noisevsl/report/figures.h"
 #include "noisevsl/results/manifest.h"
 
@@ -341,83 +343,88 @@ inline Status CheckRecord(const live::Record& rec) {
   return Status::Ok();
 }
 
-// Calls fn(line, line_no) for every non-blank line of a stream, CR stripped, as
-// `noisevsl control` reads stdin; stops at and returns the first non-OK Status of fn.
+// Feeds a stream through the reader `noisevsl control` uses (live::LineSplitter, then
+// live::StreamRecords: CR stripped, blank lines skipped, the CSV header first) and calls
+// fn(line, taken) for every line that is not blank; stops at and returns the first non-OK
+// Status of fn. A header that cannot be read ends the stream with its error.
 template <typename Fn>
-Status ForEachStreamLine(std::string_view input, Fn fn) {
-  std::size_t pos = 0;
-  int line_no = 0;
-  while (pos <= input.size()) {
-    std::size_t nl = input.find('\n', pos);
-    if (nl == std::string_view::npos) nl = input.size();
-    std::string_view line = input.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++line_no;
-    while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos)
-      continue;  // blank, as in control_cmd.cc
-    NOISEVSL_RETURN_IF_ERROR(fn(line, line_no));
-  }
-  return Status::Ok();
+Status ForEachStreamLine(std::string_view input, live::StreamFormat format, Fn fn) {
+  live::StreamRecords records(format);
+  live::LineSplitter splitter;
+  Status result;
+  const live::LineSplitter::OnLine on_line = [&](const live::InputLine& l) {
+    live::StreamLine taken = records.Take(l);
+    if (taken.kind == live::StreamLine::Kind::kBlank) return true;
+    if (taken.kind == live::StreamLine::Kind::kHeaderError) {
+      result = taken.error;
+      return false;
+    }
+    result = fn(l, taken, records);
+    return result.ok();
+  };
+  if (splitter.Feed(input, on_line)) splitter.Finish(on_line);
+  return result;
 }
 
-// Live detector stream: every line to live::ParseRecordLine with one ParseContext (as
-// `noisevsl control` does: CR stripped, blank lines skipped); lines not starting with
-// '{' also to ParseIsoLocalTime.
+// The contract of a line the stream reader took: an error is InvalidInput with a message
+// (the first one kept as "line N: ..." in *first_error), a record passes CheckRecord.
+inline Status CheckTaken(const live::InputLine& l, const live::StreamLine& taken,
+                         Status* first_error) {
+  switch (taken.kind) {
+    case live::StreamLine::Kind::kMalformed:
+    case live::StreamLine::Kind::kTooLong:
+      if (!Acceptable(taken.error)) return taken.error;
+      if (first_error->ok())
+        *first_error = taken.error.WithContext(fmt::format("line {}", l.number));
+      return Status::Ok();
+    case live::StreamLine::Kind::kRecord:
+      return CheckRecord(taken.record);
+    default:
+      return Status::Ok();
+  }
+}
+
+// Live detector stream (JSON lines), as `noisevsl control` reads stdin; lines not starting
+// with '{' also to ParseIsoLocalTime (with the stream's context as it was).
 // Returns the first line's error ("line N: ...") or OK; every line's error is checked.
 inline Status RunLive(std::string_view input) {
-  live::ParseContext ctx;
   Status first_error;
-  NOISEVSL_RETURN_IF_ERROR(
-      ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
-        if (line.front() != '{') {
-          live::ParseContext time_ctx = ctx;
+  live::ParseContext before;  // the stream's context before the line
+  NOISEVSL_RETURN_IF_ERROR(ForEachStreamLine(
+      input, live::StreamFormat::kJsonLines,
+      [&](const live::InputLine& l, const live::StreamLine& taken,
+          const live::StreamRecords& records) -> Status {
+        std::string_view line = l.text;
+        if (!line.empty() && line.front() != '{' && !l.too_long) {
+          live::ParseContext time_ctx = before;
           auto t = live::ParseIsoLocalTime(line, &time_ctx);
           if (!t.ok() && !Acceptable(t.status())) return t.status();
           if (t.ok() && !(*t >= 0 && *t <= live::kMaxRecordTimeS)) {
             return Invariant("ParseIsoLocalTime: time outside [0, kMaxRecordTimeS]");
           }
         }
-        auto r = live::ParseRecordLine(line, &ctx);
-        if (!r.ok()) {
-          if (!Acceptable(r.status())) return r.status();
-          if (first_error.ok())
-            first_error = r.status().WithContext(fmt::format("line {}", line_no));
-          return Status::Ok();
-        }
-        return CheckRecord(*r);
+        before = records.context();
+        return CheckTaken(l, taken, &first_error);
       }));
   return first_error;
 }
 
 // Live detector stream as CSV (`noisevsl control --input csv`): the first non-blank line
-// to live::CsvRecordParser::Create, every later one to Parse with one ParseContext (CR
-// stripped, blank lines skipped). A parsed record's kind must match the header's layout.
-// Returns the header's error, or the first line's error ("line N: ..."), or OK.
+// is the header, every later one a record of its layout. A parsed record's kind must match
+// the header's layout. Returns the header's error, or the first line's error ("line N:
+// ..."), or OK.
 inline Status RunLiveCsv(std::string_view input) {
-  live::ParseContext ctx;
-  std::optional<live::CsvRecordParser> parser;
   Status first_error;
-  NOISEVSL_RETURN_IF_ERROR(
-      ForEachStreamLine(input, [&](std::string_view line, int line_no) -> Status {
-        if (!parser) {
-          auto p = live::CsvRecordParser::Create(line);
-          if (!p.ok()) return p.status();
-          parser = std::move(p).value();
-          return Status::Ok();
+  NOISEVSL_RETURN_IF_ERROR(ForEachStreamLine(
+      input, live::StreamFormat::kCsv,
+      [&](const live::InputLine& l, const live::StreamLine& taken,
+          const live::StreamRecords& records) -> Status {
+        if (taken.kind == live::StreamLine::Kind::kRecord) {
+          const bool aggregate = taken.record.kind == live::RecordKind::kAggregate;
+          if (aggregate != (records.csv()->layout() == live::RecordKind::kAggregate))
+            return Invariant("CsvRecordParser: record kind does not match the header's layout");
         }
-        auto r = parser->Parse(line, &ctx);
-        if (!r.ok()) {
-          if (!Acceptable(r.status())) return r.status();
-          if (first_error.ok())
-            first_error = r.status().WithContext(fmt::format("line {}", line_no));
-          return Status::Ok();
-        }
-        const bool aggregate = r->kind == live::RecordKind::kAggregate;
-        if (aggregate != (parser->layout() == live::RecordKind::kAggregate)) {
-          return Invariant("CsvRecordParser: record kind does not match the header's layout");
-        }
-        return CheckRecord(*r);
+        return CheckTaken(l, taken, &first_error);
       }));
   return first_error;
 }

@@ -26,6 +26,7 @@
 #include "noisevsl/live/line_reader.h"
 #include "noisevsl/live/live_controller.h"
 #include "noisevsl/live/records.h"
+#include "noisevsl/live/stream.h"
 
 namespace noisevsl::cli {
 namespace {
@@ -53,6 +54,123 @@ WriteState WriteLine(const std::string& line, int* err) {
 
 using Clock = std::chrono::steady_clock;
 
+// What `control` prints and decides per line of stdin.
+struct Session {
+  const Options* opt = nullptr;
+  live::LiveController* lc = nullptr;
+  live::StreamRecords* records = nullptr;
+  const WriteState* write_state = nullptr;
+  int exit_code = 0;
+  bool header_error = false;
+
+  void Report(std::int64_t line_no, const std::string& message) {
+    std::fflush(stdout);
+    fmt::print(stderr, "noisevsl control: stdin:{}: {} (record skipped)\n", line_no,
+               TerminalSafe(message));
+    if (opt->strict) exit_code = exit_code::kUsage;
+  }
+  void ReportAll(const std::vector<live::Rejection>& rejections) {
+    for (const live::Rejection& r : rejections) Report(r.line, r.status.message());
+  }
+  // False to stop reading.
+  bool OnLine(const live::InputLine& l) {
+    const live::StreamLine line = records->Take(l);
+    switch (line.kind) {
+      case live::StreamLine::Kind::kBlank:
+      case live::StreamLine::Kind::kHeader:
+        return true;
+      case live::StreamLine::Kind::kHeaderError:  // nothing can be read: one message, no summary
+        fmt::print(stderr, "noisevsl control: stdin:{}: {}\n", l.number,
+                   TerminalSafe(line.error.message()));
+        header_error = true;
+        return false;
+      case live::StreamLine::Kind::kTooLong:
+        lc->CountLine();
+        lc->CountTooLong();
+        Report(l.number, line.error.message());
+        break;
+      case live::StreamLine::Kind::kMalformed:
+        lc->CountLine();
+        lc->CountMalformed();
+        Report(l.number, line.error.message());
+        break;
+      case live::StreamLine::Kind::kRecord:
+        lc->CountLine();
+        ReportAll(lc->Add(line.record, l.number));
+        break;
+    }
+    return exit_code == 0 && *write_state == WriteState::kOk;
+  }
+};
+
+struct ReadEnd {
+  int read_errno = 0;  // read(2) failed
+  bool eof = false;
+};
+
+// stdin is read with read(2) in chunks (never stdio: a read error must not look like the
+// end of input) and, with the stall watchdog on (stall_timeout_s > 0), poll(2) with a
+// wall-clock timeout: when no record moves the stream on for that long, its clock runs on
+// with the wall clock since the last record, one control interval at a time.
+ReadEnd ReadStdin(live::LiveController& lc, double stall_timeout_s, double interval_s,
+                  live::LineSplitter& splitter, const live::LineSplitter::OnLine& on_line,
+                  const WriteState& write_state) {
+  ReadEnd end;
+  std::vector<char> buf(std::size_t{64} * 1024);
+  double accepted_time_s = lc.last_time_s();
+  Clock::time_point accepted_at = Clock::now();
+  std::optional<Clock::time_point> next_watchdog;
+  const auto after = [](double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
+  bool go_on = true;
+  while (go_on && write_state == WriteState::kOk) {
+    if (stall_timeout_s > 0 && lc.started()) {
+      if (lc.last_time_s() != accepted_time_s || !next_watchdog) {  // data moved the stream on
+        accepted_time_s = lc.last_time_s();
+        accepted_at = Clock::now();
+        next_watchdog = accepted_at + after(stall_timeout_s);
+      }
+      const auto wait =
+          std::chrono::duration_cast<std::chrono::milliseconds>(*next_watchdog - Clock::now());
+      pollfd pfd{0, POLLIN, 0};
+      const int pr =
+          ::poll(&pfd, 1, static_cast<int>(std::clamp<std::int64_t>(wait.count() + 1, 0, 1 << 30)));
+      if (pr < 0 && errno == EINTR) continue;
+      if (pr == 0) {
+        if (Clock::now() < *next_watchdog) continue;
+        const double since_s = std::chrono::duration<double>(Clock::now() - accepted_at).count();
+        lc.AdvanceTo(accepted_time_s + since_s);
+        next_watchdog = Clock::now() + after(interval_s);
+        continue;
+      }
+    }
+    const ssize_t n = ::read(0, buf.data(), buf.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      end.read_errno = errno;
+      break;
+    }
+    if (n == 0) {
+      end.eof = true;
+      break;
+    }
+    go_on = splitter.Feed(std::string_view(buf.data(), static_cast<std::size_t>(n)), on_line);
+  }
+  return end;
+}
+
+void PrintStats(const live::LiveStats& s, bool stopped_strict) {
+  fmt::print(
+      stderr,
+      "noisevsl control: {} records ({} passages, {} aggregates, {} heartbeats), {} rejected "
+      "({} malformed, {} too long, {} backwards, {} mixed kind, {} too far ahead); "
+      "{} decisions ({} without data), {} by the stall watchdog{}\n",
+      s.lines, s.passages, s.aggregates, s.heartbeats, s.rejected(), s.malformed, s.too_long,
+      s.backwards, s.mixed_kind, s.too_far_ahead, s.decisions, s.missing_intervals,
+      s.watchdog_decisions, stopped_strict ? "; stopped (--strict)" : "");
+}
+
 int Run(const Options& opt) {
   auto scenario = config::LoadScenario(opt.config, Env::Default());
   if (!scenario.ok()) {
@@ -79,137 +197,37 @@ int Run(const Options& opt) {
   std::signal(SIGPIPE, SIG_IGN);
   if (csv) write_state = WriteLine(live::IntervalCsvHeader(spec), &write_errno);
 
-  live::ParseContext ctx;
-  const bool csv_input = opt.input == "csv";
-  std::optional<live::CsvRecordParser> csv_parser;  // from the first non-blank line
-  int exit_code = 0;
-  bool header_error = false;
-  auto report = [&](std::int64_t line_no, const std::string& message) {
-    std::fflush(stdout);
-    fmt::print(stderr, "noisevsl control: stdin:{}: {} (record skipped)\n", line_no,
-               TerminalSafe(message));
-    if (opt.strict) exit_code = 2;
-  };
-  auto report_all = [&](const std::vector<live::Rejection>& rejections) {
-    for (const live::Rejection& r : rejections) report(r.line, r.status.message());
-  };
-  auto on_line = [&](const live::InputLine& l) -> bool {
-    if (l.too_long) {
-      const std::string what = fmt::format("line too long: {} bytes, the limit is {} bytes",
-                                           l.bytes, live::kMaxLineBytes);
-      if (csv_input && !csv_parser) {  // the header: nothing can be read
-        fmt::print(stderr, "noisevsl control: stdin:{}: header: {}\n", l.number,
-                   TerminalSafe(what));
-        header_error = true;
-        return false;
-      }
-      lc->CountLine();
-      lc->CountTooLong();
-      report(l.number, TerminalSafe(what));
-      return exit_code == 0 && write_state == WriteState::kOk;
-    }
-    std::string_view line = l.text;
-    while (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos) return true;  // blank line
-    if (csv_input && !csv_parser) {
-      auto p = live::CsvRecordParser::Create(line);
-      if (!p.ok()) {  // nothing can be read: one message, no summary
-        fmt::print(stderr, "noisevsl control: stdin:{}: {}\n", l.number,
-                   TerminalSafe(p.status().message()));
-        header_error = true;
-        return false;
-      }
-      csv_parser = std::move(p).value();
-      return true;
-    }
-    lc->CountLine();
-    auto rec = csv_input ? csv_parser->Parse(line, &ctx) : live::ParseRecordLine(line, &ctx);
-    if (!rec.ok()) {
-      lc->CountMalformed();
-      report(l.number, rec.status().message());
-    } else {
-      report_all(lc->Add(*rec, l.number));
-    }
-    return exit_code == 0 && write_state == WriteState::kOk;
-  };
-
-  // stdin is read with read(2) in chunks (never stdio: a read error must not look like
-  // the end of input) and, with the stall watchdog on, poll(2) with a wall-clock timeout.
+  live::StreamRecords records(opt.input == "csv" ? live::StreamFormat::kCsv
+                                                 : live::StreamFormat::kJsonLines);
+  Session session{&opt, &*lc, &records, &write_state};
+  const auto on_line = [&session](const live::InputLine& l) { return session.OnLine(l); };
   live::LineSplitter splitter;
-  std::vector<char> buf(std::size_t{64} * 1024);
-  int read_errno = 0;
-  bool eof = false;
-  double accepted_time_s = lc->last_time_s();
-  Clock::time_point accepted_at = Clock::now();
-  std::optional<Clock::time_point> next_watchdog;
-  bool go_on = true;
-  while (go_on && write_state == WriteState::kOk) {
-    if (stall_timeout_s > 0 && lc->started()) {
-      if (lc->last_time_s() != accepted_time_s || !next_watchdog) {  // data moved the stream on
-        accepted_time_s = lc->last_time_s();
-        accepted_at = Clock::now();
-        next_watchdog = accepted_at + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(stall_timeout_s));
-      }
-      const auto wait =
-          std::chrono::duration_cast<std::chrono::milliseconds>(*next_watchdog - Clock::now());
-      pollfd pfd{0, POLLIN, 0};
-      const int pr =
-          ::poll(&pfd, 1, static_cast<int>(std::clamp<std::int64_t>(wait.count() + 1, 0, 1 << 30)));
-      if (pr < 0 && errno == EINTR) continue;
-      if (pr == 0) {
-        if (Clock::now() < *next_watchdog) continue;
-        // Stalled: the stream clock runs on with the wall clock since the last record.
-        const double since_s = std::chrono::duration<double>(Clock::now() - accepted_at).count();
-        lc->AdvanceTo(accepted_time_s + since_s);
-        next_watchdog = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(spec.interval_s));
-        continue;
-      }
-    }
-    const ssize_t n = ::read(0, buf.data(), buf.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      read_errno = errno;
-      break;
-    }
-    if (n == 0) {
-      eof = true;
-      break;
-    }
-    go_on = splitter.Feed(std::string_view(buf.data(), static_cast<std::size_t>(n)), on_line);
-  }
-  if (header_error) return exit_code::kUsage;
+  const ReadEnd end =
+      ReadStdin(*lc, stall_timeout_s, spec.interval_s, splitter, on_line, write_state);
+  if (session.header_error) return exit_code::kUsage;
   if (write_state == WriteState::kPipeClosed)
     return exit_code::kIo;  // reader went away: quiet, I/O exit code
-  if (read_errno != 0) {
+  if (end.read_errno != 0) {
     std::fflush(stdout);
     fmt::print(stderr,
                "noisevsl control: cannot read stdin: {} (after line {}; the open interval is not "
                "decided)\n",
-               std::strerror(read_errno), splitter.lines());
+               std::strerror(end.read_errno), splitter.lines());
     return exit_code::kIo;
   }
-  if (eof && exit_code == 0 && splitter.Finish(on_line) && !header_error && exit_code == 0) {
-    report_all(lc->Finish());
+  if (end.eof && session.exit_code == 0 && splitter.Finish(on_line) && !session.header_error &&
+      session.exit_code == 0) {
+    session.ReportAll(lc->Finish());
   }
-  if (header_error) return exit_code::kUsage;
+  if (session.header_error) return exit_code::kUsage;
   if (write_state == WriteState::kPipeClosed) return exit_code::kIo;
   if (write_state == WriteState::kError) {
     fmt::print(stderr, "noisevsl control: cannot write to stdout: {}\n",
                std::strerror(write_errno));
     return exit_code::kIo;
   }
-  const live::LiveStats& s = lc->stats();
-  fmt::print(
-      stderr,
-      "noisevsl control: {} records ({} passages, {} aggregates, {} heartbeats), {} rejected "
-      "({} malformed, {} too long, {} backwards, {} mixed kind, {} too far ahead); "
-      "{} decisions ({} without data), {} by the stall watchdog{}\n",
-      s.lines, s.passages, s.aggregates, s.heartbeats, s.rejected(), s.malformed, s.too_long,
-      s.backwards, s.mixed_kind, s.too_far_ahead, s.decisions, s.missing_intervals,
-      s.watchdog_decisions, exit_code == 2 ? "; stopped (--strict)" : "");
-  return exit_code;
+  PrintStats(lc->stats(), session.exit_code == exit_code::kUsage);
+  return session.exit_code;
 }
 
 }  // namespace
