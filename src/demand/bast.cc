@@ -11,6 +11,7 @@
 
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"
+#include "noisevsl/common/fields.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast_header.h"
 
@@ -52,17 +53,8 @@ std::string BaseName(const std::string& path) {
 }
 
 void SplitFields(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t pos = line.find(';', start);
-    if (pos == std::string_view::npos) {
-      out.push_back(Strip(line.substr(start)));
-      return;
-    }
-    out.push_back(Strip(line.substr(start, pos - start)));
-    start = pos + 1;
-  }
+  SplitPlainFields(line, ';', &out);
+  for (std::string_view& f : out) f = Strip(f);
 }
 
 bool ParseInt(std::string_view s, int& value) {

@@ -4,16 +4,11 @@
 
 #include <algorithm>
 
+#include "noisevsl/common/fields.h"
 #include "noisevsl/common/text.h"
 
 namespace noisevsl::demand {
-std::string_view StripBastField(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+std::string_view StripBastField(std::string_view s) { return TrimBlanks(s); }
 
 namespace {
 std::string_view Strip(std::string_view s) { return StripBastField(s); }

@@ -11,6 +11,7 @@
 
 #include "noisevsl/common/clock.h"
 #include "noisevsl/common/embedded.h"
+#include "noisevsl/common/fields.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast_header.h"
 
@@ -27,17 +28,8 @@ std::string_view Strip(std::string_view s) { return StripBastField(s); }
 // Splits at ';' into at most kMaxStationFields + 1 fields (one more than allowed tells the
 // caller the line is too wide).
 void SplitFields(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t start = 0;
-  while (out.size() <= kMaxStationFields) {
-    const std::size_t pos = line.find(';', start);
-    if (pos == std::string_view::npos) {
-      out.push_back(Strip(line.substr(start)));
-      return;
-    }
-    out.push_back(Strip(line.substr(start, pos - start)));
-    start = pos + 1;
-  }
+  SplitPlainFields(line, ';', &out, kMaxStationFields);
+  for (std::string_view& f : out) f = Strip(f);
 }
 
 // The numeric columns read, in StationRow order.

@@ -7,16 +7,11 @@
 #include <cstdint>
 #include <optional>
 
+#include "noisevsl/common/fields.h"
 #include "noisevsl/common/text.h"
 
 namespace noisevsl::live {
 namespace {
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
 
 // A field as quoted in messages: escaped (control bytes, invalid UTF-8), at most 40
 // characters.
@@ -71,54 +66,10 @@ Result<double> Speed(std::string_view column, std::string_view s, bool decimal_c
 }  // namespace
 
 Result<std::vector<std::string>> SplitCsvLine(std::string_view line, char delimiter) {
-  std::vector<std::string> fields;
-  std::size_t i = 0;
-  while (true) {
-    std::string field;
-    // Leading blanks before a quote are allowed (", \"x\"").
-    std::size_t j = i;
-    while (j < line.size() && (line[j] == ' ' || line[j] == '\t')) ++j;
-    if (j < line.size() && line[j] == '"') {
-      const std::size_t open = j;
-      ++j;
-      bool closed = false;
-      while (j < line.size()) {
-        if (line[j] == '"') {
-          if (j + 1 < line.size() && line[j + 1] == '"') {
-            field += '"';
-            j += 2;
-            continue;
-          }
-          closed = true;
-          ++j;
-          break;
-        }
-        field += line[j++];
-      }
-      if (!closed) {
-        return Status::InvalidInput(fmt::format("field {}: the quote at column {} does not close",
-                                                fields.size() + 1, open + 1));
-      }
-      while (j < line.size() && (line[j] == ' ' || line[j] == '\t')) ++j;
-      if (j < line.size() && line[j] != delimiter) {
-        return Status::InvalidInput(fmt::format(
-            "field {}: text after the closing quote at column {}", fields.size() + 1, j + 1));
-      }
-      i = j;
-    } else {
-      const std::size_t end = std::min(line.find(delimiter, i), line.size());
-      field = std::string(Trim(line.substr(i, end - i)));
-      i = end;
-    }
-    fields.push_back(std::move(field));
-    if (i >= line.size()) break;
-    ++i;                     // the delimiter
-    if (i == line.size()) {  // a trailing delimiter: one more, empty field
-      fields.emplace_back();
-      break;
-    }
-  }
-  return fields;
+  FieldRule rule;
+  rule.delimiter = delimiter;
+  rule.trim = true;
+  return SplitQuotedFields(line, rule);
 }
 
 Result<CsvRecordParser> CsvRecordParser::Create(std::string_view header) {

@@ -13,9 +13,9 @@ StreamLine StreamRecords::Take(const InputLine& line) {
   const bool want_header = format_ == StreamFormat::kCsv && !csv_;
   if (line.too_long) {
     out.kind = want_header ? StreamLine::Kind::kHeaderError : StreamLine::Kind::kTooLong;
-    out.error = Status::InvalidInput(fmt::format(
-        "{}line too long: {} bytes, the limit is {} bytes", want_header ? "header: " : "",
-        line.bytes, kMaxLineBytes));
+    out.error =
+        Status::InvalidInput(fmt::format("{}line too long: {} bytes, the limit is {} bytes",
+                                         want_header ? "header: " : "", line.bytes, kMaxLineBytes));
     return out;
   }
   std::string_view text = line.text;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <utility>
 
+#include "noisevsl/common/fields.h"
 #include "noisevsl/common/text.h"
 
 namespace noisevsl::results {
@@ -14,50 +15,9 @@ namespace {
 
 // Splits one line (no line break) into fields; a field that starts with '"' is quoted.
 Result<std::vector<std::string>> SplitLine(std::string_view line) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (true) {
-    if (out.size() >= kMaxCsvColumns) {
-      return Status::InvalidInput(fmt::format("more than {} fields", kMaxCsvColumns));
-    }
-    std::string field;
-    if (i < line.size() && line[i] == '"') {
-      const std::size_t open = i++;
-      bool closed = false;
-      while (i < line.size()) {
-        if (line[i] == '"') {
-          if (i + 1 < line.size() && line[i + 1] == '"') {
-            field += '"';
-            i += 2;
-            continue;
-          }
-          closed = true;
-          ++i;
-          break;
-        }
-        field += line[i++];
-      }
-      if (!closed) {
-        return Status::InvalidInput(fmt::format("field {}: the quote at column {} does not close",
-                                                out.size() + 1, open + 1));
-      }
-      if (i < line.size() && line[i] != ',') {
-        return Status::InvalidInput(fmt::format(
-            "field {}: text after the closing quote at column {}", out.size() + 1, i + 1));
-      }
-    } else {
-      const std::size_t comma = std::min(line.find(',', i), line.size());
-      field.assign(line.substr(i, comma - i));
-      i = comma;
-    }
-    out.push_back(std::move(field));
-    if (i >= line.size()) return out;
-    ++i;  // the comma
-    if (i == line.size()) {
-      out.emplace_back();  // a trailing comma: one more, empty field
-      return out;
-    }
-  }
+  FieldRule rule;
+  rule.max_fields = kMaxCsvColumns;
+  return SplitQuotedFields(line, rule);
 }
 
 }  // namespace

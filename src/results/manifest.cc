@@ -5,6 +5,7 @@
 #include <charconv>
 #include <utility>
 
+#include "noisevsl/common/fields.h"
 #include "noisevsl/common/paths.h"
 #include "noisevsl/common/text.h"
 
@@ -35,16 +36,8 @@ bool IsHash(std::string_view s) {
 
 std::vector<std::string_view> Split(std::string_view line, char sep) {
   std::vector<std::string_view> out;
-  std::size_t pos = 0;
-  for (;;) {
-    const std::size_t at = line.find(sep, pos);
-    if (at == std::string_view::npos) {
-      out.push_back(line.substr(pos));
-      return out;
-    }
-    out.push_back(line.substr(pos, at - pos));
-    pos = at + 1;
-  }
+  SplitPlainFields(line, sep, &out);
+  return out;
 }
 
 // One data row (fields already split), the expected_index-th.

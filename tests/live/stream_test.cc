@@ -1,12 +1,13 @@
 // live::StreamRecords: the lines of a detector stream as `noisevsl control` and the fuzz
 // targets take them (live/stream.h).
+#include "noisevsl/live/stream.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
 #include "noisevsl/live/line_reader.h"
-#include "noisevsl/live/stream.h"
 
 namespace noisevsl::live {
 namespace {
@@ -44,8 +45,7 @@ TEST(StreamRecords, JsonLinesSkipBlanksStripCrAndRejectBadLines) {
 }
 
 TEST(StreamRecords, CsvReadsTheFirstNonBlankLineAsItsHeader) {
-  const auto lines =
-      TakeAll("\n time,category,speed_kmh\n10,1,90\n11,2,x\n", StreamFormat::kCsv);
+  const auto lines = TakeAll("\n time,category,speed_kmh\n10,1,90\n11,2,x\n", StreamFormat::kCsv);
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[0].kind, Kind::kBlank);
   EXPECT_EQ(lines[1].kind, Kind::kHeader);
@@ -64,8 +64,9 @@ TEST(StreamRecords, AnUnreadableOrTooLongHeaderEndsTheStream) {
 }
 
 TEST(StreamRecords, ATooLongDataLineIsSkippedAndCounted) {
-  const auto lines = TakeAll(std::string(100, 'x') + "\n{\"time\": 1, \"category\": \"1\", "
-                                                     "\"speed_kmh\": 90}\n",
+  const auto lines = TakeAll(std::string(100, 'x') +
+                                 "\n{\"time\": 1, \"category\": \"1\", "
+                                 "\"speed_kmh\": 90}\n",
                              StreamFormat::kJsonLines, 60);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines[0].kind, Kind::kTooLong);
