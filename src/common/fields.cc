@@ -11,8 +11,7 @@ namespace {
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
 
 // A quoted field from line[*j] (a '"'), *j moved past its closing quote.
-Status ReadQuoted(std::string_view line, std::size_t* j, std::size_t field_no,
-                  std::string* field) {
+Status ReadQuoted(std::string_view line, std::size_t* j, std::size_t field_no, std::string* field) {
   const std::size_t open = (*j)++;
   while (*j < line.size()) {
     if (line[*j] == '"') {

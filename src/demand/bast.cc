@@ -81,6 +81,124 @@ std::optional<BastColumn> ParseBastClass(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// The columns of the header: date, weekday, day type, hour, and per direction each class's
+// count and quality flag (the classes required, the aggregates optional: table->present).
+Result<Layout> ReadLayout(const std::vector<std::string>& header, const std::string& src,
+                          BastTable* table) {
+  Layout layout;
+  for (auto& d : layout.value) d.fill(-1);
+  for (auto& d : layout.flag) d.fill(-1);
+  auto find = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  std::vector<std::string> missing;
+  auto require = [&](const std::string& name) {
+    const int i = find(name);
+    if (i < 0) missing.push_back(name);
+    return i;
+  };
+  layout.datum = require("Datum");
+  layout.wotag = require("Wotag");
+  layout.fahrtzw = require("Fahrtzw");
+  layout.stunde = require("Stunde");
+  table->present.fill(true);
+  for (int d = 0; d < 2; ++d) {
+    for (int c = 0; c < kBastColumns; ++c) {
+      const std::string name = fmt::format("{}_{}", kColumnNames[static_cast<std::size_t>(c)],
+                                           kDirections[static_cast<std::size_t>(d)]);
+      if (c < kBastClasses) {
+        layout.value[d][c] = require(name);
+        layout.flag[d][c] = require("K_" + name);
+      } else {
+        layout.value[d][c] = find(name);
+        layout.flag[d][c] = find("K_" + name);
+        if (layout.value[d][c] < 0) table->present[static_cast<std::size_t>(c)] = false;
+      }
+    }
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    return Status::InvalidInput(fmt::format(
+        "{}:1: missing column(s) {} (expected a BASt hourly file, see docs/demand.md)", src, list));
+  }
+  return layout;
+}
+
+// One data line's fields as a row; an error names the line and the column.
+Result<BastRow> ParseRow(const std::vector<std::string_view>& fields,
+                         const std::vector<std::string>& header, const Layout& layout,
+                         const std::string& src, int line_no) {
+  auto bad = [&](int column, std::string_view what) {
+    return Status::InvalidInput(
+        fmt::format("{}:{}: column {}: expected {}, got {}", src, line_no,
+                    EscapeInput(Latin1ToUtf8(header[static_cast<std::size_t>(column)])), what,
+                    QuoteInput(Latin1ToUtf8(fields[static_cast<std::size_t>(column)]))));
+  };
+  BastRow row;
+  row.line = line_no;
+  const std::string_view datum = fields[static_cast<std::size_t>(layout.datum)];
+  int yymmdd = 0;
+  if (datum.size() != 6 || !ParseInt(datum, yymmdd)) return bad(layout.datum, "a date YYMMDD");
+  row.year = 2000 + yymmdd / 10000;
+  row.month = yymmdd / 100 % 100;
+  row.day = yymmdd % 100;
+  if (row.month < 1 || row.month > 12 || row.day < 1 || row.day > 31) {
+    return bad(layout.datum, "a date YYMMDD");
+  }
+  if (!ParseInt(fields[static_cast<std::size_t>(layout.wotag)], row.weekday) || row.weekday < 1 ||
+      row.weekday > 7) {
+    return bad(layout.wotag, "a weekday 1..7");
+  }
+  const std::string_view fz = fields[static_cast<std::size_t>(layout.fahrtzw)];
+  if (fz.size() != 1 || (fz[0] != 'w' && fz[0] != 'u' && fz[0] != 's')) {
+    return bad(layout.fahrtzw, "a day type w, u or s");
+  }
+  row.day_type = fz[0];
+  if (!ParseInt(fields[static_cast<std::size_t>(layout.stunde)], row.hour) || row.hour < 1 ||
+      row.hour > 24) {
+    return bad(layout.stunde, "an hour 01..24");
+  }
+  for (int d = 0; d < 2; ++d) {
+    for (int c = 0; c < kBastColumns; ++c) {
+      const int vi = layout.value[d][c];
+      if (vi < 0) continue;
+      int count = 0;
+      if (!ParseInt(fields[static_cast<std::size_t>(vi)], count) || count < 0) {
+        return bad(vi, "an integer count");
+      }
+      row.dir[d][c].count = count;
+      const int fi = layout.flag[d][c];
+      if (fi >= 0) {
+        const std::string_view f = fields[static_cast<std::size_t>(fi)];
+        if (f.size() != 1) return bad(fi, "a one-character quality flag");
+        row.dir[d][c].flag = f[0];
+      }
+    }
+  }
+  return row;
+}
+
+// Whether a row breaks BASt's sums: Kfz = Pkw-like + Lkw-like + PmA + Son, Pkw-like = Pkw +
+// Lfw + Mot, Lkw-like = Bus + LoA + Lzg (in 64 bits: sums of counts near INT_MAX).
+bool BreaksIdentities(const BastRow& row) {
+  bool fails = false;
+  for (int d = 0; d < 2; ++d) {
+    const auto& v = row.dir[d];
+    auto n = [&](BastColumn c) { return std::int64_t{v[Col(c)].count}; };
+    fails |= n(BastColumn::kKfz) !=
+             n(BastColumn::kPlz) + n(BastColumn::kLkw) + n(BastColumn::kPmA) + n(BastColumn::kSon);
+    fails |= n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot);
+    fails |= n(BastColumn::kLkw) != n(BastColumn::kBus) + n(BastColumn::kLoA) + n(BastColumn::kLzg);
+  }
+  return fails;
+}
+
+}  // namespace
+
 Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& source_name) {
   const std::string src = EscapeInput(BaseName(source_name), 256);
   BastTable table;
@@ -110,45 +228,8 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   SplitFields(header_line, fields);
   header.reserve(fields.size());
   for (auto f : fields) header.emplace_back(f);
-
-  Layout layout;
-  for (auto& d : layout.value) d.fill(-1);
-  for (auto& d : layout.flag) d.fill(-1);
-  auto find = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  };
-  std::vector<std::string> missing;
-  auto require = [&](const std::string& name) {
-    const int i = find(name);
-    if (i < 0) missing.push_back(name);
-    return i;
-  };
-  layout.datum = require("Datum");
-  layout.wotag = require("Wotag");
-  layout.fahrtzw = require("Fahrtzw");
-  layout.stunde = require("Stunde");
-  table.present.fill(true);
-  for (int d = 0; d < 2; ++d) {
-    for (int c = 0; c < kBastColumns; ++c) {
-      const std::string name = fmt::format("{}_{}", kColumnNames[static_cast<std::size_t>(c)],
-                                           kDirections[static_cast<std::size_t>(d)]);
-      if (c < kBastClasses) {
-        layout.value[d][c] = require(name);
-        layout.flag[d][c] = require("K_" + name);
-      } else {
-        layout.value[d][c] = find(name);
-        layout.flag[d][c] = find("K_" + name);
-        if (layout.value[d][c] < 0) table.present[static_cast<std::size_t>(c)] = false;
-      }
-    }
-  }
-  if (!missing.empty()) {
-    std::string list;
-    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    return Status::InvalidInput(fmt::format(
-        "{}:1: missing column(s) {} (expected a BASt hourly file, see docs/demand.md)", src, list));
-  }
+  Result<Layout> layout = ReadLayout(header, src, &table);
+  if (!layout.ok()) return layout.status();
   const bool aggregates = table.present[Col(BastColumn::kPlz)] &&
                           table.present[Col(BastColumn::kLkw)] &&
                           table.present[Col(BastColumn::kKfz)];
@@ -157,80 +238,17 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   while (next_line(line)) {
     if (Strip(line).empty()) continue;
     SplitFields(line, fields);
-    if (fields.size() < header.size()) {
+    bool width_ok = fields.size() >= header.size();
+    for (std::size_t i = header.size(); width_ok && i < fields.size(); ++i)
+      width_ok = fields[i].empty();
+    if (!width_ok) {
       return Status::InvalidInput(fmt::format("{}:{}: expected {} ';'-separated fields, got {}",
                                               src, line_no, header.size(), fields.size()));
     }
-    for (std::size_t i = header.size(); i < fields.size(); ++i) {
-      if (!fields[i].empty()) {
-        return Status::InvalidInput(fmt::format("{}:{}: expected {} ';'-separated fields, got {}",
-                                                src, line_no, header.size(), fields.size()));
-      }
-    }
-    auto bad = [&](int column, std::string_view what) {
-      return Status::InvalidInput(
-          fmt::format("{}:{}: column {}: expected {}, got {}", src, line_no,
-                      EscapeInput(Latin1ToUtf8(header[static_cast<std::size_t>(column)])), what,
-                      QuoteInput(Latin1ToUtf8(fields[static_cast<std::size_t>(column)]))));
-    };
-    BastRow row;
-    row.line = line_no;
-    const std::string_view datum = fields[static_cast<std::size_t>(layout.datum)];
-    int yymmdd = 0;
-    if (datum.size() != 6 || !ParseInt(datum, yymmdd)) return bad(layout.datum, "a date YYMMDD");
-    row.year = 2000 + yymmdd / 10000;
-    row.month = yymmdd / 100 % 100;
-    row.day = yymmdd % 100;
-    if (row.month < 1 || row.month > 12 || row.day < 1 || row.day > 31) {
-      return bad(layout.datum, "a date YYMMDD");
-    }
-    if (!ParseInt(fields[static_cast<std::size_t>(layout.wotag)], row.weekday) || row.weekday < 1 ||
-        row.weekday > 7) {
-      return bad(layout.wotag, "a weekday 1..7");
-    }
-    const std::string_view fz = fields[static_cast<std::size_t>(layout.fahrtzw)];
-    if (fz.size() != 1 || (fz[0] != 'w' && fz[0] != 'u' && fz[0] != 's')) {
-      return bad(layout.fahrtzw, "a day type w, u or s");
-    }
-    row.day_type = fz[0];
-    if (!ParseInt(fields[static_cast<std::size_t>(layout.stunde)], row.hour) || row.hour < 1 ||
-        row.hour > 24) {
-      return bad(layout.stunde, "an hour 01..24");
-    }
-    for (int d = 0; d < 2; ++d) {
-      for (int c = 0; c < kBastColumns; ++c) {
-        const int vi = layout.value[d][c];
-        if (vi < 0) continue;
-        int count = 0;
-        if (!ParseInt(fields[static_cast<std::size_t>(vi)], count) || count < 0) {
-          return bad(vi, "an integer count");
-        }
-        row.dir[d][c].count = count;
-        const int fi = layout.flag[d][c];
-        if (fi >= 0) {
-          const std::string_view f = fields[static_cast<std::size_t>(fi)];
-          if (f.size() != 1) return bad(fi, "a one-character quality flag");
-          row.dir[d][c].flag = f[0];
-        }
-      }
-    }
-    if (aggregates) {
-      bool fails = false;
-      for (int d = 0; d < 2; ++d) {
-        const auto& v = row.dir[d];
-        auto n = [&](BastColumn c) {
-          return std::int64_t{v[Col(c)].count};
-        };  // sums of counts near INT_MAX
-        fails |= n(BastColumn::kKfz) != n(BastColumn::kPlz) + n(BastColumn::kLkw) +
-                                            n(BastColumn::kPmA) + n(BastColumn::kSon);
-        fails |=
-            n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot);
-        fails |=
-            n(BastColumn::kLkw) != n(BastColumn::kBus) + n(BastColumn::kLoA) + n(BastColumn::kLzg);
-      }
-      if (fails) ++table.identity_failures;
-    }
-    table.rows.push_back(row);
+    Result<BastRow> row = ParseRow(fields, header, *layout, src, line_no);
+    if (!row.ok()) return row.status();
+    if (aggregates && BreaksIdentities(*row)) ++table.identity_failures;
+    table.rows.push_back(*row);
   }
   if (table.rows.empty()) {
     return Status::InvalidInput(fmt::format("{}: no data lines after the header", src));
