@@ -182,22 +182,20 @@ Result<BastRow> ParseRow(const std::vector<std::string_view>& fields,
   return row;
 }
 
-// Whether a row breaks BASt's sums: Kfz = Pkw-like + Lkw-like + PmA + Son, Pkw-like = Pkw +
-// Lfw + Mot, Lkw-like = Bus + LoA + Lzg (in 64 bits: sums of counts near INT_MAX).
-bool BreaksIdentities(const BastRow& row) {
-  bool fails = false;
-  for (int d = 0; d < 2; ++d) {
-    const auto& v = row.dir[d];
-    auto n = [&](BastColumn c) { return std::int64_t{v[Col(c)].count}; };
-    fails |= n(BastColumn::kKfz) !=
-             n(BastColumn::kPlz) + n(BastColumn::kLkw) + n(BastColumn::kPmA) + n(BastColumn::kSon);
-    fails |= n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot);
-    fails |= n(BastColumn::kLkw) != n(BastColumn::kBus) + n(BastColumn::kLoA) + n(BastColumn::kLzg);
-  }
-  return fails;
+}  // namespace
+
+bool BreaksBastSums(const std::array<BastValue, kBastColumns>& v) {
+  auto n = [&](BastColumn c) { return std::int64_t{v[static_cast<std::size_t>(Col(c))].count}; };
+  return n(BastColumn::kKfz) != n(BastColumn::kPlz) + n(BastColumn::kLkw) + n(BastColumn::kPmA) +
+                                    n(BastColumn::kSon) ||
+         n(BastColumn::kPlz) != n(BastColumn::kPkw) + n(BastColumn::kLfw) + n(BastColumn::kMot) ||
+         n(BastColumn::kLkw) != n(BastColumn::kBus) + n(BastColumn::kLoA) + n(BastColumn::kLzg);
 }
 
-}  // namespace
+bool HasAggregates(const BastTable& table) {
+  return table.present[Col(BastColumn::kPlz)] && table.present[Col(BastColumn::kLkw)] &&
+         table.present[Col(BastColumn::kKfz)];
+}
 
 Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& source_name) {
   const std::string src = EscapeInput(BaseName(source_name), 256);
@@ -230,9 +228,7 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   for (auto f : fields) header.emplace_back(f);
   Result<Layout> layout = ReadLayout(header, src, &table);
   if (!layout.ok()) return layout.status();
-  const bool aggregates = table.present[Col(BastColumn::kPlz)] &&
-                          table.present[Col(BastColumn::kLkw)] &&
-                          table.present[Col(BastColumn::kKfz)];
+  const bool aggregates = HasAggregates(table);
 
   std::string_view line;
   while (next_line(line)) {
@@ -247,7 +243,8 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
     }
     Result<BastRow> row = ParseRow(fields, header, *layout, src, line_no);
     if (!row.ok()) return row.status();
-    if (aggregates && BreaksIdentities(*row)) ++table.identity_failures;
+    if (aggregates && (BreaksBastSums(row->dir[0]) || BreaksBastSums(row->dir[1])))
+      ++table.identity_failures;
     table.rows.push_back(*row);
   }
   if (table.rows.empty()) {

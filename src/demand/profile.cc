@@ -66,20 +66,11 @@ bool Selected(const BastRow& r, const DemandSpec& spec, int y, int m, int d) {
 
 }  // namespace
 
-Result<DailyProfile> SelectProfile(const BastTable& table, const DemandSpec& spec,
-                                   DemandAnomalies* anomalies) {
-  DemandAnomalies local;
-  DemandAnomalies& an = anomalies ? *anomalies : local;
-  an = DemandAnomalies{};
-  const std::string& src = table.source_name;
+namespace {
 
-  int dir = -1;
-  if (spec.direction == "R1") dir = 0;
-  if (spec.direction == "R2") dir = 1;
-  if (dir < 0) {
-    return Status::InvalidInput(
-        fmt::format("demand.direction: expected \"R1\" or \"R2\", got \"{}\"", spec.direction));
-  }
+// Where each BASt class's counts go: a CNOSSOS category index, kShare or kNone
+// (demand.class_map; kUnmapped for a class it does not name).
+Result<std::array<int, kBastClasses>> ClassTargets(const DemandSpec& spec) {
   const auto class_map = spec.class_map.empty() ? DefaultClassMap() : spec.class_map;
   std::array<int, kBastClasses> target{};
   target.fill(kUnmapped);
@@ -106,87 +97,129 @@ Result<DailyProfile> SelectProfile(const BastTable& table, const DemandSpec& spe
     }
     target[Col(*cls)] = t;
   }
+  return target;
+}
 
+struct Ymd {
   int y = 0, m = 0, d = 0;
-  if (spec.day_group == DayGroup::kDate) {
-    const std::string& s = spec.date;
-    if (s.size() != 10 || s[4] != '-' || s[7] != '-' ||
-        !ParseInt(std::string_view(s).substr(0, 4), y) ||
-        !ParseInt(std::string_view(s).substr(5, 2), m) ||
-        !ParseInt(std::string_view(s).substr(8, 2), d)) {
-      return Status::InvalidInput(
-          fmt::format("demand.day: expected a date YYYY-MM-DD, got \"{}\"", s));
+};
+
+// demand.day = "YYYY-MM-DD" as numbers (zeros for a day group).
+Result<Ymd> SelectedDate(const DemandSpec& spec) {
+  Ymd date;
+  if (spec.day_group != DayGroup::kDate) return date;
+  const std::string& s = spec.date;
+  if (s.size() != 10 || s[4] != '-' || s[7] != '-' ||
+      !ParseInt(std::string_view(s).substr(0, 4), date.y) ||
+      !ParseInt(std::string_view(s).substr(5, 2), date.m) ||
+      !ParseInt(std::string_view(s).substr(8, 2), date.d)) {
+    return Status::InvalidInput(
+        fmt::format("demand.day: expected a date YYYY-MM-DD, got \"{}\"", s));
+  }
+  return date;
+}
+
+// One hour's counts of one direction by CNOSSOS category: "share" classes spread over the
+// light and heavy ones in proportion (as light when there are none), unmapped and "none"
+// classes dropped (counted in `an`).
+std::array<double, acoustics::kCategories> HourByCategory(
+    const std::array<BastValue, kBastColumns>& v, const std::array<int, kBastClasses>& target,
+    DemandAnomalies& an, std::array<bool, kBastClasses>& unmapped_seen) {
+  std::array<double, acoustics::kCategories> q{};
+  double share = 0;
+  for (int c = 0; c < kBastClasses; ++c) {
+    const double count = v[static_cast<std::size_t>(c)].count;
+    const int t = target[static_cast<std::size_t>(c)];
+    if (t >= 0) {
+      q[static_cast<std::size_t>(t)] += count;
+    } else if (t == kShare) {
+      share += count;
+    } else {
+      an.dropped_vehicles += count;
+      if (t == kUnmapped && count > 0) unmapped_seen[static_cast<std::size_t>(c)] = true;
     }
   }
+  if (share > 0) {
+    const double base = q[0] + q[1] + q[2];
+    if (base > 0) {
+      const double f = share / base;
+      for (int k = 0; k < 3; ++k) q[static_cast<std::size_t>(k)] *= 1.0 + f;
+    } else {
+      q[0] += share;  // no light/heavy vehicles that hour: count them as light
+    }
+  }
+  return q;
+}
+
+// The flags of one hour of one direction: counted in `an`; under demand.flagged = "fail" an
+// error naming the first flagged column; true when the hour is to be skipped ("skip").
+Result<bool> SkipFlaggedHour(const BastRow& r, const std::array<BastValue, kBastColumns>& v,
+                             const DemandSpec& spec, const std::string& src, DemandAnomalies& an) {
+  int flagged = 0;
+  bool clock = false;
+  int first_flagged = -1;
+  for (int c = 0; c < kBastClasses; ++c) {
+    const char f = v[static_cast<std::size_t>(c)].flag;
+    if (f == 'z') clock = true;
+    if (!IsRealDataFlag(f)) {
+      ++flagged;
+      if (first_flagged < 0) first_flagged = c;
+    }
+  }
+  an.flagged_values += flagged;
+  if (clock) ++an.clock_change_hours;
+  if (flagged == 0) return false;
+  if (spec.flagged == FlaggedPolicy::kFail) {
+    return Status::InvalidInput(fmt::format(
+        "{}:{}: column K_{}_{}: flagged value '{}' (demand.flagged = \"fail\"; use \"use\" or "
+        "\"skip\")",
+        src, r.line, BastColumnName(static_cast<BastColumn>(first_flagged)), spec.direction,
+        EscapeInput(
+            Latin1ToUtf8(std::string(1, v[static_cast<std::size_t>(first_flagged)].flag)))));
+  }
+  if (spec.flagged == FlaggedPolicy::kSkip) {
+    ++an.skipped_hours;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Result<DailyProfile> SelectProfile(const BastTable& table, const DemandSpec& spec,
+                                   DemandAnomalies* anomalies) {
+  DemandAnomalies local;
+  DemandAnomalies& an = anomalies ? *anomalies : local;
+  an = DemandAnomalies{};
+  const std::string& src = table.source_name;
+
+  int dir = -1;
+  if (spec.direction == "R1") dir = 0;
+  if (spec.direction == "R2") dir = 1;
+  if (dir < 0) {
+    return Status::InvalidInput(
+        fmt::format("demand.direction: expected \"R1\" or \"R2\", got \"{}\"", spec.direction));
+  }
+  Result<std::array<int, kBastClasses>> target = ClassTargets(spec);
+  if (!target.ok()) return target.status();
+  Result<Ymd> date = SelectedDate(spec);
+  if (!date.ok()) return date.status();
 
   std::array<std::array<double, acoustics::kCategories>, 24> sum{};
   std::array<int, 24> n{};
   std::set<std::tuple<int, int, int>> days;
   std::array<bool, kBastClasses> unmapped_seen{};
+  const bool aggregates = HasAggregates(table);
   for (const BastRow& r : table.rows) {
-    if (!Selected(r, spec, y, m, d)) continue;
+    if (!Selected(r, spec, date->y, date->m, date->d)) continue;
     days.emplace(r.year, r.month, r.day);
     const auto& v = r.dir[static_cast<std::size_t>(dir)];
-    int flagged = 0;
-    bool clock = false;
-    int first_flagged = -1;
-    for (int c = 0; c < kBastClasses; ++c) {
-      const char f = v[static_cast<std::size_t>(c)].flag;
-      if (f == 'z') clock = true;
-      if (!IsRealDataFlag(f)) {
-        ++flagged;
-        if (first_flagged < 0) first_flagged = c;
-      }
-    }
-    an.flagged_values += flagged;
-    if (clock) ++an.clock_change_hours;
-    if (flagged > 0) {
-      if (spec.flagged == FlaggedPolicy::kFail) {
-        return Status::InvalidInput(fmt::format(
-            "{}:{}: column K_{}_{}: flagged value '{}' (demand.flagged = \"fail\"; use \"use\" or "
-            "\"skip\")",
-            src, r.line, BastColumnName(static_cast<BastColumn>(first_flagged)), spec.direction,
-            EscapeInput(
-                Latin1ToUtf8(std::string(1, v[static_cast<std::size_t>(first_flagged)].flag)))));
-      }
-      if (spec.flagged == FlaggedPolicy::kSkip) {
-        ++an.skipped_hours;
-        continue;
-      }
-    }
-    if (table.present[Col(BastColumn::kKfz)] && table.present[Col(BastColumn::kPlz)] &&
-        table.present[Col(BastColumn::kLkw)]) {
-      auto c = [&](BastColumn col) { return std::int64_t{v[Col(col)].count}; };  // no int overflow
-      if (c(BastColumn::kKfz) != c(BastColumn::kPlz) + c(BastColumn::kLkw) + c(BastColumn::kPmA) +
-                                     c(BastColumn::kSon) ||
-          c(BastColumn::kPlz) != c(BastColumn::kPkw) + c(BastColumn::kLfw) + c(BastColumn::kMot) ||
-          c(BastColumn::kLkw) != c(BastColumn::kBus) + c(BastColumn::kLoA) + c(BastColumn::kLzg)) {
-        ++an.identity_failures;
-      }
-    }
-    std::array<double, acoustics::kCategories> q{};
-    double share = 0;
-    for (int c = 0; c < kBastClasses; ++c) {
-      const double count = v[static_cast<std::size_t>(c)].count;
-      const int t = target[static_cast<std::size_t>(c)];
-      if (t >= 0) {
-        q[static_cast<std::size_t>(t)] += count;
-      } else if (t == kShare) {
-        share += count;
-      } else {
-        an.dropped_vehicles += count;
-        if (t == kUnmapped && count > 0) unmapped_seen[static_cast<std::size_t>(c)] = true;
-      }
-    }
-    if (share > 0) {
-      const double base = q[0] + q[1] + q[2];
-      if (base > 0) {
-        const double f = share / base;
-        for (int k = 0; k < 3; ++k) q[static_cast<std::size_t>(k)] *= 1.0 + f;
-      } else {
-        q[0] += share;  // no light/heavy vehicles that hour: count them as light
-      }
-    }
+    Result<bool> skip = SkipFlaggedHour(r, v, spec, src, an);
+    if (!skip.ok()) return skip.status();
+    if (*skip) continue;
+    if (aggregates && BreaksBastSums(v)) ++an.identity_failures;
+    const std::array<double, acoustics::kCategories> q =
+        HourByCategory(v, *target, an, unmapped_seen);
     const auto h = static_cast<std::size_t>(r.hour - 1);
     for (int k = 0; k < acoustics::kCategories; ++k)
       sum[h][static_cast<std::size_t>(k)] += q[static_cast<std::size_t>(k)];

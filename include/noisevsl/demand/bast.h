@@ -62,6 +62,13 @@ struct BastTable {
       0;  // rows where KFZ != PLZ+Lkw+PmA+Son, PLZ != Pkw+Lfw+Mot or Lkw != Bus+LoA+Lzg
 };
 
+// Whether one direction's counts break BASt's sums (the one check of them): Kfz = PLZ +
+// Lkw + PmA + Son, PLZ = Pkw + Lfw + Mot, Lkw = Bus + LoA + Lzg, in 64 bits (sums of counts
+// near INT_MAX). Meaningful only when the table has the aggregate columns (HasAggregates).
+bool BreaksBastSums(const std::array<BastValue, kBastColumns>& v);
+// Whether the table has the aggregate columns PLZ, Lkw and Kfz.
+bool HasAggregates(const BastTable& table);
+
 // Parses the text of a BASt hourly file: Latin-1, ';'-separated, fields padded with
 // spaces (stripped), CRLF or LF. Columns are located by header name. Errors name file,
 // line and column: "zst5651_2021.csv:1234: column Lzg_R1: expected an integer count, got \"x1\"".
