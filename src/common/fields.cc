@@ -31,6 +31,17 @@ Status ReadQuoted(std::string_view line, std::size_t* j, std::size_t field_no, s
 
 }  // namespace
 
+bool TextLines::Next(std::string_view* line) {
+  if (pos_ >= text_.size()) return false;
+  std::size_t nl = text_.find('\n', pos_);
+  if (nl == std::string_view::npos) nl = text_.size();
+  *line = text_.substr(pos_, nl - pos_);
+  if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+  pos_ = nl + 1;
+  ++number_;
+  return true;
+}
+
 std::string_view TrimBlanks(std::string_view s) {
   while (!s.empty() && (IsBlank(s.front()) || s.front() == '\r')) s.remove_prefix(1);
   while (!s.empty() && (IsBlank(s.back()) || s.back() == '\r')) s.remove_suffix(1);

@@ -203,25 +203,14 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   table.source_name = src;
 
   std::vector<std::string_view> fields;
-  std::size_t pos = 0;
-  int line_no = 0;
-  auto next_line = [&](std::string_view& line) {
-    if (pos >= contents.size()) return false;
-    std::size_t nl = contents.find('\n', pos);
-    if (nl == std::string_view::npos) nl = contents.size();
-    line = contents.substr(pos, nl - pos);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos = nl + 1;
-    ++line_no;
-    return true;
-  };
+  TextLines lines(contents);
 
   // The required columns are defined once (bast_header.h), also for `config check`.
   if (std::string problem = BastHeaderProblem(contents, BaseName(source_name)); !problem.empty()) {
     return Status::InvalidInput(std::move(problem));
   }
   std::string_view header_line;
-  next_line(header_line);
+  lines.Next(&header_line);
   std::vector<std::string> header;
   SplitFields(header_line, fields);
   header.reserve(fields.size());
@@ -231,7 +220,8 @@ Result<BastTable> ParseBastCsv(std::string_view contents, const std::string& sou
   const bool aggregates = HasAggregates(table);
 
   std::string_view line;
-  while (next_line(line)) {
+  while (lines.Next(&line)) {
+    const int line_no = lines.number();
     if (Strip(line).empty()) continue;
     SplitFields(line, fields);
     bool width_ok = fields.size() >= header.size();

@@ -141,34 +141,19 @@ std::optional<double> ParseGermanNumber(std::string_view s) {
   return v;
 }
 
-Result<StationTable> ParseStationStatsCsv(std::string_view contents,
-                                          const std::string& source_name) {
-  const std::string src = EscapeInput(BaseName(source_name), 256);
-  if (contents.size() > kMaxStationFileBytes) {
-    return Status::InvalidInput(
-        fmt::format("{}: {} bytes, more than {} MB: not a BASt annual statistics file", src,
-                    contents.size(), kMaxStationFileBytes >> 20));
-  }
-  if (contents.substr(0, 3) == "\xEF\xBB\xBF") contents.remove_prefix(3);
-  StationTable table;
-  table.source_name = src;
-  std::size_t pos = 0;
-  int line_no = 0;
-  auto next_line = [&](std::string_view& line) {
-    if (pos >= contents.size()) return false;
-    std::size_t nl = contents.find('\n', pos);
-    if (nl == std::string_view::npos) nl = contents.size();
-    line = contents.substr(pos, nl - pos);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos = nl + 1;
-    ++line_no;
-    return true;
-  };
-  std::string_view line;
-  if (!next_line(line) || Strip(line).empty()) {
-    return Status::InvalidInput(
-        fmt::format("{}: empty file, expected a BASt annual statistics header line", src));
-  }
+namespace {
+
+// The header line: the columns by name (DZ_Nr, DZ_Name and the numeric ones required; the
+// road and destinations optional), and how many of them are named (trailing empty fields
+// beyond the header are allowed: the file ends every line with ';').
+struct StationHeader {
+  std::vector<std::string> names;
+  std::size_t named = 0;
+  int nr = -1, name = -1, str_kl = -1, str_nr = -1, fern1 = -1, fern2 = -1;
+  std::array<int, kNumCols> num{};
+};
+
+Result<StationHeader> ReadStationHeader(std::string_view line, const std::string& src) {
   if (line.size() > kMaxStationLineBytes) {
     return Status::InvalidInput(
         fmt::format("{}:1: line longer than {} bytes", src, kMaxStationLineBytes));
@@ -187,10 +172,11 @@ Result<StationTable> ParseStationStatsCsv(std::string_view contents,
     return Status::InvalidInput(
         fmt::format("{}:1: more than {} ';'-separated fields", src, kMaxStationFields));
   }
-  std::vector<std::string> header(fields.begin(), fields.end());
+  StationHeader h;
+  h.names.assign(fields.begin(), fields.end());
   auto find = [&](std::string_view name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+    const auto it = std::find(h.names.begin(), h.names.end(), name);
+    return it == h.names.end() ? -1 : static_cast<int>(it - h.names.begin());
   };
   std::string missing;
   auto require = [&](const std::string& name) {
@@ -198,25 +184,94 @@ Result<StationTable> ParseStationStatsCsv(std::string_view contents,
     if (i < 0) missing += (missing.empty() ? "" : ", ") + name;
     return i;
   };
-  const int c_nr = require("DZ_Nr");
-  const int c_name = require("DZ_Name");
-  std::array<int, kNumCols> c_num{};
-  for (int c = 0; c < kNumCols; ++c) c_num[static_cast<std::size_t>(c)] = require(NumColName(c));
-  const int c_str_kl = find("Str_Kl");
-  const int c_str_nr = find("Str_Nr");
-  const int c_fern1 = find("Fernziel_Ri1");
-  const int c_fern2 = find("Fernziel_Ri2");
+  h.nr = require("DZ_Nr");
+  h.name = require("DZ_Name");
+  for (int c = 0; c < kNumCols; ++c) h.num[static_cast<std::size_t>(c)] = require(NumColName(c));
+  h.str_kl = find("Str_Kl");
+  h.str_nr = find("Str_Nr");
+  h.fern1 = find("Fernziel_Ri1");
+  h.fern2 = find("Fernziel_Ri2");
   if (!missing.empty()) {
     return Status::InvalidInput(fmt::format(
         "{}:1: missing column(s) {} (expected a BASt annual statistics file Jawe<year>.csv, see "
         "docs/demand.md)",
         src, missing));
   }
-  // Trailing empty fields beyond the header are allowed (the file ends every line with ';').
-  std::size_t named = header.size();
-  while (named > 0 && header[named - 1].empty()) --named;
+  h.named = h.names.size();
+  while (h.named > 0 && h.names[h.named - 1].empty()) --h.named;
+  return h;
+}
 
-  while (next_line(line)) {
+// One station line's fields (already split) as a row.
+Result<StationRow> ParseStationRow(const std::vector<std::string_view>& fields,
+                                   const StationHeader& h, const std::string& src, int line_no) {
+  bool extra = fields.size() > kMaxStationFields;
+  for (std::size_t i = h.names.size(); !extra && i < fields.size(); ++i) {
+    extra = !fields[i].empty();
+  }
+  if (fields.size() < h.named || extra) {
+    return Status::InvalidInput(fmt::format(
+        "{}:{}: expected {} ';'-separated fields, got {}{}", src, line_no, h.names.size(),
+        std::min(fields.size(), kMaxStationFields), extra ? " or more" : ""));
+  }
+  auto field = [&](int c) {
+    return c >= 0 && static_cast<std::size_t>(c) < fields.size()
+               ? fields[static_cast<std::size_t>(c)]
+               : std::string_view{};
+  };
+  auto bad = [&](int c, std::string_view what) {
+    return Status::InvalidInput(fmt::format("{}:{}: column {}: expected {}, got {}", src, line_no,
+                                            EscapeInput(h.names[static_cast<std::size_t>(c)]), what,
+                                            QuoteInput(field(c))));
+  };
+  StationRow row;
+  row.line = line_no;
+  const std::string_view nr = field(h.nr);
+  const auto [ptr, ec] = std::from_chars(nr.data(), nr.data() + nr.size(), row.number);
+  if (nr.empty() || ec != std::errc() || ptr != nr.data() + nr.size() || row.number <= 0) {
+    return bad(h.nr, "a station number (positive integer)");
+  }
+  row.name = std::string(field(h.name).substr(0, 200));
+  row.road = std::string(field(h.str_kl).substr(0, 8)) + std::string(field(h.str_nr).substr(0, 8));
+  row.towards_ri1 = std::string(field(h.fern1).substr(0, 200));
+  row.towards_ri2 = std::string(field(h.fern2).substr(0, 200));
+  for (int c = 0; c < kNumCols; ++c) {
+    const int col = h.num[static_cast<std::size_t>(c)];
+    const std::string_view f = field(col);
+    if (f.empty()) continue;  // absent: an error only when this station is used
+    const std::optional<double> v = ParseGermanNumber(f);
+    if (!v) return bad(col, "a number (decimal comma, '.' as thousands separator)");
+    if (*v < 0) return bad(col, "a number >= 0");
+    *NumField(row, c) = *v;
+  }
+  if (row.psv_q && *row.psv_q > 100) return bad(h.num[kPsvQ], "a share in % (0..100)");
+  return row;
+}
+
+}  // namespace
+
+Result<StationTable> ParseStationStatsCsv(std::string_view contents,
+                                          const std::string& source_name) {
+  const std::string src = EscapeInput(BaseName(source_name), 256);
+  if (contents.size() > kMaxStationFileBytes) {
+    return Status::InvalidInput(
+        fmt::format("{}: {} bytes, more than {} MB: not a BASt annual statistics file", src,
+                    contents.size(), kMaxStationFileBytes >> 20));
+  }
+  if (contents.substr(0, 3) == "\xEF\xBB\xBF") contents.remove_prefix(3);
+  StationTable table;
+  table.source_name = src;
+  TextLines lines(contents);
+  std::string_view line;
+  if (!lines.Next(&line) || Strip(line).empty()) {
+    return Status::InvalidInput(
+        fmt::format("{}: empty file, expected a BASt annual statistics header line", src));
+  }
+  Result<StationHeader> header = ReadStationHeader(line, src);
+  if (!header.ok()) return header.status();
+  std::vector<std::string_view> fields;
+  while (lines.Next(&line)) {
+    const int line_no = lines.number();
     if (line.size() > kMaxStationLineBytes) {
       return Status::InvalidInput(
           fmt::format("{}:{}: line longer than {} bytes", src, line_no, kMaxStationLineBytes));
@@ -227,55 +282,16 @@ Result<StationTable> ParseStationStatsCsv(std::string_view contents,
           fmt::format("{}:{}: more than {} stations", src, line_no, kMaxStationRows));
     }
     SplitFields(line, fields);
-    bool extra = fields.size() > kMaxStationFields;
-    for (std::size_t i = header.size(); !extra && i < fields.size(); ++i) {
-      extra = !fields[i].empty();
-    }
-    if (fields.size() < named || extra) {
-      return Status::InvalidInput(fmt::format(
-          "{}:{}: expected {} ';'-separated fields, got {}{}", src, line_no, header.size(),
-          std::min(fields.size(), kMaxStationFields), extra ? " or more" : ""));
-    }
-    auto field = [&](int c) {
-      return c >= 0 && static_cast<std::size_t>(c) < fields.size()
-                 ? fields[static_cast<std::size_t>(c)]
-                 : std::string_view{};
-    };
-    auto bad = [&](int c, std::string_view what) {
-      return Status::InvalidInput(fmt::format("{}:{}: column {}: expected {}, got {}", src, line_no,
-                                              EscapeInput(header[static_cast<std::size_t>(c)]),
-                                              what, QuoteInput(field(c))));
-    };
-    StationRow row;
-    row.line = line_no;
-    const std::string_view nr = field(c_nr);
-    const auto [ptr, ec] = std::from_chars(nr.data(), nr.data() + nr.size(), row.number);
-    if (nr.empty() || ec != std::errc() || ptr != nr.data() + nr.size() || row.number <= 0) {
-      return bad(c_nr, "a station number (positive integer)");
-    }
+    Result<StationRow> row = ParseStationRow(fields, *header, src, line_no);
+    if (!row.ok()) return row.status();
     for (const StationRow& other : table.rows) {
-      if (other.number == row.number) {
+      if (other.number == row->number) {
         return Status::InvalidInput(
             fmt::format("{}:{}: column DZ_Nr: station {} again (first on line {})", src, line_no,
-                        row.number, other.line));
+                        row->number, other.line));
       }
     }
-    row.name = std::string(field(c_name).substr(0, 200));
-    row.road =
-        std::string(field(c_str_kl).substr(0, 8)) + std::string(field(c_str_nr).substr(0, 8));
-    row.towards_ri1 = std::string(field(c_fern1).substr(0, 200));
-    row.towards_ri2 = std::string(field(c_fern2).substr(0, 200));
-    for (int c = 0; c < kNumCols; ++c) {
-      const int col = c_num[static_cast<std::size_t>(c)];
-      const std::string_view f = field(col);
-      if (f.empty()) continue;  // absent: an error only when this station is used
-      const std::optional<double> v = ParseGermanNumber(f);
-      if (!v) return bad(col, "a number (decimal comma, '.' as thousands separator)");
-      if (*v < 0) return bad(col, "a number >= 0");
-      *NumField(row, c) = *v;
-    }
-    if (row.psv_q && *row.psv_q > 100) return bad(c_num[kPsvQ], "a share in % (0..100)");
-    table.rows.push_back(std::move(row));
+    table.rows.push_back(std::move(row).value());
   }
   if (table.rows.empty()) {
     return Status::InvalidInput(fmt::format("{}: no station lines after the header", src));

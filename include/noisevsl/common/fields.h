@@ -33,6 +33,21 @@ Result<std::vector<std::string>> SplitQuotedFields(std::string_view line, const 
 void SplitPlainFields(std::string_view line, char delimiter, std::vector<std::string_view>* out,
                       std::size_t max_fields = std::numeric_limits<std::size_t>::max() - 1);
 
+// The lines of a text one at a time, without their "\n" or "\r\n", numbered from 1.
+class TextLines {
+ public:
+  explicit TextLines(std::string_view text) : text_(text) {}
+  // The next line into *line; false at the end.
+  bool Next(std::string_view* line);
+  // The number of the line Next gave last (0 before the first).
+  [[nodiscard]] int number() const { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int number_ = 0;
+};
+
 // `s` without leading and trailing spaces, tabs and carriage returns.
 std::string_view TrimBlanks(std::string_view s);
 
