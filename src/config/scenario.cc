@@ -1110,9 +1110,9 @@ void ReadExperiment(TableReader r, ExperimentSpec* e) {
 }
 
 // Checks that need several sections.
-void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
-  // A barrier stands between the road edge and the receiver; the CNOSSOS path needs the
-  // source and the receiver above the ground (acoustics/propagation.h).
+// A barrier stands between the road edge and the receivers; the CNOSSOS path needs the
+// sources and the receivers above the ground (acoustics/propagation.h).
+void CheckPropagationSite(const Scenario& s, TableReader& root, ErrorList* errors) {
   const auto& prop = s.acoustics.propagation;
   if (prop.model == acoustics::ReceiverModel::kCnossos) {
     for (const auto& [key, value] :
@@ -1157,7 +1157,10 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
                               *prop.barrier_from_road_edge_m, from_edge));
     }
   }
-  // Every category the class map produces needs a vehicle class.
+}
+
+// Every category the class maps produce needs a vehicle class.
+void CheckClassCoverage(const Scenario& s, TableReader& root, ErrorList* errors) {
   std::set<acoustics::Category> have;
   for (const auto& c : s.fleet.classes) have.insert(c.category);
   for (const auto& [bast, target] : s.demand.class_map) {
@@ -1188,7 +1191,10 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
       }
     }
   }
-  // calibrate_to_dba names periods.
+}
+
+// demand.calibrate_to_dba names periods.
+void CheckCalibratePeriods(const Scenario& s, TableReader& root, ErrorList* errors) {
   std::set<std::string> periods;
   for (const auto& p : s.control.target.periods) periods.insert(p.name);
   for (const auto& [name, level] : s.demand.calibrate_to_dba) {
@@ -1197,11 +1203,18 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
                   "unknown period: expected the name of one of control.target.periods");
     }
   }
-  // The calibration scenario must exist (and be static) when a controller needs it.
-  const bool has_controller =
-      std::any_of(s.scenarios.begin(), s.scenarios.end(),
-                  [](const ScenarioSpec& x) { return x.kind == ScenarioKind::kController; });
-  if (has_controller && s.control.target.calibrate == TargetCalibration::kBaseline) {
+}
+
+// Some controller scenario calibrates its targets from the calibration scenario's runs.
+bool CalibratesFromRuns(const Scenario& s) {
+  return s.control.target.calibrate == TargetCalibration::kBaseline &&
+         std::any_of(s.scenarios.begin(), s.scenarios.end(),
+                     [](const ScenarioSpec& x) { return x.kind == ScenarioKind::kController; });
+}
+
+// The calibration scenario must exist (and be static) when a controller needs it.
+void CheckCalibrationScenario(const Scenario& s, TableReader& root, ErrorList* errors) {
+  if (CalibratesFromRuns(s)) {
     auto it = std::find_if(s.scenarios.begin(), s.scenarios.end(), [&](const ScenarioSpec& x) {
       return x.name == s.experiment.calibration_scenario;
     });
@@ -1214,11 +1227,13 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
               QuoteInput(s.experiment.calibration_scenario)));
     }
   }
+}
 
-  // Calibration from the baseline runs: a period without mean_level_dba needs an evaluated
-  // control interval in it, or every calibration run is made for nothing (the calibration
-  // fails once they are done). Control rows fall at t = m · interval_s in (discard, end].
-  if (has_controller && s.control.target.calibrate == TargetCalibration::kBaseline) {
+// Calibration from the baseline runs: a period without mean_level_dba needs an evaluated
+// control interval in it, or every calibration run is made for nothing (the calibration
+// fails once they are done). Control rows fall at t = m · interval_s in (discard, end].
+void CheckCalibrationReachable(const Scenario& s, TableReader& root, ErrorList* errors) {
+  if (CalibratesFromRuns(s)) {
     const control::TargetSpec& target = s.control.target;
     const EvaluationSpec& e = s.evaluation;
     std::vector<bool> reached(target.periods.size(), false);
@@ -1252,6 +1267,14 @@ void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
                       QuoteInput(target.periods[p].name), e.start_h, e.discard_h, e.duration_h));
     }
   }
+}
+
+void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors) {
+  CheckPropagationSite(s, root, errors);
+  CheckClassCoverage(s, root, errors);
+  CheckCalibratePeriods(s, root, errors);
+  CheckCalibrationScenario(s, root, errors);
+  CheckCalibrationReachable(s, root, errors);
 }
 
 // `st`'s code with another message.
