@@ -1,6 +1,4 @@
 // [control] (stages, target, periods) and [[scenarios]] (config/readers.h).
-#include "config/readers.h"
-
 #include <fmt/core.h>
 #include <toml++/toml.h>
 
@@ -12,6 +10,7 @@
 #include <set>
 #include <tuple>
 
+#include "config/readers.h"
 #include "config/toml_reader.h"
 #include "noisevsl/common/embedded.h"
 #include "noisevsl/common/env.h"

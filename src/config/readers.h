@@ -69,13 +69,13 @@ inline constexpr std::array<std::string_view, 2> kReservedPeriodNames = {"24h", 
 // A BASt hourly file of one station and year is about 3 MB.
 inline constexpr std::uintmax_t kMaxBastFileBytes = std::uintmax_t{256} << 20;
 inline constexpr std::array<std::string_view, 8> kBastClasses = {"Pkw", "Lfw", "PmA", "Mot",
-                                                          "Bus", "LoA", "Lzg", "Son"};
-inline constexpr std::array<std::string_view, 6> kClassTargets = {"1", "2", "3", "4a", "4b", "share"};
+                                                                 "Bus", "LoA", "Lzg", "Son"};
+inline constexpr std::array<std::string_view, 6> kClassTargets = {"1",  "2",  "3",
+                                                                  "4a", "4b", "share"};
 inline constexpr std::array<std::string_view, 18> kRoadVClasses = {
     "passenger", "private", "taxi",       "bus",   "coach",    "delivery",
     "truck",     "trailer", "motorcycle", "moped", "evehicle", "emergency",
     "authority", "army",    "vip",        "hov",   "custom1",  "custom2"};
-
 
 // ---- Shared helpers ------------------------------------------------------------------
 

@@ -132,9 +132,12 @@ Result<double> ParseIsoLocalTime(std::string_view s, ParseContext* ctx) {
   return t;
 }
 
-Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
-  // nlohmann keeps the last of two equal keys silently: track the keys of every open
-  // object (by depth) and reject a repeated one, as the emission parser does.
+namespace {
+
+// The line as JSON, refusing what nlohmann would take silently: a repeated key (it keeps the
+// last of two equal keys) and nesting deeper than kMaxRecordJsonDepth.
+Result<json> ParseRecordJson(std::string_view line) {
+  // The keys of every open object (by depth), as the emission parser does.
   std::vector<std::set<std::string>> keys;
   std::optional<std::string> duplicate;
   bool too_deep = false;
@@ -163,6 +166,93 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
     return Status::InvalidInput(fmt::format("{}: duplicate key (a key may appear once per object)",
                                             QuoteInput(*duplicate, kShownChars)));
   }
+  return j;
+}
+
+// An aggregate record's length, counts and mean speeds ("counts" present).
+Status ReadAggregate(const json& j, const json& counts, Record* rec) {
+  rec->kind = RecordKind::kAggregate;
+  traffic::Aggregate& a = rec->aggregate;
+  a.start_s = rec->time_s;
+  auto len = j.find("length_s");
+  if (len == j.end()) return Status::InvalidInput("length_s: missing key");
+  if (!len->is_number() || !std::isfinite(len->get<double>()) ||
+      len->get<double>() < kMinAggregateLengthS || len->get<double>() > kMaxAggregateLengthS) {
+    return Bad("length_s", "a number in [1, 86400]", *len);
+  }
+  a.length_s = len->get<double>();
+  if (!counts.is_object()) return Bad("counts", "an object {\"<category>\": count}", counts);
+  for (const auto& [key, value] : counts.items()) {
+    auto cat = acoustics::ParseCategory(key);
+    if (!cat) {
+      return Status::InvalidInput(fmt::format(
+          "counts: unknown category {} (expected 1, 2, 3, 4a, 4b)", QuoteInput(key, kShownChars)));
+    }
+    if (!value.is_number_integer() || value.get<std::int64_t>() < 0 ||
+        value.get<std::int64_t>() > kMaxAggregateCount) {
+      return Bad(fmt::format("counts.{}", acoustics::CategoryName(*cat)),
+                 "an integer in [0, 1000000]", value);
+    }
+    a.count[acoustics::Index(*cat)] = static_cast<int>(value.get<std::int64_t>());
+  }
+  auto speeds = j.find("mean_speed_kmh");
+  if (speeds != j.end()) {
+    if (!speeds->is_object())
+      return Bad("mean_speed_kmh", "an object {\"<category>\": km/h}", *speeds);
+    for (const auto& [key, value] : speeds->items()) {
+      auto cat = acoustics::ParseCategory(key);
+      if (!cat) {
+        return Status::InvalidInput(
+            fmt::format("mean_speed_kmh: unknown category {} (expected 1, 2, 3, 4a, 4b)",
+                        QuoteInput(key, kShownChars)));
+      }
+      if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
+          value.get<double>() > kMaxSpeedKmh) {
+        return Bad(fmt::format("mean_speed_kmh.{}", acoustics::CategoryName(*cat)),
+                   "a number in [0, 400]", value);
+      }
+      a.mean_speed_kmh[acoustics::Index(*cat)] = value.get<double>();
+    }
+  }
+  for (acoustics::Category c : acoustics::kAllCategories) {
+    const int i = acoustics::Index(c);
+    if (a.count[i] > 0 &&
+        (speeds == j.end() || !speeds->contains(std::string(acoustics::CategoryName(c))))) {
+      return Status::InvalidInput(fmt::format("mean_speed_kmh.{}: missing key (counts.{} = {} > 0)",
+                                              acoustics::CategoryName(c),
+                                              acoustics::CategoryName(c), a.count[i]));
+    }
+  }
+  NOISEVSL_RETURN_IF_ERROR(traffic::ValidateAggregate(a));
+  if (a.start_s + a.length_s > kMaxRecordTimeS) {
+    return Status::InvalidInput("time: aggregate ends more than 366 days after day 1");
+  }
+  return Status::Ok();
+}
+
+// A passage record's category and speed.
+Status ReadPassage(const json& j, Record* rec) {
+  rec->kind = RecordKind::kPassage;
+  auto cat_it = j.find("category");
+  if (cat_it == j.end()) return Status::InvalidInput("category: missing key");
+  auto cat = ParseCategoryValue(*cat_it, "category");
+  if (!cat.ok()) return cat.status();
+  auto sp = j.find("speed_kmh");
+  if (sp == j.end()) return Status::InvalidInput("speed_kmh: missing key");
+  if (!sp->is_number() || !std::isfinite(sp->get<double>()) || sp->get<double>() < 0 ||
+      sp->get<double>() > kMaxSpeedKmh) {
+    return Bad("speed_kmh", "a number in [0, 400]", *sp);
+  }
+  rec->passage = {rec->time_s, *cat, sp->get<double>()};
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
+  Result<json> parsed = ParseRecordJson(line);
+  if (!parsed.ok()) return parsed.status();
+  const json& j = *parsed;
   if (!j.is_object()) return Bad("record", "a JSON object", j);
   auto time_it = j.find("time");
   if (time_it == j.end()) return Status::InvalidInput("time: missing key");
@@ -172,7 +262,6 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
   if (!t.ok()) return t.status();
   Record rec;
   rec.time_s = *t;
-
   if (auto hb = j.find("heartbeat"); hb != j.end()) {
     if (!hb->is_boolean() || !hb->get<bool>()) return Bad("heartbeat", "true", *hb);
     if (j.contains("category") || j.contains("counts")) {
@@ -180,76 +269,9 @@ Result<Record> ParseRecordLine(std::string_view line, ParseContext* ctx) {
     }
     rec.kind = RecordKind::kHeartbeat;
   } else if (auto counts = j.find("counts"); counts != j.end()) {
-    rec.kind = RecordKind::kAggregate;
-    traffic::Aggregate& a = rec.aggregate;
-    a.start_s = rec.time_s;
-    auto len = j.find("length_s");
-    if (len == j.end()) return Status::InvalidInput("length_s: missing key");
-    if (!len->is_number() || !std::isfinite(len->get<double>()) ||
-        len->get<double>() < kMinAggregateLengthS || len->get<double>() > kMaxAggregateLengthS) {
-      return Bad("length_s", "a number in [1, 86400]", *len);
-    }
-    a.length_s = len->get<double>();
-    if (!counts->is_object()) return Bad("counts", "an object {\"<category>\": count}", *counts);
-    for (const auto& [key, value] : counts->items()) {
-      auto cat = acoustics::ParseCategory(key);
-      if (!cat) {
-        return Status::InvalidInput(
-            fmt::format("counts: unknown category {} (expected 1, 2, 3, 4a, 4b)",
-                        QuoteInput(key, kShownChars)));
-      }
-      if (!value.is_number_integer() || value.get<std::int64_t>() < 0 ||
-          value.get<std::int64_t>() > kMaxAggregateCount) {
-        return Bad(fmt::format("counts.{}", acoustics::CategoryName(*cat)),
-                   "an integer in [0, 1000000]", value);
-      }
-      a.count[acoustics::Index(*cat)] = static_cast<int>(value.get<std::int64_t>());
-    }
-    auto speeds = j.find("mean_speed_kmh");
-    if (speeds != j.end()) {
-      if (!speeds->is_object())
-        return Bad("mean_speed_kmh", "an object {\"<category>\": km/h}", *speeds);
-      for (const auto& [key, value] : speeds->items()) {
-        auto cat = acoustics::ParseCategory(key);
-        if (!cat) {
-          return Status::InvalidInput(
-              fmt::format("mean_speed_kmh: unknown category {} (expected 1, 2, 3, 4a, 4b)",
-                          QuoteInput(key, kShownChars)));
-        }
-        if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
-            value.get<double>() > kMaxSpeedKmh) {
-          return Bad(fmt::format("mean_speed_kmh.{}", acoustics::CategoryName(*cat)),
-                     "a number in [0, 400]", value);
-        }
-        a.mean_speed_kmh[acoustics::Index(*cat)] = value.get<double>();
-      }
-    }
-    for (acoustics::Category c : acoustics::kAllCategories) {
-      const int i = acoustics::Index(c);
-      if (a.count[i] > 0 &&
-          (speeds == j.end() || !speeds->contains(std::string(acoustics::CategoryName(c))))) {
-        return Status::InvalidInput(
-            fmt::format("mean_speed_kmh.{}: missing key (counts.{} = {} > 0)",
-                        acoustics::CategoryName(c), acoustics::CategoryName(c), a.count[i]));
-      }
-    }
-    NOISEVSL_RETURN_IF_ERROR(traffic::ValidateAggregate(a));
-    if (a.start_s + a.length_s > kMaxRecordTimeS) {
-      return Status::InvalidInput("time: aggregate ends more than 366 days after day 1");
-    }
+    NOISEVSL_RETURN_IF_ERROR(ReadAggregate(j, *counts, &rec));
   } else {
-    rec.kind = RecordKind::kPassage;
-    auto cat_it = j.find("category");
-    if (cat_it == j.end()) return Status::InvalidInput("category: missing key");
-    auto cat = ParseCategoryValue(*cat_it, "category");
-    if (!cat.ok()) return cat.status();
-    auto sp = j.find("speed_kmh");
-    if (sp == j.end()) return Status::InvalidInput("speed_kmh: missing key");
-    if (!sp->is_number() || !std::isfinite(sp->get<double>()) || sp->get<double>() < 0 ||
-        sp->get<double>() > kMaxSpeedKmh) {
-      return Bad("speed_kmh", "a number in [0, 400]", *sp);
-    }
-    rec.passage = {rec.time_s, *cat, sp->get<double>()};
+    NOISEVSL_RETURN_IF_ERROR(ReadPassage(j, &rec));
   }
   *ctx = local;
   return rec;
