@@ -39,28 +39,96 @@ std::string Opt(const std::optional<double>& v, const char* fmt_spec, int width)
   return fmt::format(fmt::runtime(fmt_spec), *v);
 }
 
+// The statistics file given with --file: stat before open (a FIFO would block), at most
+// demand::kMaxStationFileBytes. The built-in copy needs no check.
+Status CheckStationsFile(const std::string& file) {
+  if (file == embedded::kStationsA66Name) return Status::Ok();
+  std::error_code ec;
+  const auto st = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(st))
+    return Status::InvalidInput(fmt::format("{}: no such file", QuoteInput(file)));
+  if (!std::filesystem::is_regular_file(st))
+    return Status::InvalidInput(fmt::format("{}: not a regular file", QuoteInput(file)));
+  const auto size = std::filesystem::file_size(file, ec);
+  if (!ec && size > demand::kMaxStationFileBytes) {
+    return Status::InvalidInput(fmt::format("{}: {} bytes, more than {} MB", QuoteInput(file), size,
+                                            demand::kMaxStationFileBytes >> 20));
+  }
+  return Status::Ok();
+}
+
+// The rms difference of a station's period levels from the paper's L̄_p (NaN when none).
+double RmsFromPaper(const demand::StationSummary& s,
+                    const std::vector<std::optional<double>>& paper_levels) {
+  double sq = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < s.period_mean_dba.size(); ++i) {
+    if (!paper_levels[i] || !std::isfinite(s.period_mean_dba[i])) continue;
+    sq += std::pow(s.period_mean_dba[i] - *paper_levels[i], 2);
+    ++n;
+  }
+  return n > 0 && s.problem.empty() ? std::sqrt(sq / n) : std::nan("");
+}
+
+// `name` cut at and padded to 28 characters (UTF-8: ü counts two bytes, one character).
+std::string NameColumn(const std::string& name) {
+  std::size_t chars = 0, cut = name.size();
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    if ((static_cast<unsigned char>(name[i]) & 0xC0) != 0x80) {
+      if (chars == 28) {
+        cut = i;
+        break;
+      }
+      ++chars;
+    }
+  }
+  return name.substr(0, cut) + std::string(28 - std::min<std::size_t>(chars, 28), ' ');
+}
+
+void PrintStationsHead(const demand::StationTable& table, const config::Scenario& sc,
+                       const control::StageSpec& speeds,
+                       const std::vector<std::optional<double>>& paper_levels) {
+  const auto& periods = sc.control.target.periods;
+  fmt::print(
+      "# BASt annual statistics {} ({} stations); demand of [demand] in {}: direction {}, "
+      "hourly shape {}, D/E/N from {:02d}/{:02d}/{:02d} h (assumption)\n",
+      table.source_name, table.rows.size(), TerminalSafe(sc.source_name), sc.demand.direction,
+      TerminalSafe(sc.demand.bast_file), sc.demand.station.day_start_h,
+      sc.demand.station.evening_start_h, sc.demand.station.night_start_h);
+  fmt::print(
+      "# Eq. 2-3 indicator per period: mean over the period's hours at {:g}/{:g} km/h "
+      "(passenger/HGV); heavy = CNOSSOS 2+3 of the built demand; dens = heavy share of "
+      "vehicles present (flows / speed)\n",
+      speeds.pass_kmh, speeds.hgv_kmh);
+  std::string head = fmt::format("{:>6}  {:<28} {:>5} {:>8} {:>6} {:>7} {:>7} {:>6}", "DZ_Nr",
+                                 "name", "lanes", "DTV", "pSV%", "dir/d", "heavy%", "dens%");
+  std::string paper_line = fmt::format("{:>6}  {:<28} {:>5} {:>8} {:>6} {:>7} {:>7} {:>6}", "paper",
+                                       "(L̄_p, paper §III-C)", "", "", "", "", "", "");
+  for (std::size_t i = 0; i < periods.size(); ++i) {
+    head += fmt::format(" {:>9}", periods[i].name.substr(0, 9));
+    paper_line +=
+        paper_levels[i] ? fmt::format(" {:9.2f}", *paper_levels[i]) : fmt::format(" {:>9}", "-");
+  }
+  head += fmt::format(" {:>7} {:>8}", "rms_dB", "ident%");
+  fmt::print("{}\n{}\n", head, paper_line);
+}
+
+std::string StationLine(const demand::StationSummary& s, double rms) {
+  std::string line = fmt::format("{:>6}  {} {} {} {}", s.number, TerminalSafe(NameColumn(s.name)),
+                                 Opt(s.lanes, "{:5.0f}", 5), Opt(s.dtv_q, "{:8.0f}", 8),
+                                 Opt(s.psv_q, "{:6.1f}", 6));
+  if (!s.problem.empty()) return line + "  " + s.problem;
+  line += fmt::format(" {:7.0f} {:7.1f} {:6.1f}", s.direction_dtv, 100 * s.hgv_share,
+                      100 * s.hgv_density_share);
+  for (const double l : s.period_mean_dba) line += fmt::format(" {:9.2f}", l);
+  return line + fmt::format(" {:7.2f} {:8.3f}", rms, 100 * s.identity_rel);
+}
+
 int RunStations(const StationsOptions& o) {
   Env* env = Env::Default();
   auto sc = config::LoadScenario(o.config, env);
   if (!sc.ok()) return Fail(kCommand, sc.status());
-  if (o.file != embedded::kStationsA66Name) {
-    std::error_code ec;
-    const auto st = std::filesystem::status(o.file, ec);
-    if (ec || !std::filesystem::exists(st)) {
-      return Fail(kCommand,
-                  Status::InvalidInput(fmt::format("{}: no such file", QuoteInput(o.file))));
-    }
-    if (!std::filesystem::is_regular_file(st)) {
-      return Fail(kCommand,
-                  Status::InvalidInput(fmt::format("{}: not a regular file", QuoteInput(o.file))));
-    }
-    const auto size = std::filesystem::file_size(o.file, ec);
-    if (!ec && size > demand::kMaxStationFileBytes) {
-      return Fail(kCommand, Status::InvalidInput(fmt::format("{}: {} bytes, more than {} MB",
-                                                             QuoteInput(o.file), size,
-                                                             demand::kMaxStationFileBytes >> 20)));
-    }
-  }
+  if (Status st = CheckStationsFile(o.file); !st.ok()) return Fail(kCommand, st);
   auto table = demand::LoadStationStats(o.file, env);
   if (!table.ok()) return Fail(kCommand, table.status());
   auto shape = demand::LoadBast(sc->demand.bast_file, env);
@@ -82,16 +150,7 @@ int RunStations(const StationsOptions& o) {
   for (const auto& p : periods) {
     paper_levels.push_back(report::Lookup(paper->calibration_mean_level_dba, p.name));
   }
-  auto rms = [&](const demand::StationSummary& s) {
-    double sq = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < s.period_mean_dba.size(); ++i) {
-      if (!paper_levels[i] || !std::isfinite(s.period_mean_dba[i])) continue;
-      sq += std::pow(s.period_mean_dba[i] - *paper_levels[i], 2);
-      ++n;
-    }
-    return n > 0 && s.problem.empty() ? std::sqrt(sq / n) : std::nan("");
-  };
+  auto rms = [&](const demand::StationSummary& s) { return RmsFromPaper(s, paper_levels); };
   std::vector<const demand::StationSummary*> order;
   order.reserve(sums->size());
   for (const auto& s : *sums) order.push_back(&s);
@@ -103,55 +162,8 @@ int RunStations(const StationsOptions& o) {
     });
   }
 
-  fmt::print(
-      "# BASt annual statistics {} ({} stations); demand of [demand] in {}: direction {}, "
-      "hourly shape {}, D/E/N from {:02d}/{:02d}/{:02d} h (assumption)\n",
-      table->source_name, table->rows.size(), TerminalSafe(sc->source_name), sc->demand.direction,
-      TerminalSafe(sc->demand.bast_file), sc->demand.station.day_start_h,
-      sc->demand.station.evening_start_h, sc->demand.station.night_start_h);
-  fmt::print(
-      "# Eq. 2-3 indicator per period: mean over the period's hours at {:g}/{:g} km/h "
-      "(passenger/HGV); heavy = CNOSSOS 2+3 of the built demand; dens = heavy share of "
-      "vehicles present (flows / speed)\n",
-      speeds.pass_kmh, speeds.hgv_kmh);
-  std::string head = fmt::format("{:>6}  {:<28} {:>5} {:>8} {:>6} {:>7} {:>7} {:>6}", "DZ_Nr",
-                                 "name", "lanes", "DTV", "pSV%", "dir/d", "heavy%", "dens%");
-  std::string paper_line = fmt::format("{:>6}  {:<28} {:>5} {:>8} {:>6} {:>7} {:>7} {:>6}", "paper",
-                                       "(L̄_p, paper §III-C)", "", "", "", "", "", "");
-  for (std::size_t i = 0; i < periods.size(); ++i) {
-    head += fmt::format(" {:>9}", periods[i].name.substr(0, 9));
-    paper_line +=
-        paper_levels[i] ? fmt::format(" {:9.2f}", *paper_levels[i]) : fmt::format(" {:>9}", "-");
-  }
-  head += fmt::format(" {:>7} {:>8}", "rms_dB", "ident%");
-  fmt::print("{}\n{}\n", head, paper_line);
-  for (const auto* s : order) {
-    // Names are UTF-8 (ü counts two bytes): pad by characters, cut at 28.
-    std::string name = s->name;
-    std::size_t chars = 0, cut = name.size();
-    for (std::size_t i = 0; i < name.size(); ++i) {
-      if ((static_cast<unsigned char>(name[i]) & 0xC0) != 0x80) {
-        if (chars == 28) {
-          cut = i;
-          break;
-        }
-        ++chars;
-      }
-    }
-    name = name.substr(0, cut) + std::string(28 - std::min<std::size_t>(chars, 28), ' ');
-    std::string line = fmt::format("{:>6}  {} {} {} {}", s->number, TerminalSafe(name),
-                                   Opt(s->lanes, "{:5.0f}", 5), Opt(s->dtv_q, "{:8.0f}", 8),
-                                   Opt(s->psv_q, "{:6.1f}", 6));
-    if (!s->problem.empty()) {
-      line += "  " + s->problem;
-    } else {
-      line += fmt::format(" {:7.0f} {:7.1f} {:6.1f}", s->direction_dtv, 100 * s->hgv_share,
-                          100 * s->hgv_density_share);
-      for (const double l : s->period_mean_dba) line += fmt::format(" {:9.2f}", l);
-      line += fmt::format(" {:7.2f} {:8.3f}", rms(*s), 100 * s->identity_rel);
-    }
-    fmt::print("{}\n", line);
-  }
+  PrintStationsHead(*table, *sc, speeds, paper_levels);
+  for (const auto* s : order) fmt::print("{}\n", StationLine(*s, rms(*s)));
   return exit_code::kOk;
 }
 
