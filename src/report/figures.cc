@@ -412,6 +412,45 @@ Status WriteDemandFigure(FigureContext& ctx, FigureSet& set) {
 }
 
 // Fig. 3: S1 indicator ± 1σ and the target.
+// Fig. 3's target profile: the representative S2 run's target per control clock, and the
+// transition rows (the target differs from its period's plateau, its most frequent value).
+struct TargetProfile {
+  std::map<long long, double> target;
+  std::map<long long, std::string> period_at;
+  std::map<std::string, long long> plateau;  // per period, the target × 1e4 rounded
+};
+
+TargetProfile TargetProfileOf(const RunSeries* rep) {
+  TargetProfile tp;
+  if (rep == nullptr) return tp;
+  std::map<std::string, std::map<long long, int>> counts;
+  for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
+    const long long k = std::llround(rep->control.clock_s[i]);
+    const double t = rep->control.target_dba[i];
+    tp.target[k] = t;
+    if (std::isfinite(t)) counts[rep->control.period[i]][std::llround(t * 1e4)]++;
+    tp.period_at[k] = rep->control.period[i];
+  }
+  for (const auto& [p, c] : counts) {
+    tp.plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
+                      return a.second < b.second;
+                    })->first;
+  }
+  return tp;
+}
+
+// Whether the target at each clock of `keys` is in a transition between plateaus.
+std::vector<char> TransitionRows(const std::vector<long long>& keys, TargetProfile& tp) {
+  std::vector<char> in_transition(keys.size(), 0);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    auto t = tp.target.find(keys[i]);
+    if (t == tp.target.end() || !std::isfinite(t->second)) continue;
+    auto pl = tp.plateau.find(tp.period_at[keys[i]]);
+    in_transition[i] = pl != tp.plateau.end() && std::llround(t->second * 1e4) != pl->second;
+  }
+  return in_transition;
+}
+
 Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
   auto& series = ctx.series;
   const std::string& shade = ctx.shade;
@@ -429,42 +468,15 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
       ind[std::llround(r.control.clock_s[i])].push_back(r.control.indicator_obs_dba[i]);
     }
   }
-  std::map<long long, double> target;
-  if (rep != nullptr) {
-    for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
-      target[std::llround(rep->control.clock_s[i])] = rep->control.target_dba[i];
-    }
-  }
-  // Transition rows: the target differs from its period's plateau (most frequent value).
-  std::map<std::string, std::map<long long, int>> counts;
-  std::map<long long, std::string> period_at;
-  if (rep != nullptr) {
-    for (std::size_t i = 0; i < rep->control.clock_s.size(); ++i) {
-      const double t = rep->control.target_dba[i];
-      if (std::isfinite(t)) counts[rep->control.period[i]][std::llround(t * 1e4)]++;
-      period_at[std::llround(rep->control.clock_s[i])] = rep->control.period[i];
-    }
-  }
-  std::map<std::string, long long> plateau;
-  for (const auto& [p, c] : counts) {
-    plateau[p] = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) {
-                   return a.second < b.second;
-                 })->first;
-  }
+  TargetProfile tp = TargetProfileOf(rep);
   std::vector<long long> keys;
-  keys.reserve(ind.size() + target.size());
+  keys.reserve(ind.size() + tp.target.size());
   for (const auto& [k, v] : ind) keys.push_back(k);
-  for (const auto& [k, v] : target) {
+  for (const auto& [k, v] : tp.target) {
     if (!ind.count(k)) keys.push_back(k);
   }
   std::sort(keys.begin(), keys.end());
-  std::vector<char> in_transition(keys.size(), 0);
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    auto t = target.find(keys[i]);
-    if (t == target.end() || !std::isfinite(t->second)) continue;
-    auto pl = plateau.find(period_at[keys[i]]);
-    in_transition[i] = pl != plateau.end() && std::llround(t->second * 1e4) != pl->second;
-  }
+  const std::vector<char> in_transition = TransitionRows(keys, tp);
   std::string csv =
       "clock_h,indicator_mean_dba,indicator_sd_dba,indicator_lo_dba,indicator_hi_dba,n,target_"
       "dba,"
@@ -474,7 +486,7 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
   for (std::size_t i = 0; i < keys.size(); ++i) {
     MeanSd s;
     if (auto it = ind.find(keys[i]); it != ind.end()) s = ComputeMeanSd(it->second);
-    const double t = target.count(keys[i]) ? target[keys[i]] : kNaN;
+    const double t = tp.target.count(keys[i]) ? tp.target[keys[i]] : kNaN;
     const bool tr = in_transition[i];
     const bool near =
         tr || (i > 0 && in_transition[i - 1]) || (i + 1 < keys.size() && in_transition[i + 1]);
