@@ -32,13 +32,8 @@ Result<const json*> OptObject(const json& obj, std::string_view key) {
   return &*it;
 }
 
-Result<EmissionCase> ParseRoot(const json& root) {
-  if (!root.is_object())
-    return Status::InvalidInput(fmt::format("expected a JSON object, got {}", TypeName(root)));
-  NOISEVSL_RETURN_IF_ERROR(CheckKeys(root, "",
-                                     {"coefficients", "surface", "temperature_c", "slope_percent",
-                                      "two_way", "junction", "studded_tyres", "traffic"}));
-  EmissionCase c;
+// The road of a case: coefficients, surface, temperature, slope, junction, studded tyres.
+Status ParseCaseRoad(const json& root, EmissionCase& c) {
   if (auto it = root.find("coefficients"); it != root.end()) {
     std::string name;
     if (it->is_string())
@@ -102,6 +97,11 @@ Result<EmissionCase> ParseRoot(const json& root) {
     NOISEVSL_RETURN_IF_ERROR(OptNumber(s, "studded_tyres", "fraction", c.road.studded_fraction, 0,
                                        kMaxStuddedFraction, false, true));
   }
+  return Status::Ok();
+}
+
+// The case's traffic: one {category, flow_vph, speed_kmh} per category.
+Status ParseCaseTraffic(const json& root, EmissionCase& c) {
   auto traffic = root.find("traffic");
   if (traffic == root.end())
     return Status::InvalidInput(
@@ -139,6 +139,18 @@ Result<EmissionCase> ParseRoot(const json& root) {
     NOISEVSL_RETURN_IF_ERROR(OptNumber(t, path, "speed_kmh", f.speed_kmh, 0, 300, true, true));
     c.traffic.push_back(f);
   }
+  return Status::Ok();
+}
+
+Result<EmissionCase> ParseRoot(const json& root) {
+  if (!root.is_object())
+    return Status::InvalidInput(fmt::format("expected a JSON object, got {}", TypeName(root)));
+  NOISEVSL_RETURN_IF_ERROR(CheckKeys(root, "",
+                                     {"coefficients", "surface", "temperature_c", "slope_percent",
+                                      "two_way", "junction", "studded_tyres", "traffic"}));
+  EmissionCase c;
+  NOISEVSL_RETURN_IF_ERROR(ParseCaseRoad(root, c));
+  NOISEVSL_RETURN_IF_ERROR(ParseCaseTraffic(root, c));
   // Road conditions: the model's own validation (surface names etc.).
   auto model = EmissionModel::Create(c.coefficients, c.road);
   if (!model.ok()) return model.status();
