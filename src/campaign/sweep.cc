@@ -453,9 +453,75 @@ results::MeanSd TravelTimeOfAll(const results::ScenarioSummary& sc) {
 }
 }  // namespace
 
-Result<results::SweepTable> SweepTableFromPoints(const config::SweepSpec& spec,
-                                                 const std::vector<config::SweepPoint>& points,
-                                                 const std::string& dir, Env* env) {
+namespace {
+
+// The metrics of a sweep table: the union over the points' summaries, in a fixed order.
+struct SweepMetrics {
+  std::set<std::string> periods, classes, transition_periods;
+  bool travel_time = false;  // some point's summary has travel times (issue #15)
+};
+
+SweepMetrics MetricsOf(const std::vector<results::ExperimentSummary>& summaries) {
+  SweepMetrics m;
+  for (const results::ExperimentSummary& s : summaries) {
+    for (const results::ScenarioSummary& sc : s.scenarios) {
+      for (const auto& [period, v] : sc.leq_dba) m.periods.insert(period);
+      for (const auto& [cls, by_period] : sc.speed_kmh) {
+        if (by_period.count("24h") != 0) m.classes.insert(cls);
+      }
+      for (const auto& [period, v] : sc.transitions) m.transition_periods.insert(period);
+      m.travel_time = m.travel_time || TravelTimeOfAll(sc).n > 0;
+    }
+  }
+  return m;
+}
+
+std::vector<std::string> MetricNames(const SweepMetrics& m) {
+  std::vector<std::string> names;
+  for (const std::string& p : m.periods) names.push_back("leq_" + p + "_dba");
+  for (const std::string& c : m.classes) names.push_back("speed_" + c + "_24h_kmh");
+  for (const std::string& p : m.transition_periods) names.push_back("transitions_" + p);
+  if (!m.transition_periods.empty()) names.emplace_back("transitions_total");
+  for (const std::string& p : m.periods) names.push_back("delta_leq_" + p + "_db");
+  for (const std::string& c : m.classes) names.push_back("delta_speed_" + c + "_24h_kmh");
+  if (m.travel_time) names.emplace_back("travel_time_all_24h_s");
+  return names;
+}
+
+// A scenario's values of the levels, speeds and transitions metrics (the deltas and travel
+// time are added by the caller).
+std::vector<results::MeanSd> MetricValues(const SweepMetrics& m,
+                                          const results::ScenarioSummary& sc) {
+  const auto& periods = m.periods;
+  const auto& classes = m.classes;
+  const auto& transition_periods = m.transition_periods;
+  std::vector<results::MeanSd> v;
+  for (const std::string& p : periods) {
+    auto it = sc.leq_dba.find(p);
+    v.push_back(it == sc.leq_dba.end() ? results::MeanSd{} : it->second);
+  }
+  for (const std::string& c : classes) {
+    results::MeanSd m;
+    if (auto it = sc.speed_kmh.find(c); it != sc.speed_kmh.end()) {
+      if (auto jt = it->second.find("24h"); jt != it->second.end()) m = jt->second;
+    }
+    v.push_back(m);
+  }
+  results::MeanSd total;  // the sum of the periods' means (the mean of the runs' sums)
+  for (const std::string& p : transition_periods) {
+    auto it = sc.transitions.find(p);
+    v.push_back(it == sc.transitions.end() ? results::MeanSd{} : it->second);
+    if (it != sc.transitions.end() && std::isfinite(it->second.mean)) {
+      total.mean = (std::isfinite(total.mean) ? total.mean : 0.0) + it->second.mean;
+      total.n = it->second.n;
+    }
+  }
+  if (!transition_periods.empty()) v.push_back(total);
+  return v;
+}
+
+Result<std::vector<results::ExperimentSummary>> PointSummaries(
+    const std::vector<config::SweepPoint>& points, const std::string& dir, Env* env) {
   std::vector<results::ExperimentSummary> summaries;
   for (const config::SweepPoint& p : points) {
     const std::string path = dir + "/points/" + p.name + "/summary.json";
@@ -465,59 +531,25 @@ Result<results::SweepTable> SweepTableFromPoints(const config::SweepSpec& spec,
     if (!s.ok()) return s.status();
     summaries.push_back(std::move(*s));
   }
-  // The metrics: the union over the points, in a fixed order.
-  std::set<std::string> periods, classes, transition_periods;
-  for (const results::ExperimentSummary& s : summaries) {
-    for (const results::ScenarioSummary& sc : s.scenarios) {
-      for (const auto& [period, v] : sc.leq_dba) periods.insert(period);
-      for (const auto& [cls, by_period] : sc.speed_kmh) {
-        if (by_period.count("24h") != 0) classes.insert(cls);
-      }
-      for (const auto& [period, v] : sc.transitions) transition_periods.insert(period);
-    }
-  }
+  return summaries;
+}
+
+}  // namespace
+
+Result<results::SweepTable> SweepTableFromPoints(const config::SweepSpec& spec,
+                                                 const std::vector<config::SweepPoint>& points,
+                                                 const std::string& dir, Env* env) {
+  Result<std::vector<results::ExperimentSummary>> loaded = PointSummaries(points, dir, env);
+  if (!loaded.ok()) return loaded.status();
+  const std::vector<results::ExperimentSummary>& summaries = *loaded;
+  const SweepMetrics metrics = MetricsOf(summaries);
   results::SweepTable table;
   for (const config::SweepAxis& a : spec.axes) table.axes.push_back(a.key);
-  for (const std::string& p : periods) table.metrics.push_back("leq_" + p + "_dba");
-  for (const std::string& c : classes) table.metrics.push_back("speed_" + c + "_24h_kmh");
-  for (const std::string& p : transition_periods) table.metrics.push_back("transitions_" + p);
-  if (!transition_periods.empty()) table.metrics.emplace_back("transitions_total");
-  for (const std::string& p : periods) table.metrics.push_back("delta_leq_" + p + "_db");
-  for (const std::string& c : classes) table.metrics.push_back("delta_speed_" + c + "_24h_kmh");
-  // Travel time through E1 + E2 (issue #15's mobility), when any point's summary has it.
-  bool travel_time = false;
-  for (const results::ExperimentSummary& s : summaries) {
-    for (const results::ScenarioSummary& sc : s.scenarios) {
-      travel_time = travel_time || TravelTimeOfAll(sc).n > 0;
-    }
-  }
-  if (travel_time) table.metrics.emplace_back("travel_time_all_24h_s");
-
-  const auto values = [&](const results::ScenarioSummary& sc) {
-    std::vector<results::MeanSd> v;
-    for (const std::string& p : periods) {
-      auto it = sc.leq_dba.find(p);
-      v.push_back(it == sc.leq_dba.end() ? results::MeanSd{} : it->second);
-    }
-    for (const std::string& c : classes) {
-      results::MeanSd m;
-      if (auto it = sc.speed_kmh.find(c); it != sc.speed_kmh.end()) {
-        if (auto jt = it->second.find("24h"); jt != it->second.end()) m = jt->second;
-      }
-      v.push_back(m);
-    }
-    results::MeanSd total;  // the sum of the periods' means (the mean of the runs' sums)
-    for (const std::string& p : transition_periods) {
-      auto it = sc.transitions.find(p);
-      v.push_back(it == sc.transitions.end() ? results::MeanSd{} : it->second);
-      if (it != sc.transitions.end() && std::isfinite(it->second.mean)) {
-        total.mean = (std::isfinite(total.mean) ? total.mean : 0.0) + it->second.mean;
-        total.n = it->second.n;
-      }
-    }
-    if (!transition_periods.empty()) v.push_back(total);
-    return v;
-  };
+  table.metrics = MetricNames(metrics);
+  const auto values = [&](const results::ScenarioSummary& sc) { return MetricValues(metrics, sc); };
+  const auto& periods = metrics.periods;
+  const auto& classes = metrics.classes;
+  const bool travel_time = metrics.travel_time;
   const std::vector<std::size_t> owners = CalibrationOwners(points);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::string& cal_name = points[i].scenario.experiment.calibration_scenario;
