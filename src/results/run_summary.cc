@@ -232,14 +232,10 @@ Result<std::string> SealRunJson(std::string_view run_json,
   return j.dump(2) + "\n";
 }
 
-Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& name) {
-  auto parsed = json_read::Parse(text, name);
-  if (!parsed.ok()) return parsed.status();
-  const Json& root = *parsed;
-  if (!root.is_object()) {
-    return Status::InvalidInput(name + ": expected a JSON object at the top level");
-  }
-  RunSummary run;
+namespace {
+
+// What a run.json says of its run: ok, scenario, seed, configuration, versions, times.
+Status ParseRunIdentity(const Json& root, const std::string& name, RunSummary& run) {
   if (auto it = root.find("ok"); it != root.end()) {
     if (!it->is_boolean()) {
       return Status::InvalidInput(
@@ -261,7 +257,11 @@ Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& nam
       json_read::String(root, "noisevsl_version", name, &run.noisevsl_version));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(root, "wall_time_s", name, &run.wall_time_s));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(root, "sim_time_s", name, &run.sim_time_s));
-  const std::string p = name + ": ";
+  return Status::Ok();
+}
+
+// What a run.json holds of its results (every block optional; keys prefixed by `p`).
+Status ParseRunResults(const Json& root, const std::string& p, RunSummary& run) {
   if (auto it = root.find("leq_dba"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "leq_dba", &run.leq_dba));
   }
@@ -326,6 +326,21 @@ Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& nam
     run.indicator_settings.emplace();
     NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "indicators", &*run.indicator_settings));
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<RunSummary> ParseRunSummary(std::string_view text, const std::string& name) {
+  auto parsed = json_read::Parse(text, name);
+  if (!parsed.ok()) return parsed.status();
+  const Json& root = *parsed;
+  if (!root.is_object()) {
+    return Status::InvalidInput(name + ": expected a JSON object at the top level");
+  }
+  RunSummary run;
+  NOISEVSL_RETURN_IF_ERROR(ParseRunIdentity(root, name, run));
+  NOISEVSL_RETURN_IF_ERROR(ParseRunResults(root, name + ": ", run));
   NOISEVSL_RETURN_IF_ERROR(json_read::String(root, "error", name, &run.error));
   if (auto it = root.find("exit_code"); it != root.end() && it->is_number_integer()) {
     run.exit_code = it->get<int>();
