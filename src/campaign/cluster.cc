@@ -205,6 +205,69 @@ Result<std::vector<double>> RowPeriodMeans(const std::string& dir, const results
   return LoadCalibration(*folder, scenario.control.target, scenario.hash, env);
 }
 
+namespace {
+
+// A folder's calibration from its runs, as the experiment's scheduler computes it, written
+// to calibration.json once every calibration source is complete; nullopt before (and then,
+// with calibration_only, `out` says what it waits for).
+Result<std::optional<Calibration>> CalibrationFromFolder(
+    const config::Scenario& sc, const Plan& plan, const std::string& folder,
+    const std::string& folder_rel, bool calibration_only, Env* env, CollectOutcome& out) {
+  std::vector<std::string> sources, incomplete;
+  for (const PlannedRun& p : plan.runs) {
+    if (!p.calibration_source) continue;
+    sources.push_back(p.dir);
+    if (!p.complete) {
+      incomplete.push_back(fmt::format(
+          "{}{}: {}", folder_rel, p.dir,
+          results::IncompleteRunReason(folder + "/" + p.dir, sc.hash, p.scenario, p.seed, env)));
+    }
+  }
+  if (!sources.empty() && incomplete.empty()) {
+    Result<Calibration> cal = CalibrateFromRuns(sc.control.target, folder, sources, env);
+    if (cal.ok()) {
+      NOISEVSL_RETURN_IF_ERROR(
+          env->WriteFileAtomic(folder + "/calibration.json", CalibrationJson(*cal, sc.hash)));
+      return std::optional<Calibration>(*cal);
+    }
+    if (calibration_only) return cal.status();
+  } else if (!sources.empty() && calibration_only) {
+    out.ready = false;
+    out.not_ready += (out.not_ready.empty() ? "" : "; ") +
+                     fmt::format("the calibration needs every {} run: {}",
+                                 plan.calibration_scenario, Listed(incomplete));
+  }
+  return std::optional<Calibration>();
+}
+
+// Every run complete or not, as a schedule that ran nothing would leave them (counted in
+// `out`).
+ScheduleResult ScheduleAsFound(const config::Scenario& sc, const Plan& plan,
+                               const std::string& folder, Env* env, CollectOutcome& out) {
+  ScheduleResult schedule;
+  for (const PlannedRun& p : plan.runs) {
+    RunRecord rec;
+    rec.scenario = p.scenario;
+    rec.seed = p.seed;
+    rec.dir = p.dir;
+    rec.ok = p.complete;
+    ++out.runs;
+    if (p.complete) {
+      ++out.complete;
+      schedule.states.push_back(RunState::kSkipped);
+    } else {
+      ++out.incomplete;
+      rec.error = "not complete: " + results::IncompleteRunReason(folder + "/" + p.dir, sc.hash,
+                                                                  p.scenario, p.seed, env);
+      schedule.states.push_back(RunState::kFailed);
+    }
+    schedule.records.push_back(std::move(rec));
+  }
+  return schedule;
+}
+
+}  // namespace
+
 Result<CollectOutcome> Collect(const std::string& dir, const results::Manifest& manifest,
                                bool calibration_only, Env* env) {
   CollectOutcome out;
@@ -232,69 +295,15 @@ Result<CollectOutcome> Collect(const std::string& dir, const results::Manifest& 
     Result<Plan> plan =
         PlanFromRows(*sc, rows, CompleteRunsIn(*folder, *sc, env), dir + "/manifest.tsv");
     if (!plan.ok()) return plan.status();
-
-    // The calibration, as the experiment's scheduler computes it.
-    std::optional<Calibration> calibration;
-    if (plan->calibrate_from_runs) {
-      std::vector<std::string> sources, incomplete;
-      for (const PlannedRun& p : plan->runs) {
-        if (!p.calibration_source) continue;
-        sources.push_back(p.dir);
-        if (!p.complete) {
-          incomplete.push_back(
-              fmt::format("{}{}: {}", folder_rel, p.dir,
-                          results::IncompleteRunReason(*folder + "/" + p.dir, sc->hash, p.scenario,
-                                                       p.seed, env)));
-        }
-      }
-      if (!sources.empty() && incomplete.empty()) {
-        Result<Calibration> cal = CalibrateFromRuns(sc->control.target, *folder, sources, env);
-        if (cal.ok()) {
-          NOISEVSL_RETURN_IF_ERROR(
-              env->WriteFileAtomic(*folder + "/calibration.json", CalibrationJson(*cal, sc->hash)));
-          calibration = *cal;
-        } else if (calibration_only) {
-          return cal.status();
-        }
-      } else if (!sources.empty() && calibration_only) {
-        out.ready = false;
-        out.not_ready += (out.not_ready.empty() ? "" : "; ") +
-                         fmt::format("the calibration needs every {} run: {}",
-                                     plan->calibration_scenario, Listed(incomplete));
-      }
-    } else {
-      Result<Calibration> cal = CalibrationFromConfig(sc->control.target);
-      if (cal.ok()) {
-        NOISEVSL_RETURN_IF_ERROR(
-            env->WriteFileAtomic(*folder + "/calibration.json", CalibrationJson(*cal, sc->hash)));
-        calibration = *cal;
-      } else if (plan->any_controller) {
-        return cal.status();
-      }
-    }
+    // The calibration, as the experiment computes it: from the runs, or the configured means.
+    Result<std::optional<Calibration>> calibration =
+        plan->calibrate_from_runs
+            ? CalibrationFromFolder(*sc, *plan, *folder, folder_rel, calibration_only, env, out)
+            : CalibrationBeforeRuns(*sc, *plan, *folder, env);
+    if (!calibration.ok()) return calibration.status();
     if (calibration_only) continue;
-
-    // Every run complete or not, as a schedule that ran nothing would leave them.
-    ScheduleResult schedule;
-    for (const PlannedRun& p : plan->runs) {
-      RunRecord rec;
-      rec.scenario = p.scenario;
-      rec.seed = p.seed;
-      rec.dir = p.dir;
-      rec.ok = p.complete;
-      ++out.runs;
-      if (p.complete) {
-        ++out.complete;
-        schedule.states.push_back(RunState::kSkipped);
-      } else {
-        ++out.incomplete;
-        rec.error = "not complete: " + results::IncompleteRunReason(*folder + "/" + p.dir, sc->hash,
-                                                                    p.scenario, p.seed, env);
-        schedule.states.push_back(RunState::kFailed);
-      }
-      schedule.records.push_back(std::move(rec));
-    }
-    schedule.calibration = calibration;
+    ScheduleResult schedule = ScheduleAsFound(*sc, *plan, *folder, env, out);
+    schedule.calibration = *calibration;
     ExperimentOptions options;
     options.out_dir = *folder;
     options.env = env;
