@@ -9,7 +9,6 @@
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/control/target.h"
-#include "noisevsl/results/period.h"
 #include "noisevsl/results/run_summary.h"
 #include "noisevsl/results/run_tables.h"
 #include "noisevsl/results/stats.h"
@@ -86,7 +85,8 @@ Result<Calibration> CalibrateFromRuns(const control::TargetSpec& spec, const std
     // result is replaced by the configured value below.
     std::vector<bool> seen(np, false);
     for (size_t i = 0; i < clock.size(); ++i) {
-      if (std::isfinite(ind[i])) seen[results::PeriodAtClock(spec, clock[i])] = true;
+      if (std::isfinite(ind[i]))
+        seen[static_cast<std::size_t>(control::PeriodIndex(spec, clock[i]))] = true;
     }
     for (size_t p = 0; p < np; ++p) {
       if (seen[p]) continue;

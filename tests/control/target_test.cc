@@ -223,4 +223,40 @@ TEST(CalibratePeriodMeans, Errors) {
 }
 
 }  // namespace
+namespace {
+
+TargetSpec Periods(std::vector<std::pair<std::string, double>> starts) {
+  TargetSpec spec;
+  for (const auto& [name, h] : starts) {
+    PeriodSpec p;
+    p.name = name;
+    p.start_h = h;
+    spec.periods.push_back(p);
+  }
+  return spec;
+}
+
+// The period rule at its edges (common/clock.h DailyIntervalAt through control::PeriodIndex).
+TEST(PeriodIndex, BoundariesAndMidnight) {
+  const auto spec = Periods({{"day", 7}, {"evening", 19}, {"night", 23}});
+  EXPECT_EQ(PeriodIndex(spec, 7 * 3600.0), 0);         // a period starts at its start
+  EXPECT_EQ(PeriodIndex(spec, 7 * 3600.0 - 1e-6), 2);  // just before: night
+  EXPECT_EQ(PeriodIndex(spec, 19 * 3600.0 - 1), 0);
+  EXPECT_EQ(PeriodIndex(spec, 19 * 3600.0), 1);
+  EXPECT_EQ(PeriodIndex(spec, 23 * 3600.0), 2);
+  EXPECT_EQ(PeriodIndex(spec, 0.0), 2);  // night wraps midnight
+  EXPECT_EQ(PeriodIndex(spec, 3 * 3600.0), 2);
+  EXPECT_EQ(PeriodIndex(spec, 31 * 3600.0), 0);  // 07:00 on day 2
+  EXPECT_EQ(PeriodIndex(spec, 24 * 3600.0 + 23 * 3600.0 + 1), 2);
+  EXPECT_EQ(PeriodIndex(spec, -1.0), 2);  // 23:59:59 of the day before
+  EXPECT_EQ(PeriodIndex(spec, NAN), 2);   // counts as midnight
+  const auto from_midnight = Periods({{"a", 0}, {"b", 12}});
+  EXPECT_EQ(PeriodIndex(from_midnight, 0.0), 0);
+  EXPECT_EQ(PeriodIndex(from_midnight, -1e-12), 0);  // rounds to 24:00 = 00:00
+  EXPECT_EQ(PeriodIndex(from_midnight, -1.0), 1);
+  EXPECT_EQ(PeriodIndex(from_midnight, 86400.0), 0);
+}
+
+}  // namespace
+
 }  // namespace noisevsl::control

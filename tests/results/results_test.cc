@@ -11,7 +11,6 @@
 #include "noisevsl/results/calibration.h"
 #include "noisevsl/results/csv.h"
 #include "noisevsl/results/experiment_summary.h"
-#include "noisevsl/results/period.h"
 #include "noisevsl/results/run_summary.h"
 #include "noisevsl/results/run_tables.h"
 #include "noisevsl/results/stats.h"
@@ -33,37 +32,6 @@ TEST(MeanSd, SampleStandardDeviationOfTheFiniteValues) {
   EXPECT_TRUE(std::isnan(ComputeMeanSd(one).sd));
   EXPECT_EQ(ComputeMeanSd(one).n, 1);
   EXPECT_TRUE(std::isnan(ComputeMeanSd({}).mean));
-}
-
-control::TargetSpec Periods(std::vector<std::pair<std::string, double>> starts) {
-  control::TargetSpec spec;
-  for (const auto& [name, h] : starts) {
-    control::PeriodSpec p;
-    p.name = name;
-    p.start_h = h;
-    spec.periods.push_back(p);
-  }
-  return spec;
-}
-
-TEST(PeriodAtClock, BoundariesAndMidnight) {
-  const auto spec = Periods({{"day", 7}, {"evening", 19}, {"night", 23}});
-  EXPECT_EQ(PeriodAtClock(spec, 7 * 3600.0), 0u);         // a period starts at its start
-  EXPECT_EQ(PeriodAtClock(spec, 7 * 3600.0 - 1e-6), 2u);  // just before: night
-  EXPECT_EQ(PeriodAtClock(spec, 19 * 3600.0 - 1), 0u);
-  EXPECT_EQ(PeriodAtClock(spec, 19 * 3600.0), 1u);
-  EXPECT_EQ(PeriodAtClock(spec, 23 * 3600.0), 2u);
-  EXPECT_EQ(PeriodAtClock(spec, 0.0), 2u);  // night wraps midnight
-  EXPECT_EQ(PeriodAtClock(spec, 3 * 3600.0), 2u);
-  EXPECT_EQ(PeriodAtClock(spec, 31 * 3600.0), 0u);  // 07:00 on day 2
-  EXPECT_EQ(PeriodAtClock(spec, 24 * 3600.0 + 23 * 3600.0 + 1), 2u);
-  EXPECT_EQ(PeriodAtClock(spec, -1.0), 2u);  // 23:59:59 of the day before
-  EXPECT_EQ(PeriodAtClock(spec, NAN), 2u);   // counts as midnight
-  const auto from_midnight = Periods({{"a", 0}, {"b", 12}});
-  EXPECT_EQ(PeriodAtClock(from_midnight, 0.0), 0u);
-  EXPECT_EQ(PeriodAtClock(from_midnight, -1e-12), 0u);  // rounds to 24:00 = 00:00
-  EXPECT_EQ(PeriodAtClock(from_midnight, -1.0), 1u);
-  EXPECT_EQ(PeriodAtClock(from_midnight, 86400.0), 0u);
 }
 
 TEST(Csv, QuotedFieldsCrlfAndBlankLines) {
