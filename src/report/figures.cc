@@ -23,10 +23,14 @@ constexpr int kWidth = 1100;
 constexpr int kHeight = 480;
 constexpr double kBinS = 300;  // Fig. 4 smoothing: 5 min Leq
 
-std::string ScenarioColour(const std::string& name, std::size_t index) {
-  if (name == "S1") return "#0072B2";
-  if (name == "S2") return "#D55E00";
-  if (name == "S3") return "#009E73";
+// By role: the baseline blue, the controller orange, the static low limit green (the
+// paper's S1, S2, S3); other scenarios from a palette by their index.
+std::string ScenarioColour(const results::ScenarioRoles& roles, const std::string& name,
+                           std::size_t index) {
+  const std::string paper_name = roles.PaperName(name);
+  if (paper_name == "S1") return "#0072B2";
+  if (paper_name == "S2") return "#D55E00";
+  if (paper_name == "S3") return "#009E73";
   static const char* kOthers[] = {"#CC79A7", "#56B4E9", "#E69F00", "#000000"};
   return kOthers[index % 4];
 }
@@ -253,8 +257,9 @@ struct FigureContext {
   double min_h = 1e300, max_h = -1e300;
   std::vector<PeriodSpan> spans;
   std::string shade, clock;
-  const ScenarioResults* ctrl = nullptr;  // the controller scenario (Table V, Fig. 5)
-  const RunSeries* rep = nullptr;         // its representative seed's series
+  results::ScenarioRoles roles = results.roles();  // colours and the baseline's series
+  const ScenarioResults* ctrl = nullptr;           // the controller scenario (Table V, Fig. 5)
+  const RunSeries* rep = nullptr;                  // its representative seed's series
 
   Status Write(const std::string& name, const std::string& text) const {
     return env->WriteFileAtomic(data_dir + "/" + name, text);
@@ -458,10 +463,11 @@ Status WriteIndicatorFigure(FigureContext& ctx, FigureSet& set) {
   const RunSeries* rep = ctx.rep;
   Figure f;
   f.id = "fig3_indicator";
-  f.title = "Fig. 3 — S1 baseline emission indicator and the control target";
+  f.title = fmt::format("Fig. 3 — {} baseline emission indicator and the control target",
+                        ctx.tables.baseline);
   std::map<long long, std::vector<double>> ind;
   int nseeds = 0;
-  for (const auto& r : series["S1"]) {
+  for (const auto& r : series[ctx.tables.baseline]) {
     if (!r.has_control) continue;
     ++nseeds;
     for (std::size_t i = 0; i < r.control.clock_s.size(); ++i) {
@@ -600,7 +606,7 @@ Status WriteReceiverFigure(FigureContext& ctx, FigureSet& set) {
   std::string plot = "plot ";
   std::size_t idx = 0;
   for (const auto& s : results.scenarios) {
-    const std::string c = ScenarioColour(s.name, idx++);
+    const std::string c = ScenarioColour(ctx.roles, s.name, idx++);
     plot += fmt::format(
         "{}\"fig4_receiver.csv\" using \"clock_h\":{}:{} with filledcurves fc rgb \"{}\" fs "
         "transparent solid 0.2 noborder notitle, \\\n     \"\" using \"clock_h\":{} with lines "
@@ -733,7 +739,7 @@ Status WriteStabilityFigure(FigureContext& ctx, FigureSet& set) {
           GpStr(s.name), GpStr(panels[pi].first));
       boxes.push_back(
           fmt::format("\"fig6_stability.csv\" using {}:\"mean\" with boxes lc rgb \"{}\" title {}",
-                      sel, ScenarioColour(s.name, si), GpLabel(s.name)));
+                      sel, ScenarioColour(ctx.roles, s.name, si), GpLabel(s.name)));
       bars.push_back(fmt::format(
           "\"\" using {}:(column(\"mean\")-column(\"sd\")):(0):(2*column(\"sd\")) with vectors "
           "heads size {:.3f},90 lc rgb \"black\" lw 1.2 notitle",
@@ -761,7 +767,10 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
   const ReportTables& tables = ctx.tables;
   Figure f;
   f.id = "fig7_tradeoff";
-  f.title = "Mobility–noise trade-off: ΔLeq vs S1 against mean speed";
+  // The baseline is a safe name (results::ParseSummaryJson checks the roles): plain text in
+  // a gnuplot string.
+  const std::string& base = ctx.tables.baseline;
+  f.title = fmt::format("Mobility–noise trade-off: ΔLeq vs {} against mean speed", base);
   const Table* t3 = tables.Find("table3_overall");
   const Table* t4 = tables.Find("table4_periods");
   std::string csv =
@@ -775,12 +784,12 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
       const TableRow* dl = nullptr;
       if (p == "24h" && t3 != nullptr) {
         sp = t3->Find({"Mean speed all", s.name});
-        dl = t3->Find({"ΔLeq vs S1", s.name});
+        dl = t3->Find({"ΔLeq vs " + ctx.tables.baseline, s.name});
       } else if (t4 != nullptr) {
         sp = t4->Find({p, "Mean speed all", s.name});
-        dl = t4->Find({p, "ΔLeq vs S1", s.name});
+        dl = t4->Find({p, "ΔLeq vs " + ctx.tables.baseline, s.name});
       }
-      const bool is_base = s.name == "S1";
+      const bool is_base = s.name == ctx.tables.baseline;
       const double dm = is_base ? 0.0 : (dl ? dl->ours.mean : kNaN);
       const double ds = is_base ? 0.0 : (dl ? dl->ours.sd : kNaN);
       const double pd = is_base ? 0.0 : (dl && dl->paper ? *dl->paper : kNaN);
@@ -796,7 +805,9 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
   f.caption =
       "Beyond the paper: each scenario (colour) and period (symbol) as a point of mean speed of "
       "all vehicles "
-      "(x) and ΔLeq vs S1 (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: "
+      "(x) and ΔLeq vs " +
+      base +
+      " (y), filled symbols with ±1 sd error bars (speed: sd over seeds; ΔLeq: "
       "sd of paired "
       "per-seed differences), open symbols: the paper's Tables III/IV. Up-right is better "
       "mobility, down is "
@@ -807,7 +818,7 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
   bool first = true;
   for (std::size_t si = 0; si < results.scenarios.size(); ++si) {
     const auto& s = results.scenarios[si];
-    const std::string c = ScenarioColour(s.name, si);
+    const std::string c = ScenarioColour(ctx.roles, s.name, si);
     for (const auto& [p, pts] : shapes) {
       const std::string sel = fmt::format(
           "(strcol(\"scenario\") eq {} && strcol(\"period\") eq {} ? ", GpStr(s.name), GpStr(p));
@@ -827,11 +838,12 @@ Status WriteTradeoffFigure(FigureContext& ctx, FigureSet& set) {
                         pts.first, p == "24h" ? "24 h" : p);
   }
   plot += ", \\\n     NaN with points pt 6 ps 1.5 lc rgb \"#444444\" title \"paper (open)\"";
-  std::string body =
-      "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs S1 (dB)\"\n"
-      "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title " +
-      GpLabel(f.title) + "\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot +
-      "\n";
+  std::string body = "set xlabel \"Mean speed, all vehicles (km/h)\"\nset ylabel \"ΔL_{eq} vs " +
+                     base +
+                     " (dB)\"\n"
+                     "set grid lc rgb \"#DDDDDD\"\nset key outside right top box\nset title " +
+                     GpLabel(f.title) +
+                     "\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + plot + "\n";
   NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
   set.figures.push_back(std::move(f));
   return Status::Ok();
@@ -853,10 +865,11 @@ Status WriteTradeoff3Figure(FigureContext& ctx, FigureSet& set) {
       "scenario,travel_time_mean_s,travel_time_sd_s,dleq_mean_db,dleq_sd_db,co2_mean_kg_per_h,"
       "co2_sd_kg_per_h\n";
   for (const auto& s : results.scenarios) {
-    const TableRow* dl = t3 != nullptr ? t3->Find({"ΔLeq vs S1", s.name}) : nullptr;
+    const TableRow* dl =
+        t3 != nullptr ? t3->Find({"ΔLeq vs " + ctx.tables.baseline, s.name}) : nullptr;
     const TableRow* tt = mob != nullptr ? mob->Find({"Travel time, mean", s.name, "all"}) : nullptr;
     const TableRow* co2 = air != nullptr ? air->Find({"CO2", s.name, "24h"}) : nullptr;
-    const bool is_base = s.name == "S1";
+    const bool is_base = s.name == ctx.tables.baseline;
     const double dm = is_base ? 0.0 : (dl ? dl->ours.mean : kNaN);
     const double ds = is_base ? 0.0 : (dl ? dl->ours.sd : kNaN);
     const double tm = tt ? tt->ours.mean : kNaN;
@@ -870,14 +883,18 @@ Status WriteTradeoff3Figure(FigureContext& ctx, FigureSet& set) {
   NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
   f.caption =
       "Beyond the paper (issue #15): each scenario as a point of mean travel time through E1 + E2 "
-      "of all vehicles (x, ±1 sd over seeds) and ΔLeq at the receiver vs S1 over 24 h (y, ±1 sd of "
+      "of all vehicles (x, ±1 sd over seeds) and ΔLeq at the receiver vs " +
+      ctx.tables.baseline +
+      " over 24 h (y, ±1 sd of "
       "the paired per-seed differences); the colour is the CO2 emitted on E1 + E2 per hour "
       "(SUMO HBEFA3, mean over seeds), the label the scenario. Left and down is faster and "
       "quieter; compare the colours for CO2.";
   std::string body =
       "set datafile separator \",\"\nset key noautotitle\n"
       "set xlabel \"Mean travel time through E1 + E2, all vehicles (s)\"\n"
-      "set ylabel \"ΔL_{eq} vs S1, 24 h (dB)\"\nset cblabel \"CO_2 on E1 + E2 (kg/h)\"\n"
+      "set ylabel \"ΔL_{eq} vs " +
+      ctx.tables.baseline +
+      ", 24 h (dB)\"\nset cblabel \"CO_2 on E1 + E2 (kg/h)\"\n"
       "set palette defined (0 \"#1A9850\", 1 \"#FEE08B\", 2 \"#D73027\")\n"
       "set grid lc rgb \"#DDDDDD\"\nset title " +
       GpLabel(f.title) +
@@ -934,7 +951,7 @@ Status WriteDistanceFigure(FigureContext& ctx, FigureSet& set) {
   std::string plot = "plot ";
   for (std::size_t si = 0; si < ctx.results.scenarios.size(); ++si) {
     const auto& s = ctx.results.scenarios[si];
-    const std::string c = ScenarioColour(s.name, si);
+    const std::string c = ScenarioColour(ctx.roles, s.name, si);
     const std::string sel =
         fmt::format("(strcol(\"scenario\") eq {} ? column(\"offset_m\") : NaN)", GpStr(s.name));
     plot += fmt::format(

@@ -230,10 +230,21 @@ MeanSd PairedDifference(const ScenarioResults& a, const ScenarioResults& b,
   return out;
 }
 
+// Table III's row of the controller's speed minus the static low limit's (the paper's
+// "S2 − S3", §V), and its key.
+std::string ControlMinusLowLabel(const results::ScenarioRoles& roles) {
+  return fmt::format("Mean speed all, {} − {}", roles.controller, roles.low);
+}
+std::string ControlMinusLowKey(const results::ScenarioRoles& roles) {
+  return roles.controller + "−" + roles.low;
+}
+
 const ScenarioResults* ControllerScenario(const ExperimentResults& results) {
   // S2 (the paper's), else the first with stage statistics (static scenarios may report
   // stages too: 100 % at their fixed stage).
-  if (const ScenarioResults* s2 = results.Find("S2"); s2 != nullptr && s2->has_stages) return s2;
+  if (const ScenarioResults* s2 = results.Find(results.roles().controller);
+      s2 != nullptr && s2->has_stages)
+    return s2;
   for (const auto& s : results.scenarios) {
     if (s.has_stages) return &s;
   }
@@ -248,6 +259,7 @@ const std::vector<std::string> kClasses = {"car", "hgv", "all"};
 Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
                     const std::string& baseline) {
   const ScenarioResults* base = results.Find(baseline);
+  const results::ScenarioRoles roles = results.roles();
   Table t3;
   t3.id = "table3_overall";
   t3.title = "Table III — overall performance, 24 h evaluation period";
@@ -263,7 +275,7 @@ Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
     t3.rows.push_back({{"Leq 24 h", s.name},
                        "dB(A)",
                        StatAt(s.leq_dba, "24h"),
-                       Lookup(paper.leq_24h_dba, s.name),
+                       Lookup(paper.leq_24h_dba, roles.PaperName(s.name)),
                        "Table III",
                        2});
   }
@@ -276,7 +288,7 @@ Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
       t3.rows.push_back({{"ΔLeq vs " + baseline, s.name},
                          "dB",
                          d,
-                         Lookup(paper.delta_leq_dba, s.name),
+                         Lookup(paper.delta_leq_dba, roles.PaperName(s.name)),
                          "Table III",
                          2});
     }
@@ -286,18 +298,18 @@ Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
       t3.rows.push_back({{"Mean speed " + ClassLabel(cls), s.name},
                          "km/h",
                          StatAt(s.speed_kmh, cls, "24h"),
-                         PaperAt(paper.speed_kmh, cls, s.name),
+                         PaperAt(paper.speed_kmh, cls, roles.PaperName(s.name)),
                          "Table III",
                          1});
     }
   }
-  const ScenarioResults* s2 = results.Find("S2");
-  const ScenarioResults* s3 = results.Find("S3");
+  const ScenarioResults* s2 = results.Find(roles.controller);
+  const ScenarioResults* s3 = results.Find(roles.low);
   if (s2 != nullptr && s3 != nullptr) {
     const MeanSd s2_minus_s3 = PairedDifference(
         *s2, *s3, [](const RunRecord& r) { return RunAt(r.speed_kmh, "all", "24h"); },
         StatAt(s2->speed_kmh, "all", "24h").mean, StatAt(s3->speed_kmh, "all", "24h").mean);
-    t3.rows.push_back({{"Mean speed all, S2 − S3", "S2−S3"},
+    t3.rows.push_back({{ControlMinusLowLabel(roles), ControlMinusLowKey(roles)},
                        "km/h",
                        s2_minus_s3,
                        paper.s2_minus_s3_speed_kmh,
@@ -311,6 +323,7 @@ Table Table3Overall(const ExperimentResults& results, const PaperResults& paper,
 Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
                     const std::string& baseline) {
   const ScenarioResults* base = results.Find(baseline);
+  const results::ScenarioRoles roles = results.roles();
   Table t4;
   t4.id = "table4_periods";
   t4.title = "Table IV — receiver Leq and mean speed per assessment period";
@@ -327,7 +340,7 @@ Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
       t4.rows.push_back({{period, "Leq", s.name},
                          "dB(A)",
                          StatAt(s.leq_dba, period),
-                         PaperAt(paper.period_leq_dba, period, s.name),
+                         PaperAt(paper.period_leq_dba, period, roles.PaperName(s.name)),
                          "Table IV",
                          2});
     }
@@ -338,8 +351,8 @@ Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
             s, *base, [&period](const RunRecord& r) { return RunAt(r.leq_dba, period); },
             StatAt(s.leq_dba, period).mean, StatAt(base->leq_dba, period).mean);
         std::optional<double> p;
-        const auto ps = PaperAt(paper.period_leq_dba, period, s.name);
-        const auto pb = PaperAt(paper.period_leq_dba, period, baseline);
+        const auto ps = PaperAt(paper.period_leq_dba, period, roles.PaperName(s.name));
+        const auto pb = PaperAt(paper.period_leq_dba, period, roles.PaperName(baseline));
         if (ps && pb) p = *ps - *pb;
         t4.rows.push_back({{period, "ΔLeq vs " + baseline, s.name},
                            "dB",
@@ -353,7 +366,7 @@ Table Table4Periods(const ExperimentResults& results, const PaperResults& paper,
       t4.rows.push_back({{period, "Mean speed all", s.name},
                          "km/h",
                          StatAt(s.speed_kmh, "all", period),
-                         PaperAt(paper.period_speed_kmh, period, s.name),
+                         PaperAt(paper.period_speed_kmh, period, roles.PaperName(s.name)),
                          "Table IV",
                          1});
     }
@@ -509,8 +522,10 @@ std::vector<Headline> Headlines(const ExperimentResults& results, const PaperRes
       }
     }
   }
-  if (const TableRow* r = tab3.Find({"Mean speed all, S2 − S3", "S2−S3"}); r != nullptr) {
-    out.push_back(MakeHeadline("Mean speed all, S2 − S3 (24 h)", "km/h", r->ours,
+  const results::ScenarioRoles roles = results.roles();
+  if (const TableRow* r = tab3.Find({ControlMinusLowLabel(roles), ControlMinusLowKey(roles)});
+      r != nullptr) {
+    out.push_back(MakeHeadline(ControlMinusLowLabel(roles) + " (24 h)", "km/h", r->ours,
                                paper.s2_minus_s3_speed_kmh, 1, tol.speed_kmh, "Abstract, §V"));
   }
   if (const ScenarioResults* ctrl = ControllerScenario(results); ctrl != nullptr) {
@@ -621,8 +636,10 @@ std::optional<Table> ReceiverModelsTable(const ExperimentResults& results) {
 }  // namespace
 
 ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper,
-                         const Tolerances& tol, const std::string& baseline) {
+                         const Tolerances& tol, const std::string& baseline_option) {
   ReportTables out;
+  const std::string baseline = baseline_option.empty() ? results.roles().baseline : baseline_option;
+  out.baseline = baseline;
   out.tables.push_back(Table3Overall(results, paper, baseline));
   out.tables.push_back(Table4Periods(results, paper, baseline));
   out.tables.push_back(Table5Stages(results, paper));

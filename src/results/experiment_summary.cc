@@ -418,6 +418,33 @@ int ScenarioSummary::OkRuns() const {
   return n;
 }
 
+std::string ScenarioRoles::PaperName(std::string_view scenario) const {
+  if (!baseline.empty() && scenario == baseline) return "S1";
+  if (!controller.empty() && scenario == controller) return "S2";
+  if (!low.empty() && scenario == low) return "S3";
+  return std::string(scenario);
+}
+
+ScenarioRoles RolesOf(const config::Scenario& sc) {
+  ScenarioRoles roles;
+  const config::ScenarioSpec* cal = config::FindScenario(sc, sc.experiment.calibration_scenario);
+  if (cal != nullptr && cal->kind == config::ScenarioKind::kStatic) roles.baseline = cal->name;
+  for (const config::ScenarioSpec& s : sc.scenarios) {
+    if (s.kind == config::ScenarioKind::kStatic && roles.baseline.empty()) roles.baseline = s.name;
+    if (s.kind == config::ScenarioKind::kController && roles.controller.empty())
+      roles.controller = s.name;
+  }
+  for (const config::ScenarioSpec& s : sc.scenarios) {
+    if (s.kind == config::ScenarioKind::kStatic && s.name != roles.baseline) {
+      roles.low = s.name;
+      break;
+    }
+  }
+  return roles;
+}
+
+ScenarioRoles PaperNamedRoles() { return {"S1", "S2", "S3"}; }
+
 ExperimentSetup SetupOf(const config::Scenario& sc) {
   ExperimentSetup out;
   out.demand_source = sc.demand.station.enabled() ? "station" : "hourly";
@@ -426,15 +453,22 @@ ExperimentSetup SetupOf(const config::Scenario& sc) {
   out.start_h = sc.evaluation.start_h;
   out.duration_h = sc.evaluation.duration_h;
   out.discard_h = sc.evaluation.discard_h;
+  out.roles = RolesOf(sc);
   return out;
 }
 
 namespace {
 
 Json SetupJson(const ExperimentSetup& s) {
-  return {{"demand_source", s.demand_source}, {"demand_description", s.demand_description},
-          {"demand_title", s.demand_title},   {"start_h", s.start_h},
-          {"duration_h", s.duration_h},       {"discard_h", s.discard_h}};
+  return {
+      {"demand_source", s.demand_source},
+      {"demand_description", s.demand_description},
+      {"demand_title", s.demand_title},
+      {"start_h", s.start_h},
+      {"duration_h", s.duration_h},
+      {"discard_h", s.discard_h},
+      {"roles",
+       {{"baseline", s.roles.baseline}, {"controller", s.roles.controller}, {"low", s.roles.low}}}};
 }
 
 Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) {
@@ -449,7 +483,23 @@ Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) 
   NOISEVSL_RETURN_IF_ERROR(json_read::String(j, "demand_title", path, &out->demand_title));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "start_h", path, &out->start_h, true));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "duration_h", path, &out->duration_h, true));
-  return json_read::Number(j, "discard_h", path, &out->discard_h, true);
+  NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "discard_h", path, &out->discard_h, true));
+  out->roles = PaperNamedRoles();
+  if (auto it = j.find("roles"); it != j.end()) {
+    const std::string roles = path + ".roles";
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(*it, roles));
+    out->roles = ScenarioRoles{};
+    NOISEVSL_RETURN_IF_ERROR(json_read::String(*it, "baseline", roles, &out->roles.baseline));
+    NOISEVSL_RETURN_IF_ERROR(json_read::String(*it, "controller", roles, &out->roles.controller));
+    NOISEVSL_RETURN_IF_ERROR(json_read::String(*it, "low", roles, &out->roles.low));
+    // Scenario names (safe names at load): they label figures and tables.
+    for (const std::string* name :
+         {&out->roles.baseline, &out->roles.controller, &out->roles.low}) {
+      if (!name->empty() && !IsSafeName(*name))
+        return Status::InvalidInput(roles + ": " + SafeNameProblem(*name));
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace

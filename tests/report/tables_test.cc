@@ -241,3 +241,30 @@ TEST(Format, NumbersAndMeanSd) {
 
 }  // namespace
 }  // namespace noisevsl::report
+
+namespace noisevsl::report {
+namespace {
+
+// Scenarios are data with kinds: renamed, they are compared with the paper by their roles
+// (summary.json setup.roles), and the ΔLeq reference is the baseline role.
+TEST_F(TablesTest, ThePaperIsComparedByRoleNotByName) {
+  const std::map<std::string, std::string> renamed = {{"S1", "base"}, {"S2", "vsl"}, {"S3", "low"}};
+  for (ScenarioResults& s : results_.scenarios) s.name = renamed.at(s.name);
+  results::ExperimentSetup setup;
+  setup.roles = {"base", "vsl", "low"};
+  results_.setup = setup;
+  tables_ = BuildTables(results_, paper_, Tolerances{});
+  EXPECT_EQ(tables_.baseline, "base");
+  Expect(Row("table3_overall", {"Leq 24 h", "vsl"}), kLeqBase.at("S2").at("24h"), kLeqSd.at("S2"),
+         3, 64.4);
+  Expect(Row("table3_overall", {"ΔLeq vs base", "low"}), 62.5 - 67.0, std::sqrt(0.08), 2, -4.7);
+  EXPECT_NE(tables_.Find("table3_overall")->Find({"Mean speed all, vsl − low", "vsl−low"}),
+            nullptr);
+  bool stage_headline = false;
+  for (const Headline& h : tables_.headlines)
+    stage_headline = stage_headline || h.item.rfind("Stage distribution vsl", 0) == 0;
+  EXPECT_TRUE(stage_headline);
+}
+
+}  // namespace
+}  // namespace noisevsl::report

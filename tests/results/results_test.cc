@@ -255,8 +255,8 @@ TEST(ExperimentSummary, SetupWrittenAndReadBackAndChecked) {
   auto without = ParseSummaryJson(SummaryJson(in, runs), "summary.json");
   ASSERT_TRUE(without.ok()) << without.status().ToString();
   EXPECT_FALSE(without->setup.has_value());
-  in.setup =
-      ExperimentSetup{"station", "BASt annual statistics 2023", "BASt station 6912", 6, 25, 1};
+  in.setup = ExperimentSetup{"station", "BASt annual statistics 2023",   "BASt station 6912", 6, 25,
+                             1,         ScenarioRoles{"base", "vsl", ""}};
   const std::string text = SummaryJson(in, runs);
   auto with = ParseSummaryJson(text, "summary.json");
   ASSERT_TRUE(with.ok()) << with.status().ToString();
@@ -264,12 +264,43 @@ TEST(ExperimentSummary, SetupWrittenAndReadBackAndChecked) {
   EXPECT_EQ(with->setup->demand_source, "station");
   EXPECT_EQ(with->setup->demand_description, "BASt annual statistics 2023");
   EXPECT_EQ(with->setup->duration_h, 25);
+  // The roles read back; the paper's names follow them, other names stay.
+  EXPECT_EQ(with->setup->roles.baseline, "base");
+  EXPECT_EQ(with->setup->roles.PaperName("vsl"), "S2");
+  EXPECT_EQ(with->setup->roles.PaperName("base"), "S1");
+  EXPECT_EQ(with->setup->roles.PaperName("other"), "other");
+  std::string unsafe = text;  // a role labels figures: only a safe name is read
+  unsafe.replace(unsafe.find("\"base\""), 6, "\"a\\\"b\"");
+  auto unsafe_read = ParseSummaryJson(unsafe, "summary.json");
+  ASSERT_FALSE(unsafe_read.ok());
+  EXPECT_NE(unsafe_read.status().message().find("setup.roles"), std::string::npos)
+      << unsafe_read.status().message();
   std::string bad = text;
   bad.replace(bad.find("\"station\""), 9, "\"file\"");
   auto refused = ParseSummaryJson(bad, "summary.json");
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.status().message().find("summary.json: setup.demand_source"), std::string::npos)
       << refused.status().message();
+}
+
+// The roles of a configuration come from its kinds, not its names.
+TEST(ScenarioRoles, FromTheKindsOfTheScenarios) {
+  config::Scenario sc;
+  sc.scenarios = {{"low", "", config::ScenarioKind::kStatic, {60, 60}},
+                  {"vsl", "", config::ScenarioKind::kController, {}},
+                  {"base", "", config::ScenarioKind::kStatic, {100, 80}}};
+  sc.experiment.calibration_scenario = "base";
+  ScenarioRoles r = RolesOf(sc);
+  EXPECT_EQ(r.baseline, "base");
+  EXPECT_EQ(r.controller, "vsl");
+  EXPECT_EQ(r.low, "low");
+  sc.experiment.calibration_scenario = "vsl";  // not static: the first static is the baseline
+  r = RolesOf(sc);
+  EXPECT_EQ(r.baseline, "low");
+  EXPECT_EQ(r.low, "base");
+  const ScenarioRoles paper = PaperNamedRoles();
+  EXPECT_EQ(paper.PaperName("S3"), "S3");
+  EXPECT_EQ(paper.low, "S3");
 }
 
 TEST(ExperimentSummary, WrittenAndReadBack) {

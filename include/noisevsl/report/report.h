@@ -24,7 +24,7 @@ struct ReportOptions {
   bool require_figures = false;     // a figure failure makes WriteReport fail (kExternal)
   std::string gnuplot = "gnuplot";  // program name (PATH) or path
   Tolerances tolerances;            // "against the paper" reproduction tolerances
-  std::string baseline = "S1";      // ΔLeq reference scenario
+  std::string baseline;             // ΔLeq reference scenario; "" = the baseline role
 };
 
 struct ReportOutcome {

@@ -72,6 +72,11 @@ struct ExperimentResults {
   std::vector<std::string> warnings;              // inconsistencies found while loading (not fatal)
 
   [[nodiscard]] const ScenarioResults* Find(std::string_view scenario) const;
+  // The scenarios' roles (summary.json setup.roles; S1, S2, S3 by name without a setup):
+  // the report compares with the paper by role.
+  [[nodiscard]] results::ScenarioRoles roles() const {
+    return setup ? setup->roles : results::PaperNamedRoles();
+  }
 };
 
 // Reads DIR/summary.json (required: NotFound/InvalidInput naming the file and key path),

@@ -75,13 +75,14 @@ struct ReportTables {
   std::vector<Table>
       tables;  // table3_overall, table4_periods, table5_stages, stability_e1, calibration
   std::vector<Headline> headlines;
+  std::string baseline;  // the ΔLeq reference scenario the tables use
   [[nodiscard]] const Table* Find(const std::string& id) const;
 };
 
-// Builds every table and the headline verdicts. `baseline` is the ΔLeq reference ("S1"),
-// `controller` the scenario of Table V (default: the first with stages).
+// Builds every table and the headline verdicts. `baseline` is the ΔLeq reference; "" = the
+// baseline role (ExperimentResults::roles). Paper values are looked up by role.
 ReportTables BuildTables(const ExperimentResults& results, const PaperResults& paper,
-                         const Tolerances& tol, const std::string& baseline = "S1");
+                         const Tolerances& tol, const std::string& baseline = "");
 
 // The controller scenario of Table V and Fig. 5: S2 (the paper's), else the first with
 // stage statistics; nullptr if none.

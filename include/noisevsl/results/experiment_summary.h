@@ -24,11 +24,28 @@ namespace noisevsl::results {
 // How the experiment was set up, as the report states it (summary.json "setup"): typed facts
 // of the configuration, so no reader parses config.toml again. The demand source is
 // "station" (annual statistics shaped by an hourly file) or "hourly" (the hourly file alone).
+// The roles of the paper's three scenarios in a configuration, by scenario name (paper
+// §III-B: S1 the static baseline the controller is calibrated from, S2 the controller, S3
+// the static low limit); empty where the configuration has none. The report compares with
+// the paper by role, so scenarios are data with kinds, not names it tests.
+struct ScenarioRoles {
+  std::string baseline, controller, low;
+  // The paper's name of `scenario`'s role ("S1", "S2", "S3"), else `scenario` itself.
+  [[nodiscard]] std::string PaperName(std::string_view scenario) const;
+};
+// A configuration's roles: the baseline is experiment.calibration_scenario when it is
+// static (else the first static scenario), the controller the first controller scenario,
+// the low limit the first other static scenario.
+ScenarioRoles RolesOf(const config::Scenario& scenario);
+// What a folder written before the roles were recorded gets: S1, S2 and S3 by name.
+ScenarioRoles PaperNamedRoles();
+
 struct ExperimentSetup {
   std::string demand_source;
   std::string demand_description;                     // demand::DescribeDemandSource
   std::string demand_title;                           // demand::DemandSourceTitle
   double start_h = 0, duration_h = 0, discard_h = 0;  // [evaluation]
+  ScenarioRoles roles;  // "roles"; PaperNamedRoles() when a summary has none
 };
 // The setup of a configuration.
 ExperimentSetup SetupOf(const config::Scenario& scenario);
