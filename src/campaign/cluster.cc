@@ -92,19 +92,12 @@ Result<Plan> PlanFromRows(const config::Scenario& scenario,
     if (used && std::find(plan.seeds.begin(), plan.seeds.end(), seed) == plan.seeds.end())
       plan.seeds.push_back(seed);
   }
-  for (const config::ScenarioSpec& s : scenario.scenarios) {
-    bool any = false;
-    for (std::uint32_t seed : plan.seeds) {
-      if (have.count({s.name, seed}) == 0) continue;
-      PlannedRun p = PlannedRunOf(s, seed, baseline, plan.calibration_scenario, complete);
-      if (s.kind == config::ScenarioKind::kController) plan.any_controller = true;
-      plan.runs.push_back(std::move(p));
-      any = true;
-    }
-    if (any) plan.scenarios.push_back(s.name);
-  }
-  plan.calibrate_from_runs = baseline;
-  plan.start_order = StartOrder(plan.runs);
+  FillPlan(
+      scenario, complete,
+      [&](const config::ScenarioSpec& s, std::uint32_t seed) {
+        return have.count({s.name, seed}) != 0;
+      },
+      [](const config::ScenarioSpec&, const PlannedRun&) { return true; }, &plan);
   return plan;
 }
 

@@ -59,6 +59,9 @@ Status CheckCalibrationScenario(const config::Scenario& scenario) {
   return Status::Ok();
 }
 
+namespace {
+
+// Run `seed` of scenario `s` as the plan holds it.
 PlannedRun PlannedRunOf(const config::ScenarioSpec& s, std::uint32_t seed, bool baseline,
                         const std::string& calibration_scenario, const CompleteFn& complete) {
   PlannedRun p;
@@ -69,6 +72,27 @@ PlannedRun PlannedRunOf(const config::ScenarioSpec& s, std::uint32_t seed, bool 
   p.calibration_source = baseline && s.name == calibration_scenario;
   p.complete = complete(p);
   return p;
+}
+
+}  // namespace
+
+void FillPlan(const config::Scenario& scenario, const CompleteFn& complete, const WantedFn& wanted,
+              const KeepFn& keep, Plan* plan) {
+  const bool baseline = scenario.control.target.calibrate == config::TargetCalibration::kBaseline;
+  for (const config::ScenarioSpec& s : scenario.scenarios) {
+    bool any = false;
+    for (std::uint32_t seed : plan->seeds) {
+      if (!wanted(s, seed)) continue;
+      PlannedRun p = PlannedRunOf(s, seed, baseline, plan->calibration_scenario, complete);
+      if (!keep(s, p)) continue;
+      if (s.kind == config::ScenarioKind::kController) plan->any_controller = true;
+      plan->runs.push_back(std::move(p));
+      any = true;
+    }
+    if (any) plan->scenarios.push_back(s.name);
+  }
+  plan->calibrate_from_runs = baseline;
+  plan->start_order = StartOrder(plan->runs);
 }
 
 std::vector<std::size_t> StartOrder(const std::vector<PlannedRun>& runs) {
@@ -113,24 +137,16 @@ Result<Plan> PlanExperiment(const config::Scenario& scenario, const ExperimentOp
   if (baseline && (any_needs_cal || cal_selected))
     NOISEVSL_RETURN_IF_ERROR(CheckCalibrationScenario(scenario));
 
-  for (const config::ScenarioSpec& s : scenario.scenarios) {
-    const bool needed_source = baseline && any_needs_cal && s.name == plan.calibration_scenario;
-    // Scenarios not selected are not run, but their complete runs are collected, so that
-    // summary.json keeps describing every scenario of the folder (`--scenarios S3` after
-    // a full experiment must not drop S1 and S2 from it).
-    const bool run_it = selected(s) || needed_source;
-    bool any = false;
-    for (std::uint32_t seed : plan.seeds) {
-      PlannedRun p = PlannedRunOf(s, seed, baseline, plan.calibration_scenario, complete);
-      if (!p.complete && !run_it) continue;  // not selected and not complete: left as it is
-      if (s.kind == config::ScenarioKind::kController) plan.any_controller = true;
-      plan.runs.push_back(std::move(p));
-      any = true;
-    }
-    if (any) plan.scenarios.push_back(s.name);
-  }
-  plan.calibrate_from_runs = baseline;
-  plan.start_order = StartOrder(plan.runs);
+  // Scenarios not selected are not run, but their complete runs are collected, so that
+  // summary.json keeps describing every scenario of the folder (`--scenarios S3` after a
+  // full experiment must not drop S1 and S2 from it).
+  const auto run_it = [&](const config::ScenarioSpec& s) {
+    return selected(s) || (baseline && any_needs_cal && s.name == plan.calibration_scenario);
+  };
+  FillPlan(
+      scenario, complete, [](const config::ScenarioSpec&, std::uint32_t) { return true; },
+      [&](const config::ScenarioSpec& s, const PlannedRun& p) { return p.complete || run_it(s); },
+      &plan);
   return plan;
 }
 

@@ -112,9 +112,15 @@ using CompleteFn = std::function<bool(const PlannedRun& run)>;
 // The resume rule in DIR: IsCompleteRun (run.json ok, this configuration, seal verifies).
 CompleteFn CompleteRunsIn(const std::string& dir, const config::Scenario& scenario, Env* env);
 
-// Run `seed` of scenario `s` as a plan holds it (dir, calibration roles, `complete`).
-PlannedRun PlannedRunOf(const config::ScenarioSpec& s, std::uint32_t seed, bool baseline,
-                        const std::string& calibration_scenario, const CompleteFn& complete);
+// The runs of a plan whose seeds and calibration_scenario are set: for every scenario (in
+// configuration order) and seed that `wanted` names, the planned run (dir, calibration
+// roles, `complete`), kept when `keep` says so; then scenarios, any_controller,
+// calibrate_from_runs and start_order. The one place a plan's runs are made, for
+// PlanExperiment and for a manifest's rows (campaign::PlanFromRows).
+using WantedFn = std::function<bool(const config::ScenarioSpec& s, std::uint32_t seed)>;
+using KeepFn = std::function<bool(const config::ScenarioSpec& s, const PlannedRun& run)>;
+void FillPlan(const config::Scenario& scenario, const CompleteFn& complete, const WantedFn& wanted,
+              const KeepFn& keep, Plan* plan);
 // kInvalidInput unless experiment.calibration_scenario names a static scenario.
 Status CheckCalibrationScenario(const config::Scenario& scenario);
 // Which runs (options.seeds, options.scenarios; a controller scenario under "baseline"
