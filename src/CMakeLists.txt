@@ -2,7 +2,7 @@
 # layer's tests link that layer alone, so a call into a layer it does not depend on fails
 # to link, and tests/layers_test.sh fails on an include that goes upward.
 #
-#   common ← acoustics ← traffic ← control ← demand ← config ← {live, sim, results}
+#   common ← network ← config;  common ← acoustics ← traffic ← control ← demand ← config ← {live, sim, results}
 #   sim, results ← run ← experiment ← campaign;  results ← report;
 #   sim ← sumo (libsumo, the only SUMO code)
 #
@@ -32,16 +32,18 @@ noisevsl_embed(noisevsl_common noisevsl_bast_csv ${PROJECT_SOURCE_DIR}/data/bast
 noisevsl_embed(noisevsl_common noisevsl_jawe_a66_csv ${PROJECT_SOURCE_DIR}/data/bast/Jawe2023_A66.csv)
 noisevsl_embed(noisevsl_common noisevsl_paper_results_json ${PROJECT_SOURCE_DIR}/data/paper/paper_results.json)
 
+noisevsl_layer(network DEPS noisevsl_common)
 noisevsl_layer(acoustics DEPS noisevsl_common PRIVATE_DEPS nlohmann_json::nlohmann_json)
 noisevsl_layer(traffic DEPS noisevsl_acoustics)
 noisevsl_layer(control DEPS noisevsl_traffic)
 noisevsl_layer(demand DEPS noisevsl_control)
-noisevsl_layer(config DEPS noisevsl_demand PRIVATE_DEPS tomlplusplus::tomlplusplus)
+noisevsl_layer(config DEPS noisevsl_demand noisevsl_network PRIVATE_DEPS tomlplusplus::tomlplusplus)
 noisevsl_layer(live DEPS noisevsl_config)
 noisevsl_layer(results DEPS noisevsl_config PRIVATE_DEPS nlohmann_json::nlohmann_json)
 noisevsl_layer(sim DEPS noisevsl_config
                SOURCES ${PROJECT_SOURCE_DIR}/src/sim/scripted_simulator.cc
-                       ${PROJECT_SOURCE_DIR}/src/sim/sumo_files.cc)
+                       ${PROJECT_SOURCE_DIR}/src/sim/sumo_files.cc
+                       ${PROJECT_SOURCE_DIR}/src/sim/network_xml.cc)
 noisevsl_layer(run DEPS noisevsl_sim noisevsl_results)
 noisevsl_layer(experiment DEPS noisevsl_run PRIVATE_DEPS nlohmann_json::nlohmann_json)
 noisevsl_layer(campaign DEPS noisevsl_experiment)

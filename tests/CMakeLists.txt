@@ -42,7 +42,7 @@ function(noisevsl_test_suite name)
   endif()
 endfunction()
 
-foreach(suite common acoustics traffic control demand config live results sim run experiment campaign report)
+foreach(suite common network acoustics traffic control demand config live results sim run experiment campaign report)
   noisevsl_test_suite(${suite} noisevsl_${suite})
 endforeach()
 noisevsl_test_suite(cli noisevsl_core)

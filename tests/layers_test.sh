@@ -11,23 +11,24 @@ cd "$root"
 # includes noisevsl headers of its own layer and of these only, so a new use (say, report
 # reading the configuration instead of the results layer's types) must be declared here,
 # and every declared use must point to a layer earlier in `order` (no cycle).
-order=(common acoustics traffic control demand config live sim results run experiment campaign report sumo cli)
+order=(common network acoustics traffic control demand config live sim results run experiment campaign report sumo cli)
 declare -A uses=(
   [common]=""
+  [network]="common"
   [acoustics]="common"
   [traffic]="common acoustics"
   [control]="common acoustics traffic"
   [demand]="common acoustics traffic control"
-  [config]="common acoustics traffic control demand"
-  [live]="common acoustics traffic control config"
-  [sim]="common acoustics traffic config"
-  [results]="common control config"
-  [run]="common acoustics traffic control demand config sim results"
-  [experiment]="common control config sim results run"
-  [campaign]="common config results run experiment"
+  [config]="common network acoustics traffic control demand"
+  [live]="common network acoustics traffic control config"
+  [sim]="common network acoustics traffic config"
+  [results]="common network control config"
+  [run]="common network acoustics traffic control demand config sim results"
+  [experiment]="common network control config sim results run"
+  [campaign]="common network config results run experiment"
   [report]="common results"
-  [sumo]="common acoustics config sim"
-  [cli]="common acoustics control demand config live sim results run experiment campaign report sumo"
+  [sumo]="common network acoustics config sim"
+  [cli]="common network acoustics control demand config live sim results run experiment campaign report sumo"
 )
 declare -A below
 for l in "${order[@]}"; do below[$l]="$l ${uses[$l]}"; done

@@ -162,6 +162,47 @@ void WriteCorridor(Writer& w, const CorridorSpec& co) {
   w.Num("corridor.entry_speed_kmh", co.entry_speed_kmh);
 }
 
+// [network]: nothing for the corridor (its hash stays what it was before [network]).
+void WriteNetwork(Writer& w, const network::NetworkSpec& n) {
+  if (n.kind == network::NetworkKind::kCorridor) return;
+  w.Str("network.kind", network::NetworkKindName(n.kind));
+  w.Num("network.lane_width_m", n.lane_width_m);
+  w.Num("network.speed_kmh", n.speed_kmh);
+  w.Str("network.net_file", n.net_file);
+  for (std::size_t i = 0; i < n.route.size(); ++i)
+    w.Str(fmt::format("network.route[{}]", i), n.route[i]);
+  for (std::size_t i = 0; i < n.sections.size(); ++i) {
+    const std::string k = fmt::format("network.sections[{}].", i);
+    w.Num(k + "length_m", n.sections[i].length_m);
+    w.Int(k + "lanes", n.sections[i].lanes);
+    w.Num(k + "gradient_pct", n.sections[i].gradient_pct);
+  }
+  for (std::size_t i = 0; i < n.ramps.size(); ++i) {
+    const network::RampSpec& r = n.ramps[i];
+    const std::string k = fmt::format("network.ramps[{}].", i);
+    w.Str(k + "name", r.name);
+    w.Num(k + "at_m", r.at_m);
+    w.Str(k + "kind", r.kind == network::RampKind::kOn ? "on" : "off");
+    w.Int(k + "lanes", r.lanes);
+    w.Num(k + "accel_lane_m", r.accel_lane_m);
+    w.Num(k + "speed_kmh", r.speed_kmh);
+    w.Str(k + "edge", r.edge);
+    if (!r.share) continue;
+    for (std::size_t h = 0; h < 24; ++h) {
+      w.Num(fmt::format("{}share_pct.car[{}]", k, h), r.share->car_pct[h]);
+      w.Num(fmt::format("{}share_pct.hgv[{}]", k, h), r.share->hgv_pct[h]);
+    }
+  }
+  for (std::size_t i = 0; i < n.gantries.size(); ++i) {
+    const network::GantrySpec& g = n.gantries[i];
+    const std::string k = fmt::format("network.gantries[{}].", i);
+    w.Str(k + "name", g.name);
+    w.Num(k + "at_m", g.at_m);
+    w.Num(k + "perception_m", g.perception_m);
+    w.Num(k + "evaluation_m", g.evaluation_m);
+  }
+}
+
 void WriteDemand(Writer& w, const demand::DemandSpec& d) {
   w.Str("demand.bast_file_fnv1a64", fmt::format("{:016x}", d.bast_file_fnv));
   w.Str("demand.direction", d.direction);
@@ -323,6 +364,7 @@ std::string CanonicalText(const Scenario& s) {
   WriteAcoustics(w, s.acoustics);
   WriteControl(w, s.control);
   WriteCorridor(w, s.corridor);
+  WriteNetwork(w, s.network);
   WriteDemand(w, s.demand);
   WriteFleet(w, s.fleet);
   WriteEvaluation(w, s.evaluation);

@@ -95,7 +95,7 @@ void CheckPropagationSite(const Scenario& s, TableReader& root, ErrorList* error
   }
   if (prop.barrier_from_road_edge_m) {
     const double receiver_from_edge =
-        s.evaluation.receiver_offset_m - s.corridor.lanes * s.corridor.lane_width_m / 2;
+        s.evaluation.receiver_offset_m - ReceiverRoad(s).lanes * ReceiverRoad(s).lane_width_m / 2;
     if (!(*prop.barrier_from_road_edge_m < receiver_from_edge)) {
       errors->Add(root.LineOfKey("acoustics"), "acoustics.propagation.barrier_from_road_edge_m",
                   fmt::format("must be less than the receiver's distance from the road edge "
@@ -115,7 +115,7 @@ void CheckPropagationSite(const Scenario& s, TableReader& root, ErrorList* error
                               "\"cnossos\", got {}",
                               acoustics::kMinHeightAboveGroundM, rs.height_m));
     }
-    const double from_edge = rs.offset_m - s.corridor.lanes * s.corridor.lane_width_m / 2;
+    const double from_edge = rs.offset_m - ReceiverRoad(s).lanes * ReceiverRoad(s).lane_width_m / 2;
     if (prop.barrier_from_road_edge_m && !(*prop.barrier_from_road_edge_m < from_edge)) {
       errors->Add(root.LineOfKey("evaluation"), key + ".offset_m",
                   fmt::format("the receiver must stand behind the barrier "

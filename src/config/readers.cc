@@ -71,6 +71,16 @@ std::optional<acoustics::Category> ReadCategory(const toml::node& n) {
   return std::nullopt;
 }
 
+CorridorSpec ReceiverRoad(const Scenario& s) {
+  if (s.network.kind == network::NetworkKind::kCorridor) return s.corridor;
+  CorridorSpec c = s.corridor;
+  c.lane_width_m = s.network.lane_width_m;
+  c.lanes = 1;
+  for (const network::SectionSpec& sec : s.network.sections) c.lanes = std::max(c.lanes, sec.lanes);
+  if (!s.network.gantries.empty()) c.e2_m = s.network.gantries.front().evaluation_m;
+  return c;
+}
+
 // Adds a layer's problems (keys relative to the section `r` reads) to the error list, with
 // the line of the array element's table (Problem::element, `element_lines`) or of the key.
 // A problem on a key in `reported` (or inside a reported element "stages[3]") is dropped:

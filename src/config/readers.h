@@ -124,6 +124,15 @@ void ReadControl(TableReader r, ControlSpec* c);
 // [corridor] (read_evaluation.cc).
 void ReadCorridor(TableReader r, CorridorSpec* c);
 
+// [network]: kind, sections, ramps, gantries, net_file, route (read_network.cc); the
+// network layer's checks between them (network::ValidateNetwork).
+void ReadNetwork(TableReader r, network::NetworkSpec* n);
+
+// The road beside which the receivers stand, as [corridor] describes it: the corridor
+// itself, or a road's first gantry (its most lanes over the sections, its E2 length) for the
+// receivers' checks.
+CorridorSpec ReceiverRoad(const Scenario& s);
+
 // [demand] with [demand.station]; the data files it names read through env and checked now
 // (read_demand.cc).
 void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* env);

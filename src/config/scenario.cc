@@ -75,6 +75,13 @@ Status WithMessage(const Status& st, std::string message) {
 
 }  // namespace
 
+network::Layout LayoutOf(const Scenario& s) {
+  if (s.network.kind == network::NetworkKind::kRoad) return network::RoadLayout(s.network);
+  const CorridorSpec& c = s.corridor;
+  return network::CorridorLayout(c.warmup_m, c.e1_m, c.e2_m, c.lanes, c.lane_width_m,
+                                 c.entry_speed_kmh);
+}
+
 std::string_view ScenarioKindName(ScenarioKind kind) {
   switch (kind) {
     case ScenarioKind::kStatic:
@@ -128,15 +135,29 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   ReadAcoustics(r.Sub("acoustics"), &s.acoustics);
   ReadControl(r.Sub("control"), &s.control);
   ReadCorridor(r.Sub("corridor"), &s.corridor);
+  ReadNetwork(r.Sub("network"), &s.network);
+  if (s.network.kind != network::NetworkKind::kCorridor && r.Has("corridor")) {
+    r.Error("corridor", fmt::format("describes the road of network.kind = \"corridor\"; with "
+                                    "kind \"{}\" the road is [network]: remove [corridor]",
+                                    network::NetworkKindName(s.network.kind)));
+  }
   ReadDemand(r.Sub("demand"), &s.demand, base_dir, env);
   ReadFleet(r.Sub("fleet"), &s.fleet);
-  ReadEvaluation(r.Sub("evaluation"), &s.evaluation, s.corridor);
+  ReadEvaluation(r.Sub("evaluation"), &s.evaluation, ReceiverRoad(s));
   ReadScenarios(r, &s.scenarios);
   ReadExperiment(r.Sub("experiment"), &s.experiment);
   r.Finish();
   if (errors.empty()) CheckTimeGrid(s, root, &errors);
   if (errors.empty()) CrossChecks(s, r, &errors);
+  if (errors.empty() && s.network.kind == network::NetworkKind::kSumo) {
+    // Every configuration accepted here runs: reading a user's .net.xml is not built yet.
+    r.Sub("network").Error(
+        "kind",
+        "\"sumo\": not runnable yet: reading a SUMO network file is not built yet "
+        "(issue #25, docs/networks.md); describe the road with kind \"road\"");
+  }
   if (!errors.empty()) return Status::InvalidInput(errors.Join());
+  s.layout = LayoutOf(s);
   s.hash = Fnv1a64Hex(CanonicalText(s));
   return s;
 }

@@ -1,6 +1,8 @@
 #include "noisevsl/report/report.h"
 
 #include <fmt/core.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -212,6 +214,7 @@ void Banner(Doc& doc, const ExperimentResults& results, const PaperResults& pape
       paper.title, paper.venue, paper.seeds));
   doc.Quote(DemandNote(results, demand, paper.demand));
   if (const std::string window = EvaluationWindowNote(results); !window.empty()) doc.Quote(window);
+  if (const std::string road = RoadNote(results); !road.empty()) doc.Quote(road);
 }
 
 // What a reader must see first: missing figures and failed scenarios.
@@ -415,6 +418,17 @@ std::string DemandSourceLabel(const ExperimentResults& results) {
 std::string DemandSourceTitle(const ExperimentResults& results) {
   if (!results.setup || results.setup->demand_title.empty()) return "demand source not recorded";
   return EscapeInput(results.setup->demand_title, 120);
+}
+
+std::string RoadNote(const ExperimentResults& results) {
+  if (!results.setup || results.setup->gantries.empty()) return "";
+  const std::vector<std::string>& g = results.setup->gantries;
+  return fmt::format(
+      "**Road:** this experiment runs a road of {} gantries ({}), each with its own controller. "
+      "The tables and figures below are the first gantry's zone ({}: its E1 and E2, the "
+      "receivers beside its E2); every gantry's zone is in each run's run.json (\"gantries\") "
+      "and limits.csv (docs/networks.md).",
+      g.size(), fmt::join(g, ", "), g.front());
 }
 
 std::string EvaluationWindowNote(const ExperimentResults& results) {

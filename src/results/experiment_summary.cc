@@ -454,13 +454,15 @@ ExperimentSetup SetupOf(const config::Scenario& sc) {
   out.duration_h = sc.evaluation.duration_h;
   out.discard_h = sc.evaluation.discard_h;
   out.roles = RolesOf(sc);
+  if (sc.layout.kind != network::NetworkKind::kCorridor)
+    for (const network::GantryLayout& g : sc.layout.gantries) out.gantries.push_back(g.name);
   return out;
 }
 
 namespace {
 
 Json SetupJson(const ExperimentSetup& s) {
-  return {
+  Json j = {
       {"demand_source", s.demand_source},
       {"demand_description", s.demand_description},
       {"demand_title", s.demand_title},
@@ -469,6 +471,8 @@ Json SetupJson(const ExperimentSetup& s) {
       {"discard_h", s.discard_h},
       {"roles",
        {{"baseline", s.roles.baseline}, {"controller", s.roles.controller}, {"low", s.roles.low}}}};
+  if (!s.gantries.empty()) j["gantries"] = s.gantries;
+  return j;
 }
 
 Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) {
@@ -484,6 +488,16 @@ Status ParseSetup(const Json& j, const std::string& name, ExperimentSetup* out) 
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "start_h", path, &out->start_h, true));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "duration_h", path, &out->duration_h, true));
   NOISEVSL_RETURN_IF_ERROR(json_read::Number(j, "discard_h", path, &out->discard_h, true));
+  if (auto it = j.find("gantries"); it != j.end()) {
+    if (!it->is_array() || it->size() > network::kMaxGantries)
+      return Status::InvalidInput(fmt::format("{}.gantries: expected an array of at most {} names",
+                                              path, network::kMaxGantries));
+    for (const Json& g : *it) {
+      if (!g.is_string() || !IsSafeName(g.get<std::string>()))
+        return Status::InvalidInput(path + ".gantries: expected gantry names (safe names)");
+      out->gantries.push_back(g.get<std::string>());
+    }
+  }
   out->roles = PaperNamedRoles();
   if (auto it = j.find("roles"); it != j.end()) {
     const std::string roles = path + ".roles";

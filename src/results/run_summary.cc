@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -145,6 +146,61 @@ double ValueOf(const NamedValues& values, std::string_view name) {
   return kNaN;
 }
 
+Json SpeedsJson(const std::vector<ClassSpeed>& speeds) {
+  Json speed = Json::object();
+  for (const ClassSpeed& c : speeds) {
+    Json cj = ValuesJson(c.period_kmh);
+    if (c.samples) cj["samples"] = *c.samples;
+    speed[c.name] = std::move(cj);
+  }
+  return speed;
+}
+
+Json StagesJson(const std::vector<PeriodStages>& periods) {
+  Json stages;  // null without periods
+  for (const PeriodStages& s : periods) {
+    Json sj = Json::object();
+    sj["share"] = s.share;
+    if (s.transitions) sj["transitions"] = *s.transitions;
+    if (s.intervals) sj["intervals"] = *s.intervals;
+    stages[s.period] = std::move(sj);
+  }
+  return stages;
+}
+
+Json StabilityJson(const std::vector<ClassStability>& classes) {
+  Json stability = Json::object();
+  for (const ClassStability& c : classes) {
+    stability[c.name] = {{"speed_sd_mps", NumberOrNull(c.speed_sd_mps)},
+                         {"max_decel_mps2", NumberOrNull(c.max_decel_mps2)},
+                         {"reversals", NumberOrNull(c.reversals)},
+                         {"vehicles", c.vehicles}};
+  }
+  return stability;
+}
+
+Json MobilityJson(const std::vector<PeriodMobility>& mobility) {
+  Json m = Json::object();
+  for (const PeriodMobility& pm : mobility) m[pm.period] = MetricTableJson(pm.classes);
+  return m;
+}
+
+Json GantriesJson(const std::vector<GantrySummary>& gantries) {
+  Json out = Json::object();  // by name; "index" keeps the driving order (keys sort)
+  for (std::size_t i = 0; i < gantries.size(); ++i) {
+    const GantrySummary& g = gantries[i];
+    Json gj = Json::object();
+    gj["index"] = i;
+    gj["speed_kmh"] = SpeedsJson(g.speed_kmh);
+    gj["stages"] = StagesJson(g.stages);
+    gj["stability"] = StabilityJson(g.stability);
+    gj["mobility"] = MobilityJson(g.mobility);
+    gj["air"] = MetricTableJson(g.air);
+    out[g.name] = std::move(gj);
+  }
+  return out;
+}
+
 std::string RunSummaryJson(const RunSummary& r) {
   Json j;
   j["ok"] = true;
@@ -160,42 +216,18 @@ std::string RunSummaryJson(const RunSummary& r) {
     j["receiver_model"] = r.receiver_model;
     if (r.leq_paper_dba) j["leq_paper_dba"] = ValuesJson(*r.leq_paper_dba);
   }
-  Json speed = Json::object();
-  for (const ClassSpeed& c : r.speed_kmh) {
-    Json cj = ValuesJson(c.period_kmh);
-    if (c.samples) cj["samples"] = *c.samples;
-    speed[c.name] = std::move(cj);
-  }
-  j["speed_kmh"] = std::move(speed);
-  Json stages;  // null without periods
-  for (const PeriodStages& s : r.stages) {
-    Json sj = Json::object();
-    sj["share"] = s.share;
-    if (s.transitions) sj["transitions"] = *s.transitions;
-    if (s.intervals) sj["intervals"] = *s.intervals;
-    stages[s.period] = std::move(sj);
-  }
-  j["stages"] = std::move(stages);
-  Json stability = Json::object();
-  for (const ClassStability& c : r.stability) {
-    stability[c.name] = {{"speed_sd_mps", NumberOrNull(c.speed_sd_mps)},
-                         {"max_decel_mps2", NumberOrNull(c.max_decel_mps2)},
-                         {"reversals", NumberOrNull(c.reversals)},
-                         {"vehicles", c.vehicles}};
-  }
-  j["stability"] = std::move(stability);
+  j["speed_kmh"] = SpeedsJson(r.speed_kmh);
+  j["stages"] = StagesJson(r.stages);
+  j["stability"] = StabilityJson(r.stability);
   j["period_means_dba"] = r.period_means_dba ? ValuesJson(*r.period_means_dba) : Json(nullptr);
   Json anomalies = Json::object();
   for (const auto& [name, count] : r.anomalies) anomalies[name] = count;
   j["anomalies"] = std::move(anomalies);
   j["vehicles"] = {{"inserted", r.vehicles_inserted.value_or(0)},
                    {"arrived", r.vehicles_arrived.value_or(0)}};
-  if (!r.mobility.empty()) {
-    Json m = Json::object();
-    for (const PeriodMobility& pm : r.mobility) m[pm.period] = MetricTableJson(pm.classes);
-    j["mobility"] = std::move(m);
-  }
+  if (!r.mobility.empty()) j["mobility"] = MobilityJson(r.mobility);
   if (!r.air.empty()) j["air"] = MetricTableJson(r.air);
+  if (!r.gantries.empty()) j["gantries"] = GantriesJson(r.gantries);
   if (!r.receivers.empty()) j["receivers"] = receiver_json::ReceiversJson(r.receivers);
   if (r.indicator_settings) j["indicators"] = ValuesJson(*r.indicator_settings);
   return j.dump(2) + "\n";
@@ -261,6 +293,54 @@ Status ParseRunIdentity(const Json& root, const std::string& name, RunSummary& r
 }
 
 // What a run.json holds of its results (every block optional; keys prefixed by `p`).
+Status ParseMobility(const Json& j, const std::string& path, std::vector<PeriodMobility>* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  for (const auto& [period, pj] : j.items()) {
+    PeriodMobility pm;
+    pm.period = period;
+    NOISEVSL_RETURN_IF_ERROR(ParseMetricTable(pj, path + "." + K(period), &pm.classes));
+    out->push_back(std::move(pm));
+  }
+  return Status::Ok();
+}
+
+// "gantries": name → the zone metrics (GantrySummary), every key required.
+Status ParseGantries(const Json& j, const std::string& path, std::vector<GantrySummary>* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  std::vector<std::pair<std::int64_t, std::size_t>> order;  // (index, position in *out)
+  for (const auto& [name, gj] : j.items()) {
+    const std::string p = path + "." + K(name);
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(gj, p));
+    for (const char* key : {"index", "speed_kmh", "stages", "stability", "mobility", "air"}) {
+      if (!gj.contains(key)) return Status::InvalidInput(fmt::format("{}: {} is missing", p, key));
+    }
+    const auto index = json_read::Count(gj["index"]);
+    if (!index || *index >= static_cast<std::int64_t>(j.size()))
+      return Status::InvalidInput(
+          fmt::format("{}.index: expected 0 to {}, got {}", p, j.size() - 1, Quote(gj["index"])));
+    GantrySummary g;
+    g.name = name;
+    order.emplace_back(*index, out->size());
+    NOISEVSL_RETURN_IF_ERROR(ParseSpeeds(gj["speed_kmh"], p + ".speed_kmh", &g.speed_kmh));
+    if (!gj["stages"].is_null())
+      NOISEVSL_RETURN_IF_ERROR(ParseStages(gj["stages"], p + ".stages", &g.stages));
+    NOISEVSL_RETURN_IF_ERROR(ParseStability(gj["stability"], p + ".stability", &g.stability));
+    NOISEVSL_RETURN_IF_ERROR(ParseMobility(gj["mobility"], p + ".mobility", &g.mobility));
+    NOISEVSL_RETURN_IF_ERROR(ParseMetricTable(gj["air"], p + ".air", &g.air));
+    out->push_back(std::move(g));
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<GantrySummary> sorted;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (order[i].first != static_cast<std::int64_t>(i))
+      return Status::InvalidInput(fmt::format("{}: the gantries' index must be 0 to {}, each once",
+                                              path, order.size() - 1));
+    sorted.push_back(std::move((*out)[order[i].second]));
+  }
+  *out = std::move(sorted);
+  return Status::Ok();
+}
+
 Status ParseRunResults(const Json& root, const std::string& p, RunSummary& run) {
   if (auto it = root.find("leq_dba"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "leq_dba", &run.leq_dba));
@@ -308,13 +388,10 @@ Status ParseRunResults(const Json& root, const std::string& p, RunSummary& run) 
         json_read::OptionalCount(*it, "arrived", p + "vehicles", &run.vehicles_arrived));
   }
   if (auto it = root.find("mobility"); it != root.end() && !it->is_null()) {
-    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(*it, p + "mobility"));
-    for (const auto& [period, pj] : it->items()) {
-      PeriodMobility pm;
-      pm.period = period;
-      NOISEVSL_RETURN_IF_ERROR(ParseMetricTable(pj, p + "mobility." + K(period), &pm.classes));
-      run.mobility.push_back(std::move(pm));
-    }
+    NOISEVSL_RETURN_IF_ERROR(ParseMobility(*it, p + "mobility", &run.mobility));
+  }
+  if (auto it = root.find("gantries"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseGantries(*it, p + "gantries", &run.gantries));
   }
   if (auto it = root.find("air"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseMetricTable(*it, p + "air", &run.air));

@@ -185,8 +185,11 @@ Result<StabilitySeries> ParseStabilityCsv(std::string_view text, const std::stri
 }
 
 std::string LimitsCsv(const LimitsSeries& s) {
-  std::string out = "time_s,clock_s,stage,pass_kmh,hgv_kmh\n";
+  const bool named = !s.gantry.empty();
+  std::string out = named ? "gantry," : "";
+  out += "time_s,clock_s,stage,pass_kmh,hgv_kmh\n";
   for (std::size_t i = 0; i < s.time_s.size(); ++i) {
+    if (named) out += s.gantry[i] + ",";  // safe names (config: CheckName)
     out += fmt::format("{:.1f},{:.1f},", s.time_s[i], s.clock_s[i]);
     AppendStage(&out, s.stage[i]);
     out += fmt::format(",{:.1f},{:.1f}\n", s.pass_kmh[i], s.hgv_kmh[i]);
@@ -200,6 +203,7 @@ Result<LimitsSeries> ParseLimitsCsv(std::string_view text, const std::string& na
   if (!table.ok()) return table.status();
   ColumnReader c(*table, required);
   LimitsSeries s;
+  if (table->HasColumn("gantry")) NOISEVSL_RETURN_IF_ERROR(c.String("gantry", &s.gantry));
   NOISEVSL_RETURN_IF_ERROR(c.Number("time_s", &s.time_s, false));
   NOISEVSL_RETURN_IF_ERROR(c.Number("clock_s", &s.clock_s, false));
   NOISEVSL_RETURN_IF_ERROR(c.Number("stage", &s.stage, true));

@@ -24,8 +24,16 @@ double Percentile95(std::vector<double> values) {
 }
 
 void AddOperatorMetrics(const RunResult& r, results::RunSummary* s) {
+  ZoneOperatorMetrics(r, r.mobility, r.air, &s->mobility, &s->air);
+}
+
+void ZoneOperatorMetrics(const RunResult& r,
+                         const std::vector<std::array<MobilityAcc, 3>>& mobility,
+                         const std::vector<AirAcc>& air,
+                         std::vector<results::PeriodMobility>* mobility_out,
+                         results::MetricTable* air_out) {
   const std::size_t P = r.period_names.size();
-  if (r.mobility.size() != P + 1 || r.air.size() != P + 1 || r.evaluated_s.size() != P + 1)
+  if (mobility.size() != P + 1 || air.size() != P + 1 || r.evaluated_s.size() != P + 1)
     return;  // a RunResult not made by RunLoop
   const char* kClass[3] = {"car", "hgv", "all"};
   auto period_name = [&](std::size_t q) { return q == P ? std::string("24h") : r.period_names[q]; };
@@ -36,7 +44,7 @@ void AddOperatorMetrics(const RunResult& r, results::RunSummary* s) {
     pm.period = period_name(q);
     const double hours = r.evaluated_s[q] / 3600.0;
     for (std::size_t g = 0; g < 3; ++g) {
-      const MobilityAcc& m = r.mobility[q][g];
+      const MobilityAcc& m = mobility[q][g];
       const auto n = static_cast<double>(m.passages);
       results::NamedValues v;
       v.emplace_back("passages", n);
@@ -49,8 +57,8 @@ void AddOperatorMetrics(const RunResult& r, results::RunSummary* s) {
       v.emplace_back("stops_per_vehicle", Ratio(static_cast<double>(m.stops), n));
       pm.classes.emplace_back(kClass[g], std::move(v));
     }
-    s->mobility.push_back(std::move(pm));
-    const AirAcc& a = r.air[q];
+    mobility_out->push_back(std::move(pm));
+    const AirAcc& a = air[q];
     const double vkm = a.vehicle_m / 1000.0;
     results::NamedValues v;
     v.emplace_back("co2_kg", a.co2_mg * 1e-6);
@@ -63,7 +71,7 @@ void AddOperatorMetrics(const RunResult& r, results::RunSummary* s) {
     v.emplace_back("nox_mg_per_vkm", Ratio(a.nox_mg, vkm));
     v.emplace_back("pm10_mg_per_vkm", Ratio(a.pm10_mg, vkm));
     v.emplace_back("vehicle_km", vkm);
-    s->air.emplace_back(period_name(q), std::move(v));
+    air_out->emplace_back(period_name(q), std::move(v));
   }
 }
 

@@ -103,11 +103,14 @@ Status Run(const RunRequest& req, const config::ScenarioSpec& spec, Env* env, do
   auto record = RunLoop(*simulator.value(), loop);
   simulator.value().reset();  // closes SUMO before the files are written
   if (!record.ok()) return record.status();
-  std::vector<sim::LaneLimitStep> replay;
-  replay.reserve(record->gantries.front().limit_changes.size());
-  for (const LimitChange& c : record->gantries.front().limit_changes)
-    replay.push_back({c.time_s, c.pass_kmh});
-  auto replay_config = sim::WriteReplayFiles(files, replay, sim_dir, env);
+  std::vector<std::vector<sim::LaneLimitStep>> replay;
+  for (const GantryTrack& g : record->gantries) {
+    std::vector<sim::LaneLimitStep>& steps = replay.emplace_back();
+    steps.reserve(g.limit_changes.size());
+    for (const LimitChange& c : g.limit_changes) steps.push_back({c.time_s, c.pass_kmh});
+  }
+  auto replay_config =
+      sim::WriteReplayFiles(files, sim::ReplayZonesOf(sc.layout, std::move(replay)), sim_dir, env);
   if (!replay_config.ok()) return replay_config.status();
 
   RunMeta meta;

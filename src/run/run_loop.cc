@@ -46,8 +46,8 @@ std::vector<LoopReceiver> ReceiversOf(const config::Scenario& sc,
 acoustics::RoadSite RoadSiteOf(const config::Scenario& sc, const sim::CorridorGeometry& geometry) {
   acoustics::RoadSite road;
   road.site = sc.acoustics.propagation;
-  const int lanes = sc.corridor.lanes;
-  const double w = sc.corridor.lane_width_m;
+  const int lanes = sc.layout.gantries.front().lanes;  // the first gantry's, as the receivers
+  const double w = sc.layout.lane_width_m;
   for (int k = 0; k < lanes; ++k) {
     road.lane_y_m.push_back(geometry.centreline_y_m + (k + 0.5 - 0.5 * lanes) * w);
   }
@@ -61,18 +61,21 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kProgressEveryS = 600;
+// The gantry beside whose E2 the receivers stand, and whose zone the run-level metrics
+// (run.json's top level, stability_e1.csv) are: the first.
+constexpr std::size_t kFirstGantry = 0;
 
 // Per-vehicle state for the mobility accounting, by simulator handle (handles are dense
 // small integers in both simulators; a handle outside [0, kMaxHandles) is ignored).
 class MobilityTracker {
  public:
   static constexpr std::size_t kMaxHandles = 1 << 24;
-  MobilityTracker(const config::Scenario& sc, const control::ControlSpec& control, RunResult* rec)
-      : groups_(control.groups), rec_(rec) {
-    const double length_m = sc.corridor.e1_m + sc.corridor.e2_m;
+  // Accounts into `zone` (its mobility sized P + 1) for a zone of length_m (E1 + E2).
+  MobilityTracker(double length_m, const control::ControlSpec& control, ZoneAccounts* zone)
+      : groups_(control.groups), zone_(zone) {
     const control::StageSpec s0 = control.stages.front();
-    rec->free_flow_s = {length_m / (s0.pass_kmh / 3.6),
-                        length_m / (std::min(s0.pass_kmh, s0.hgv_kmh) / 3.6)};
+    zone->free_flow_s = {length_m / (s0.pass_kmh / 3.6),
+                         length_m / (std::min(s0.pass_kmh, s0.hgv_kmh) / 3.6)};
   }
   // Vehicles seen now (E1 every step, E2 at samples): first sight on E1, stops.
   void Observe(double t, const std::vector<traffic::VehicleSample>& vehicles) {
@@ -94,7 +97,7 @@ class MobilityTracker {
   // Vehicles that left E2 at time t.
   void Exits(double t, const std::vector<int>& handles, bool evaluated, std::size_t period,
              double discard_s) {
-    const std::size_t P = rec_->mobility.size() - 1;
+    const std::size_t P = zone_->mobility.size() - 1;
     for (int hi : handles) {
       if (hi < 0 || static_cast<std::size_t>(hi) >= state_.size()) continue;
       State& s = state_[static_cast<std::size_t>(hi)];
@@ -103,10 +106,10 @@ class MobilityTracker {
       if (!evaluated) continue;
       const bool passage = s.first_s >= discard_s;
       const double tt = t - s.first_s;
-      const double delay = tt - rec_->free_flow_s[static_cast<std::size_t>(s.group)];
+      const double delay = tt - zone_->free_flow_s[static_cast<std::size_t>(s.group)];
       for (std::size_t q : {period, P}) {
         for (int g : {s.group, kGroupAll}) {
-          MobilityAcc& m = rec_->mobility[q][static_cast<std::size_t>(g)];
+          MobilityAcc& m = zone_->mobility[q][static_cast<std::size_t>(g)];
           ++m.exits;
           if (!passage) continue;
           ++m.passages;
@@ -127,7 +130,7 @@ class MobilityTracker {
     bool below = false, done = false;
   };
   traffic::LimitGroups groups_;
-  RunResult* rec_;
+  ZoneAccounts* zone_;
   std::vector<State> state_;
 };
 
@@ -214,6 +217,17 @@ struct GantryState {
   Aspect shown;
 };
 
+// One gantry's zone as the loop accounts it (into GantryTrack::zone).
+struct ZoneState {
+  ZoneState(const traffic::LimitGroups& groups, double length_m, const control::ControlSpec& c,
+            ZoneAccounts* accounts)
+      : stability(groups), mobility(length_m, c, accounts) {}
+  traffic::StabilityTracker stability;
+  MobilityTracker mobility;
+  sim::ZoneTotals prev{};
+  std::array<MeanAcc, 3> interval_speed{};  // E2 speeds of the current control interval
+};
+
 class Loop {
  public:
   Loop(sim::Simulator* sim, const LoopSpec& spec, Grid grid, Target target)
@@ -222,9 +236,7 @@ class Loop {
         sc_(*spec.scenario),
         grid_(grid),
         target_(std::move(target)),
-        P_(target_.control.target.periods.size()),
-        stability_(target_.control.groups),
-        mobility_(sc_, target_.control, &rec_) {}
+        P_(target_.control.target.periods.size()) {}
 
   Status Prepare();
   Result<RunResult> Run();
@@ -241,9 +253,10 @@ class Loop {
   Status PrepareGantries();
   void InitResult();
   void Sense();
-  void AccountE1(double t, bool evaluated, std::size_t period);
-  void AccountSample(double t, bool evaluated, std::size_t period);
-  void AccountAir(bool evaluated, std::size_t period);
+  void AccountE1(std::size_t g, double t, bool evaluated, std::size_t period);
+  void AccountSample(std::size_t g, double t, bool evaluated, std::size_t period);
+  void AccountReceivers(double t, bool evaluated, std::size_t period);
+  void AccountAir(std::size_t g, bool evaluated, std::size_t period);
   Status Control(double t, bool evaluated);
   ControlRow Row(const traffic::TrafficState& state, double t, double clock_s) const;
   Status Actuate(std::size_t gantry, const Aspect& aspect, double t, double clock_s);
@@ -261,10 +274,7 @@ class Loop {
   bool any_mirror_ = false;
   double mirror_y_m_ = 0;
   std::vector<GantryState> gantries_;
-  traffic::StabilityTracker stability_;
-  MobilityTracker mobility_;
-  sim::ZoneTotals zone_prev_{};
-  std::array<MeanAcc, 3> interval_speed_{};
+  std::vector<ZoneState> zones_;  // by gantry
   // Buffers reused every step.
   std::vector<traffic::Observation> entries_;
   std::vector<int> exits_, e2_exits_;
@@ -295,15 +305,23 @@ Status Loop::PrepareReceivers() {
   return Status::Ok();
 }
 
+// One gantry per gantry of the layout, each with its own estimator and policy.
 Status Loop::PrepareGantries() {
-  auto est = traffic::WindowEstimator::Create(target_.control.window_s);
-  if (!est.ok()) return est.status();
-  auto policy = MakeLimitPolicy(*spec_.run, target_.control, *spec_.model, target_.profile,
-                                sc_.corridor.lanes);
-  if (!policy.ok()) return policy.status();
-  GantryState g{std::move(policy).value(), std::move(est).value(), {}};
-  g.shown = g.policy->Initial(grid_.clock0_s);
-  gantries_.push_back(std::move(g));
+  const std::vector<network::GantryLayout>& layout = sc_.layout.gantries;
+  if (layout.empty() || layout.size() != sim_->gantry_count()) {
+    return Status::Internal(fmt::format("RunLoop: the layout has {} gantries, the simulator {}",
+                                        layout.size(), sim_->gantry_count()));
+  }
+  for (const network::GantryLayout& gl : layout) {
+    auto est = traffic::WindowEstimator::Create(target_.control.window_s);
+    if (!est.ok()) return est.status();
+    auto policy =
+        MakeLimitPolicy(*spec_.run, target_.control, *spec_.model, target_.profile, gl.lanes);
+    if (!policy.ok()) return policy.status();
+    GantryState g{std::move(policy).value(), std::move(est).value(), {}};
+    g.shown = g.policy->Initial(grid_.clock0_s);
+    gantries_.push_back(std::move(g));
+  }
   return Status::Ok();
 }
 
@@ -325,19 +343,27 @@ void Loop::InitResult() {
     if (paper_too) tr.leq_paper.assign(P_ + 1, {});
     rec_.receivers.push_back(std::move(tr));
   }
+  rec_.per_gantry = sc_.layout.kind != network::NetworkKind::kCorridor;
   for (std::size_t g = 0; g < gantries_.size(); ++g) {
     GantryTrack tr;
+    tr.name = sc_.layout.gantries[g].name;
     tr.control.reserve(static_cast<std::size_t>(grid_.end_steps / grid_.control_steps + 1));
     tr.stage_intervals.assign(
         P_, std::vector<std::int64_t>(static_cast<std::size_t>(rec_.num_stages), 0));
     tr.transitions.assign(P_, 0);
+    tr.zone.speed_kmh.assign(P_ + 1, {});
+    tr.zone.mobility.assign(P_ + 1, {});
+    tr.zone.air.assign(P_ + 1, {});
     rec_.gantries.push_back(std::move(tr));
+  }
+  zones_.reserve(gantries_.size());  // they point into rec_.gantries, complete now
+  for (std::size_t g = 0; g < gantries_.size(); ++g) {
+    const network::GantryLayout& gl = sc_.layout.gantries[g];
+    zones_.emplace_back(target_.control.groups, gl.e1.length_m + gl.e2.length_m, target_.control,
+                        &rec_.gantries[g].zone);
   }
   rec_.sample_interval_s = sc_.evaluation.sample_interval_s;
   rec_.indicators = sc_.evaluation.indicators;
-  rec_.speed_kmh.assign(P_ + 1, {});
-  rec_.mobility.assign(P_ + 1, {});
-  rec_.air.assign(P_ + 1, {});
   rec_.evaluated_s.assign(P_ + 1, 0.0);
   entries_.reserve(256);
   exits_.reserve(64);
@@ -353,38 +379,60 @@ Status Loop::Prepare() {
   // The initial aspect of every gantry (t = 0).
   for (std::size_t g = 0; g < gantries_.size(); ++g) {
     const Aspect a = gantries_[g].shown;
-    NOISEVSL_RETURN_IF_ERROR(sim_->SetLimits(a.limits.pass_kmh, a.limits.hgv_kmh));
+    NOISEVSL_RETURN_IF_ERROR(sim_->SetLimits(g, a.limits.pass_kmh, a.limits.hgv_kmh));
     rec_.gantries[g].limit_changes.push_back(
         {0.0, grid_.clock0_s, a.stage, a.limits.pass_kmh, a.limits.hgv_kmh});
   }
   return Status::Ok();
 }
 
-// sense: passages at the E1 entrance, into every gantry's estimator (one gantry today).
+// sense: passages at each gantry's E1 entrance, into that gantry's estimator.
 void Loop::Sense() {
-  entries_.clear();
-  sim_->TakeE1Entries(&entries_);
-  for (const traffic::Observation& o : entries_) gantries_.front().estimator.Add(o);
+  for (std::size_t g = 0; g < gantries_.size(); ++g) {
+    entries_.clear();
+    sim_->TakeE1Entries(g, &entries_);
+    for (const traffic::Observation& o : entries_) gantries_[g].estimator.Add(o);
+  }
 }
 
-// account: stability and mobility on E1 (every step), passages out of E2.
-void Loop::AccountE1(double t, bool evaluated, std::size_t period) {
-  sim_->VehiclesOn(sim::Zone::kE1, &on_e1_);
-  stability_.Observe(t, on_e1_);
-  mobility_.Observe(t, on_e1_);
+// account: stability and mobility on a gantry's E1 (every step), passages out of its E2.
+void Loop::AccountE1(std::size_t g, double t, bool evaluated, std::size_t period) {
+  ZoneState& z = zones_[g];
+  sim_->VehiclesOn(g, sim::Zone::kE1, &on_e1_);
+  z.stability.Observe(t, on_e1_);
+  z.mobility.Observe(t, on_e1_);
   e2_exits_.clear();
-  sim_->TakeE2Exits(&e2_exits_);
-  mobility_.Exits(t, e2_exits_, evaluated, period, grid_.discard_s);
+  sim_->TakeE2Exits(g, &e2_exits_);
+  z.mobility.Exits(t, e2_exits_, evaluated, period, grid_.discard_s);
   exits_.clear();
-  sim_->TakeE1Exits(&exits_);
-  for (int h : exits_) stability_.Finish(h, stability_.EntryTime(h) >= grid_.discard_s);
-  stability_.DropStale();
+  sim_->TakeE1Exits(g, &exits_);
+  for (int h : exits_) z.stability.Finish(h, z.stability.EntryTime(h) >= grid_.discard_s);
+  z.stability.DropStale();
 }
 
-// account: every receiver and the E2 speeds (every sample_interval_s).
-void Loop::AccountSample(double t, bool evaluated, std::size_t period) {
-  sim_->VehiclesOn(sim::Zone::kE2, &on_e2_);
-  mobility_.Observe(t, on_e2_);
+// account: a gantry's E2 speeds (every sample_interval_s); beside the first, every receiver.
+void Loop::AccountSample(std::size_t g, double t, bool evaluated, std::size_t period) {
+  ZoneState& z = zones_[g];
+  sim_->VehiclesOn(g, sim::Zone::kE2, &on_e2_);
+  z.mobility.Observe(t, on_e2_);
+  if (g == kFirstGantry) AccountReceivers(t, evaluated, period);
+  if (!evaluated) return;
+  ZoneAccounts& acc = rec_.gantries[g].zone;
+  for (const traffic::VehicleSample& v : on_e2_) {
+    const double kmh = v.speed_mps * 3.6;
+    if (g == kFirstGantry && kmh < acoustics::kCnossosSpeedFloorKmh) ++rec_.clamped_speeds;
+    const int k = GroupOf(v.category);
+    for (std::size_t q : {period, P_}) {
+      acc.speed_kmh[q][k].Add(kmh);
+      acc.speed_kmh[q][kGroupAll].Add(kmh);
+    }
+    z.interval_speed[k].Add(kmh);
+    z.interval_speed[kGroupAll].Add(kmh);
+  }
+}
+
+// account: every receiver, from the first gantry's E2 vehicles of this sample (on_e2_).
+void Loop::AccountReceivers(double t, bool evaluated, std::size_t period) {
   sources_.clear();
   for (const traffic::VehicleSample& v : on_e2_)
     sources_.push_back({v.category, v.x_m, v.y_m, v.speed_mps});
@@ -405,34 +453,24 @@ void Loop::AccountSample(double t, bool evaluated, std::size_t period) {
       if (!tr.leq_paper.empty()) tr.leq_paper[q].Add(s.lp_paper_dba);
     }
   }
-  if (!evaluated) return;
-  for (const traffic::VehicleSample& v : on_e2_) {
-    const double kmh = v.speed_mps * 3.6;
-    if (kmh < acoustics::kCnossosSpeedFloorKmh) ++rec_.clamped_speeds;
-    const int g = GroupOf(v.category);
-    for (std::size_t q : {period, P_}) {
-      rec_.speed_kmh[q][g].Add(kmh);
-      rec_.speed_kmh[q][kGroupAll].Add(kmh);
-    }
-    interval_speed_[g].Add(kmh);
-    interval_speed_[kGroupAll].Add(kmh);
-  }
 }
 
-// account: air (the simulator's E1 + E2 totals; SUMO reads them with the E2 samples).
-void Loop::AccountAir(bool evaluated, std::size_t period) {
-  const sim::ZoneTotals z = sim_->zone_totals();
+// account: a gantry's air (the simulator's E1 + E2 totals; SUMO reads them with the E2
+// samples); the evaluated time once per step (with the first gantry).
+void Loop::AccountAir(std::size_t g, bool evaluated, std::size_t period) {
+  ZoneState& zs = zones_[g];
+  const sim::ZoneTotals z = sim_->zone_totals(g);
   if (evaluated) {
     for (std::size_t q : {period, P_}) {
-      AirAcc& a = rec_.air[q];
-      a.co2_mg += z.co2_mg - zone_prev_.co2_mg;
-      a.nox_mg += z.nox_mg - zone_prev_.nox_mg;
-      a.pm10_mg += z.pm10_mg - zone_prev_.pm10_mg;
-      a.vehicle_m += z.vehicle_m - zone_prev_.vehicle_m;
-      rec_.evaluated_s[q] += grid_.dt_s;
+      AirAcc& a = rec_.gantries[g].zone.air[q];
+      a.co2_mg += z.co2_mg - zs.prev.co2_mg;
+      a.nox_mg += z.nox_mg - zs.prev.nox_mg;
+      a.pm10_mg += z.pm10_mg - zs.prev.pm10_mg;
+      a.vehicle_m += z.vehicle_m - zs.prev.vehicle_m;
+      if (g == kFirstGantry) rec_.evaluated_s[q] += grid_.dt_s;
     }
   }
-  zone_prev_ = z;
+  zs.prev = z;
 }
 
 // The observed part of a control row: flows, the indicator at the observed speeds, target.
@@ -455,7 +493,7 @@ ControlRow Loop::Row(const traffic::TrafficState& state, double t, double clock_
 
 // actuate: the simulator and limits.csv follow a gantry's aspect when it changes.
 Status Loop::Actuate(std::size_t gantry, const Aspect& aspect, double t, double clock_s) {
-  NOISEVSL_RETURN_IF_ERROR(sim_->SetLimits(aspect.limits.pass_kmh, aspect.limits.hgv_kmh));
+  NOISEVSL_RETURN_IF_ERROR(sim_->SetLimits(gantry, aspect.limits.pass_kmh, aspect.limits.hgv_kmh));
   rec_.gantries[gantry].limit_changes.push_back(
       {t, clock_s, aspect.stage, aspect.limits.pass_kmh, aspect.limits.hgv_kmh});
   gantries_[gantry].shown = aspect;
@@ -477,7 +515,8 @@ Status Loop::Control(double t, bool evaluated) {
     row.reason = d.reason;
     row.pass_kmh = d.aspect.limits.pass_kmh;
     row.hgv_kmh = d.aspect.limits.hgv_kmh;
-    for (std::size_t k = 0; k < 3; ++k) row.speed_e2_kmh[k] = interval_speed_[k].Mean();
+    for (std::size_t k = 0; k < 3; ++k) row.speed_e2_kmh[k] = zones_[g].interval_speed[k].Mean();
+    zones_[g].interval_speed = {};
     const bool changed = AspectChanged(d.aspect, gs.shown);
     if (changed) NOISEVSL_RETURN_IF_ERROR(Actuate(g, d.aspect, t, clock));
     if (!evaluated) continue;
@@ -487,7 +526,6 @@ Status Loop::Control(double t, bool evaluated) {
     if (changed) ++tr.transitions[p];
     tr.control.push_back(row);
   }
-  interval_speed_ = {};
   const sim::Counters c = sim_->counters();
   if (c.teleports > sc_.experiment.max_teleports) {
     return Status::External(fmt::format(
@@ -500,12 +538,23 @@ Status Loop::Control(double t, bool evaluated) {
 
 void Loop::Finish() {
   rec_.counters = sim_->counters();
-  rec_.stability = stability_.records();
+  for (std::size_t g = 0; g < zones_.size(); ++g) {
+    ZoneAccounts& acc = rec_.gantries[g].zone;
+    acc.stability_car = zones_[g].stability.Summary(traffic::LimitGroup::kPassenger);
+    acc.stability_hgv = zones_[g].stability.Summary(traffic::LimitGroup::kHgv);
+  }
+  // The run level: the first gantry's zone (its per-vehicle stability records too).
+  const ZoneAccounts& first = rec_.gantries[kFirstGantry].zone;
+  rec_.stability = zones_[kFirstGantry].stability.records();
   rec_.stability_names.reserve(rec_.stability.size());
   for (const traffic::VehicleStability& v : rec_.stability)
     rec_.stability_names.push_back(sim_->VehicleName(v.handle));
-  rec_.stability_car = stability_.Summary(traffic::LimitGroup::kPassenger);
-  rec_.stability_hgv = stability_.Summary(traffic::LimitGroup::kHgv);
+  rec_.stability_car = first.stability_car;
+  rec_.stability_hgv = first.stability_hgv;
+  rec_.speed_kmh = first.speed_kmh;
+  rec_.mobility = first.mobility;
+  rec_.air = first.air;
+  rec_.free_flow_s = first.free_flow_s;
   rec_.sim_time_s = static_cast<double>(grid_.end_steps) * grid_.dt_s;
 }
 
@@ -516,9 +565,12 @@ Result<RunResult> Loop::Run() {
     const bool evaluated = t > grid_.discard_s + 1e-9;
     const std::size_t period = PeriodAt(grid_.clock0_s + t);
     Sense();
-    AccountE1(t, evaluated, period);
-    if (n % grid_.sample_steps == 0) AccountSample(t, evaluated, period);
-    AccountAir(evaluated, period);
+    const bool sample = n % grid_.sample_steps == 0;
+    for (std::size_t g = 0; g < gantries_.size(); ++g) {
+      AccountE1(g, t, evaluated, period);
+      if (sample) AccountSample(g, t, evaluated, period);
+      AccountAir(g, evaluated, period);
+    }
     if (n % grid_.control_steps == 0) NOISEVSL_RETURN_IF_ERROR(Control(t, evaluated));
     if (n % grid_.progress_steps == 0) {
       if (spec_.progress) spec_.progress(t / 3600.0);

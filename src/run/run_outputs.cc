@@ -28,6 +28,58 @@ results::ClassStability StabilitySummary(const char* name, const traffic::ClassS
           any ? s.reversals : results::kNaN, s.vehicles};
 }
 
+// E2 speeds by class ("24h" first, then each period) as run.json holds them.
+std::vector<results::ClassSpeed> SpeedsOf(const RunResult& r,
+                                          const std::vector<std::array<MeanAcc, 3>>& speed_kmh) {
+  const std::size_t P = r.period_names.size();
+  const char* kClass[3] = {"car", "hgv", "all"};
+  std::vector<results::ClassSpeed> out;
+  for (std::size_t g = 0; g < 3; ++g) {
+    results::ClassSpeed c;
+    c.name = kClass[g];
+    c.period_kmh.emplace_back("24h", speed_kmh[P][g].Mean());
+    for (std::size_t p = 0; p < P; ++p)
+      c.period_kmh.emplace_back(r.period_names[p], speed_kmh[p][g].Mean());
+    c.samples = speed_kmh[P][g].n;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+// A gantry's stage shares and transitions per period.
+std::vector<results::PeriodStages> StagesOf(const RunResult& r, const GantryTrack& track) {
+  std::vector<results::PeriodStages> out;
+  for (std::size_t p = 0; p < r.period_names.size(); ++p) {
+    std::int64_t total = 0;
+    for (std::int64_t c : track.stage_intervals[p]) total += c;
+    results::PeriodStages st;
+    st.period = r.period_names[p];
+    for (std::int64_t c : track.stage_intervals[p]) {
+      st.share.push_back(total > 0 ? static_cast<double>(c) / static_cast<double>(total) : 0.0);
+    }
+    st.transitions = track.transitions[p];
+    st.intervals = total;
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
+// Every gantry's zone (a road's run.json "gantries").
+std::vector<results::GantrySummary> GantriesOf(const RunResult& r) {
+  std::vector<results::GantrySummary> out;
+  for (const GantryTrack& t : r.gantries) {
+    results::GantrySummary g;
+    g.name = t.name;
+    g.speed_kmh = SpeedsOf(r, t.zone.speed_kmh);
+    g.stages = StagesOf(r, t);
+    g.stability = {StabilitySummary("car", t.zone.stability_car),
+                   StabilitySummary("hgv", t.zone.stability_hgv)};
+    ZoneOperatorMetrics(r, t.zone.mobility, t.zone.air, &g.mobility, &g.air);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string ReceiverCsv(const RunResult& r) { return ReceiverSeriesCsv(r, 0); }
@@ -77,12 +129,16 @@ std::string StabilityCsv(const RunResult& r) {
 
 std::string LimitsCsv(const RunResult& r) {
   results::LimitsSeries s;
-  for (const LimitChange& c : r.gantries.front().limit_changes) {
-    s.time_s.push_back(c.time_s);
-    s.clock_s.push_back(c.clock_s);
-    s.stage.push_back(StageOrNaN(c.stage));
-    s.pass_kmh.push_back(c.pass_kmh);
-    s.hgv_kmh.push_back(c.hgv_kmh);
+  for (const GantryTrack& t : r.gantries) {
+    for (const LimitChange& c : t.limit_changes) {
+      if (r.per_gantry) s.gantry.push_back(t.name);
+      s.time_s.push_back(c.time_s);
+      s.clock_s.push_back(c.clock_s);
+      s.stage.push_back(StageOrNaN(c.stage));
+      s.pass_kmh.push_back(c.pass_kmh);
+      s.hgv_kmh.push_back(c.hgv_kmh);
+    }
+    if (!r.per_gantry) break;  // the corridor: its one gantry, no column
   }
   return results::LimitsCsv(s);
 }
@@ -108,28 +164,8 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
     for (std::size_t p = 0; p < P; ++p)
       s.leq_paper_dba->emplace_back(r.period_names[p], r.receivers.front().leq_paper[p].LeqDb());
   }
-  const char* kClass[3] = {"car", "hgv", "all"};
-  for (std::size_t g = 0; g < 3; ++g) {
-    results::ClassSpeed c;
-    c.name = kClass[g];
-    c.period_kmh.emplace_back("24h", r.speed_kmh[P][g].Mean());
-    for (std::size_t p = 0; p < P; ++p)
-      c.period_kmh.emplace_back(r.period_names[p], r.speed_kmh[p][g].Mean());
-    c.samples = r.speed_kmh[P][g].n;
-    s.speed_kmh.push_back(std::move(c));
-  }
-  for (std::size_t p = 0; p < P; ++p) {
-    std::int64_t total = 0;
-    for (std::int64_t c : r.gantries.front().stage_intervals[p]) total += c;
-    results::PeriodStages st;
-    st.period = r.period_names[p];
-    for (std::int64_t c : r.gantries.front().stage_intervals[p]) {
-      st.share.push_back(total > 0 ? static_cast<double>(c) / static_cast<double>(total) : 0.0);
-    }
-    st.transitions = r.gantries.front().transitions[p];
-    st.intervals = total;
-    s.stages.push_back(std::move(st));
-  }
+  s.speed_kmh = SpeedsOf(r, r.speed_kmh);
+  s.stages = StagesOf(r, r.gantries.front());
   s.stability = {StabilitySummary("car", r.stability_car),
                  StabilitySummary("hgv", r.stability_hgv)};
   if (r.period_means_dba) {
@@ -149,6 +185,7 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   s.vehicles_inserted = r.counters.inserted;
   s.vehicles_arrived = r.counters.arrived;
   AddOperatorMetrics(r, &s);  // issue #15: "mobility", "air"
+  if (r.per_gantry) s.gantries = GantriesOf(r);
   return results::RunSummaryJson(s);
 }
 

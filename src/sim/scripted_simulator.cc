@@ -79,23 +79,28 @@ Status ScriptedSimulator::Step() {
   return Status::Ok();
 }
 
-void ScriptedSimulator::TakeE2Exits(std::vector<int>* out) {
+void ScriptedSimulator::TakeE2Exits(std::size_t gantry, std::vector<int>* out) {
+  if (gantry != 0) return;
   out->insert(out->end(), e2_exits_.begin(), e2_exits_.end());
   e2_exits_.clear();
 }
 
-void ScriptedSimulator::TakeE1Entries(std::vector<traffic::Observation>* out) {
+void ScriptedSimulator::TakeE1Entries(std::size_t gantry, std::vector<traffic::Observation>* out) {
+  if (gantry != 0) return;
   out->insert(out->end(), entries_.begin(), entries_.end());
   entries_.clear();
 }
 
-void ScriptedSimulator::TakeE1Exits(std::vector<int>* out) {
+void ScriptedSimulator::TakeE1Exits(std::size_t gantry, std::vector<int>* out) {
+  if (gantry != 0) return;
   out->insert(out->end(), exits_.begin(), exits_.end());
   exits_.clear();
 }
 
-void ScriptedSimulator::VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) {
+void ScriptedSimulator::VehiclesOn(std::size_t gantry, Zone zone,
+                                   std::vector<traffic::VehicleSample>* out) {
   out->clear();
+  if (gantry != 0) return;
   const double lo = zone == Zone::kE1 ? geo_.e1_start_m : geo_.e2_start_m;
   const double hi = zone == Zone::kE1 ? geo_.e2_start_m : geo_.e2_end_m;
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
@@ -115,7 +120,8 @@ void ScriptedSimulator::VehiclesOn(Zone zone, std::vector<traffic::VehicleSample
   }
 }
 
-Status ScriptedSimulator::SetLimits(double pass_kmh, double hgv_kmh) {
+Status ScriptedSimulator::SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) {
+  if (gantry != 0) return Status::InvalidInput(fmt::format("SetLimits: no gantry {}", gantry));
   if (!(pass_kmh > 0) || !(hgv_kmh > 0))
     return Status::InvalidInput("SetLimits: limits must be > 0");
   pass_kmh_ = pass_kmh;

@@ -5,12 +5,31 @@
 
 #include <cstdio>
 
+#include "noisevsl/sim/network_xml.h"
 #include "noisevsl/sim/sumo_files.h"
 #include "noisevsl/sim/sumo_info.h"
 #include "noisevsl/sim/sumo_simulator.h"
 
 namespace noisevsl::sim {
 namespace {
+
+// Each gantry's zones as the adapter reads them (sim/network_xml.h names the junctions
+// and loops as the network and detectors files have them).
+std::vector<GantryZoneEdges> ZonesOf(const network::Layout& layout) {
+  std::vector<GantryZoneEdges> out;
+  for (std::size_t g = 0; g < layout.gantries.size(); ++g) {
+    const network::GantryLayout& gl = layout.gantries[g];
+    GantryZoneEdges z;
+    z.e1 = gl.e1.edges;
+    z.e2 = gl.e2.edges;
+    for (std::size_t i = 1; i < gl.e1.edges.size(); ++i)
+      z.e1_junctions.push_back(JunctionId(MainlineIndex(layout, gl.e1.edges[i])));
+    z.gantry_junction = JunctionId(MainlineIndex(layout, gl.e2.edges.front()));
+    z.end_loops = EndLoopIds(layout, g);
+    out.push_back(std::move(z));
+  }
+  return out;
+}
 
 class SumoBackendImpl final : public SimulatorBackend {
  public:
@@ -54,8 +73,7 @@ class SumoBackendImpl final : public SimulatorBackend {
       return Status::Internal("SumoBackend::Start: no scenario or no SUMO files");
     SumoStartOptions opts;
     opts.config_file = request.files->config_file;
-    opts.e1_edge = request.files->ids.e1_edge;
-    opts.e2_edge = request.files->ids.e2_edge;
+    opts.gantries = ZonesOf(request.scenario->layout);
     opts.seed = request.seed;
     opts.step_length_s = request.scenario->evaluation.step_length_s;
     opts.groups = request.scenario->control.groups;

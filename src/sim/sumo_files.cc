@@ -10,17 +10,22 @@
 #include <cstring>
 #include <filesystem>
 
+#include "noisevsl/common/clock.h"
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/subprocess.h"
+#include "noisevsl/network/od.h"
+#include "noisevsl/sim/network_xml.h"
 
 namespace noisevsl::sim {
 namespace {
 
 constexpr const char* kNodes = "corridor.nod.xml";
 constexpr const char* kEdges = "corridor.edg.xml";
+constexpr const char* kConnections = "corridor.con.xml";
 constexpr const char* kNet = "corridor.net.xml";
 constexpr const char* kRoutes = "demand.rou.xml";
 constexpr const char* kVtypes = "vtypes.add.xml";
+constexpr const char* kDetectors = "detectors.add.xml";
 constexpr const char* kConfig = "corridor.sumocfg";
 constexpr const char* kReplayVss = "replay_vss.add.xml";
 constexpr const char* kReplayConfig = "replay.sumocfg";
@@ -53,6 +58,13 @@ std::string ConfigXml(const char* name, const std::string& inputs,
       "    </time>\n"
       "</configuration>\n",
       name, inputs + kNet, additional_files, inputs + kRoutes, end_s, step_length_s);
+}
+
+// The additional files of a .sumocfg: the fleet, and a road's detectors; `inputs` as in
+// ConfigXml.
+std::string AdditionalFiles(const SumoFiles& files, const std::string& inputs) {
+  return files.detectors ? fmt::format("{}{},{}{}", inputs, kVtypes, inputs, kDetectors)
+                         : inputs + kVtypes;
 }
 
 bool ValidId(std::string_view s) {
@@ -212,31 +224,17 @@ Result<ClassByCategory> CheckSumoInputs(
   return by_cat;
 }
 
-// The corridor's network: plain XML nodes and edges, then netconvert into a private
-// temporary folder and the net file moved into place (its generated comment stripped).
-Status WriteNetwork(const config::CorridorSpec& c, const std::string& dir, Env* env,
+// The study's network: plain XML nodes, edges and (roads) connections (sim/network_xml.h),
+// then netconvert into a private temporary folder and the net file moved into place (its
+// generated comment stripped).
+Status WriteNetwork(const network::Layout& layout, const std::string& dir, Env* env,
                     const std::string& netconvert_program, SumoFiles& out) {
-  const double speed_mps = c.entry_speed_kmh / 3.6;
-  std::string nodes = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nodes>\n";
-  const std::array<double, 4> xs = {0, out.e1_start_m, out.e2_start_m, out.e2_end_m};
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    nodes += fmt::format("    <node id=\"n{}\" x=\"{}\" y=\"0\" type=\"priority\"/>\n", i, xs[i]);
-  }
-  nodes += "</nodes>\n";
-  std::string edges = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<edges>\n";
-  const std::array<const std::string*, 3> ids = {&out.ids.warmup_edge, &out.ids.e1_edge,
-                                                 &out.ids.e2_edge};
-  const std::array<double, 3> lengths = {c.warmup_m, c.e1_m, c.e2_m};
-  for (std::size_t i = 0; i < 3; ++i) {
-    edges += fmt::format(
-        "    <edge id=\"{}\" from=\"n{}\" to=\"n{}\" priority=\"1\" numLanes=\"{}\" speed=\"{}\" "
-        "width=\"{}\" "
-        "length=\"{}\"/>\n",
-        *ids[i], i, i + 1, c.lanes, speed_mps, c.lane_width_m, lengths[i]);
-  }
-  edges += "</edges>\n";
+  const std::string nodes = NodesXml(layout), edges = EdgesXml(layout);
+  const std::string connections = ConnectionsXml(layout);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kNodes), nodes));
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kEdges), edges));
+  if (!connections.empty())
+    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kConnections), connections));
   Result<std::string> tmp_dir = PrivateTempDir(dir);
   if (!tmp_dir.ok()) return tmp_dir.status();
   const std::string tmp_net = Join(*tmp_dir, kNet);
@@ -248,10 +246,14 @@ Status WriteNetwork(const config::CorridorSpec& c, const std::string& dir, Env* 
                                   ? netconvert_program
                                   : std::filesystem::absolute(netconvert_program).string();
   const std::string tmp_rel = std::filesystem::path(*tmp_dir).filename().string() + "/" + kNet;
-  auto rc =
-      RunCapture({program, "--node-files", kNodes, "--edge-files", kEdges, "--output-file", tmp_rel,
-                  "--no-turnarounds", "true", "--offset.disable-normalization", "true"},
-                 log, dir);
+  std::vector<std::string> args = {program, "--node-files",
+                                   kNodes,  "--edge-files",
+                                   kEdges,  "--output-file",
+                                   tmp_rel, "--no-turnarounds",
+                                   "true",  "--offset.disable-normalization",
+                                   "true"};
+  if (!connections.empty()) args.insert(args.end(), {"--connection-files", kConnections});
+  auto rc = RunCapture(args, log, dir);
   if (!rc.ok()) {
     RemoveTempDir(env, *tmp_dir);
     return rc.status();
@@ -306,7 +308,65 @@ std::string VtypesXml(const traffic::FleetSpec& fleet, const ClassByCategory& by
   return vt;
 }
 
-// Demand: per simulated hour and category `number` vehicles evenly spaced; rounding
+// The routes of the demand and, per route, its multiplier of the entry demand in one
+// clock hour and limit group: the corridor's one route (1), or a road's origin–destination
+// routes (network/od.h).
+struct DemandRoutes {
+  std::vector<network::OdRoute> routes;
+  bool corridor = true;
+};
+
+DemandRoutes RoutesOf(const config::Scenario& scenario) {
+  DemandRoutes d;
+  const network::Layout& l = scenario.layout;
+  d.corridor = l.kind == network::NetworkKind::kCorridor;
+  if (!d.corridor) {
+    d.routes = network::OdRoutes(l);
+    return d;
+  }
+  network::OdRoute r;
+  r.id = "corridor";
+  for (const network::MainlineEdge& e : l.mainline) r.edges.push_back(e.id);
+  d.routes.push_back(r);
+  return d;
+}
+
+// One flow (or `parts` Poisson flows) of `number` vehicles of `cat` on `route` in the hour
+// [begin, end) of simulated hour h. The corridor's flow ids carry no route ("h00_c1").
+std::string FlowXml(const config::Scenario& scenario, std::size_t h, acoustics::Category cat,
+                    const std::string& route, bool corridor, int number, double begin, double end) {
+  const std::string id = corridor ? fmt::format("h{:02d}_{}", h, DistributionId(cat))
+                                  : fmt::format("h{:02d}_{}_{}", h, DistributionId(cat), route);
+  if (scenario.demand.arrivals != demand::Arrivals::kPoisson) {
+    return fmt::format(
+        "    <flow id=\"{}\" type=\"{}\" route=\"{}\" begin=\"{}\" end=\"{}\" "
+        "number=\"{}\" "
+        "departLane=\"best\" departSpeed=\"max\"/>\n",
+        id, DistributionId(cat), route, begin, end, number);
+  }
+  // Random arrivals with the same expected count: `parts` flows, each inserting with
+  // probability p ≤ kMaxArrivalProbability per second, so the hour's count is binomial
+  // with variance ≥ 0.9 × its mean (Poisson: = the mean). Not SUMO's period="exp(..)":
+  // SUMO 1.15 stalls on it (docs/demand.md §SUMO files).
+  const double rate = static_cast<double>(number) / (end - begin);
+  const auto parts = static_cast<int>(std::ceil(rate / kMaxArrivalProbability));
+  std::string out;
+  for (int j = 0; j < parts; ++j) {
+    out += fmt::format(
+        "    <flow id=\"{}_{}\" type=\"{}\" route=\"{}\" begin=\"{}\" "
+        "end=\"{}\" probability=\"{:.17g}\" departLane=\"best\" departSpeed=\"max\"/>\n",
+        id, j, DistributionId(cat), route, begin, end, rate / parts);
+  }
+  return out;
+}
+
+// The clock hour (0..23) simulated hour h starts in.
+int ClockHourOf(const config::EvaluationSpec& ev, std::size_t h) {
+  const double clock_s = (ev.start_h + static_cast<double>(h)) * 3600.0 + kClockToleranceS;
+  return static_cast<int>(SecondOfDay(clock_s) / 3600.0) % 24;
+}
+
+// Demand: per simulated hour, category and route `number` vehicles evenly spaced; rounding
 // carries the remainder so the cumulative count tracks the cumulative demand (Poisson
 // arrivals: probability flows of the same expected count). Counts into
 // out.vehicles_per_category.
@@ -315,47 +375,46 @@ std::string RoutesXml(const config::Scenario& scenario,
   const config::EvaluationSpec& ev = scenario.evaluation;
   const double end_s = out.end_s;
   const std::size_t hours = hourly_flows_vph.size();
+  const DemandRoutes d = RoutesOf(scenario);
   std::string rou = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- noisevsl demand: simulation second 0 = "
       "{:02d}:{:02d} local "
-      "time; one flow per hour and CNOSSOS category -->\n<routes>\n    <route id=\"corridor\" "
-      "edges=\"{} {} {}\"/>\n",
+      "time; one flow per hour and CNOSSOS category{} -->\n<routes>\n",
       static_cast<int>(std::floor(ev.start_h)) % 24,
       static_cast<int>(std::lround((ev.start_h - std::floor(ev.start_h)) * 60)) % 60,
-      out.ids.warmup_edge, out.ids.e1_edge, out.ids.e2_edge);
+      d.corridor ? "" : " and route (origin_destination, docs/networks.md)");
+  for (const network::OdRoute& r : d.routes) {
+    std::string edges;
+    for (const std::string& e : r.edges) edges += (edges.empty() ? "" : " ") + e;
+    rou += fmt::format("    <route id=\"{}\" edges=\"{}\"/>\n", r.id, edges);
+  }
   out.vehicles_per_category.assign(acoustics::kCategories, 0);
-  std::array<double, acoustics::kCategories> cumulative{};
+  // Cumulative demand and vehicles written per route and category (carried rounding).
+  std::vector<std::array<double, acoustics::kCategories>> cumulative(d.routes.size());
+  std::vector<std::array<long, acoustics::kCategories>> written(d.routes.size());
   for (std::size_t h = 0; h < hours; ++h) {
     const double begin = static_cast<double>(h) * 3600.0;
     if (begin >= end_s - 1e-9) break;
     const double end = std::min(begin + 3600.0, end_s);
+    std::array<std::vector<double>, 2> m;  // multipliers per route: cars, HGVs
+    for (int g = 0; g < 2; ++g) {
+      m[static_cast<std::size_t>(g)] =
+          d.corridor ? std::vector<double>{1.0}
+                     : network::OdMultipliers(scenario.network, scenario.layout, ClockHourOf(ev, h),
+                                              g == 1);
+    }
     for (const acoustics::Category cat : acoustics::kAllCategories) {
       const auto k = static_cast<std::size_t>(acoustics::Index(cat));
-      cumulative[k] += hourly_flows_vph[h][k] * (end - begin) / 3600.0;
-      const long target = std::lround(cumulative[k]);
-      const int number = static_cast<int>(target - out.vehicles_per_category[k]);
-      if (number <= 0) continue;
-      out.vehicles_per_category[k] += number;
-      if (scenario.demand.arrivals == demand::Arrivals::kPoisson) {
-        // Random arrivals with the same expected count: `parts` flows, each inserting with
-        // probability p ≤ kMaxArrivalProbability per second, so the hour's count is binomial
-        // with variance ≥ 0.9 × its mean (Poisson: = the mean). Not SUMO's period="exp(..)":
-        // SUMO 1.15 stalls on it (docs/demand.md §SUMO files).
-        const double rate = static_cast<double>(number) / (end - begin);
-        const auto parts = static_cast<int>(std::ceil(rate / kMaxArrivalProbability));
-        for (int j = 0; j < parts; ++j) {
-          rou += fmt::format(
-              "    <flow id=\"h{:02d}_{}_{}\" type=\"{}\" route=\"corridor\" begin=\"{}\" "
-              "end=\"{}\" probability=\"{:.17g}\" departLane=\"best\" departSpeed=\"max\"/>\n",
-              h, DistributionId(cat), j, DistributionId(cat), begin, end, rate / parts);
-        }
-        continue;
+      const bool hgv = scenario.control.groups[k] == traffic::LimitGroup::kHgv;
+      for (std::size_t r = 0; r < d.routes.size(); ++r) {
+        cumulative[r][k] += hourly_flows_vph[h][k] * m[hgv ? 1 : 0][r] * (end - begin) / 3600.0;
+        const long target = std::lround(cumulative[r][k]);
+        const int number = static_cast<int>(target - written[r][k]);
+        if (number <= 0) continue;
+        written[r][k] += number;
+        out.vehicles_per_category[k] += number;
+        rou += FlowXml(scenario, h, cat, d.routes[r].id, d.corridor, number, begin, end);
       }
-      rou += fmt::format(
-          "    <flow id=\"h{:02d}_{}\" type=\"{}\" route=\"corridor\" begin=\"{}\" end=\"{}\" "
-          "number=\"{}\" "
-          "departLane=\"best\" departSpeed=\"max\"/>\n",
-          h, DistributionId(cat), DistributionId(cat), begin, end, number);
     }
   }
   rou += "</routes>\n";
@@ -368,7 +427,6 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                                  const std::vector<std::array<double, 5>>& hourly_flows_vph,
                                  const std::string& dir, Env* env,
                                  const std::string& netconvert_program) {
-  const config::CorridorSpec& c = scenario.corridor;
   const config::EvaluationSpec& ev = scenario.evaluation;
   Result<ClassByCategory> by_cat = CheckSumoInputs(scenario, hourly_flows_vph);
   if (!by_cat.ok()) return by_cat.status();
@@ -380,55 +438,83 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
   out.route_file = Join(dir, kRoutes);
   out.vtype_file = Join(dir, kVtypes);
   out.config_file = Join(dir, kConfig);
-  out.e1_start_m = c.warmup_m;
-  out.e2_start_m = c.warmup_m + c.e1_m;
-  out.e2_end_m = c.warmup_m + c.e1_m + c.e2_m;
-  out.lanes = c.lanes;
-  out.centreline_y_m = -0.5 * c.lanes * c.lane_width_m;
+  // The first gantry's zones (the receivers stand beside its E2).
+  const network::GantryLayout& first = scenario.layout.gantries.front();
+  out.e1_start_m = first.e1.start_m;
+  out.e2_start_m = first.e2.start_m;
+  out.e2_end_m = first.e2.end_m;
+  out.lanes = first.lanes;
+  out.centreline_y_m = -0.5 * first.lanes * scenario.layout.lane_width_m;
   out.end_s = ev.duration_h * 3600.0;
-  NOISEVSL_RETURN_IF_ERROR(WriteNetwork(c, dir, env, netconvert_program, out));
+  NOISEVSL_RETURN_IF_ERROR(WriteNetwork(scenario.layout, dir, env, netconvert_program, out));
   NOISEVSL_RETURN_IF_ERROR(
       env->WriteFileAtomic(out.vtype_file, VtypesXml(scenario.fleet, *by_cat)));
   NOISEVSL_RETURN_IF_ERROR(
       env->WriteFileAtomic(out.route_file, RoutesXml(scenario, hourly_flows_vph, out)));
   out.step_length_s = ev.step_length_s;
-  const std::string cfg = ConfigXml(kConfig, "", kVtypes, out.end_s, ev.step_length_s);
+  const std::string detectors = DetectorsXml(scenario.layout);
+  if (!detectors.empty())
+    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kDetectors), detectors));
+  out.detectors = !detectors.empty();
+  const std::string cfg =
+      ConfigXml(kConfig, "", AdditionalFiles(out, ""), out.end_s, ev.step_length_s);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(out.config_file, cfg));
   return out;
 }
 
-Result<std::string> WriteReplayFiles(const SumoFiles& files,
-                                     const std::vector<LaneLimitStep>& steps,
-                                     const std::string& dir, Env* env) {
-  if (steps.empty())
-    return Status::InvalidInput("WriteReplayFiles: no limit steps (t = 0 at least)");
-  std::string lanes;
-  for (const std::string* edge : {&files.ids.e1_edge, &files.ids.e2_edge}) {
-    for (int i = 0; i < files.lanes; ++i)
-      lanes += fmt::format("{}{}_{}", lanes.empty() ? "" : " ", *edge, i);
+std::vector<ReplayZone> ReplayZonesOf(const network::Layout& layout,
+                                      std::vector<std::vector<LaneLimitStep>> steps) {
+  std::vector<ReplayZone> out;
+  const bool corridor = layout.kind == network::NetworkKind::kCorridor;
+  for (std::size_t g = 0; g < layout.gantries.size() && g < steps.size(); ++g) {
+    const network::GantryLayout& gl = layout.gantries[g];
+    ReplayZone z;
+    z.id = corridor ? "noisevsl_limits" : "noisevsl_limits_" + gl.name;
+    for (const std::vector<std::string>* edges : {&gl.e1.edges, &gl.e2.edges}) {
+      for (const std::string& edge : *edges) {
+        const std::size_t i = MainlineIndex(layout, edge);
+        const int lanes = i < layout.mainline.size() ? layout.mainline[i].lanes : 0;
+        for (int k = 0; k < lanes; ++k) z.lanes.push_back(fmt::format("{}_{}", edge, k));
+      }
+    }
+    z.steps = std::move(steps[g]);
+    out.push_back(std::move(z));
   }
-  std::string add = fmt::format(
+  return out;
+}
+
+Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<ReplayZone>& zones,
+                                     const std::string& dir, Env* env) {
+  if (zones.empty() || zones.front().steps.empty())
+    return Status::InvalidInput("WriteReplayFiles: no limit steps (t = 0 at least)");
+  std::string add =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<!-- noisevsl replay: the lane limit of E1 and E2 as the run set it (limits.csv), as "
       "variable speed "
       "signs. Not replayed: an HGV limit below the lane limit (noisevsl lowers those HGVs' speed "
       "factor "
       "instead; docs/simulation.md). -->\n"
-      "<additional>\n    <variableSpeedSign id=\"noisevsl_limits\" lanes=\"{}\">\n",
-      lanes);
-  for (const LaneLimitStep& st : steps) {
-    // {} prints the shortest string that parses back to the same double: SUMO gets exactly
-    // the m/s value noisevsl passes to Edge::setMaxSpeed.
-    add += fmt::format("        <step time=\"{:.1f}\" speed=\"{}\"/>\n", st.time_s,
-                       st.speed_kmh / 3.6);
+      "<additional>\n";
+  for (const ReplayZone& z : zones) {
+    std::string lanes;
+    for (const std::string& lane : z.lanes) lanes += (lanes.empty() ? "" : " ") + lane;
+    add += fmt::format("    <variableSpeedSign id=\"{}\" lanes=\"{}\">\n", z.id, lanes);
+    for (const LaneLimitStep& st : z.steps) {
+      // {} prints the shortest string that parses back to the same double: SUMO gets exactly
+      // the m/s value noisevsl passes to Edge::setMaxSpeed.
+      add += fmt::format("        <step time=\"{:.1f}\" speed=\"{}\"/>\n", st.time_s,
+                         st.speed_kmh / 3.6);
+    }
+    add += "    </variableSpeedSign>\n";
   }
-  add += "    </variableSpeedSign>\n</additional>\n";
+  add += "</additional>\n";
   const std::string inputs = InputsSeenFrom(files.dir, dir);
   NOISEVSL_RETURN_IF_ERROR(env->CreateDirs(dir));
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(Join(dir, kReplayVss), add));
   const std::string config = Join(dir, kReplayConfig);
   NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(
-      config, ConfigXml(kReplayConfig, inputs, fmt::format("{}{},{}", inputs, kVtypes, kReplayVss),
+      config, ConfigXml(kReplayConfig, inputs,
+                        fmt::format("{},{}", AdditionalFiles(files, inputs), kReplayVss),
                         files.end_s, files.step_length_s)));
   return config;
 }

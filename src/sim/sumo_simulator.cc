@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <iostream>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace noisevsl::sim {
 
@@ -26,18 +27,25 @@ class SumoSimulator final : public Simulator {
  public:
   // lane_kmh: E1's lane limit as SUMO holds it (netconvert rounds the built speed to 0.01 m/s).
   SumoSimulator(const SumoStartOptions& o, double lane_kmh)
-      : e1_(o.e1_edge),
-        e2_(o.e2_edge),
-        groups_(o.groups),
+      : groups_(o.groups),
         category_of_(o.category_of),
-        gantry_(o.actuation.mode == control::ActuationMode::kGantry),
+        gantry_mode_(o.actuation.mode == control::ActuationMode::kGantry),
         hgv_cap_(o.actuation.hgv_limit == control::HgvLimitMode::kCap),
         lane_kmh_(lane_kmh),
         ts_(static_cast<double>(std::llround(o.step_length_s * 1000.0)) / 1000.0) {
     handle_of_.reserve(4096);
-    e1_samples_.reserve(512);
-    ids_handles_.reserve(512);
-    prev_ids_handles_.reserve(512);
+    for (const GantryZoneEdges& z : o.gantries) {
+      Gantry g;
+      g.zone = z;
+      g.edges.insert(z.e1.begin(), z.e1.end());
+      g.edges.insert(z.e2.begin(), z.e2.end());
+      g.e2_edges.insert(z.e2.begin(), z.e2.end());
+      g.e1_junctions.insert(z.e1_junctions.begin(), z.e1_junctions.end());
+      g.e1_samples.reserve(512);
+      g.ids_handles.reserve(512);
+      g.prev_ids_handles.reserve(512);
+      gantries_.push_back(std::move(g));
+    }
   }
   ~SumoSimulator() override {
     try {
@@ -58,59 +66,11 @@ class SumoSimulator final : public Simulator {
       counters_.inserted += libsumo::Simulation::getDepartedNumber();
       const int arrived = libsumo::Simulation::getArrivedNumber();
       counters_.arrived += arrived;
-      if (arrived > 0) {
-        for (const std::string& id : libsumo::Simulation::getArrivedIDList()) {
-          auto it = handle_of_.find(id);
-          if (it == handle_of_.end()) continue;
-          info_[static_cast<std::size_t>(it->second)].alive = false;
-          e2_exits_.push_back(it->second);  // routes end at the end of E2
-          handle_of_.erase(it);
-        }
+      if (arrived > 0) Arrivals();
+      for (std::size_t g = 0; g < gantries_.size(); ++g) {
+        ReadE1(g);
+        ZoneEnd(g);
       }
-      // E1: every step (entries, exits, stability samples).
-      std::vector<std::string> ids = libsumo::Edge::getLastStepVehicleIDs(e1_);
-      e1_samples_.clear();
-      e1_now_.clear();
-      ids_handles_.clear();
-      std::size_t cursor = 0;
-      for (const std::string& id : ids) {
-        bool is_new = false;
-        int h = HandleFromPreviousList(id, &cursor);
-        if (h < 0) {
-          auto it = handle_of_.find(id);
-          is_new = it == handle_of_.end();
-          h = is_new ? NewVehicle(id) : it->second;
-        }
-        ids_handles_.push_back(h);
-        Info& info = info_[static_cast<std::size_t>(h)];
-        info.last_e1_tick = tick_;
-        if (!info.mapped) continue;
-        VehicleSample s;
-        s.handle = h;
-        s.category = info.category;
-        s.speed_mps = libsumo::Vehicle::getSpeed(id);
-        // SUMO's acceleration is SPEED2ACCEL(v(t) − v(t − dt)) = Δv / TS (MSVehicle::updateState):
-        // with the speed read one step earlier it is that quotient, bit for bit; SUMO is asked
-        // only on the first step on E1 (or after a gap).
-        s.accel_mps2 = info.speed_tick != 0 && info.speed_tick + 1 == tick_
-                           ? (s.speed_mps - info.last_speed_mps) / ts_
-                           : libsumo::Vehicle::getAcceleration(id);
-        info.last_speed_mps = s.speed_mps;
-        info.speed_tick = tick_;
-        if (is_new) entries_.push_back({time_s_, info.category, s.speed_mps * 3.6});
-        e1_samples_.push_back(s);
-        e1_now_.push_back(h);
-      }
-      for (int h : e1_prev_) {
-        const Info& info = info_[static_cast<std::size_t>(h)];
-        if (info.last_e1_tick == tick_ || !info.alive) continue;
-        // On E2, or on the 0.1 m internal junction edge between E1 and E2 (":n2_0").
-        const std::string road = libsumo::Vehicle::getRoadID(names_[static_cast<std::size_t>(h)]);
-        if (road == e2_ || (!road.empty() && road.front() == ':')) exits_.push_back(h);
-      }
-      std::swap(e1_prev_, e1_now_);
-      std::swap(prev_ids_, ids);  // the next step's hint (no copy)
-      std::swap(prev_ids_handles_, ids_handles_);
     } catch (const std::exception& e) {
       return Status::External(fmt::format("SUMO step at t = {} s: {}", time_s_, e.what()));
     }
@@ -118,58 +78,37 @@ class SumoSimulator final : public Simulator {
   }
 
   [[nodiscard]] double TimeS() const override { return time_s_; }
+  [[nodiscard]] std::size_t gantry_count() const override { return gantries_.size(); }
 
-  void TakeE1Entries(std::vector<traffic::Observation>* out) override {
-    out->insert(out->end(), entries_.begin(), entries_.end());
-    entries_.clear();
+  void TakeE1Entries(std::size_t gantry, std::vector<traffic::Observation>* out) override {
+    if (gantry >= gantries_.size()) return;
+    Move(&gantries_[gantry].entries, out);
   }
-  void TakeE1Exits(std::vector<int>* out) override {
-    out->insert(out->end(), exits_.begin(), exits_.end());
-    exits_.clear();
+  void TakeE1Exits(std::size_t gantry, std::vector<int>* out) override {
+    if (gantry >= gantries_.size()) return;
+    Move(&gantries_[gantry].exits, out);
   }
-  void TakeE2Exits(std::vector<int>* out) override {
-    out->insert(out->end(), e2_exits_.begin(), e2_exits_.end());
-    e2_exits_.clear();
+  void TakeE2Exits(std::size_t gantry, std::vector<int>* out) override {
+    if (gantry >= gantries_.size()) return;
+    Move(&gantries_[gantry].e2_exits, out);
   }
-  [[nodiscard]] ZoneTotals zone_totals() const override { return totals_; }
+  [[nodiscard]] ZoneTotals zone_totals(std::size_t gantry) const override {
+    return gantry < gantries_.size() ? gantries_[gantry].totals : ZoneTotals{};
+  }
 
-  void VehiclesOn(Zone zone, std::vector<VehicleSample>* out) override {
+  void VehiclesOn(std::size_t gantry, Zone zone, std::vector<VehicleSample>* out) override {
+    out->clear();
+    if (gantry >= gantries_.size()) return;
+    Gantry& g = gantries_[gantry];
     if (zone == Zone::kE1) {
-      out->assign(e1_samples_.begin(), e1_samples_.end());
+      out->assign(g.e1_samples.begin(), g.e1_samples.end());
       return;
     }
-    out->clear();
     try {
-      AccumulateZoneTotals();
-      ++e2_tick_;
-      for (const std::string& id : libsumo::Edge::getLastStepVehicleIDs(e2_)) {
-        auto it = handle_of_.find(id);
-        const int h = it == handle_of_.end() ? NewVehicle(id) : it->second;
-        Info& info = info_[static_cast<std::size_t>(h)];
-        info.last_e2_tick = e2_tick_;
-        if (!info.mapped) continue;
-        const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
-        VehicleSample s;
-        s.handle = h;
-        s.category = info.category;
-        s.x_m = p.x - info.half_length_m;  // front bumper → centre (road along +x)
-        s.y_m = p.y;
-        s.speed_mps = libsumo::Vehicle::getSpeed(id);
-        out->push_back(s);
-      }
-      // HGVs that left the controlled zone for good get their own speed factor back.
-      std::size_t keep = 0;
-      for (int h : zone_hgv_) {
-        Info& info = info_[static_cast<std::size_t>(h)];
-        if (!info.alive) continue;
-        const std::string& name = names_[static_cast<std::size_t>(h)];
-        if (info.last_e1_tick != tick_ && info.last_e2_tick != e2_tick_ && PastTheZone(name)) {
-          libsumo::Vehicle::setSpeedFactor(name, info.sf0);
-          continue;
-        }
-        zone_hgv_[keep++] = h;
-      }
-      zone_hgv_.resize(keep);
+      AccumulateZoneTotals(g);
+      ++g.e2_tick;
+      for (const std::string& edge : g.zone.e2) ReadE2Edge(gantry, edge, out);
+      RestorePastTheZone(gantry, g);
     } catch (const std::exception& e) {
       if (deferred_.ok())
         deferred_ =
@@ -177,54 +116,15 @@ class SumoSimulator final : public Simulator {
     }
   }
 
-  Status SetLimits(double pass_kmh, double hgv_kmh) override {
+  Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) override {
+    if (gantry >= gantries_.size())
+      return Status::InvalidInput(fmt::format("SetLimits: no gantry {}", gantry));
     if (!(pass_kmh > 0) || !(hgv_kmh > 0)) {
       return Status::InvalidInput(
           fmt::format("speed limits must be > 0, got {}/{} km/h", pass_kmh, hgv_kmh));
     }
     try {
-      if (gantry_) {  // the sign shows the limits; vehicles take them at the sign (NewVehicle)
-        pass_kmh_ = pass_kmh;
-        hgv_kmh_ = hgv_kmh;
-        return Status::Ok();
-      }
-      if (hgv_cap_) {  // lane mode, HGVs capped: min(sf0 · pass, hgv) = pass · min(sf0, hgv/pass)
-        const bool changed = pass_kmh != pass_kmh_ || hgv_kmh != hgv_kmh_;
-        if (pass_kmh != pass_kmh_) {
-          libsumo::Edge::setMaxSpeed(e1_, pass_kmh / 3.6);
-          libsumo::Edge::setMaxSpeed(e2_, pass_kmh / 3.6);
-        }
-        pass_kmh_ = pass_kmh;
-        hgv_kmh_ = hgv_kmh;
-        if (changed) {
-          std::size_t keep = 0;
-          for (int h : zone_hgv_) {
-            const Info& info = info_[static_cast<std::size_t>(h)];
-            if (!info.alive) continue;
-            libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], CapFactor(info));
-            zone_hgv_[keep++] = h;
-          }
-          zone_hgv_.resize(keep);
-        }
-        return Status::Ok();
-      }
-      if (pass_kmh != pass_kmh_) {
-        libsumo::Edge::setMaxSpeed(e1_, pass_kmh / 3.6);
-        libsumo::Edge::setMaxSpeed(e2_, pass_kmh / 3.6);
-        pass_kmh_ = pass_kmh;
-      }
-      const double ratio = std::min(1.0, hgv_kmh / pass_kmh);
-      if (ratio != hgv_ratio_) {
-        hgv_ratio_ = ratio;
-        std::size_t keep = 0;
-        for (int h : zone_hgv_) {
-          const Info& info = info_[static_cast<std::size_t>(h)];
-          if (!info.alive) continue;
-          libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], info.sf0 * ratio);
-          zone_hgv_[keep++] = h;
-        }
-        zone_hgv_.resize(keep);
-      }
+      ApplyLimits(gantry, gantries_[gantry], pass_kmh, hgv_kmh);
     } catch (const std::exception& e) {
       return Status::External(fmt::format("SUMO: setting limits {}/{} km/h at t = {} s: {}",
                                           pass_kmh, hgv_kmh, time_s_, e.what()));
@@ -247,17 +147,226 @@ class SumoSimulator final : public Simulator {
     std::uint64_t last_e1_tick = 0, last_e2_tick = 0;
     double last_speed_mps = 0;     // E1 speed read at speed_tick
     std::uint64_t speed_tick = 0;  // 0: never
+    int entered = -1;              // the last gantry whose zone it entered (E1, or E2 first)
+    bool e2_done = false;          // its exit from that gantry's E2 is reported
   };
+
+  // One gantry's zones and what the adapter keeps of them between steps.
+  struct Gantry {
+    GantryZoneEdges zone;
+    std::unordered_set<std::string> edges, e2_edges, e1_junctions;
+    double pass_kmh = -1, hgv_kmh = -1, hgv_ratio = 1.0;  // the limits shown
+    std::uint64_t e2_tick = 0;
+    std::vector<int> e1_prev, e1_now, zone_hgv;
+    std::vector<std::string> prev_ids;               // E1 list of the previous step
+    std::vector<int> prev_ids_handles, ids_handles;  // handles of those ids, in list order
+    std::vector<VehicleSample> e1_samples;
+    std::vector<traffic::Observation> entries;
+    std::vector<int> exits, e2_exits;
+    ZoneTotals totals;
+    double totals_time_s = 0;  // simulation time of the last zone-total reading
+  };
+
+  template <class T>
+  static void Move(std::vector<T>* from, std::vector<T>* to) {
+    to->insert(to->end(), from->begin(), from->end());
+    from->clear();
+  }
+
+  // Arrived vehicles are forgotten; on the corridor (no end loops) an arrival is the exit
+  // from the zone it entered last (routes end at the end of E2).
+  void Arrivals() {
+    for (const std::string& id : libsumo::Simulation::getArrivedIDList()) {
+      auto it = handle_of_.find(id);
+      if (it == handle_of_.end()) continue;
+      Info& info = info_[static_cast<std::size_t>(it->second)];
+      info.alive = false;
+      if (info.entered >= 0 && !info.e2_done &&
+          gantries_[static_cast<std::size_t>(info.entered)].zone.end_loops.empty()) {
+        gantries_[static_cast<std::size_t>(info.entered)].e2_exits.push_back(it->second);
+        info.e2_done = true;
+      }
+      handle_of_.erase(it);
+    }
+  }
+
+  // A road's zone end: the vehicles of the gantry's zone its end loops saw.
+  void ZoneEnd(std::size_t gi) {
+    Gantry& g = gantries_[gi];
+    for (const std::string& loop : g.zone.end_loops) {
+      for (const std::string& id : libsumo::InductionLoop::getLastStepVehicleIDs(loop)) {
+        auto it = handle_of_.find(id);
+        if (it == handle_of_.end()) continue;
+        Info& info = info_[static_cast<std::size_t>(it->second)];
+        if (info.entered != static_cast<int>(gi) || info.e2_done) continue;
+        info.e2_done = true;
+        g.e2_exits.push_back(it->second);
+      }
+    }
+  }
+
+  // E1 of one gantry, every step: entries, exits, stability samples.
+  void ReadE1(std::size_t gi) {
+    Gantry& g = gantries_[gi];
+    g.e1_samples.clear();
+    g.e1_now.clear();
+    g.ids_handles.clear();
+    std::vector<std::string> ids = E1Ids(g);
+    std::size_t cursor = 0;
+    for (const std::string& id : ids) {
+      int h = HandleFromPreviousList(g, id, &cursor);
+      if (h < 0) {
+        auto it = handle_of_.find(id);
+        h = it == handle_of_.end() ? NewVehicle(id) : it->second;
+      }
+      g.ids_handles.push_back(h);
+      Info& info = info_[static_cast<std::size_t>(h)];
+      info.last_e1_tick = tick_;
+      const bool entry = info.entered < static_cast<int>(gi);
+      if (entry) EnterZone(gi, h, id);
+      if (!info.mapped) continue;
+      VehicleSample s;
+      s.handle = h;
+      s.category = info.category;
+      s.speed_mps = libsumo::Vehicle::getSpeed(id);
+      // SUMO's acceleration is SPEED2ACCEL(v(t) − v(t − dt)) = Δv / TS (MSVehicle::updateState):
+      // with the speed read one step earlier it is that quotient, bit for bit; SUMO is asked
+      // only on the first step on E1 (or after a gap).
+      s.accel_mps2 = info.speed_tick != 0 && info.speed_tick + 1 == tick_
+                         ? (s.speed_mps - info.last_speed_mps) / ts_
+                         : libsumo::Vehicle::getAcceleration(id);
+      info.last_speed_mps = s.speed_mps;
+      info.speed_tick = tick_;
+      if (entry) g.entries.push_back({time_s_, info.category, s.speed_mps * 3.6});
+      g.e1_samples.push_back(s);
+      g.e1_now.push_back(h);
+    }
+    for (int h : g.e1_prev) {
+      const Info& info = info_[static_cast<std::size_t>(h)];
+      if (info.last_e1_tick == tick_ || !info.alive) continue;
+      // On E2, on the internal junction edge between E1 and E2 (":n2_0"), or still in E1 on
+      // an internal edge between two of its edges (then checked again next step).
+      const std::string road = libsumo::Vehicle::getRoadID(names_[static_cast<std::size_t>(h)]);
+      const std::string junction = JunctionOf(road);
+      if (g.e1_junctions.count(junction) != 0) {
+        g.e1_now.push_back(h);
+      } else if (g.e2_edges.count(road) != 0 || junction == g.zone.gantry_junction) {
+        g.exits.push_back(h);
+      }
+    }
+    std::swap(g.e1_prev, g.e1_now);
+    std::swap(g.prev_ids, ids);  // the next step's hint (no copy)
+    std::swap(g.prev_ids_handles, g.ids_handles);
+  }
+
+  // The vehicle ids on the gantry's E1 edges, in edge order.
+  static std::vector<std::string> E1Ids(const Gantry& g) {
+    if (g.zone.e1.size() == 1) return libsumo::Edge::getLastStepVehicleIDs(g.zone.e1.front());
+    std::vector<std::string> ids;
+    for (const std::string& edge : g.zone.e1) {
+      std::vector<std::string> more = libsumo::Edge::getLastStepVehicleIDs(edge);
+      ids.insert(ids.end(), std::make_move_iterator(more.begin()),
+                 std::make_move_iterator(more.end()));
+    }
+    return ids;
+  }
+
+  // ":n2_0" → "n2"; "" for a normal edge.
+  static std::string JunctionOf(const std::string& road) {
+    if (road.empty() || road.front() != ':') return {};
+    const std::size_t us = road.rfind('_');
+    return road.substr(1, us == std::string::npos ? std::string::npos : us - 1);
+  }
+
+  void ReadE2Edge(std::size_t gi, const std::string& edge, std::vector<VehicleSample>* out) {
+    Gantry& g = gantries_[gi];
+    for (const std::string& id : libsumo::Edge::getLastStepVehicleIDs(edge)) {
+      auto it = handle_of_.find(id);
+      const int h = it == handle_of_.end() ? NewVehicle(id) : it->second;
+      Info& info = info_[static_cast<std::size_t>(h)];
+      if (info.entered < static_cast<int>(gi)) EnterZone(gi, h, id);  // on E2 without E1
+      info.last_e2_tick = g.e2_tick;
+      if (!info.mapped) continue;
+      const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
+      VehicleSample s;
+      s.handle = h;
+      s.category = info.category;
+      s.x_m = p.x - info.half_length_m;  // front bumper → centre (road along +x)
+      s.y_m = p.y;
+      s.speed_mps = libsumo::Vehicle::getSpeed(id);
+      out->push_back(s);
+    }
+  }
+
+  // HGVs (gantry mode: every vehicle) that left the zone for good get their own speed
+  // factor back, unless they entered the next gantry's zone meanwhile (its factor stays).
+  void RestorePastTheZone(std::size_t gi, Gantry& g) {
+    std::size_t keep = 0;
+    for (int h : g.zone_hgv) {
+      Info& info = info_[static_cast<std::size_t>(h)];
+      if (!info.alive || info.entered != static_cast<int>(gi)) continue;
+      const std::string& name = names_[static_cast<std::size_t>(h)];
+      if (info.last_e1_tick != tick_ && info.last_e2_tick != g.e2_tick && PastTheZone(g, name)) {
+        libsumo::Vehicle::setSpeedFactor(name, info.sf0);
+        continue;
+      }
+      g.zone_hgv[keep++] = h;
+    }
+    g.zone_hgv.resize(keep);
+  }
+
+  void ApplyLimits(std::size_t gi, Gantry& g, double pass_kmh, double hgv_kmh) {
+    if (gantry_mode_) {  // the sign shows the limits; vehicles take them at the sign (EnterZone)
+      g.pass_kmh = pass_kmh;
+      g.hgv_kmh = hgv_kmh;
+      return;
+    }
+    if (pass_kmh != g.pass_kmh)
+      ForZoneEdges(
+          g, [&](const std::string& edge) { libsumo::Edge::setMaxSpeed(edge, pass_kmh / 3.6); });
+    if (hgv_cap_) {  // lane mode, HGVs capped: min(sf0 · pass, hgv) = pass · min(sf0, hgv/pass)
+      const bool changed = pass_kmh != g.pass_kmh || hgv_kmh != g.hgv_kmh;
+      g.pass_kmh = pass_kmh;
+      g.hgv_kmh = hgv_kmh;
+      if (changed) RefactorZoneHgvs(gi, g, [&](const Info& info) { return CapFactor(g, info); });
+      return;
+    }
+    g.pass_kmh = pass_kmh;
+    const double ratio = std::min(1.0, hgv_kmh / pass_kmh);
+    if (ratio != g.hgv_ratio) {
+      g.hgv_ratio = ratio;
+      RefactorZoneHgvs(gi, g, [&](const Info& info) { return info.sf0 * ratio; });
+    }
+  }
+
+  // Calls fn(edge) for E1's then E2's edges, in driving order (no copy of the lists).
+  template <class Fn>
+  static void ForZoneEdges(const Gantry& g, Fn fn) {
+    for (const std::vector<std::string>* edges : {&g.zone.e1, &g.zone.e2})
+      for (const std::string& edge : *edges) fn(edge);
+  }
+
+  template <class Factor>
+  void RefactorZoneHgvs(std::size_t gi, Gantry& g, Factor factor) {
+    std::size_t keep = 0;
+    for (int h : g.zone_hgv) {
+      const Info& info = info_[static_cast<std::size_t>(h)];
+      if (!info.alive || info.entered != static_cast<int>(gi)) continue;
+      libsumo::Vehicle::setSpeedFactor(names_[static_cast<std::size_t>(h)], factor(info));
+      g.zone_hgv[keep++] = h;
+    }
+    g.zone_hgv.resize(keep);
+  }
 
   // SUMO lists E1's vehicles lane by lane in the same order from one step to the next,
   // bar entries, exits and lane changes: try the previous step's list just ahead of
   // *cursor before the hash map (a short string compare instead of a hash per vehicle).
-  int HandleFromPreviousList(const std::string& id, std::size_t* cursor) const {
-    const std::size_t end = std::min(prev_ids_.size(), *cursor + kHintWindow);
+  static int HandleFromPreviousList(const Gantry& g, const std::string& id, std::size_t* cursor) {
+    const std::size_t end = std::min(g.prev_ids.size(), *cursor + kHintWindow);
     for (std::size_t j = *cursor; j < end; ++j) {
-      if (prev_ids_[j] == id) {
+      if (g.prev_ids[j] == id) {
         *cursor = j + 1;
-        return prev_ids_handles_[j];
+        return g.prev_ids_handles[j];
       }
     }
     return -1;
@@ -268,39 +377,40 @@ class SumoSimulator final : public Simulator {
   // every step (docs/simulation.md §Emissions, docs/performance.md): SUMO's edge sums of its
   // per-vehicle emission rates (mg/s, the vehicle type's HBEFA class) and the distance rate
   // (mean edge speed x vehicles) of this step, times the time since the previous reading.
-  void AccumulateZoneTotals() {
-    const double span_s = time_s_ - totals_time_s_;
-    totals_time_s_ = time_s_;
+  void AccumulateZoneTotals(Gantry& g) {
+    const double span_s = time_s_ - g.totals_time_s;
+    g.totals_time_s = time_s_;
     if (!(span_s > 0)) return;
-    for (const std::string* edge : {&e1_, &e2_}) {
-      const int n = libsumo::Edge::getLastStepVehicleNumber(*edge);
-      if (n <= 0) continue;
-      totals_.co2_mg += libsumo::Edge::getCO2Emission(*edge) * span_s;
-      totals_.nox_mg += libsumo::Edge::getNOxEmission(*edge) * span_s;
-      totals_.pm10_mg += libsumo::Edge::getPMxEmission(*edge) * span_s;
-      totals_.vehicle_m += libsumo::Edge::getLastStepMeanSpeed(*edge) * n * span_s;
-    }
+    ForZoneEdges(g, [&](const std::string& edge) {
+      const int n = libsumo::Edge::getLastStepVehicleNumber(edge);
+      if (n <= 0) return;
+      g.totals.co2_mg += libsumo::Edge::getCO2Emission(edge) * span_s;
+      g.totals.nox_mg += libsumo::Edge::getNOxEmission(edge) * span_s;
+      g.totals.pm10_mg += libsumo::Edge::getPMxEmission(edge) * span_s;
+      g.totals.vehicle_m += libsumo::Edge::getLastStepMeanSpeed(edge) * n * span_s;
+    });
   }
 
-  // Whether a vehicle of the zone that is on neither E1 nor E2 has left the zone for good:
-  // it is on a normal edge other than E1 and E2, which lies downstream of E2 (it entered the
-  // zone on E1 or E2 and routes run forward). Not yet while its front is on an internal
-  // junction edge (":n2_0" between E1 and E2, 0.1 m: a sample can find it there, and its
-  // next step is on E2), nor while it teleports (no road: it reappears on its route,
-  // possibly on E2). On this corridor vehicles arrive at the end of E2, so they keep the
-  // capped factor to the end and leave zone_hgv_ at arrival.
-  [[nodiscard]] bool PastTheZone(const std::string& id) const {
+  // Whether a vehicle of the zone that is on no edge of it has left the zone for good: it is
+  // on a normal edge other than the zone's, which lies downstream (it entered the zone on
+  // E1 or E2 and routes run forward). Not yet while its front is on an internal junction
+  // edge (":n2_0" between E1 and E2, 0.1 m: a sample can find it there, and its next step
+  // is on E2), nor while it teleports (no road: it reappears on its route, possibly on E2).
+  // On the corridor vehicles arrive at the end of E2, so they keep the capped factor to the
+  // end and leave zone_hgv at arrival.
+  [[nodiscard]] static bool PastTheZone(const Gantry& g, const std::string& id) {
     const std::string road = libsumo::Vehicle::getRoadID(id);
-    return !road.empty() && road.front() != ':' && road != e1_ && road != e2_;
+    return !road.empty() && road.front() != ':' && g.edges.count(road) == 0;
   }
 
   // Lane mode with HGV cap: the factor against the lane (passenger) limit that gives
   // min(sf0 · pass, hgv).
-  [[nodiscard]] double CapFactor(const Info& info) const {
-    return std::min(info.sf0, hgv_kmh_ / pass_kmh_);
+  [[nodiscard]] static double CapFactor(const Gantry& g, const Info& info) {
+    return std::min(info.sf0, g.hgv_kmh / g.pass_kmh);
   }
 
-  // First sight of a vehicle (on E1, or on E2 without passing E1): cache what never changes.
+  // First sight of a vehicle (on an E1, or on an E2 without passing its E1): cache what
+  // never changes.
   int NewVehicle(const std::string& id) {
     const int h = static_cast<int>(info_.size());
     Info info;
@@ -315,54 +425,51 @@ class SumoSimulator final : public Simulator {
     }
     info.sf0 = libsumo::Vehicle::getSpeedFactor(id);
     info.half_length_m = 0.5 * libsumo::Vehicle::getLength(id);
-    if (gantry_) {
-      // Drivers react at the gantry: the limits shown now become this vehicle's, as a speed
-      // factor against the unchanged lane limit (no look-ahead to a lower lane limit).
-      if (info.mapped && pass_kmh_ > 0) {
-        const double desired_kmh = !info.hgv  ? info.sf0 * pass_kmh_
-                                   : hgv_cap_ ? std::min(info.sf0 * pass_kmh_, hgv_kmh_)
-                                              : info.sf0 * std::min(pass_kmh_, hgv_kmh_);
-        libsumo::Vehicle::setSpeedFactor(id, desired_kmh / lane_kmh_);
-        zone_hgv_.push_back(h);  // restored past the zone like HGVs in lane mode
-      }
-    } else if (info.hgv) {
-      if (hgv_cap_) {
-        if (pass_kmh_ > 0 && CapFactor(info) != info.sf0) {
-          libsumo::Vehicle::setSpeedFactor(id, CapFactor(info));
-        }
-      } else if (hgv_ratio_ != 1.0) {
-        libsumo::Vehicle::setSpeedFactor(id, info.sf0 * hgv_ratio_);
-      }
-      zone_hgv_.push_back(h);
-    }
     info_.push_back(info);
     names_.push_back(id);
     handle_of_.emplace(id, h);
     return h;
   }
 
-  std::string e1_, e2_;
+  // A vehicle enters gantry gi's zone: it takes the gantry's limits (gantry mode: every
+  // mapped vehicle as a speed factor against the unchanged lane limit; lane mode: HGVs'
+  // factor against the lane limit) and is restored past the zone.
+  void EnterZone(std::size_t gi, int h, const std::string& id) {
+    Gantry& g = gantries_[gi];
+    Info& info = info_[static_cast<std::size_t>(h)];
+    info.entered = static_cast<int>(gi);
+    info.e2_done = false;
+    if (gantry_mode_) {
+      if (info.mapped && g.pass_kmh > 0) {
+        const double desired_kmh = !info.hgv  ? info.sf0 * g.pass_kmh
+                                   : hgv_cap_ ? std::min(info.sf0 * g.pass_kmh, g.hgv_kmh)
+                                              : info.sf0 * std::min(g.pass_kmh, g.hgv_kmh);
+        libsumo::Vehicle::setSpeedFactor(id, desired_kmh / lane_kmh_);
+        g.zone_hgv.push_back(h);  // restored past the zone like HGVs in lane mode
+      }
+      return;
+    }
+    if (!info.hgv) return;
+    if (hgv_cap_) {
+      if (g.pass_kmh > 0 && CapFactor(g, info) != info.sf0)
+        libsumo::Vehicle::setSpeedFactor(id, CapFactor(g, info));
+    } else if (g.hgv_ratio != 1.0) {
+      libsumo::Vehicle::setSpeedFactor(id, info.sf0 * g.hgv_ratio);
+    }
+    g.zone_hgv.push_back(h);
+  }
+
   std::array<config::LimitGroup, acoustics::kCategories> groups_;
   std::function<std::optional<acoustics::Category>(std::string_view)> category_of_;
-  bool gantry_ = false, hgv_cap_ = false;  // control::ActuationSpec
-  double lane_kmh_;                        // E1/E2 lane limit as SUMO built it (gantry mode)
-  double hgv_kmh_ = -1;                    // last HGV limit (cap and gantry modes)
-  double ts_;                              // SUMO's TS: DELTA_T (integer ms) / 1000
+  bool gantry_mode_ = false, hgv_cap_ = false;  // control::ActuationSpec
+  double lane_kmh_;                             // E1/E2 lane limit as SUMO built it (gantry mode)
+  double ts_;                                   // SUMO's TS: DELTA_T (integer ms) / 1000
   double time_s_ = 0;
-  std::uint64_t tick_ = 0, e2_tick_ = 0;
-  double pass_kmh_ = -1, hgv_ratio_ = 1.0;
+  std::uint64_t tick_ = 0;
+  std::vector<Gantry> gantries_;
   std::unordered_map<std::string, int> handle_of_;  // vehicles from first sight to arrival
   std::vector<Info> info_;                          // by handle
   std::vector<std::string> names_;                  // by handle
-  std::vector<int> e1_prev_, e1_now_, zone_hgv_;
-  std::vector<std::string> prev_ids_;                // E1 list of the previous step
-  std::vector<int> prev_ids_handles_, ids_handles_;  // handles of those ids, in list order
-  std::vector<VehicleSample> e1_samples_;
-  std::vector<traffic::Observation> entries_;
-  std::vector<int> exits_;
-  std::vector<int> e2_exits_;
-  ZoneTotals totals_;
-  double totals_time_s_ = 0;  // simulation time of the last zone-total reading
   Counters counters_;
   Status deferred_;
 };
@@ -415,8 +522,14 @@ Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& o) {
   try {
     libsumo::Simulation::start(args);
     std::cout.copyfmt(saved);
-    for (const std::string& edge : {o.e1_edge, o.e2_edge}) libsumo::Edge::getLaneNumber(edge);
-    lane_kmh = libsumo::Lane::getMaxSpeed(o.e1_edge + "_0") * 3.6;
+    if (o.gantries.empty()) throw libsumo::TraCIException("no gantry zones given");
+    for (const GantryZoneEdges& z : o.gantries) {
+      if (z.e1.empty() || z.e2.empty()) throw libsumo::TraCIException("a gantry without E1 or E2");
+      for (const std::string& edge : z.e1) libsumo::Edge::getLaneNumber(edge);
+      for (const std::string& edge : z.e2) libsumo::Edge::getLaneNumber(edge);
+      for (const std::string& loop : z.end_loops) libsumo::InductionLoop::getPosition(loop);
+    }
+    lane_kmh = libsumo::Lane::getMaxSpeed(o.gantries.front().e1.front() + "_0") * 3.6;
   } catch (const std::exception& e) {
     std::cout.copyfmt(saved);
     try {

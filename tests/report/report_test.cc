@@ -31,8 +31,8 @@ ExperimentResults WithSetup(std::string source, std::string description, double 
                             double duration_h, double discard_h) {
   ExperimentResults r;
   r.setup = results::ExperimentSetup{
-      std::move(source), std::move(description),    "a title", start_h, duration_h,
-      discard_h,         results::PaperNamedRoles()};
+      std::move(source), std::move(description),     "a title", start_h, duration_h,
+      discard_h,         results::PaperNamedRoles(), {}};
   return r;
 }
 

@@ -112,10 +112,18 @@ TEST(RunTables, EveryTableReadsBackToTheSameBytes) {
   ASSERT_TRUE(sr.ok()) << sr.status().ToString();
   EXPECT_EQ(StabilityCsv(*sr), StabilityCsv(s));
 
-  LimitsSeries l{{0, 900}, {25200, 26100}, {0, kNaN}, {100, 90}, {80, 80}};
+  LimitsSeries l{{}, {0, 900}, {25200, 26100}, {0, kNaN}, {100, 90}, {80, 80}};
   auto lr = ParseLimitsCsv(LimitsCsv(l), "l.csv");
   ASSERT_TRUE(lr.ok()) << lr.status().ToString();
   EXPECT_EQ(LimitsCsv(*lr), LimitsCsv(l));
+  EXPECT_EQ(LimitsCsv(l).rfind("time_s,", 0), 0U);  // the corridor: no gantry column
+  // A road: the gantry of every row first.
+  LimitsSeries road{{"g1", "g2"}, {0, 0}, {25200, 25200}, {0, 2}, {100, 80}, {80, 80}};
+  auto lroad = ParseLimitsCsv(LimitsCsv(road), "l.csv");
+  ASSERT_TRUE(lroad.ok()) << lroad.status().ToString();
+  EXPECT_EQ(lroad->gantry, (std::vector<std::string>{"g1", "g2"}));
+  EXPECT_EQ(LimitsCsv(*lroad), LimitsCsv(road));
+  EXPECT_EQ(LimitsCsv(road).substr(0, 7), "gantry,");
 
   DemandSeries d;
   d.hour = {0, 1};
@@ -255,8 +263,14 @@ TEST(ExperimentSummary, SetupWrittenAndReadBackAndChecked) {
   auto without = ParseSummaryJson(SummaryJson(in, runs), "summary.json");
   ASSERT_TRUE(without.ok()) << without.status().ToString();
   EXPECT_FALSE(without->setup.has_value());
-  in.setup = ExperimentSetup{"station", "BASt annual statistics 2023",   "BASt station 6912", 6, 25,
-                             1,         ScenarioRoles{"base", "vsl", ""}};
+  in.setup = ExperimentSetup{"station",
+                             "BASt annual statistics 2023",
+                             "BASt station 6912",
+                             6,
+                             25,
+                             1,
+                             ScenarioRoles{"base", "vsl", ""},
+                             {}};
   const std::string text = SummaryJson(in, runs);
   auto with = ParseSummaryJson(text, "summary.json");
   ASSERT_TRUE(with.ok()) << with.status().ToString();

@@ -117,19 +117,19 @@ class ActuationChecker final : public test::ForwardingSimulator {
     }
     return Status::Ok();
   }
-  void TakeE1Entries(std::vector<traffic::Observation>* out) override {
+  void TakeE1Entries(std::size_t gantry, std::vector<traffic::Observation>* out) override {
     const std::size_t from = out->size();
-    ForwardingSimulator::TakeE1Entries(out);
+    ForwardingSimulator::TakeE1Entries(gantry, out);
     for (std::size_t i = from; i < out->size(); ++i) {
       if (groups_[acoustics::Index((*out)[i].category)] == config::LimitGroup::kHgv) continue;
       seen_.car_entry_kmh_sum += (*out)[i].speed_kmh;
       ++seen_.car_entries;
     }
   }
-  Status SetLimits(double pass_kmh, double hgv_kmh) override {
+  Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) override {
     pass_kmh_ = pass_kmh;
     hgv_kmh_ = hgv_kmh;
-    return ForwardingSimulator::SetLimits(pass_kmh, hgv_kmh);
+    return ForwardingSimulator::SetLimits(gantry, pass_kmh, hgv_kmh);
   }
 
   [[nodiscard]] const Seen& seen() const { return seen_; }

@@ -111,19 +111,20 @@ class CheckingSimulator final : public test::ForwardingSimulator {
     }
     return Status::Ok();
   }
-  void VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) override {
+  void VehiclesOn(std::size_t gantry, Zone zone,
+                  std::vector<traffic::VehicleSample>* out) override {
     if (zone == Zone::kE2) {
       for (const std::string& id : libsumo::Vehicle::getIDList()) {
         if (sf0_.count(id) != 0 && junction_edges_.count(libsumo::Vehicle::getRoadID(id)) != 0)
           ++counts_.hgv_junction_samples;
       }
     }
-    ForwardingSimulator::VehiclesOn(zone, out);
+    ForwardingSimulator::VehiclesOn(gantry, zone, out);
   }
-  Status SetLimits(double pass_kmh, double hgv_kmh) override {
+  Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) override {
     ratio_ = std::min(1.0, hgv_kmh / pass_kmh);
     hgv_kmh_ = hgv_kmh;
-    return ForwardingSimulator::SetLimits(pass_kmh, hgv_kmh);
+    return ForwardingSimulator::SetLimits(gantry, pass_kmh, hgv_kmh);
   }
 
   [[nodiscard]] const Counts& counts() const { return counts_; }

@@ -233,15 +233,15 @@ TEST(ScriptedActuation, GantryVehiclesKeepTheLimitsTheyPassed) {
                                            {acoustics::Category::k1, 10, 40, 0}};
     sim::ScriptedSimulator sim(geo, v, traffic::kPaperLimitGroups, 1.0);
     sim.set_gantry(gantry);
-    EXPECT_TRUE(sim.SetLimits(100, 80).ok());
+    EXPECT_TRUE(sim.SetLimits(0, 100, 80).ok());
     std::vector<traffic::VehicleSample> e1;
     for (int t = 1; t <= 12; ++t) {
       if (t == 5) {
-        EXPECT_TRUE(sim.SetLimits(60, 60).ok());
+        EXPECT_TRUE(sim.SetLimits(0, 60, 60).ok());
       }
       EXPECT_TRUE(sim.Step().ok());
     }
-    sim.VehiclesOn(sim::Zone::kE1, &e1);
+    sim.VehiclesOn(0, sim::Zone::kE1, &e1);
     EXPECT_EQ(e1.size(), 2u);
     return std::pair<double, double>(e1.at(0).speed_mps * 3.6, e1.at(1).speed_mps * 3.6);
   };

@@ -65,6 +65,7 @@ config::Scenario TestScenario() {
       prof("conservative", 0.3, 0.95, 0.05, 1.6, 3.0, 2.0, 4.0, 0.6, 0.5, 2, 1, 0.8),
       prof("normal", 0.5, 1.02, 0.07, 1.2, 2.5, 2.6, 4.5, 0.5, 1, 1, 0.8, 1),
       prof("aggressive", 0.2, 1.12, 0.07, 1.0, 1.5, 3.2, 5.0, 0.3, 2, 0.3, 0.3, 1.5)};
+  s.layout = config::LayoutOf(s);
   return s;
 }
 
@@ -282,6 +283,7 @@ TEST_F(SumoFilesTest, Errors) {
 
   auto bad = s;
   bad.corridor.lanes = 0;  // netconvert rejects a zero-lane edge: its message is passed on
+  bad.layout = config::LayoutOf(bad);
   auto failed = WriteSumoFiles(bad, flows, Dir("fail"), Env::Default());
   ASSERT_FALSE(failed.ok());
   EXPECT_EQ(failed.status().code(), StatusCode::kExternal);

@@ -31,17 +31,25 @@ class ForwardingSimulator : public sim::Simulator {
   explicit ForwardingSimulator(std::unique_ptr<sim::Simulator> inner) : inner_(std::move(inner)) {}
   Status Step() override { return inner_->Step(); }
   [[nodiscard]] double TimeS() const override { return inner_->TimeS(); }
-  void TakeE1Entries(std::vector<traffic::Observation>* out) override {
-    inner_->TakeE1Entries(out);
+  [[nodiscard]] std::size_t gantry_count() const override { return inner_->gantry_count(); }
+  void TakeE1Entries(std::size_t gantry, std::vector<traffic::Observation>* out) override {
+    inner_->TakeE1Entries(gantry, out);
   }
-  void TakeE1Exits(std::vector<int>* out) override { inner_->TakeE1Exits(out); }
-  void TakeE2Exits(std::vector<int>* out) override { inner_->TakeE2Exits(out); }
-  [[nodiscard]] sim::ZoneTotals zone_totals() const override { return inner_->zone_totals(); }
-  void VehiclesOn(sim::Zone zone, std::vector<traffic::VehicleSample>* out) override {
-    inner_->VehiclesOn(zone, out);
+  void TakeE1Exits(std::size_t gantry, std::vector<int>* out) override {
+    inner_->TakeE1Exits(gantry, out);
   }
-  Status SetLimits(double pass_kmh, double hgv_kmh) override {
-    return inner_->SetLimits(pass_kmh, hgv_kmh);
+  void TakeE2Exits(std::size_t gantry, std::vector<int>* out) override {
+    inner_->TakeE2Exits(gantry, out);
+  }
+  [[nodiscard]] sim::ZoneTotals zone_totals(std::size_t gantry) const override {
+    return inner_->zone_totals(gantry);
+  }
+  void VehiclesOn(std::size_t gantry, sim::Zone zone,
+                  std::vector<traffic::VehicleSample>* out) override {
+    inner_->VehiclesOn(gantry, zone, out);
+  }
+  Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) override {
+    return inner_->SetLimits(gantry, pass_kmh, hgv_kmh);
   }
   [[nodiscard]] sim::Counters counters() const override { return inner_->counters(); }
   [[nodiscard]] std::string VehicleName(int handle) const override {
@@ -69,8 +77,7 @@ inline Status RunWithSumo(const std::string& toml, const std::string& dir,
   if (!files.ok()) return files.status();
   sim::SumoStartOptions opts;
   opts.config_file = files->config_file;
-  opts.e1_edge = files->ids.e1_edge;
-  opts.e2_edge = files->ids.e2_edge;
+  opts.gantries = {{{files->ids.e1_edge}, {files->ids.e2_edge}, {}, "n2", {}}};
   opts.seed = 1;
   opts.step_length_s = sc->evaluation.step_length_s;
   opts.groups = sc->control.groups;

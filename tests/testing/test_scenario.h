@@ -18,6 +18,7 @@ inline config::Scenario PaperLikeScenario() {
                  {"S3", "static low", config::ScenarioKind::kStatic, {60, 60}}};
   s.hash = "testhash";
   s.source_name = "test";
+  s.layout = config::LayoutOf(s);
   return s;
 }
 

@@ -19,6 +19,8 @@
 #include "noisevsl/control/comparators.h"
 #include "noisevsl/control/params.h"
 #include "noisevsl/demand/params.h"
+#include "noisevsl/network/layout.h"
+#include "noisevsl/network/params.h"
 #include "noisevsl/traffic/params.h"
 
 namespace noisevsl::config {
@@ -108,6 +110,8 @@ struct Scenario {
   acoustics::AcousticsSpec acoustics;
   control::ControlSpec control;
   CorridorSpec corridor;
+  network::NetworkSpec network;  // [network]; kind corridor: the [corridor] road
+  network::Layout layout;        // the network resolved (kind corridor: from [corridor])
   demand::DemandSpec demand;
   traffic::FleetSpec fleet;
   EvaluationSpec evaluation;
@@ -116,6 +120,11 @@ struct Scenario {
   std::string source_name;  // file name or "builtin:paper.toml"
   std::string hash;         // hex digest of the normalised configuration (resume key)
 };
+
+// The network resolved (Scenario::layout): a road description's layout, or the corridor's
+// three edges from [corridor]. ParseScenario sets it; code that builds or edits a Scenario
+// by hand calls it again.
+network::Layout LayoutOf(const Scenario& scenario);
 
 // The scenario named `name` of `scenario`, nullptr when it has none; and whether it is one
 // of kind `kind` (the one lookup of a scenario by name).

@@ -65,5 +65,8 @@ std::string DemandSourceTitle(const ExperimentResults& results);
 // duration_h − discard_h): e.g. "**Window:** this experiment evaluates 1.5 h ...". Empty for
 // a 24 h window or a folder without the setup.
 std::string EvaluationWindowNote(const ExperimentResults& results);
+// The road a folder's experiment ran when it has several gantries (summary.json setup
+// "gantries"): which gantry's zone the report shows. "" for the corridor.
+std::string RoadNote(const ExperimentResults& results);
 
 }  // namespace noisevsl::report

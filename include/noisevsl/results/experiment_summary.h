@@ -46,6 +46,8 @@ struct ExperimentSetup {
   std::string demand_title;                           // demand::DemandSourceTitle
   double start_h = 0, duration_h = 0, discard_h = 0;  // [evaluation]
   ScenarioRoles roles;  // "roles"; PaperNamedRoles() when a summary has none
+  // A road's gantries in driving order ("gantries"; absent for the corridor, issue #25).
+  std::vector<std::string> gantries;
 };
 // The setup of a configuration.
 ExperimentSetup SetupOf(const config::Scenario& scenario);

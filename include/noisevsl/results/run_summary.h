@@ -88,6 +88,17 @@ struct ReceiverSummary {
 // The hours of day as run.json keys them.
 std::string HourKey(int hour);
 
+// One gantry's zone (its E1 + E2) on a road of several gantries (run.json "gantries",
+// issue #25): the zone metrics of the run level, under the gantry's name.
+struct GantrySummary {
+  std::string name;
+  std::vector<ClassSpeed> speed_kmh;
+  std::vector<PeriodStages> stages;
+  std::vector<ClassStability> stability;
+  std::vector<PeriodMobility> mobility;
+  MetricTable air;
+};
+
 struct RunSummary {
   bool ok = false;
   std::string scenario;
@@ -114,6 +125,9 @@ struct RunSummary {
   // nox_mg_per_vkm, pm10_mg_per_vkm) and vehicle_km (docs/outputs.md "air").
   std::vector<PeriodMobility> mobility;
   MetricTable air;
+  // Every gantry of a road in driving order (absent for the corridor: its one gantry's
+  // metrics are the ones above).
+  std::vector<GantrySummary> gantries;
   // A failed run ("ok": false).
   std::string error;
   std::optional<int> exit_code;

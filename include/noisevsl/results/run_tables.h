@@ -58,7 +58,10 @@ std::string StabilityCsv(const StabilitySeries& series);
 Result<StabilitySeries> ParseStabilityCsv(std::string_view text, const std::string& name,
                                           const Columns& required = {});
 
+// limits.csv: one row per actuation; on a road of several gantries a first column
+// `gantry` (its name; the rows by gantry in driving order, each in time order).
 struct LimitsSeries {
+  std::vector<std::string> gantry;  // empty: the corridor's one gantry (no column)
   std::vector<double> time_s, clock_s, stage, pass_kmh, hgv_kmh;
 };
 std::string LimitsCsv(const LimitsSeries& series);

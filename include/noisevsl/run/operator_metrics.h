@@ -3,6 +3,7 @@
 // "air" (docs/outputs.md). Units in the keys: s, h, veh/h, kg, g, mg per vehicle-km.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "noisevsl/results/run_summary.h"
@@ -16,5 +17,11 @@ double Percentile95(std::vector<double> values);
 
 // Fills summary->mobility and summary->air from `record` ("24h" first, then each period).
 void AddOperatorMetrics(const RunResult& record, results::RunSummary* summary);
+// The same for one zone's accumulators (a gantry's ZoneAccounts) of `record`'s periods.
+void ZoneOperatorMetrics(const RunResult& record,
+                         const std::vector<std::array<MobilityAcc, 3>>& mobility,
+                         const std::vector<AirAcc>& air,
+                         std::vector<results::PeriodMobility>* mobility_out,
+                         results::MetricTable* air_out);
 
 }  // namespace noisevsl::run

@@ -141,9 +141,24 @@ struct ReceiverTrack {
   std::vector<acoustics::EnergyAccumulator> leq, leq_paper;
 };
 
+// What one gantry's zone (its E1 + E2) accounted, per period p (0..P-1) and, at index P,
+// the 24 h evaluated: E2 speeds by class (kGroupCar, kGroupHgv, kGroupAll), mobility (a
+// passage counts in the period of its exit), air; the free-flow times (car, HGV: zone
+// length / stage-0 limit) and the stability of its E1's evaluated vehicles.
+struct ZoneAccounts {
+  std::vector<std::array<MeanAcc, 3>> speed_kmh;
+  std::vector<std::array<MobilityAcc, 3>> mobility;
+  std::vector<AirAcc> air;
+  std::array<double, 2> free_flow_s{};
+  traffic::ClassStability stability_car, stability_hgv;
+};
+
 // What one gantry did: its control rows (evaluated time), every actuation from t = 0
-// (warm-up included), the control intervals per period and stage, the transitions per period.
+// (warm-up included), the control intervals per period and stage, the transitions per
+// period, and its zone's accounts.
 struct GantryTrack {
+  std::string name;
+  ZoneAccounts zone;
   std::vector<ControlRow> control;
   std::vector<LimitChange> limit_changes;
   std::vector<std::vector<std::int64_t>> stage_intervals;  // [period][stage]
@@ -161,8 +176,10 @@ struct RunResult {
   std::vector<config::ReceiverSpec> receiver_specs;
   std::vector<ReceiverTrack> receivers;
   acoustics::ReceiverModel receiver_model = acoustics::ReceiverModel::kPaper;
-  // Every gantry in order (today one: the corridor's E1/E2 sign).
+  // Every gantry in driving order (the corridor: one). The run-level metrics below are the
+  // first gantry's; a road's run.json adds every gantry's zone ("gantries").
   std::vector<GantryTrack> gantries;
+  bool per_gantry = false;  // write the gantries' zones (a road; the corridor: no)
   std::vector<traffic::VehicleStability> stability;  // evaluated vehicles
   std::vector<std::string> stability_names;          // vehicle names, parallel to `stability`
   double sample_interval_s = 0;

@@ -55,21 +55,33 @@ class Simulator {
   virtual Status Step() = 0;
   // Simulation time (s since start) after the last Step.
   [[nodiscard]] virtual double TimeS() const = 0;
-  // Appends the vehicles that entered E1 during the last step(s) since the previous call:
-  // time of the step they were first seen on E1, category, speed then (km/h).
-  virtual void TakeE1Entries(std::vector<traffic::Observation>* out) = 0;
-  // Appends the handles of vehicles that left E1 onto E2 since the previous call.
-  virtual void TakeE1Exits(std::vector<int>* out) = 0;
-  // Appends the handles of vehicles that left the zone at the end of E2 during the last
-  // step(s) since the previous call (default: none reported).
-  virtual void TakeE2Exits(std::vector<int>* out) { (void)out; }
-  // E1 + E2 emission and distance sums since the start (default: zero).
-  [[nodiscard]] virtual ZoneTotals zone_totals() const { return {}; }
-  // Replaces *out with the vehicles now on `zone` (reuses its capacity).
-  virtual void VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) = 0;
-  // Speed limits of the controlled zone (E1 and E2): passenger group via the lane limit,
+  // The gantries the simulator drives, each with its zones E1 and E2 (in driving order;
+  // the corridor: one). Every per-zone call below names its gantry, 0 ≤ gantry < this; a
+  // gantry beyond it has no vehicles and refuses limits.
+  [[nodiscard]] virtual std::size_t gantry_count() const { return 1; }
+  // Appends the vehicles that entered the gantry's E1 during the last step(s) since the
+  // previous call: time of the step they were first seen on E1, category, speed then (km/h).
+  virtual void TakeE1Entries(std::size_t gantry, std::vector<traffic::Observation>* out) = 0;
+  // Appends the handles of vehicles that left the gantry's E1 onto its E2 since the
+  // previous call.
+  virtual void TakeE1Exits(std::size_t gantry, std::vector<int>* out) = 0;
+  // Appends the handles of vehicles that left the gantry's zone at the end of E2 during the
+  // last step(s) since the previous call (default: none reported).
+  virtual void TakeE2Exits(std::size_t gantry, std::vector<int>* out) {
+    (void)gantry;
+    (void)out;
+  }
+  // The gantry's E1 + E2 emission and distance sums since the start (default: zero).
+  [[nodiscard]] virtual ZoneTotals zone_totals(std::size_t gantry) const {
+    (void)gantry;
+    return {};
+  }
+  // Replaces *out with the vehicles now on the gantry's `zone` (reuses its capacity).
+  virtual void VehiclesOn(std::size_t gantry, Zone zone,
+                          std::vector<traffic::VehicleSample>* out) = 0;
+  // Speed limits of the gantry's zone (E1 and E2): passenger group via the lane limit,
   // HGV group via each vehicle's speed factor (docs/simulation.md §Actuation).
-  virtual Status SetLimits(double pass_kmh, double hgv_kmh) = 0;
+  virtual Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) = 0;
   [[nodiscard]] virtual Counters counters() const = 0;
   // Name of the vehicle behind a handle ("" if unknown); not for hot paths.
   [[nodiscard]] virtual std::string VehicleName(int handle) const = 0;
@@ -98,12 +110,14 @@ class ScriptedSimulator final : public Simulator {
                     double step_length_s);
   Status Step() override;
   [[nodiscard]] double TimeS() const override { return time_s_; }
-  void TakeE1Entries(std::vector<traffic::Observation>* out) override;
-  void TakeE1Exits(std::vector<int>* out) override;
-  void TakeE2Exits(std::vector<int>* out) override;
-  [[nodiscard]] ZoneTotals zone_totals() const override { return totals_; }
-  void VehiclesOn(Zone zone, std::vector<traffic::VehicleSample>* out) override;
-  Status SetLimits(double pass_kmh, double hgv_kmh) override;
+  void TakeE1Entries(std::size_t gantry, std::vector<traffic::Observation>* out) override;
+  void TakeE1Exits(std::size_t gantry, std::vector<int>* out) override;
+  void TakeE2Exits(std::size_t gantry, std::vector<int>* out) override;
+  [[nodiscard]] ZoneTotals zone_totals(std::size_t gantry) const override {
+    return gantry == 0 ? totals_ : ZoneTotals{};
+  }
+  void VehiclesOn(std::size_t gantry, Zone zone, std::vector<traffic::VehicleSample>* out) override;
+  Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) override;
   [[nodiscard]] Counters counters() const override { return counters_; }
   [[nodiscard]] std::string VehicleName(int handle) const override;
 

@@ -17,6 +17,7 @@
 #include "noisevsl/common/env.h"
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
+#include "noisevsl/network/layout.h"
 
 namespace noisevsl::sim {
 
@@ -31,6 +32,7 @@ struct SumoFiles {
   std::string route_file;   // dir/demand.rou.xml
   std::string vtype_file;   // dir/vtypes.add.xml
   std::string config_file;  // dir/corridor.sumocfg (file names in it are relative)
+  bool detectors = false;   // dir/detectors.add.xml: a road's zone-end loops (network_xml.h)
   CorridorIds ids;
   // x coordinates (m) of the edge boundaries; the corridor runs from x = 0 along y = 0.
   double e1_start_m = 0, e2_start_m = 0, e2_end_m = 0;
@@ -61,10 +63,23 @@ Result<SumoFiles> WriteSumoFiles(const config::Scenario& scenario,
                                  const std::string& netconvert_program = "netconvert");
 
 // One lane limit of a replay: from time_s (simulation seconds) on, speed_kmh on every
-// lane of E1 and E2.
+// lane of a gantry's E1 and E2.
 struct LaneLimitStep {
   double time_s, speed_kmh;
 };
+
+// One gantry's zone in a replay: a variableSpeedSign `id` on `lanes` with `steps`.
+struct ReplayZone {
+  std::string id;
+  std::vector<std::string> lanes;
+  std::vector<LaneLimitStep> steps;
+};
+
+// The replay zones of a layout's gantries, `steps[g]` for gantry g: the corridor's one
+// sign "noisevsl_limits" on every lane of E1 and E2; a road's "noisevsl_limits_<gantry>"
+// on every lane of each gantry's zone edges.
+std::vector<ReplayZone> ReplayZonesOf(const network::Layout& layout,
+                                      std::vector<std::vector<LaneLimitStep>> steps);
 
 // Writes replay_vss.add.xml (a variableSpeedSign on every lane of E1 and E2 with these
 // steps, SUMO's §"Variable Speed Signs") and replay.sumocfg (corridor.sumocfg plus that
@@ -73,8 +88,7 @@ struct LaneLimitStep {
 // run's lane limits without noisevsl. Returns the path of replay.sumocfg. HGV limits below
 // the lane limit are not replayed (no per-class speed sign in SUMO 1.15). kInvalidInput for
 // no steps, kIoError for files.
-Result<std::string> WriteReplayFiles(const SumoFiles& files,
-                                     const std::vector<LaneLimitStep>& steps,
+Result<std::string> WriteReplayFiles(const SumoFiles& files, const std::vector<ReplayZone>& zones,
                                      const std::string& dir, Env* env);
 
 // "c1_normal" → Category::k1, "c4b_aggressive" → k4b, also "c3" (a distribution id) and

@@ -29,9 +29,20 @@
 
 namespace noisevsl::sim {
 
+// One gantry's zones as SUMO edges (network::GantryLayout): E1's and E2's edges in driving
+// order, the junctions between E1's edges (a vehicle on their internal edges is still on
+// E1), the junction between E1 and E2, and (roads) the induction loops at the end of E2
+// that report its exits (the corridor: none; its routes end at the end of E2).
+struct GantryZoneEdges {
+  std::vector<std::string> e1, e2;
+  std::vector<std::string> e1_junctions;
+  std::string gantry_junction;
+  std::vector<std::string> end_loops;
+};
+
 struct SumoStartOptions {
-  std::string config_file;       // the .sumocfg
-  std::string e1_edge, e2_edge;  // edge ids of the controlled zone
+  std::string config_file;                // the .sumocfg
+  std::vector<GantryZoneEdges> gantries;  // in driving order, at least one
   std::uint32_t seed = 1;
   double step_length_s = 1;
   std::array<config::LimitGroup, acoustics::kCategories> groups{};
