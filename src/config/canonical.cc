@@ -185,6 +185,7 @@ void WriteNetwork(Writer& w, const network::NetworkSpec& n) {
     w.Str(k + "kind", r.kind == network::RampKind::kOn ? "on" : "off");
     w.Int(k + "lanes", r.lanes);
     w.Num(k + "accel_lane_m", r.accel_lane_m);
+    if (r.decel_lane_m > 0) w.Num(k + "decel_lane_m", r.decel_lane_m);
     w.Num(k + "speed_kmh", r.speed_kmh);
     w.Str(k + "edge", r.edge);
     if (!r.share) continue;
@@ -200,6 +201,11 @@ void WriteNetwork(Writer& w, const network::NetworkSpec& n) {
     w.Num(k + "at_m", g.at_m);
     w.Num(k + "perception_m", g.perception_m);
     w.Num(k + "evaluation_m", g.evaluation_m);
+  }
+  for (std::size_t i = 0; i < n.count_points.size(); ++i) {  // [demand.stations] resolved
+    const std::string k = fmt::format("network.count_points[{}].", i);
+    w.Str(k + "name", n.count_points[i].name);
+    w.Num(k + "at_m", n.count_points[i].at_m);
   }
 }
 
@@ -229,6 +235,7 @@ void WriteDemand(Writer& w, const demand::DemandSpec& d) {
     if (d.station.flat_shape) w.Str("demand.station.shape", "flat");
     for (const auto& [k, v] : d.station.class_map) w.Str("demand.station.class_map." + k, v);
   }
+  if (d.stations.enabled()) w.Num("demand.stations.exchange_pct", d.stations.exchange_pct);
 }
 
 void WriteFleet(Writer& w, const traffic::FleetSpec& fleet) {

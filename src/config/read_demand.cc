@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -19,6 +20,7 @@
 #include "noisevsl/control/target.h"
 #include "noisevsl/demand/bast_header.h"
 #include "noisevsl/demand/station_stats.h"
+#include "noisevsl/network/params.h"
 
 namespace noisevsl::config::readers {
 
@@ -86,12 +88,77 @@ std::optional<DataFile> ReadDataFile(TableReader& r, std::string_view key, const
   return DataFile{p.string(), std::move(contents).value()};
 }
 
+// [demand.stations] numbers = [...]: 2..kMaxStations unique station numbers; at_m the
+// same count of chainages (or none); origin_km not with at_m.
+void ReadStationNumbers(TableReader& t, demand::StationsSpec* s) {
+  const toml::array* a = t.Array("numbers");
+  if (a == nullptr) {
+    if (!t.Has("numbers"))
+      t.Error("numbers", "required: the BASt stations (DZ_Nr) along the road, in driving order");
+    return;
+  }
+  if (a->size() < 2 || a->size() > demand::kMaxStations) {
+    t.Error("numbers", fmt::format("expected 2 to {} stations, got {}", demand::kMaxStations,
+                                   a->size()));
+    return;
+  }
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    auto v = (*a)[i].value<std::int64_t>();
+    const std::string key = fmt::format("{}[{}]", t.KeyPath("numbers"), i);
+    if (!v || *v < 1 || *v > 999999999 || !(*a)[i].is_integer()) {
+      t.errors()->Add(&(*a)[i], key,
+                      fmt::format("expected a station number (DZ_Nr, integer >= 1), got {}",
+                                  internal::DescribeNode((*a)[i])));
+    } else if (std::find(s->numbers.begin(), s->numbers.end(), *v) != s->numbers.end()) {
+      t.errors()->Add(&(*a)[i], key, fmt::format("station {} given twice", *v));
+    } else {
+      s->numbers.push_back(*v);
+    }
+  }
+}
+
+void ReadStationChainages(TableReader& t, demand::StationsSpec* s) {
+  const toml::array* a = t.Array("at_m");
+  if (a != nullptr) {
+    s->at_m_given = true;
+    if (a->size() != s->numbers.size()) {
+      t.Error("at_m", fmt::format("expected one chainage per station ({}), got {}",
+                                  s->numbers.size(), a->size()));
+    }
+    for (std::size_t i = 0; i < a->size() && i < s->numbers.size(); ++i) {
+      auto v = (*a)[i].value<double>();
+      if (!v || !(*v >= 0 && *v <= network::kMaxRoadM)) {
+        t.errors()->Add(&(*a)[i], fmt::format("{}[{}]", t.KeyPath("at_m"), i),
+                        fmt::format("expected a chainage in [0, {:g}] m, got {}",
+                                    network::kMaxRoadM, internal::DescribeNode((*a)[i])));
+        continue;
+      }
+      s->at_m.push_back(*v);
+    }
+  }
+  if (t.Number("origin_km", &s->origin_km, Range::Closed(0, 10000)) && a != nullptr)
+    t.Error("origin_km", "not with at_m (origin_km places the stations by their Betriebs_km)");
+}
+
+void ReadStations(TableReader t, demand::StationsSpec* s) {
+  ReadStationNumbers(t, s);
+  ReadStationChainages(t, s);
+  t.Number("exchange_pct", &s->exchange_pct, Range::Closed(0, 50));
+  t.Finish();
+}
+
+// [demand.station]; `entry` (the first of [demand.stations]) instead of its number.
 void ReadStation(TableReader t, demand::StationSpec* st, const std::string& direction,
-                 const std::string& base_dir, Env* env) {
+                 const std::string& base_dir, Env* env, std::optional<std::int64_t> entry) {
   std::string file = std::string(embedded::kStationsA66Name);
   t.String("file", &file, true);
   st->number = demand::kDefaultStationNumber;
   const bool have_number = !t.Has("number") || t.Integer("number", &st->number, 1, 999999999);
+  if (entry) {
+    if (t.Has("number"))
+      t.Error("number", "not with [demand.stations]: its first station is the road's entry");
+    st->number = *entry;
+  }
   t.Int("day_start_h", &st->day_start_h, 0, 23);
   t.Int("evening_start_h", &st->evening_start_h, 0, 23);
   t.Int("night_start_h", &st->night_start_h, 0, 23);
@@ -285,8 +352,19 @@ void ReadDemand(TableReader r, DemandSpec* d, const std::string& base_dir, Env* 
   static constexpr std::array<std::string_view, 2> kSources = {"station", "hourly"};
   std::string source = "station";
   r.Choice("source", &source, kSources);
+  if (r.Has("stations")) {
+    ReadStations(r.Sub("stations"), &d->stations);
+    if (source != "station")
+      r.Error("stations", "needs demand.source = \"station\" (station statistics)");
+    for (std::string_view key : {"heavy_share_pct", "calibrate_to_dba"}) {
+      if (r.Has(key))
+        r.Error(key, "not with [demand.stations]: the stations' own volumes are the demand");
+    }
+  }
   if (source == "station") {
-    ReadStation(r.Sub("station"), &d->station, d->direction, base_dir, env);
+    std::optional<std::int64_t> entry;
+    if (!d->stations.numbers.empty()) entry = d->stations.numbers.front();
+    ReadStation(r.Sub("station"), &d->station, d->direction, base_dir, env, entry);
   } else if (r.Has("station")) {
     r.Error("station",
             "given, but demand.source = \"hourly\" uses the hourly file alone "

@@ -115,6 +115,9 @@ void ReadRamps(TableReader& r, std::vector<RampSpec>* out) {
     if (t.Number("accel_lane_m", &s.accel_lane_m, Range::Closed(50, 2000)) &&
         s.kind != RampKind::kOn)
       t.Error("accel_lane_m", "only an on-ramp has an acceleration lane");
+    if (t.Number("decel_lane_m", &s.decel_lane_m, Range::Closed(50, 2000)) &&
+        s.kind != RampKind::kOff)
+      t.Error("decel_lane_m", "only an off-ramp has a deceleration lane");
     t.Number("speed_kmh", &s.speed_kmh, kSpeedRange);
     if (t.String("edge", &s.edge, true) && !IsSafeName(s.edge))
       t.Error("edge", fmt::format("expected a SUMO edge id of letters, digits, '_', '-' or '.', "

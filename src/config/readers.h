@@ -152,6 +152,10 @@ void CheckTimeGrid(const Scenario& s, const toml::table& root, ErrorList* errors
 // [[scenarios]] (static, controller, schedule, traffic) (read_control.cc).
 void ReadScenarios(TableReader& r, std::vector<ScenarioSpec>* out);
 
+// [demand.stations] resolved (stations.cc): the road's count points from the stations and
+// the ramps' shares from their counts. After CrossChecks, with no error so far.
+void ResolveStations(Scenario& s, TableReader& root, Env* env);
+
 // The rules across sections, once every section is read (cross_checks.cc).
 void CrossChecks(const Scenario& s, TableReader& root, ErrorList* errors);
 

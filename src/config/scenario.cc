@@ -135,6 +135,10 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   ReadAcoustics(r.Sub("acoustics"), &s.acoustics);
   ReadControl(r.Sub("control"), &s.control);
   ReadCorridor(r.Sub("corridor"), &s.corridor);
+  {  // the ramps' flows come from [demand.stations] when it is given (stations.cc)
+    const toml::node* st = root.at_path("demand.stations").node();
+    s.network.ramp_flows_from_counts = st != nullptr;
+  }
   ReadNetwork(r.Sub("network"), &s.network);
   if (s.network.kind != network::NetworkKind::kCorridor && r.Has("corridor")) {
     r.Error("corridor", fmt::format("describes the road of network.kind = \"corridor\"; with "
@@ -149,6 +153,7 @@ Result<Scenario> ParseScenario(std::string_view toml_text, const std::string& so
   r.Finish();
   if (errors.empty()) CheckTimeGrid(s, root, &errors);
   if (errors.empty()) CrossChecks(s, r, &errors);
+  if (errors.empty()) ResolveStations(s, r, env);
   if (errors.empty() && s.network.kind == network::NetworkKind::kSumo) {
     // Every configuration accepted here runs: reading a user's .net.xml is not built yet.
     r.Sub("network").Error(

@@ -149,7 +149,7 @@ namespace {
 struct StationHeader {
   std::vector<std::string> names;
   std::size_t named = 0;
-  int nr = -1, name = -1, str_kl = -1, str_nr = -1, fern1 = -1, fern2 = -1;
+  int nr = -1, name = -1, km = -1, str_kl = -1, str_nr = -1, fern1 = -1, fern2 = -1;
   std::array<int, kNumCols> num{};
 };
 
@@ -187,6 +187,7 @@ Result<StationHeader> ReadStationHeader(std::string_view line, const std::string
   h.nr = require("DZ_Nr");
   h.name = require("DZ_Name");
   for (int c = 0; c < kNumCols; ++c) h.num[static_cast<std::size_t>(c)] = require(NumColName(c));
+  h.km = find("Betriebs_km");
   h.str_kl = find("Str_Kl");
   h.str_nr = find("Str_Nr");
   h.fern1 = find("Fernziel_Ri1");
@@ -245,6 +246,11 @@ Result<StationRow> ParseStationRow(const std::vector<std::string_view>& fields,
     *NumField(row, c) = *v;
   }
   if (row.psv_q && *row.psv_q > 100) return bad(h.num[kPsvQ], "a share in % (0..100)");
+  if (const std::string_view f = field(h.km); !f.empty()) {
+    row.km = ParseGermanNumber(f);
+    if (!row.km || *row.km < 0 || *row.km > 10000)
+      return bad(h.km, "a chainage in km (0..10000, decimal comma)");
+  }
   return row;
 }
 

@@ -203,9 +203,12 @@ Result<ExperimentResult> Finish(const config::Scenario& scenario, const Plan& pl
   input.calibration = schedule.calibration;
   input.receivers = true;  // every receiver's indicators, the paper's alone by default (#15)
   input.setup = results::SetupOf(scenario);  // what the report states (issue #24)
+  input.count_points = scenario.network.count_points;
+  input.calibration_scenario = scenario.experiment.calibration_scenario;
+  input.station_split = scenario.station_split;
   if (Status st = WriteSummary(dir, input, env); !st.ok()) {
     // One of the two may be written: neither may describe runs it does not.
-    for (const char* f : {"summary.json", "summary_runs.csv"}) {
+    for (const char* f : {"summary.json", "summary_runs.csv", "calibration_stations.csv"}) {
       if (env->FileExists(dir + "/" + f)) (void)env->RemoveFile(dir + "/" + f);
     }
     return st;

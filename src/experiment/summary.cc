@@ -29,8 +29,23 @@ Result<std::vector<results::RunSummary>> ReadRunSummaries(const std::string& dir
   return out;
 }
 
-results::SummaryInput ResultsInput(const SummaryInput& input) {
+// The calibration scenario's ok runs against the count points.
+results::StationCalibration StationsOf(const SummaryInput& input,
+                                       const std::vector<results::RunSummary>& runs) {
+  std::vector<const results::RunSummary*> cal;
+  for (std::size_t i = 0; i < input.runs.size() && i < runs.size(); ++i)
+    if (input.runs[i].ok && input.runs[i].scenario == input.calibration_scenario)
+      cal.push_back(&runs[i]);
+  return results::CalibrateStations(input.count_points, cal, input.calibration_scenario,
+                                    input.setup->start_h, input.setup->discard_h,
+                                    input.setup->duration_h);
+}
+
+results::SummaryInput ResultsInput(const SummaryInput& input,
+                                   const std::vector<results::RunSummary>& runs) {
   results::SummaryInput out;
+  if (!input.count_points.empty() && input.setup) out.stations = StationsOf(input, runs);
+  out.station_split = input.station_split;
   out.config_hash = input.config_hash;
   out.seeds = input.seeds;
   out.scenarios = input.scenarios;
@@ -191,19 +206,23 @@ Result<std::vector<double>> LoadCalibration(const std::string& dir, const contro
 Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& input, Env* env) {
   auto runs = ReadRunSummaries(dir, input, env);
   if (!runs.ok()) return runs.status();
-  return results::SummaryJson(ResultsInput(input), *runs);
+  return results::SummaryJson(ResultsInput(input, *runs), *runs);
 }
 
 Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input, Env* env) {
   auto runs = ReadRunSummaries(dir, input, env);
   if (!runs.ok()) return runs.status();
-  return results::SummaryRunsCsv(ResultsInput(input), *runs);
+  return results::SummaryRunsCsv(ResultsInput(input, *runs), *runs);
 }
 
 Status WriteSummary(const std::string& dir, const SummaryInput& input, Env* env) {
   auto runs = ReadRunSummaries(dir, input, env);
   if (!runs.ok()) return runs.status();
-  const results::SummaryInput in = ResultsInput(input);
+  const results::SummaryInput in = ResultsInput(input, *runs);
+  if (in.stations) {
+    NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(dir + "/calibration_stations.csv",
+                                                  results::CalibrationStationsCsv(*in.stations)));
+  }
   NOISEVSL_RETURN_IF_ERROR(
       env->WriteFileAtomic(dir + "/summary.json", results::SummaryJson(in, *runs)));
   return env->WriteFileAtomic(dir + "/summary_runs.csv", results::SummaryRunsCsv(in, *runs));

@@ -17,6 +17,7 @@ std::vector<double> CutPoints(const NetworkSpec& s, double length_m) {
   for (const RampSpec& r : s.ramps) {
     x.push_back(r.at_m);
     if (r.kind == RampKind::kOn) x.push_back(r.at_m + r.accel_lane_m);
+    if (r.kind == RampKind::kOff && r.decel_lane_m > 0) x.push_back(r.at_m - r.decel_lane_m);
   }
   for (const GantrySpec& g : s.gantries) {
     x.push_back(g.at_m - g.perception_m);
@@ -60,6 +61,17 @@ ZoneEdges ZoneOf(const Layout& l, std::size_t from_node, std::size_t to_node) {
   return z;
 }
 
+// The edge holding chainage at_m (the last one at the road's end), the loop kept 0.5 m
+// inside it (SUMO places a loop on a lane, not on a junction).
+CountSection CountSectionAt(const Layout& l, const CountPointSpec& c) {
+  std::size_t i = 0;
+  while (i + 1 < l.mainline.size() && c.at_m >= l.mainline[i].end_m) ++i;
+  const MainlineEdge& e = l.mainline[i];
+  const double len = e.end_m - e.start_m;
+  const double pos = std::clamp(c.at_m - e.start_m, std::min(0.5, len / 2), std::max(len - 0.5, len / 2));
+  return {c.name, c.at_m, e.id, pos, e.lanes};
+}
+
 }  // namespace
 
 Layout RoadLayout(const NetworkSpec& s) {
@@ -83,7 +95,14 @@ Layout RoadLayout(const NetworkSpec& s) {
     const RampSpec& r = s.ramps[k];
     const std::size_t node = NodeAt(cuts, r.at_m);
     l.ramps.push_back({r.name, k, r.kind, cuts[node], node, r.lanes, r.speed_kmh});
-    if (r.kind != RampKind::kOn) continue;
+    if (r.kind == RampKind::kOff) {
+      if (r.decel_lane_m <= 0) continue;
+      for (std::size_t i = NodeAt(cuts, r.at_m - r.decel_lane_m); i < node; ++i) {
+        l.mainline[i].lanes += r.lanes;
+        l.mainline[i].decel_lanes += r.lanes;
+      }
+      continue;
+    }
     const std::size_t end = NodeAt(cuts, r.at_m + r.accel_lane_m);
     for (std::size_t i = node; i < end; ++i) {
       l.mainline[i].lanes += r.lanes;
@@ -97,9 +116,10 @@ Layout RoadLayout(const NetworkSpec& s) {
     gl.at_m = cuts[at];
     gl.e1 = ZoneOf(l, NodeAt(cuts, g.at_m - g.perception_m), at);
     gl.e2 = ZoneOf(l, at, NodeAt(cuts, g.at_m + g.evaluation_m));
-    gl.lanes = l.mainline[at].lanes - l.mainline[at].accel_lanes;
+    gl.lanes = l.mainline[at].lanes - l.mainline[at].accel_lanes - l.mainline[at].decel_lanes;
     l.gantries.push_back(std::move(gl));
   }
+  for (const CountPointSpec& c : s.count_points) l.counts.push_back(CountSectionAt(l, c));
   return l;
 }
 

@@ -82,6 +82,35 @@ bool BoundaryInside(const NetworkSpec& s, double a, double b) {
   return false;
 }
 
+// Where a ramp's auxiliary lane starts (a deceleration lane) or the ramp itself.
+double AuxStart(const RampSpec& r) {
+  return r.kind == RampKind::kOff ? r.at_m - r.decel_lane_m : r.at_m;
+}
+
+// An off-ramp's deceleration lane: after the previous ramp (and its acceleration lane),
+// on the road, with no section boundary on it.
+void CheckDecelLane(const NetworkSpec& s, std::size_t i, Problems* out) {
+  const RampSpec& r = s.ramps[i];
+  if (r.decel_lane_m <= 0) return;
+  const double start_m = r.at_m - r.decel_lane_m;
+  double prev_m = 0;
+  if (i > 0) {
+    const RampSpec& p = s.ramps[i - 1];
+    prev_m = p.kind == RampKind::kOn ? p.at_m + p.accel_lane_m : p.at_m;
+  }
+  if (start_m <= prev_m) {
+    AddAt(out, "ramps", i, "decel_lane_m",
+          fmt::format("the deceleration lane starts at {:g} m, at or before the previous ramp "
+                      "(or its acceleration lane) or the road's start ({:g} m)",
+                      start_m, prev_m));
+  } else if (BoundaryInside(s, start_m, r.at_m - 1e-6)) {
+    AddAt(out, "ramps", i, "decel_lane_m",
+          fmt::format("a section boundary lies on the deceleration lane [{:g}, {:g}] m: the "
+                      "sections' lanes change only outside it",
+                      start_m, r.at_m));
+  }
+}
+
 void CheckRamps(const NetworkSpec& s, Problems* out) {
   const bool road = s.kind == NetworkKind::kRoad;
   const double length_m = RoadLengthM(s);
@@ -99,9 +128,13 @@ void CheckRamps(const NetworkSpec& s, Problems* out) {
     if (road && !r.edge.empty()) AddAt(out, "ramps", i, "edge", "edge belongs to kind \"sumo\"");
     if (!road && r.edge.empty())
       AddAt(out, "ramps", i, "edge", "kind \"sumo\": a ramp names its edge");
-    if (!r.share)
+    if (!r.share && !s.ramp_flows_from_counts)
       AddAt(out, "ramps", i, "share_pct",
-            "needs share_pct (demand from stations is not built yet)");
+            "required: the ramp's flow as a share of the mainline flow upstream (%), unless "
+            "[demand.stations] gives the ramps' flows");
+    if (r.share && s.ramp_flows_from_counts)
+      AddAt(out, "ramps", i, "share_pct",
+            "not with [demand.stations]: the stations give the ramps' flows");
     if (!road) continue;
     if (!(r.at_m > 0 && r.at_m < length_m)) {
       AddAt(out, "ramps", i, "at_m",
@@ -116,9 +149,12 @@ void CheckRamps(const NetworkSpec& s, Problems* out) {
                 "ramps in driving order: expected a chainage > ramps[{}].at_m = {:g}, got {:g}",
                 i - 1, s.ramps[i - 1].at_m, r.at_m));
     }
-    if (r.kind != RampKind::kOn) continue;
+    if (r.kind == RampKind::kOff) {
+      CheckDecelLane(s, i, out);
+      continue;
+    }
     const double end_m = r.at_m + r.accel_lane_m;
-    const double next_m = i + 1 < s.ramps.size() ? s.ramps[i + 1].at_m : length_m;
+    const double next_m = i + 1 < s.ramps.size() ? AuxStart(s.ramps[i + 1]) : length_m;
     if (end_m >= next_m) {
       AddAt(out, "ramps", i, "accel_lane_m",
             fmt::format("the acceleration lane ends at {:g} m, at or beyond the next ramp or the "

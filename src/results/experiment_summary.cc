@@ -171,6 +171,9 @@ Status ParseScenario(const std::string& sname, const Json& sj, const std::string
   if (auto it = sj.find("air"); it != sj.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseNestedStats(*it, path + ".air", n, &s.air));
   }
+  if (auto it = sj.find("road"); it != sj.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseNestedStats(*it, path + ".road", n, &s.road));
+  }
   for (const auto& [period, stat] : s.leq_dba) {
     (void)stat;
     if (period == "24h") continue;
@@ -339,6 +342,11 @@ void AggregateOperatorMetrics(const std::vector<const RunSummary*>& runs, Json* 
     if (!r->air.empty()) air.push_back(&r->air);
   }
   if (!air.empty()) (*sc)["air"] = AggregateMetricTable(air);
+  std::vector<const MetricTable*> road;  // a road's whole mainline (issue #25)
+  for (const RunSummary* r : runs) {
+    if (!r->road.empty()) road.push_back(&r->road);
+  }
+  if (!road.empty()) (*sc)["road"] = AggregateMetricTable(road);
 }
 
 Json ScenarioJson(const std::string& name, const SummaryInput& input,
@@ -589,6 +597,31 @@ Result<ExperimentSummary> ParseSummaryJson(std::string_view text, const std::str
   return out;
 }
 
+// "calibration_stations": the GEH shares (station-hours of all vehicles, and per group),
+// whose runs, and the ramp split's anomalies (docs/networks.md §Calibration).
+Json StationCalibrationJson(const SummaryInput& input) {
+  const StationCalibration& c = *input.stations;
+  auto share = [&](std::string_view group) {
+    const double v = GehAcceptableShare(c, group);
+    return std::isfinite(v) ? Json(v) : Json(nullptr);
+  };
+  std::int64_t station_hours = 0;
+  for (const StationCalibrationRow& r : c.rows) station_hours += r.group == "all" ? 1 : 0;
+  const network::SplitCounts& a = input.station_split;
+  return {{"scenario", c.scenario},
+          {"runs", c.runs},
+          {"station_hours", station_hours},
+          {"geh_lt5_share", share("all")},
+          {"geh_lt5_share_by_group", {{"car", share("car")}, {"hgv", share("hgv")}, {"all", share("all")}}},
+          {"file", "calibration_stations.csv"},
+          {"split_anomalies",
+           {{"rise_without_on_ramp", a.rise_without_on_ramp},
+            {"fall_without_off_ramp", a.fall_without_off_ramp},
+            {"off_capped", a.off_capped},
+            {"ramps_outside_counts", a.ramps_outside_counts},
+            {"on_onto_empty_mainline", a.on_onto_empty_mainline}}}};
+}
+
 std::string SummaryJson(const SummaryInput& input, const std::vector<RunSummary>& summaries) {
   Json s = Json::object();
   s["config_hash"] = input.config_hash;
@@ -626,6 +659,7 @@ std::string SummaryJson(const SummaryInput& input, const std::vector<RunSummary>
   s["anomalies"] = std::move(anomalies);
   s["failed_runs"] = failed;
   if (input.setup) s["setup"] = SetupJson(*input.setup);
+  if (input.stations) s["calibration_stations"] = StationCalibrationJson(input);
   return s.dump(2) + "\n";
 }
 

@@ -201,6 +201,15 @@ Json GantriesJson(const std::vector<GantrySummary>& gantries) {
   return out;
 }
 
+Json CountsJson(const std::vector<SectionCount>& counts) {
+  Json out = Json::object();  // by name; "index" keeps the driving order
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    const SectionCount& c = counts[i];
+    out[c.name] = {{"index", i}, {"at_m", c.at_m}, {"car", c.car}, {"hgv", c.hgv}};
+  }
+  return out;
+}
+
 std::string RunSummaryJson(const RunSummary& r) {
   Json j;
   j["ok"] = true;
@@ -228,6 +237,8 @@ std::string RunSummaryJson(const RunSummary& r) {
   if (!r.mobility.empty()) j["mobility"] = MobilityJson(r.mobility);
   if (!r.air.empty()) j["air"] = MetricTableJson(r.air);
   if (!r.gantries.empty()) j["gantries"] = GantriesJson(r.gantries);
+  if (!r.counts.empty()) j["counts"] = CountsJson(r.counts);
+  if (!r.road.empty()) j["road"] = MetricTableJson(r.road);
   if (!r.receivers.empty()) j["receivers"] = receiver_json::ReceiversJson(r.receivers);
   if (r.indicator_settings) j["indicators"] = ValuesJson(*r.indicator_settings);
   return j.dump(2) + "\n";
@@ -341,6 +352,51 @@ Status ParseGantries(const Json& j, const std::string& path, std::vector<GantryS
   return Status::Ok();
 }
 
+// A list of hourly counts (at most kMaxCountHours).
+constexpr std::size_t kMaxCountHours = 24 * 400;
+Status ParseHourCounts(const Json& j, const std::string& path, std::vector<std::int64_t>* out) {
+  if (!j.is_array() || j.size() > kMaxCountHours)
+    return Status::InvalidInput(
+        fmt::format("{}: expected an array of at most {} hourly counts", path, kMaxCountHours));
+  for (std::size_t h = 0; h < j.size(); ++h) {
+    const auto n = json_read::Count(j[h]);
+    if (!n)
+      return Status::InvalidInput(
+          fmt::format("{}[{}]: expected a count, got {}", path, h, Quote(j[h])));
+    out->push_back(*n);
+  }
+  return Status::Ok();
+}
+
+// "counts": name → {index, at_m, car, hgv}, in the order of "index".
+Status ParseCounts(const Json& j, const std::string& path, std::vector<SectionCount>* out) {
+  NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(j, path));
+  std::vector<SectionCount> by_index(j.size());
+  std::vector<bool> seen(j.size(), false);
+  for (const auto& [name, cj] : j.items()) {
+    const std::string p = path + "." + K(name);
+    NOISEVSL_RETURN_IF_ERROR(json_read::ExpectObject(cj, p));
+    for (const char* key : {"index", "at_m", "car", "hgv"})
+      if (!cj.contains(key)) return Status::InvalidInput(fmt::format("{}: {} is missing", p, key));
+    const auto index = json_read::Count(cj["index"]);
+    if (!index || *index >= static_cast<std::int64_t>(j.size()) ||
+        seen[static_cast<std::size_t>(*index)])
+      return Status::InvalidInput(fmt::format("{}.index: expected 0 to {}, each once, got {}", p,
+                                              j.size() - 1, Quote(cj["index"])));
+    if (!cj["at_m"].is_number())
+      return Status::InvalidInput(
+          fmt::format("{}.at_m: expected a chainage in m, got {}", p, Quote(cj["at_m"])));
+    SectionCount& c = by_index[static_cast<std::size_t>(*index)];
+    seen[static_cast<std::size_t>(*index)] = true;
+    c.name = name;
+    c.at_m = cj["at_m"].get<double>();
+    NOISEVSL_RETURN_IF_ERROR(ParseHourCounts(cj["car"], p + ".car", &c.car));
+    NOISEVSL_RETURN_IF_ERROR(ParseHourCounts(cj["hgv"], p + ".hgv", &c.hgv));
+  }
+  *out = std::move(by_index);
+  return Status::Ok();
+}
+
 Status ParseRunResults(const Json& root, const std::string& p, RunSummary& run) {
   if (auto it = root.find("leq_dba"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseValues(*it, p + "leq_dba", &run.leq_dba));
@@ -392,6 +448,12 @@ Status ParseRunResults(const Json& root, const std::string& p, RunSummary& run) 
   }
   if (auto it = root.find("gantries"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseGantries(*it, p + "gantries", &run.gantries));
+  }
+  if (auto it = root.find("road"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseMetricTable(*it, p + "road", &run.road));
+  }
+  if (auto it = root.find("counts"); it != root.end() && !it->is_null()) {
+    NOISEVSL_RETURN_IF_ERROR(ParseCounts(*it, p + "counts", &run.counts));
   }
   if (auto it = root.find("air"); it != root.end() && !it->is_null()) {
     NOISEVSL_RETURN_IF_ERROR(ParseMetricTable(*it, p + "air", &run.air));

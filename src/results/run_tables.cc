@@ -197,6 +197,32 @@ std::string LimitsCsv(const LimitsSeries& s) {
   return out;
 }
 
+std::string SpaceTimeCsv(const SpaceTimeSeries& s) {
+  std::string out = "time_s,clock_s,start_m,end_m,vehicles,speed_kmh\n";
+  for (std::size_t i = 0; i < s.time_s.size(); ++i) {
+    out += fmt::format("{:.1f},{:.1f},{:.1f},{:.1f},{:.3f},", s.time_s[i], s.clock_s[i],
+                       s.start_m[i], s.end_m[i], s.vehicles[i]);
+    if (std::isfinite(s.speed_kmh[i])) out += fmt::format("{:.2f}", s.speed_kmh[i]);
+    out += "\n";
+  }
+  return out;
+}
+
+Result<SpaceTimeSeries> ParseSpaceTimeCsv(std::string_view text, const std::string& name,
+                                          const Columns& required) {
+  auto table = CsvTable::Parse(text, name);
+  if (!table.ok()) return table.status();
+  ColumnReader c(*table, required);
+  SpaceTimeSeries s;
+  NOISEVSL_RETURN_IF_ERROR(c.Number("time_s", &s.time_s, false));
+  NOISEVSL_RETURN_IF_ERROR(c.Number("clock_s", &s.clock_s, false));
+  NOISEVSL_RETURN_IF_ERROR(c.Number("start_m", &s.start_m, false));
+  NOISEVSL_RETURN_IF_ERROR(c.Number("end_m", &s.end_m, false));
+  NOISEVSL_RETURN_IF_ERROR(c.Number("vehicles", &s.vehicles, false));
+  NOISEVSL_RETURN_IF_ERROR(c.Number("speed_kmh", &s.speed_kmh, true));
+  return s;
+}
+
 Result<LimitsSeries> ParseLimitsCsv(std::string_view text, const std::string& name,
                                     const Columns& required) {
   auto table = CsvTable::Parse(text, name);

@@ -75,4 +75,25 @@ void ZoneOperatorMetrics(const RunResult& r,
   }
 }
 
+// A road's whole mainline (run.json "road"): per period ("24h" first) vehicle-km,
+// vehicle-hours (= total time spent), their ratio (the space-mean speed), CO2.
+results::MetricTable RoadMetrics(const RunResult& r) {
+  results::MetricTable out;
+  const std::size_t P = r.period_names.size();
+  if (r.road.size() != P + 1) return out;
+  std::vector<std::size_t> order = {P};
+  for (std::size_t p = 0; p < P; ++p) order.push_back(p);
+  for (std::size_t q : order) {
+    const RoadAcc& a = r.road[q];
+    results::NamedValues v;
+    v.emplace_back("vehicle_km", a.vehicle_m / 1000.0);
+    v.emplace_back("vehicle_hours_h", a.vehicle_s / 3600.0);
+    v.emplace_back("mean_speed_kmh", Ratio(a.vehicle_m * 3.6, a.vehicle_s));
+    v.emplace_back("co2_kg", a.co2_mg * 1e-6);
+    v.emplace_back("co2_g_per_vkm", Ratio(a.co2_mg * 1e-3, a.vehicle_m / 1000.0));
+    out.emplace_back(q == P ? std::string("24h") : r.period_names[q], std::move(v));
+  }
+  return out;
+}
+
 }  // namespace noisevsl::run

@@ -28,7 +28,7 @@ namespace noisevsl::run {
 namespace {
 
 constexpr const char* kRunFiles[] = {"receiver_10s.csv", "control_60s.csv", "stability_e1.csv",
-                                     "limits.csv"};
+                                     "limits.csv", "spacetime_60s.csv"};
 
 struct Demand {
   std::vector<std::array<double, 5>> hourly;

@@ -257,6 +257,8 @@ class Loop {
   void AccountSample(std::size_t g, double t, bool evaluated, std::size_t period);
   void AccountReceivers(double t, bool evaluated, std::size_t period);
   void AccountAir(std::size_t g, bool evaluated, std::size_t period);
+  void AccountCounts(double t);
+  void AccountRoad(double t, bool evaluated, std::size_t period);
   Status Control(double t, bool evaluated);
   ControlRow Row(const traffic::TrafficState& state, double t, double clock_s) const;
   Status Actuate(std::size_t gantry, const Aspect& aspect, double t, double clock_s);
@@ -277,6 +279,12 @@ class Loop {
   std::vector<ZoneState> zones_;  // by gantry
   // Buffers reused every step.
   std::vector<traffic::Observation> entries_;
+  std::vector<acoustics::Category> passages_;
+  std::vector<sim::EdgeState> edges_;
+  // The space–time interval being summed: per edge Σ vehicles and Σ vehicles × speed.
+  std::vector<double> st_vehicles_, st_vehicle_speed_;
+  int st_samples_ = 0;
+  double st_interval_s_ = kSpaceTimeIntervalS, st_next_s_ = kSpaceTimeIntervalS;
   std::vector<int> exits_, e2_exits_;
   std::vector<traffic::VehicleSample> on_e1_, on_e2_;
   std::vector<acoustics::PointSource> sources_, mirrored_;
@@ -361,6 +369,18 @@ void Loop::InitResult() {
     const network::GantryLayout& gl = sc_.layout.gantries[g];
     zones_.emplace_back(target_.control.groups, gl.e1.length_m + gl.e2.length_m, target_.control,
                         &rec_.gantries[g].zone);
+  }
+  const auto hours = static_cast<std::size_t>(
+      std::ceil(static_cast<double>(grid_.end_steps) * grid_.dt_s / 3600.0 - 1e-9));
+  for (const network::CountSection& c : sc_.layout.counts)
+    rec_.counts.push_back({c.name, c.at_m, std::vector<std::int64_t>(hours, 0),
+                           std::vector<std::int64_t>(hours, 0)});
+  if (rec_.per_gantry) {
+    rec_.road.assign(P_ + 1, {});
+    st_interval_s_ = std::max(kSpaceTimeIntervalS, sc_.evaluation.sample_interval_s);
+    st_next_s_ = st_interval_s_;
+    st_vehicles_.assign(sc_.layout.mainline.size(), 0.0);
+    st_vehicle_speed_.assign(sc_.layout.mainline.size(), 0.0);
   }
   rec_.sample_interval_s = sc_.evaluation.sample_interval_s;
   rec_.indicators = sc_.evaluation.indicators;
@@ -474,6 +494,51 @@ void Loop::AccountAir(std::size_t g, bool evaluated, std::size_t period) {
 }
 
 // The observed part of a control row: flows, the indicator at the observed speeds, target.
+// account: the vehicles crossing each count section in the step that ended at t, into the
+// simulated hour of that step.
+void Loop::AccountCounts(double t) {
+  const auto hour = static_cast<std::size_t>((t - 0.5 * grid_.dt_s) / 3600.0);
+  for (std::size_t c = 0; c < rec_.counts.size() && c < sim_->count_sections(); ++c) {
+    sim_->TakePassages(c, &passages_);
+    results::SectionCount& sc = rec_.counts[c];
+    if (hour >= sc.car.size()) continue;
+    for (const acoustics::Category cat : passages_) {
+      const bool hgv = target_.control.groups[static_cast<std::size_t>(acoustics::Index(cat))] ==
+                       traffic::LimitGroup::kHgv;
+      ++(hgv ? sc.hgv : sc.car)[hour];
+    }
+  }
+}
+
+// account: a road's mainline at a sample, into the space–time interval and, evaluated, the
+// road-wide totals of the period and of the 24 h.
+void Loop::AccountRoad(double t, bool evaluated, std::size_t period) {
+  sim_->MainlineState(&edges_);
+  const double dt = sc_.evaluation.sample_interval_s;
+  for (std::size_t e = 0; e < edges_.size() && e < st_vehicles_.size(); ++e) {
+    const sim::EdgeState& s = edges_[e];
+    st_vehicles_[e] += s.vehicles;
+    st_vehicle_speed_[e] += s.vehicles * s.mean_speed_mps;
+    if (!evaluated) continue;
+    for (const std::size_t p : {period, P_}) {
+      rec_.road[p].vehicle_m += s.vehicles * s.mean_speed_mps * dt;
+      rec_.road[p].vehicle_s += s.vehicles * dt;
+      rec_.road[p].co2_mg += s.co2_mg_per_s * dt;
+    }
+  }
+  ++st_samples_;
+  if (t + 1e-9 < st_next_s_) return;
+  for (std::size_t e = 0; e < st_vehicles_.size(); ++e) {
+    const double n = st_vehicles_[e];
+    const network::MainlineEdge& edge = sc_.layout.mainline[e];
+    rec_.spacetime.push_back({t, grid_.clock0_s + t, edge.start_m, edge.end_m, n / st_samples_,
+                              n > 0 ? 3.6 * st_vehicle_speed_[e] / n : kNaN});
+    st_vehicles_[e] = st_vehicle_speed_[e] = 0;
+  }
+  st_samples_ = 0;
+  st_next_s_ += st_interval_s_;
+}
+
 ControlRow Loop::Row(const traffic::TrafficState& state, double t, double clock_s) const {
   ControlRow row{};
   row.time_s = t;
@@ -571,6 +636,8 @@ Result<RunResult> Loop::Run() {
       if (sample) AccountSample(g, t, evaluated, period);
       AccountAir(g, evaluated, period);
     }
+    if (sample && rec_.per_gantry) AccountRoad(t, evaluated, period);
+    AccountCounts(t);
     if (n % grid_.control_steps == 0) NOISEVSL_RETURN_IF_ERROR(Control(t, evaluated));
     if (n % grid_.progress_steps == 0) {
       if (spec_.progress) spec_.progress(t / 3600.0);

@@ -186,12 +186,28 @@ std::string RunJson(const RunResult& r, const RunMeta& meta) {
   s.vehicles_arrived = r.counters.arrived;
   AddOperatorMetrics(r, &s);  // issue #15: "mobility", "air"
   if (r.per_gantry) s.gantries = GantriesOf(r);
+  s.counts = r.counts;
+  s.road = RoadMetrics(r);
   return results::RunSummaryJson(s);
 }
 
 std::string FailedRunJson(const std::string& scenario, std::uint32_t seed,
                           const std::string& config_hash, const Status& error) {
   return results::FailedRunJson(scenario, seed, config_hash, error);
+}
+
+// spacetime_60s.csv (results::SpaceTimeCsv): a road's mainline edges over time.
+std::string SpaceTimeCsv(const RunResult& r) {
+  results::SpaceTimeSeries s;
+  for (const SpaceTimeRow& row : r.spacetime) {
+    s.time_s.push_back(row.time_s);
+    s.clock_s.push_back(row.clock_s);
+    s.start_m.push_back(row.start_m);
+    s.end_m.push_back(row.end_m);
+    s.vehicles.push_back(row.vehicles);
+    s.speed_kmh.push_back(row.speed_kmh);
+  }
+  return results::SpaceTimeCsv(s);
 }
 
 Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::string& dir,
@@ -204,6 +220,7 @@ Status WriteRunOutputs(const RunResult& record, const RunMeta& meta, const std::
       {"limits.csv", LimitsCsv(record)}};
   for (std::size_t i = 1; i < record.receiver_specs.size(); ++i)  // after the first receiver
     files.emplace_back(ReceiverSeriesName(record, i), ReceiverSeriesCsv(record, i));
+  if (record.per_gantry) files.emplace_back("spacetime_60s.csv", SpaceTimeCsv(record));
   for (const auto& [name, text] : files)
     NOISEVSL_RETURN_IF_ERROR(env->WriteFileAtomic(fmt::format("{}/{}", dir, name), text));
   // run.json last, sealed with the files' sizes and digests (results/run_summary.h).

@@ -54,7 +54,21 @@ std::string DetectorsXml(const Layout& l) {
           ids[k], e.id, k, e.end_m - e.start_m - kEndLoopBeforeEndM);
     }
   }
+  for (const network::CountSection& c : l.counts) {
+    for (int k = 0; k < c.lanes; ++k) {
+      out += fmt::format(
+          "    <inductionLoop id=\"{}_{}\" lane=\"{}_{}\" pos=\"{}\" period=\"86400\" "
+          "file=\"NUL\"/>\n",
+          c.name, k, c.edge, k, c.pos_m);
+    }
+  }
   out += "</additional>\n";
+  return out;
+}
+
+std::vector<std::string> CountLoopIds(const network::CountSection& c) {
+  std::vector<std::string> out;
+  for (int k = 0; k < c.lanes; ++k) out.push_back(fmt::format("{}_{}", c.name, k));
   return out;
 }
 
@@ -83,11 +97,13 @@ NodeLanes LanesAt(const Layout& l, std::size_t node) {
   const MainlineEdge& up = l.mainline[node - 1];
   const MainlineEdge& down = l.mainline[node];
   NodeLanes n;
-  const bool accel_ends = up.accel_lanes > down.accel_lanes;
-  const bool accel_starts = down.accel_lanes > up.accel_lanes;
-  n.up_first = accel_ends ? up.accel_lanes : 0;
+  // Auxiliary lanes (acceleration or deceleration, on the right) ending or starting here.
+  const int up_aux = up.accel_lanes + up.decel_lanes, down_aux = down.accel_lanes + down.decel_lanes;
+  const bool aux_ends = up.accel_lanes > down.accel_lanes || up.decel_lanes > down.decel_lanes;
+  const bool aux_starts = down.accel_lanes > up.accel_lanes || down.decel_lanes > up.decel_lanes;
+  n.up_first = aux_ends ? up_aux : 0;
   n.up = up.lanes - n.up_first;
-  n.down_first = accel_starts ? down.accel_lanes : 0;
+  n.down_first = aux_starts ? down_aux : 0;
   n.down = down.lanes - n.down_first;
   return n;
 }
@@ -165,9 +181,14 @@ std::string ConnectionsXml(const Layout& l) {
       for (int k = 0; k < r.lanes; ++k) out += Connection(r.id, k, l.mainline[r.node].id, k);
       continue;
     }
-    const NodeLanes n = LanesAt(l, r.node);  // the rightmost through lanes feed the ramp
-    for (int k = 0; k < r.lanes; ++k)
-      out += Connection(l.mainline[r.node - 1].id, n.up_first + std::min(k, n.up - 1), r.id, k);
+    // The deceleration lanes feed the ramp, or else the rightmost through lanes.
+    const MainlineEdge& before = l.mainline[r.node - 1];
+    const NodeLanes n = LanesAt(l, r.node);
+    for (int k = 0; k < r.lanes; ++k) {
+      const int from = before.decel_lanes > 0 ? std::min(k, before.decel_lanes - 1)
+                                              : n.up_first + std::min(k, n.up - 1);
+      out += Connection(before.id, from, r.id, k);
+    }
   }
   out += "</connections>\n";
   return out;

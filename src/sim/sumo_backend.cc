@@ -74,6 +74,11 @@ class SumoBackendImpl final : public SimulatorBackend {
     SumoStartOptions opts;
     opts.config_file = request.files->config_file;
     opts.gantries = ZonesOf(request.scenario->layout);
+    for (const network::CountSection& c : request.scenario->layout.counts)
+      opts.count_loops.push_back(CountLoopIds(c));
+    if (request.scenario->layout.kind != network::NetworkKind::kCorridor)
+      for (const network::MainlineEdge& e : request.scenario->layout.mainline)
+        opts.mainline.push_back(e.id);
     opts.seed = request.seed;
     opts.step_length_s = request.scenario->evaluation.step_length_s;
     opts.groups = request.scenario->control.groups;

@@ -46,6 +46,13 @@ class SumoSimulator final : public Simulator {
       g.prev_ids_handles.reserve(512);
       gantries_.push_back(std::move(g));
     }
+    mainline_ = o.mainline;
+    for (const std::vector<std::string>& loops : o.count_loops) {
+      CountSectionState c;
+      c.loops = loops;
+      c.prev.resize(loops.size());
+      counts_.push_back(std::move(c));
+    }
   }
   ~SumoSimulator() override {
     try {
@@ -71,10 +78,28 @@ class SumoSimulator final : public Simulator {
         ReadE1(g);
         ZoneEnd(g);
       }
+      ReadCounts();
     } catch (const std::exception& e) {
       return Status::External(fmt::format("SUMO step at t = {} s: {}", time_s_, e.what()));
     }
     return Status::Ok();
+  }
+
+  void MainlineState(std::vector<EdgeState>* out) override {
+    out->clear();
+    try {
+      for (const std::string& e : mainline_) {
+        out->push_back({libsumo::Edge::getLastStepVehicleNumber(e),
+                        libsumo::Edge::getLastStepMeanSpeed(e), libsumo::Edge::getCO2Emission(e)});
+      }
+    } catch (const std::exception& e) {  // the edges were checked at start: report later
+      deferred_ = Status::External(fmt::format("SUMO mainline state: {}", e.what()));
+    }
+  }
+  [[nodiscard]] std::size_t count_sections() const override { return counts_.size(); }
+  void TakePassages(std::size_t section, std::vector<acoustics::Category>* out) override {
+    out->clear();
+    if (section < counts_.size()) std::swap(*out, counts_[section].passages);
   }
 
   [[nodiscard]] double TimeS() const override { return time_s_; }
@@ -187,6 +212,30 @@ class SumoSimulator final : public Simulator {
         info.e2_done = true;
       }
       handle_of_.erase(it);
+    }
+  }
+
+  // A count section's loops: a vehicle crosses when it is on a loop and was not on it the
+  // step before (a slow vehicle stays on a loop for several steps).
+  struct CountSectionState {
+    std::vector<std::string> loops;
+    std::vector<std::vector<std::string>> prev;  // per loop: the ids of the previous step
+    std::vector<acoustics::Category> passages;
+  };
+
+  void ReadCounts() {
+    for (CountSectionState& c : counts_) {
+      for (std::size_t k = 0; k < c.loops.size(); ++k) {
+        std::vector<std::string> ids = libsumo::InductionLoop::getLastStepVehicleIDs(c.loops[k]);
+        for (const std::string& id : ids) {
+          if (std::find(c.prev[k].begin(), c.prev[k].end(), id) != c.prev[k].end()) continue;
+          auto it = handle_of_.find(id);
+          const int h = it == handle_of_.end() ? NewVehicle(id) : it->second;
+          const Info& info = info_[static_cast<std::size_t>(h)];
+          if (info.mapped) c.passages.push_back(info.category);
+        }
+        c.prev[k] = std::move(ids);
+      }
     }
   }
 
@@ -467,6 +516,8 @@ class SumoSimulator final : public Simulator {
   double time_s_ = 0;
   std::uint64_t tick_ = 0;
   std::vector<Gantry> gantries_;
+  std::vector<CountSectionState> counts_;
+  std::vector<std::string> mainline_;
   std::unordered_map<std::string, int> handle_of_;  // vehicles from first sight to arrival
   std::vector<Info> info_;                          // by handle
   std::vector<std::string> names_;                  // by handle
@@ -529,6 +580,8 @@ Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& o) {
       for (const std::string& edge : z.e2) libsumo::Edge::getLaneNumber(edge);
       for (const std::string& loop : z.end_loops) libsumo::InductionLoop::getPosition(loop);
     }
+    for (const std::vector<std::string>& loops : o.count_loops)
+      for (const std::string& loop : loops) libsumo::InductionLoop::getPosition(loop);
     lane_kmh = libsumo::Lane::getMaxSpeed(o.gantries.front().e1.front() + "_0") * 3.6;
   } catch (const std::exception& e) {
     std::cout.copyfmt(saved);

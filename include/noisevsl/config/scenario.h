@@ -21,6 +21,7 @@
 #include "noisevsl/demand/params.h"
 #include "noisevsl/network/layout.h"
 #include "noisevsl/network/params.h"
+#include "noisevsl/network/station_split.h"
 #include "noisevsl/traffic/params.h"
 
 namespace noisevsl::config {
@@ -112,6 +113,7 @@ struct Scenario {
   CorridorSpec corridor;
   network::NetworkSpec network;  // [network]; kind corridor: the [corridor] road
   network::Layout layout;        // the network resolved (kind corridor: from [corridor])
+  network::SplitCounts station_split;  // [demand.stations]: what the ramp split could not do
   demand::DemandSpec demand;
   traffic::FleetSpec fleet;
   EvaluationSpec evaluation;

@@ -4,9 +4,11 @@
 // the profile from it (demand/profile.h).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace noisevsl::demand {
 
@@ -52,6 +54,24 @@ struct StationSpec {
   bool enabled() const { return !file.empty(); }
 };
 
+// [demand.stations]: the demand of a road (network.kind "road") from BASt stations along it,
+// in driving order (docs/networks.md §Demand from stations): the first station's demand
+// ([demand.station] with its number) enters at the start of the road; between consecutive
+// stations the change of flow goes to the ramps between them (network/station_split.h).
+inline constexpr std::size_t kMaxStations = 100;
+struct StationsSpec {
+  std::vector<std::int64_t> numbers;  // DZ_Nr, in driving order; empty = off
+  // Chainage of each station (m from the start of the road): given (at_m), or
+  // |Betriebs_km − origin_km| × 1000 (origin_km default: the first station's Betriebs_km).
+  std::vector<double> at_m;
+  bool at_m_given = false;
+  double origin_km = -1;  // < 0 = the first station's
+  // Where both on- and off-ramps lie between two stations: the share of the upstream flow
+  // that leaves by the off-ramps and is replaced by the on-ramps, on top of the net change.
+  double exchange_pct = 0;
+  bool enabled() const { return !numbers.empty(); }
+};
+
 struct DemandSpec {
   std::string bast_file;            // resolved (absolute) path, or embedded::kBastDefaultName
   std::uint64_t bast_file_fnv = 0;  // FNV-1a 64 of the file's bytes (set by the loader)
@@ -74,6 +94,7 @@ struct DemandSpec {
   std::map<std::string, double> calibrate_to_dba;
   // demand.source = "station" (the default): the station below; "hourly": off.
   StationSpec station;
+  StationsSpec stations;  // [demand.stations] (roads)
   Arrivals arrivals = Arrivals::kRegular;
 };
 

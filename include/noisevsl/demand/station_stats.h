@@ -45,6 +45,7 @@ struct StationRow {
   std::string road;                      // Str_Kl + Str_Nr, e.g. "A66" ("" if absent)
   std::string towards_ri1, towards_ri2;  // Fernziel_Ri1/Ri2 (may be empty)
   StationValue lanes;                    // Anz_Fs_Q: lanes of the cross-section, both directions
+  StationValue km;                       // Betriebs_km (optional column): the road's chainage, km
   StationValue dtv_kfz_q, dtv_kfz_ri1, dtv_kfz_ri2;  // DTV_Kfz_MobisSo_*: all vehicles
   StationValue dtv_sv_q, dtv_sv_ri1, dtv_sv_ri2;     // DTV_SV_MobisSo_*: heavy vehicles
   StationValue psv_q;                                // pSV_MobisSo_Q: heavy share, %

@@ -81,6 +81,12 @@ struct SummaryInput {
   std::optional<Calibration> calibration;
   bool receivers = false;                         // results::SummaryInput::receivers
   std::optional<results::ExperimentSetup> setup;  // results::SummaryInput::setup
+  // A road with [demand.stations]: its count points, the scenario whose runs are compared
+  // with them (experiment.calibration_scenario) and what the ramp split could not do
+  // (calibration_stations.csv, summary.json "calibration_stations"; needs `setup`).
+  std::vector<network::CountPointSpec> count_points;
+  std::string calibration_scenario;
+  network::SplitCounts station_split;
 };
 
 // summary.json text (results::SummaryJson): reads run.json of every ok run below `dir`. Holds no
@@ -89,7 +95,7 @@ Result<std::string> SummaryJson(const std::string& dir, const SummaryInput& inpu
 // summary_runs.csv text: scenario,seed,ok,leq_{24h,day,evening,night}_dba,
 // speed_{car,hgv,all}_24h_kmh,teleports,dir,error (levels/speeds with 3 decimals).
 Result<std::string> SummaryRunsCsv(const std::string& dir, const SummaryInput& input, Env* env);
-// Writes both atomically.
+// Writes calibration_stations.csv (with count points), then both, atomically.
 Status WriteSummary(const std::string& dir, const SummaryInput& input, Env* env);
 
 }  // namespace noisevsl::experiment

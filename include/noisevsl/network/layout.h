@@ -21,6 +21,7 @@ struct MainlineEdge {
   double start_m = 0, end_m = 0;
   int lanes = 0;        // all lanes, acceleration lanes included
   int accel_lanes = 0;  // of them, the acceleration lanes
+  int decel_lanes = 0;  // of them, an off-ramp's deceleration lanes (rightmost, index 0..)
   double gradient_pct = 0;
 };
 
@@ -48,6 +49,15 @@ struct GantryLayout {
   int lanes = 0;  // through lanes at the display cross-section
 };
 
+// A counting cross-section: its edge, the position on it and the through lanes there.
+struct CountSection {
+  std::string name;
+  double at_m = 0;
+  std::string edge;
+  double pos_m = 0;  // from the edge's start, at least 0.5 m inside it
+  int lanes = 0;     // all lanes of the edge (an acceleration lane is counted too)
+};
+
 struct Layout {
   NetworkKind kind = NetworkKind::kCorridor;
   double length_m = 0;
@@ -56,6 +66,7 @@ struct Layout {
   std::vector<MainlineEdge> mainline;  // in driving order, end_m of one = start_m of the next
   std::vector<RampEdge> ramps;         // in driving order
   std::vector<GantryLayout> gantries;  // in driving order
+  std::vector<CountSection> counts;    // in driving order (spec.count_points)
 };
 
 // Cut points closer than this merge into the first (no edge is shorter than 1 m).

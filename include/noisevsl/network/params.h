@@ -45,6 +45,9 @@ struct RampSpec {
   RampKind kind = RampKind::kOn;
   int lanes = 1;
   double accel_lane_m = 250;       // on-ramps: length of the acceleration lane (RAA: 250 m)
+  // Off-ramps: length of the deceleration lane, `lanes` added on the right before the
+  // diverge that only lead onto the ramp (0 = none: the rightmost through lanes feed it).
+  double decel_lane_m = 0;
   double speed_kmh = 80;           // the ramp's lane limit
   std::string edge;                // kind sumo: the ramp's edge
   std::optional<RampShare> share;  // none: demand from stations
@@ -57,6 +60,20 @@ struct GantrySpec {
   double at_m = 0;
   double perception_m = 1000;  // E1: [at_m − perception_m, at_m]
   double evaluation_m = 1000;  // E2: [at_m, at_m + evaluation_m]
+};
+
+// Hourly flow per limit group (0 car, 1 hgv) and clock hour 0..23, veh/h.
+using GroupHourFlows = std::array<std::array<double, 24>, 2>;
+
+// A counting cross-section on the mainline (a station of [demand.stations], set by config):
+// the simulator counts the vehicles passing it; observed_vph is what the station's
+// statistics give there (calibration_stations.csv, docs/networks.md §Calibration).
+struct CountPointSpec {
+  std::string name;          // "st6902": detector ids "<name>_<lane>"
+  std::int64_t station = 0;  // DZ_Nr
+  std::string label;         // the station's name (escaped)
+  double at_m = 0;
+  GroupHourFlows observed_vph{};
 };
 
 // Most of each list a configuration may hold (every one costs a SUMO edge or detector and
@@ -84,6 +101,9 @@ struct NetworkSpec {
   // kinds road and sumo:
   std::vector<RampSpec> ramps;
   std::vector<GantrySpec> gantries;
+  // kind road: the ramps' flows come from counts ([demand.stations]), not share_pct.
+  bool ramp_flows_from_counts = false;
+  std::vector<CountPointSpec> count_points;  // in driving order
 };
 
 // The checks between the section's own keys that need no network file: sections and ramps

@@ -16,6 +16,7 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/results/calibration.h"
+#include "noisevsl/results/station_calibration.h"
 #include "noisevsl/results/run_summary.h"
 #include "noisevsl/results/stats.h"
 
@@ -85,6 +86,7 @@ struct ScenarioStatistics {
   // period → metric (docs/outputs.md "mobility", "air").
   std::map<std::string, std::map<std::string, std::map<std::string, MeanSd>>> mobility;
   std::map<std::string, std::map<std::string, MeanSd>> air;
+  std::map<std::string, std::map<std::string, MeanSd>> road;  // a road's mainline: period → metric
   std::vector<ReceiverStatistics> receivers;  // empty without "receivers" (the default)
 };
 
@@ -121,6 +123,10 @@ struct SummaryInput {
   // keeps its bytes; its indicators are in every run.json.
   bool receivers = false;
   std::optional<ExperimentSetup> setup;  // written as "setup" when present
+  // A road's station calibration (written as "calibration_stations" when present) and the
+  // ramp split's counted anomalies.
+  std::optional<StationCalibration> stations;
+  network::SplitCounts station_split;
 };
 
 // summary.json text; `run_summaries` is parallel to input.runs (the run.json of every ok

@@ -99,6 +99,15 @@ struct GantrySummary {
   MetricTable air;
 };
 
+// The vehicles one count section (a station of [demand.stations]) saw per simulated hour
+// h (simulation time [h, h + 1) h, clock hour (start_h + h) mod 24) and limit group (run.json
+// "counts", issue #25; warm-up included).
+struct SectionCount {
+  std::string name;  // "st6902"
+  double at_m = 0;
+  std::vector<std::int64_t> car, hgv;
+};
+
 struct RunSummary {
   bool ok = false;
   std::string scenario;
@@ -128,6 +137,10 @@ struct RunSummary {
   // Every gantry of a road in driving order (absent for the corridor: its one gantry's
   // metrics are the ones above).
   std::vector<GantrySummary> gantries;
+  std::vector<SectionCount> counts;  // a road's count sections (absent: none)
+  // A road's whole mainline per period ("24h" first): vehicle_km, vehicle_hours_h,
+  // mean_speed_kmh, co2_kg, co2_g_per_vkm (absent for the corridor).
+  MetricTable road;
   // A failed run ("ok": false).
   std::string error;
   std::optional<int> exit_code;

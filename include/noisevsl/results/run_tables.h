@@ -68,6 +68,16 @@ std::string LimitsCsv(const LimitsSeries& series);
 Result<LimitsSeries> ParseLimitsCsv(std::string_view text, const std::string& name,
                                     const Columns& required = {});
 
+// spacetime_60s.csv of a road (docs/outputs.md): per mainline edge every 60 s, the mean
+// number of vehicles on it and their mean speed (empty: no vehicle), for the space–time
+// diagram; start_m/end_m the edge's chainage.
+struct SpaceTimeSeries {
+  std::vector<double> time_s, clock_s, start_m, end_m, vehicles, speed_kmh;
+};
+std::string SpaceTimeCsv(const SpaceTimeSeries& series);
+Result<SpaceTimeSeries> ParseSpaceTimeCsv(std::string_view text, const std::string& name,
+                                          const Columns& required = {});
+
 struct DemandSeries {
   std::vector<double> hour, clock_h;
   std::array<std::vector<double>, kFlowColumns> flow_vph;

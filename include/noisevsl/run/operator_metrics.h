@@ -24,4 +24,7 @@ void ZoneOperatorMetrics(const RunResult& record,
                          std::vector<results::PeriodMobility>* mobility_out,
                          results::MetricTable* air_out);
 
+// A road's mainline totals over the evaluated time (run.json "road"; empty for the corridor).
+results::MetricTable RoadMetrics(const RunResult& record);
+
 }  // namespace noisevsl::run

@@ -165,6 +165,21 @@ struct GantryTrack {
   std::vector<std::int64_t> transitions;                   // [period]
 };
 
+// A road's mainline, sampled with the receivers (every evaluation.sample_interval_s): the
+// space–time diagram's rows, one per edge every kSpaceTimeIntervalS (or sample interval, if
+// longer; warm-up included), with the mean number of vehicles on the edge over the
+// interval's samples and their vehicle-weighted mean speed (NaN: no vehicle); and the
+// road-wide totals over the evaluated time: vehicle-metres, vehicle-seconds, CO2 (mg).
+inline constexpr double kSpaceTimeIntervalS = 60;
+struct SpaceTimeRow {
+  double time_s, clock_s;  // end of the interval
+  double start_m, end_m;   // the edge's chainage
+  double vehicles, speed_kmh;
+};
+struct RoadAcc {
+  double vehicle_m = 0, vehicle_s = 0, co2_mg = 0;
+};
+
 struct RunResult {
   std::string scenario_name;
   bool controller = false;
@@ -192,6 +207,11 @@ struct RunResult {
   std::vector<AirAcc> air;
   std::vector<double> evaluated_s;      // evaluated simulated time per period (and 24 h)
   std::array<double, 2> free_flow_s{};  // car, HGV: (E1 + E2 length) / stage-0 limit
+  // Every count section (Layout::counts) in order: vehicles crossing it per simulated hour
+  // and limit group, warm-up included.
+  std::vector<results::SectionCount> counts;
+  std::vector<SpaceTimeRow> spacetime;  // roads only
+  std::vector<RoadAcc> road;            // per period and 24 h; roads only (else empty)
   sim::Counters counters;
   std::int64_t clamped_speeds = 0;  // E2 vehicle samples below 20 km/h (receiver clamp)
   double sim_time_s = 0;

@@ -36,6 +36,8 @@ std::size_t MainlineIndex(const network::Layout& layout, const std::string& id);
 // ("<gantry>_end_<lane>"), which reports the vehicles leaving the zone; the corridor needs
 // none (its routes end at the end of E2). detectors.add.xml holds them (no output file).
 std::vector<std::string> EndLoopIds(const network::Layout& layout, std::size_t gantry);
+// A count section's loops, one per lane ("<name>_<lane>"), also in detectors.add.xml.
+std::vector<std::string> CountLoopIds(const network::CountSection& section);
 std::string DetectorsXml(const network::Layout& layout);  // "" for the corridor
 
 }  // namespace noisevsl::sim

@@ -48,6 +48,15 @@ struct ZoneTotals {
   double vehicle_m = 0;  // Σ over steps and vehicles of speed × step length
 };
 
+// One mainline edge (network::Layout::mainline) at the last step: the vehicles on it, their
+// mean speed (m/s; 0 without vehicles) and their CO2 emission rate (mg/s; 0 when the
+// simulator models no emissions).
+struct EdgeState {
+  int vehicles = 0;
+  double mean_speed_mps = 0;
+  double co2_mg_per_s = 0;
+};
+
 class Simulator {
  public:
   virtual ~Simulator() = default;
@@ -82,6 +91,17 @@ class Simulator {
   // Speed limits of the gantry's zone (E1 and E2): passenger group via the lane limit,
   // HGV group via each vehicle's speed factor (docs/simulation.md §Actuation).
   virtual Status SetLimits(std::size_t gantry, double pass_kmh, double hgv_kmh) = 0;
+  // Count sections (network::Layout::counts, in order; the corridor: none): replaces *out
+  // with the categories of the vehicles that crossed section `section` since the previous
+  // call (default: no sections).
+  // Replaces *out with the state of every mainline edge of a road, in driving order
+  // (default, and the corridor: none).
+  virtual void MainlineState(std::vector<EdgeState>* out) { out->clear(); }
+  [[nodiscard]] virtual std::size_t count_sections() const { return 0; }
+  virtual void TakePassages(std::size_t section, std::vector<acoustics::Category>* out) {
+    (void)section;
+    out->clear();
+  }
   [[nodiscard]] virtual Counters counters() const = 0;
   // Name of the vehicle behind a handle ("" if unknown); not for hot paths.
   [[nodiscard]] virtual std::string VehicleName(int handle) const = 0;

@@ -43,6 +43,9 @@ struct GantryZoneEdges {
 struct SumoStartOptions {
   std::string config_file;                // the .sumocfg
   std::vector<GantryZoneEdges> gantries;  // in driving order, at least one
+  // Count sections in order: each one's induction loops (one per lane, CountLoopIds).
+  std::vector<std::vector<std::string>> count_loops;
+  std::vector<std::string> mainline;  // a road's mainline edges in order (MainlineState)
   std::uint32_t seed = 1;
   double step_length_s = 1;
   std::array<config::LimitGroup, acoustics::kCategories> groups{};
