@@ -98,8 +98,8 @@ void ReadStationNumbers(TableReader& t, demand::StationsSpec* s) {
     return;
   }
   if (a->size() < 2 || a->size() > demand::kMaxStations) {
-    t.Error("numbers", fmt::format("expected 2 to {} stations, got {}", demand::kMaxStations,
-                                   a->size()));
+    t.Error("numbers",
+            fmt::format("expected 2 to {} stations, got {}", demand::kMaxStations, a->size()));
     return;
   }
   for (std::size_t i = 0; i < a->size(); ++i) {

@@ -58,8 +58,8 @@ std::optional<double> ChainageOf(const demand::StationsSpec& st, std::size_t i,
 // before it.
 std::optional<network::CountPointSpec> CountPoint(const Scenario& s, std::size_t i,
                                                   const demand::StationTable& table,
-                                                  const demand::BastTable& shape,
-                                                  double* origin_km, const StationErrors& err) {
+                                                  const demand::BastTable& shape, double* origin_km,
+                                                  const StationErrors& err) {
   const demand::StationsSpec& st = s.demand.stations;
   auto row = demand::FindStation(table, st.numbers[i]);
   if (!row.ok()) {
@@ -105,13 +105,16 @@ void ResolveStations(Scenario& s, TableReader& root, Env* env) {
   if (!s.demand.stations.enabled()) return;
   TableReader t = root.Sub("demand").Sub("stations");
   if (s.network.kind != network::NetworkKind::kRoad) {
-    root.Sub("demand").Error("stations", "only with network.kind = \"road\" (ramps between "
-                                         "the stations carry the changes of flow)");
+    root.Sub("demand").Error("stations",
+                             "only with network.kind = \"road\" (ramps between "
+                             "the stations carry the changes of flow)");
     return;
   }
   if (s.evaluation.start_h != std::floor(s.evaluation.start_h)) {
-    root.Sub("evaluation").Error("start_h", "with [demand.stations] a whole hour (the "
-                                            "calibration compares clock hours)");
+    root.Sub("evaluation")
+        .Error("start_h",
+               "with [demand.stations] a whole hour (the "
+               "calibration compares clock hours)");
     return;
   }
   const StationErrors err{&t, t.Array("numbers")};
@@ -127,12 +130,12 @@ void ResolveStations(Scenario& s, TableReader& root, Env* env) {
     std::optional<network::CountPointSpec> c = CountPoint(s, i, *table, *shape, &origin_km, err);
     if (!c) return;
     if (!points.empty() && !(c->at_m > points.back().at_m)) {
-      err.At(i, s.demand.stations.at_m_given ? "at_m" : "numbers",
-             fmt::format("stations in driving order: station {} at {:g} m is not beyond station "
-                         "{} at {:g} m (chainage |Betriebs_km - origin_km| x 1000, origin_km = "
-                         "{:g})",
-                         c->station, c->at_m, points.back().station, points.back().at_m,
-                         origin_km));
+      err.At(
+          i, s.demand.stations.at_m_given ? "at_m" : "numbers",
+          fmt::format("stations in driving order: station {} at {:g} m is not beyond station "
+                      "{} at {:g} m (chainage |Betriebs_km - origin_km| x 1000, origin_km = "
+                      "{:g})",
+                      c->station, c->at_m, points.back().station, points.back().at_m, origin_km));
       return;
     }
     points.push_back(std::move(*c));

@@ -68,7 +68,8 @@ CountSection CountSectionAt(const Layout& l, const CountPointSpec& c) {
   while (i + 1 < l.mainline.size() && c.at_m >= l.mainline[i].end_m) ++i;
   const MainlineEdge& e = l.mainline[i];
   const double len = e.end_m - e.start_m;
-  const double pos = std::clamp(c.at_m - e.start_m, std::min(0.5, len / 2), std::max(len - 0.5, len / 2));
+  const double pos =
+      std::clamp(c.at_m - e.start_m, std::min(0.5, len / 2), std::max(len - 0.5, len / 2));
   return {c.name, c.at_m, e.id, pos, e.lanes};
 }
 

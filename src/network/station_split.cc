@@ -28,7 +28,8 @@ void SplitGap(const NetworkSpec& spec, const std::vector<std::size_t>& ramps, do
   if (delta < 0 && offs == 0) ++a->fall_without_off_ramp;
   for (std::size_t k : ramps) {
     const bool on = spec.ramps[k].kind == RampKind::kOn;
-    const double f = on ? on_total / static_cast<double>(ons) : off_total / static_cast<double>(offs);
+    const double f =
+        on ? on_total / static_cast<double>(ons) : off_total / static_cast<double>(offs);
     double share = 0;
     if (*q > 0) {
       share = f / *q;

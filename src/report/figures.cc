@@ -15,6 +15,7 @@
 #include "noisevsl/common/subprocess.h"
 #include "noisevsl/common/text.h"
 #include "noisevsl/report/report.h"
+#include "noisevsl/results/station_calibration.h"
 
 namespace noisevsl::report {
 namespace {
@@ -976,6 +977,110 @@ Status WriteDistanceFigure(FigureContext& ctx, FigureSet& set) {
   return Status::Ok();
 }
 
+// A road's space–time diagram of speed (beyond the paper, issue #25): per scenario its
+// representative seed's spacetime_60s.csv, chainage × clock time, one panel each.
+Status WriteSpaceTimeFigure(FigureContext& ctx, FigureSet& set) {
+  Figure f;
+  f.id = "fig10_spacetime";
+  f.title = "Space-time diagram of speed along the road";
+  std::string csv = "scenario,t_h,x_km,half_dt_h,half_dx_km,speed_kmh\n";
+  std::vector<std::pair<std::string, std::uint32_t>> panels;
+  for (const ScenarioResults& s : ctx.results.scenarios) {
+    std::uint32_t seed = RepresentativeSeed(s);
+    const RunRecord* run = seed != 0 ? s.FindRun(seed) : nullptr;
+    if (run == nullptr) continue;
+    const std::string path = ctx.results.dir + "/" + run->dir + "/spacetime_60s.csv";
+    if (!ctx.env->FileExists(path)) continue;
+    auto text = ctx.env->ReadFile(path);
+    if (!text.ok()) return text.status();
+    auto st = results::ParseSpaceTimeCsv(*text, path);
+    if (!st.ok()) return st.status();
+    for (std::size_t i = 0; i < st->time_s.size(); ++i) {
+      if (!std::isfinite(st->speed_kmh[i])) continue;  // no vehicle: left blank
+      csv += fmt::format("{},{},{},{},{},{}\n", s.name, Num(st->clock_s[i] / 3600 - 1.0 / 120),
+                         Num(0.5 * (st->start_m[i] + st->end_m[i]) / 1000), Num(1.0 / 120),
+                         Num(0.5 * (st->end_m[i] - st->start_m[i]) / 1000), Num(st->speed_kmh[i]));
+      f.has_data = true;
+    }
+    panels.emplace_back(s.name, seed);
+  }
+  if (panels.empty()) return Status::Ok();
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
+  f.caption =
+      "Beyond the paper: the speed of the vehicles on each mainline edge (vehicle-weighted "
+      "mean over the 10 s samples of each minute, spacetime_60s.csv) by chainage (driving "
+      "direction upwards) and local time, one panel per scenario (its representative seed: the "
+      "run whose 24 h Leq is nearest the mean). Red: slow, congested; green: free flow; blank: "
+      "no vehicle.";
+  std::string body = fmt::format(
+      "set multiplot layout {},1\nset palette defined (0 \"#7f0000\", 30 \"#e31a1c\", 60 "
+      "\"#fdbf2f\", 90 \"#74c476\", 130 \"#006d2c\")\nset cbrange [0:130]\nset cblabel "
+      "\"Speed (km/h)\"\nset ylabel \"Chainage (km)\"\n{}",
+      panels.size(), ctx.clock);
+  for (const auto& [name, seed] : panels) {
+    body += fmt::format(
+        "set title {}\nplot \"fig10_spacetime.csv\" using (strcol(\"scenario\") eq {} ? "
+        "column(\"t_h\") : NaN):\"x_km\":\"half_dt_h\":\"half_dx_km\":\"speed_kmh\" with "
+        "boxxyerror fs solid 1.0 noborder fc palette notitle\n",
+        GpLabel(fmt::format("{} (seed {})", name, seed)), GpStr(name));
+  }
+  body += "unset multiplot\n";
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(
+      f.id + ".gp", Script(f.id, f.title, body, 60 + 300 * static_cast<int>(panels.size()))));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
+// The calibration against a road's counting stations (issue #25): observed against
+// simulated hourly flow of all vehicles, one point per station-hour, with the line of
+// equality and the GEH = 5 bounds (calibration_stations.csv).
+Status WriteCalibrationFigure(FigureContext& ctx, FigureSet& set) {
+  const std::string path = ctx.results.dir + "/calibration_stations.csv";
+  if (!ctx.env->FileExists(path)) return Status::Ok();
+  auto text = ctx.env->ReadFile(path);
+  if (!text.ok()) return text.status();
+  auto cal = results::ParseCalibrationStationsCsv(*text, path);
+  if (!cal.ok()) return cal.status();
+  Figure f;
+  f.id = "fig11_calibration";
+  f.title = "Simulated against observed hourly flow at the counting stations";
+  std::string csv = "station,hour,observed_vph,simulated_vph,geh,acceptable\n";
+  int n = 0, ok = 0;
+  for (const results::StationCalibrationRow& r : cal->rows) {
+    if (r.group != "all") continue;
+    const bool good = r.geh < results::kGehAcceptable;
+    csv += fmt::format("{},{},{},{},{},{}\n", r.station, r.hour, Num(r.observed_vph),
+                       Num(r.simulated_vph), Num(r.geh), good ? 1 : 0);
+    ++n;
+    ok += good ? 1 : 0;
+    f.has_data = true;
+  }
+  if (n == 0) return Status::Ok();
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".csv", csv));
+  f.caption = fmt::format(
+      "Beyond the paper: every station and clock hour (all vehicles; calibration_stations.csv, "
+      "docs/networks.md §Calibration): the station statistics' hourly flow against the count of "
+      "the simulated vehicles at the station's chainage (the calibration scenario, mean over its "
+      "seeds). Dashed: GEH = 5. GEH < 5 on {} of {} station-hours ({:.1f} %; the UK DMRB "
+      "criterion asks at least 85 %).",
+      ok, n, 100.0 * ok / n);
+  const std::string body =
+      "set xlabel \"Observed flow (veh/h)\"\nset ylabel \"Simulated flow (veh/h)\"\n"
+      "set grid lc rgb \"#DDDDDD\"\nset key left top box\nset size ratio -1\n"
+      "set xrange [0:*]\nset yrange [0:*]\nset samples 400\n"
+      "hi(c) = c + (25 + sqrt(625 + 400 * c)) / 4\nlo(c) = c + (25 - sqrt(625 + 400 * c)) / 4\n"
+      "plot \"fig11_calibration.csv\" using \"observed_vph\":(column(\"acceptable\") == 1 ? "
+      "column(\"simulated_vph\") : NaN) with points pt 7 ps 0.6 lc rgb \"#1b9e77\" title "
+      "\"GEH < 5\", \\\n     \"\" using \"observed_vph\":(column(\"acceptable\") == 0 ? "
+      "column(\"simulated_vph\") : NaN) with points pt 7 ps 0.6 lc rgb \"#d95f02\" title "
+      "\"GEH >= 5\", \\\n     x with lines lc rgb \"#444444\" title \"equal\", \\\n"
+      "     hi(x) with lines dt 2 lc rgb \"#888888\" title \"GEH = 5\", \\\n     lo(x) "
+      "with lines dt 2 lc rgb \"#888888\" notitle\n";
+  NOISEVSL_RETURN_IF_ERROR(ctx.Write(f.id + ".gp", Script(f.id, f.title, body)));
+  set.figures.push_back(std::move(f));
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperResults& paper,
@@ -988,9 +1093,9 @@ Result<FigureSet> WriteFigureData(const ExperimentResults& results, const PaperR
   NOISEVSL_RETURN_IF_ERROR(LoadSeries(ctx, set));
   NOISEVSL_RETURN_IF_ERROR(WriteDemandFigure(ctx, set));
   FindRepresentative(ctx, set);
-  for (const auto& write :
-       {WriteIndicatorFigure, WriteReceiverFigure, WriteStagesFigure, WriteStabilityFigure,
-        WriteTradeoffFigure, WriteTradeoff3Figure, WriteDistanceFigure}) {
+  for (const auto& write : {WriteIndicatorFigure, WriteReceiverFigure, WriteStagesFigure,
+                            WriteStabilityFigure, WriteTradeoffFigure, WriteTradeoff3Figure,
+                            WriteDistanceFigure, WriteSpaceTimeFigure, WriteCalibrationFigure}) {
     NOISEVSL_RETURN_IF_ERROR(write(ctx, set));
   }
   for (auto& f : set.figures) {

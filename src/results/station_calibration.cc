@@ -59,8 +59,8 @@ double GehAcceptableShare(const StationCalibration& c, std::string_view group) {
 
 StationCalibration CalibrateStations(const std::vector<network::CountPointSpec>& points,
                                      const std::vector<const RunSummary*>& runs,
-                                     const std::string& scenario, double start_h,
-                                     double discard_h, double duration_h) {
+                                     const std::string& scenario, double start_h, double discard_h,
+                                     double duration_h) {
   StationCalibration out;
   out.scenario = scenario;
   std::vector<const RunSummary*> with_counts;
@@ -110,8 +110,7 @@ Result<StationCalibration> ParseCalibrationStationsCsv(std::string_view text,
   auto t = CsvTable::Parse(text, name);
   if (!t.ok()) return t.status();
   if (t->rows() > kMaxCalibrationRows)
-    return Status::InvalidInput(
-        fmt::format("{}: more than {} rows", name, kMaxCalibrationRows));
+    return Status::InvalidInput(fmt::format("{}: more than {} rows", name, kMaxCalibrationRows));
   std::vector<double> station, hour, obs, sim, geh;
   std::vector<std::string> group;
   NOISEVSL_RETURN_IF_ERROR(t->NumberColumn("station", &station, false));
@@ -124,15 +123,15 @@ Result<StationCalibration> ParseCalibrationStationsCsv(std::string_view text,
   for (std::size_t i = 0; i < station.size(); ++i) {
     const bool known = group[i] == "car" || group[i] == "hgv" || group[i] == "all";
     if (!(station[i] >= 1 && station[i] <= 999999999 && hour[i] >= 0 && hour[i] <= 23 &&
-          hour[i] == std::floor(hour[i]) && known && obs[i] >= 0 && sim[i] >= 0 &&
-          geh[i] >= 0 && std::isfinite(obs[i] + sim[i] + geh[i]))) {
-      return Status::InvalidInput(fmt::format(
-          "{}: row {}: expected a station number, a clock hour 0-23, car/hgv/all and "
-          "non-negative flows and GEH",
-          name, i + 1));
+          hour[i] == std::floor(hour[i]) && known && obs[i] >= 0 && sim[i] >= 0 && geh[i] >= 0 &&
+          std::isfinite(obs[i] + sim[i] + geh[i]))) {
+      return Status::InvalidInput(
+          fmt::format("{}: row {}: expected a station number, a clock hour 0-23, car/hgv/all and "
+                      "non-negative flows and GEH",
+                      name, i + 1));
     }
-    out.rows.push_back({static_cast<std::int64_t>(station[i]), static_cast<int>(hour[i]),
-                        group[i], obs[i], sim[i], geh[i]});
+    out.rows.push_back({static_cast<std::int64_t>(station[i]), static_cast<int>(hour[i]), group[i],
+                        obs[i], sim[i], geh[i]});
   }
   return out;
 }

@@ -373,8 +373,8 @@ void Loop::InitResult() {
   const auto hours = static_cast<std::size_t>(
       std::ceil(static_cast<double>(grid_.end_steps) * grid_.dt_s / 3600.0 - 1e-9));
   for (const network::CountSection& c : sc_.layout.counts)
-    rec_.counts.push_back({c.name, c.at_m, std::vector<std::int64_t>(hours, 0),
-                           std::vector<std::int64_t>(hours, 0)});
+    rec_.counts.push_back(
+        {c.name, c.at_m, std::vector<std::int64_t>(hours, 0), std::vector<std::int64_t>(hours, 0)});
   if (rec_.per_gantry) {
     rec_.road.assign(P_ + 1, {});
     st_interval_s_ = std::max(kSpaceTimeIntervalS, sc_.evaluation.sample_interval_s);

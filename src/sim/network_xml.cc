@@ -98,7 +98,8 @@ NodeLanes LanesAt(const Layout& l, std::size_t node) {
   const MainlineEdge& down = l.mainline[node];
   NodeLanes n;
   // Auxiliary lanes (acceleration or deceleration, on the right) ending or starting here.
-  const int up_aux = up.accel_lanes + up.decel_lanes, down_aux = down.accel_lanes + down.decel_lanes;
+  const int up_aux = up.accel_lanes + up.decel_lanes,
+            down_aux = down.accel_lanes + down.decel_lanes;
   const bool aux_ends = up.accel_lanes > down.accel_lanes || up.decel_lanes > down.decel_lanes;
   const bool aux_starts = down.accel_lanes > up.accel_lanes || down.decel_lanes > up.decel_lanes;
   n.up_first = aux_ends ? up_aux : 0;

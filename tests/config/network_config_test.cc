@@ -136,3 +136,66 @@ TEST(NetworkConfig, MessagesQuoteWhatTheyRepeat) {
 
 }  // namespace
 }  // namespace noisevsl::config
+
+namespace noisevsl::config {
+namespace {
+
+// The road of Road() with its ramp flows from three A 66 stations of the built-in file.
+std::string StationsRoad(const std::string& stations) {
+  std::string road = Road();
+  for (const char* share :
+       {"share_pct = 12.0\n", "share_pct = { car = 10.0, hgv = 5.0 }\n", "share_pct = 20.0\n"})
+    road = Replace(road, share, "");
+  return road + "[demand.stations]\n" + stations;
+}
+
+TEST(NetworkConfig, StationsGiveTheEntryTheRampsAndTheCountPoints) {
+  auto s = Parse(StationsRoad("numbers = [6902, 6832, 6894]\nat_m = [500.0, 2500.0, 5500.0]\n"));
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ(s->demand.station.number, 6902);
+  ASSERT_EQ(s->network.count_points.size(), 3u);
+  EXPECT_EQ(s->network.count_points[1].name, "st6832");
+  EXPECT_GT(s->network.count_points[0].observed_vph[0][8], 1000);  // cars at 08:00, Ri1
+  for (const network::RampSpec& r : s->network.ramps) EXPECT_TRUE(r.share.has_value());
+  ASSERT_EQ(s->layout.counts.size(), 3u);
+  // Chainages from Betriebs_km: 24.7, 21.5, 20.7 km from origin 24.7.
+  auto by_km = Parse(StationsRoad("numbers = [6902, 6832, 6894]\n"));
+  ASSERT_TRUE(by_km.ok()) << by_km.status().message();
+  EXPECT_NEAR(by_km->network.count_points[1].at_m, 3200, 1e-6);
+  EXPECT_NEAR(by_km->network.count_points[2].at_m, 4000, 1e-6);
+  EXPECT_NE(s->hash, by_km->hash);
+}
+
+TEST(NetworkConfig, BadStationsAreRefusedAtTheirKey) {
+  // A station missing from the file.
+  EXPECT_NE(Errors(StationsRoad("numbers = [6902, 1234567]\nat_m = [500.0, 2500.0]\n"))
+                .find("demand.stations.numbers[1]"),
+            std::string::npos);
+  // Not in driving order, beyond the road's end, a station without statistics.
+  EXPECT_NE(Errors(StationsRoad("numbers = [6902, 6832]\nat_m = [2500.0, 500.0]\n"))
+                .find("demand.stations.at_m[1]"),
+            std::string::npos);
+  EXPECT_NE(Errors(StationsRoad("numbers = [6902, 6832]\nat_m = [500.0, 6500.0]\n"))
+                .find("beyond the road's end"),
+            std::string::npos);
+  EXPECT_NE(Errors(StationsRoad("numbers = [6902, 6893]\nat_m = [500.0, 2500.0]\n"))
+                .find("demand.stations.numbers[1]"),
+            std::string::npos);
+  // share_pct with stations, stations on the corridor, one station, a number for the entry.
+  EXPECT_NE(Errors(Road("[demand.stations]\nnumbers = [6902, 6832]\n"))
+                .find("network.ramps[0].share_pct"),
+            std::string::npos);
+  EXPECT_NE(Errors("[demand.stations]\nnumbers = [6902, 6832]\n").find("demand.stations"),
+            std::string::npos);
+  EXPECT_NE(Errors(StationsRoad("numbers = [6902]\n")).find("demand.stations.numbers"),
+            std::string::npos);
+  EXPECT_NE(Errors(StationsRoad("numbers = [6902, 6832]\n") + "[demand.station]\nnumber = 6902\n")
+                .find("demand.station.number"),
+            std::string::npos);
+  // Without stations a ramp needs its share.
+  EXPECT_NE(Errors(Replace(Road(), "share_pct = 12.0\n", "")).find("network.ramps[0].share_pct"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace noisevsl::config

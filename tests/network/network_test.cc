@@ -182,3 +182,51 @@ TEST(OdMultipliers, RampsAddAndTakeTheirShareOfTheFlowUpstream) {
 
 }  // namespace
 }  // namespace noisevsl::network
+
+namespace noisevsl::network {
+namespace {
+
+TEST(ValidateNetwork, ADecelerationLaneAfterThePreviousRampAndOffSectionBoundaries) {
+  NetworkSpec n = Road();
+  n.ramps[2].decel_lane_m = 250;  // off1 at 5000: [4750, 5000)
+  EXPECT_TRUE(ValidateNetwork(n).empty());
+  n.ramps[2].decel_lane_m = 1800;  // starts at 3200, before on2's acceleration lane ends (3300)
+  EXPECT_TRUE(HasKey(ValidateNetwork(n), "ramps[2].decel_lane_m"));
+  n.ramps[2].decel_lane_m = 1500;  // [3500, 5000) holds the section boundary at 4000
+  EXPECT_TRUE(HasKey(ValidateNetwork(n), "ramps[2].decel_lane_m"));
+}
+
+TEST(RoadLayout, ADecelerationLaneIsAnExtraLaneBeforeTheDiverge) {
+  NetworkSpec n = Road();
+  n.ramps[2].decel_lane_m = 250;
+  const Layout l = RoadLayout(n);
+  int with_decel = 0;
+  for (const MainlineEdge& e : l.mainline) {
+    if (e.decel_lanes == 0) continue;
+    ++with_decel;
+    EXPECT_DOUBLE_EQ(e.start_m, 4750);
+    EXPECT_DOUBLE_EQ(e.end_m, 5000);
+    EXPECT_EQ(e.lanes, 3);  // 2 through lanes + 1 deceleration lane
+  }
+  EXPECT_EQ(with_decel, 1);
+}
+
+TEST(RoadLayout, CountSectionsLieOnTheEdgeHoldingTheirChainage) {
+  NetworkSpec n = Road();
+  n.count_points = {{"st1", 1, "a", 100, {}}, {"st2", 2, "b", 4500, {}}, {"st3", 3, "c", 6000, {}}};
+  const Layout l = RoadLayout(n);
+  ASSERT_EQ(l.counts.size(), 3u);
+  for (const CountSection& c : l.counts) {
+    const auto e = std::find_if(l.mainline.begin(), l.mainline.end(),
+                                [&](const MainlineEdge& m) { return m.id == c.edge; });
+    ASSERT_NE(e, l.mainline.end());
+    EXPECT_GE(c.pos_m, 0.5);
+    EXPECT_LE(c.pos_m, e->end_m - e->start_m - 0.5 + 1e-9);
+    EXPECT_EQ(c.lanes, e->lanes);
+  }
+  // 4500 is g2's display cross-section, where an edge starts: the loop 0.5 m inside it.
+  EXPECT_NEAR(l.counts[1].pos_m, 0.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace noisevsl::network

@@ -111,8 +111,8 @@ struct Scenario {
   acoustics::AcousticsSpec acoustics;
   control::ControlSpec control;
   CorridorSpec corridor;
-  network::NetworkSpec network;  // [network]; kind corridor: the [corridor] road
-  network::Layout layout;        // the network resolved (kind corridor: from [corridor])
+  network::NetworkSpec network;        // [network]; kind corridor: the [corridor] road
+  network::Layout layout;              // the network resolved (kind corridor: from [corridor])
   network::SplitCounts station_split;  // [demand.stations]: what the ramp split could not do
   demand::DemandSpec demand;
   traffic::FleetSpec fleet;

@@ -45,12 +45,12 @@ struct RampSpec {
   RampKind kind = RampKind::kOn;
   int lanes = 1;
   double accel_lane_m = 250;       // on-ramps: length of the acceleration lane (RAA: 250 m)
-  // Off-ramps: length of the deceleration lane, `lanes` added on the right before the
-  // diverge that only lead onto the ramp (0 = none: the rightmost through lanes feed it).
-  double decel_lane_m = 0;
   double speed_kmh = 80;           // the ramp's lane limit
   std::string edge;                // kind sumo: the ramp's edge
   std::optional<RampShare> share;  // none: demand from stations
+  // Off-ramps: length of the deceleration lane, `lanes` added on the right before the
+  // diverge that only lead onto the ramp (0 = none: the rightmost through lanes feed it).
+  double decel_lane_m = 0;
 };
 
 // [[network.gantries]]: a display cross-section at at_m with its perception zone E1

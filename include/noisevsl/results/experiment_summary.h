@@ -16,8 +16,8 @@
 #include "noisevsl/common/status.h"
 #include "noisevsl/config/scenario.h"
 #include "noisevsl/results/calibration.h"
-#include "noisevsl/results/station_calibration.h"
 #include "noisevsl/results/run_summary.h"
+#include "noisevsl/results/station_calibration.h"
 #include "noisevsl/results/stats.h"
 
 namespace noisevsl::results {

@@ -31,8 +31,8 @@ struct StationCalibrationRow {
 };
 
 struct StationCalibration {
-  std::string scenario;  // whose runs (experiment.calibration_scenario)
-  int runs = 0;          // ok runs with counts
+  std::string scenario;                     // whose runs (experiment.calibration_scenario)
+  int runs = 0;                             // ok runs with counts
   std::vector<StationCalibrationRow> rows;  // by station (driving order), hour, group
 };
 
@@ -46,8 +46,8 @@ double GehAcceptableShare(const StationCalibration& c, std::string_view group);
 // left out; no run: no rows.
 StationCalibration CalibrateStations(const std::vector<network::CountPointSpec>& points,
                                      const std::vector<const RunSummary*>& runs,
-                                     const std::string& scenario, double start_h,
-                                     double discard_h, double duration_h);
+                                     const std::string& scenario, double start_h, double discard_h,
+                                     double duration_h);
 
 // calibration_stations.csv (flows and GEH with 3 decimals) and its parser (the report's
 // figure; errors name the file and line).
