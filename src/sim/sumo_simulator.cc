@@ -46,7 +46,12 @@ class SumoSimulator final : public Simulator {
       g.prev_ids_handles.reserve(512);
       gantries_.push_back(std::move(g));
     }
-    mainline_ = o.mainline;
+    for (const std::string& edge : o.mainline) {
+      MainlineEdgeLanes e{edge, {}};
+      for (int k = 0; k < libsumo::Edge::getLaneNumber(edge); ++k)
+        e.lanes.push_back(fmt::format("{}_{}", edge, k));
+      mainline_.push_back(std::move(e));
+    }
     for (const std::vector<std::string>& loops : o.count_loops) {
       CountSectionState c;
       c.loops = loops;
@@ -85,12 +90,25 @@ class SumoSimulator final : public Simulator {
     return Status::Ok();
   }
 
+  // Per edge, the vehicle-weighted mean speed over its lanes with vehicles: not
+  // Edge::getLastStepMeanSpeed, which weighs an empty lane as one vehicle at the lane's
+  // limit (MSEdge::getMeanSpeed) and so biased the speed of edges with a mostly empty
+  // acceleration or deceleration lane towards 100 km/h.
   void MainlineState(std::vector<EdgeState>* out) override {
     out->clear();
     try {
-      for (const std::string& e : mainline_) {
-        out->push_back({libsumo::Edge::getLastStepVehicleNumber(e),
-                        libsumo::Edge::getLastStepMeanSpeed(e), libsumo::Edge::getCO2Emission(e)});
+      for (const MainlineEdgeLanes& e : mainline_) {
+        EdgeState s;
+        double speed_sum = 0;
+        for (const std::string& lane : e.lanes) {
+          const int n = libsumo::Lane::getLastStepVehicleNumber(lane);
+          if (n == 0) continue;
+          s.vehicles += n;
+          speed_sum += n * libsumo::Lane::getLastStepMeanSpeed(lane);
+        }
+        s.mean_speed_mps = s.vehicles > 0 ? speed_sum / s.vehicles : 0;
+        s.co2_mg_per_s = s.vehicles > 0 ? libsumo::Edge::getCO2Emission(e.edge) : 0;
+        out->push_back(s);
       }
     } catch (const std::exception& e) {  // the edges were checked at start: report later
       deferred_ = Status::External(fmt::format("SUMO mainline state: {}", e.what()));
@@ -517,7 +535,11 @@ class SumoSimulator final : public Simulator {
   std::uint64_t tick_ = 0;
   std::vector<Gantry> gantries_;
   std::vector<CountSectionState> counts_;
-  std::vector<std::string> mainline_;
+  struct MainlineEdgeLanes {
+    std::string edge;
+    std::vector<std::string> lanes;
+  };
+  std::vector<MainlineEdgeLanes> mainline_;
   std::unordered_map<std::string, int> handle_of_;  // vehicles from first sight to arrival
   std::vector<Info> info_;                          // by handle
   std::vector<std::string> names_;                  // by handle
@@ -582,6 +604,7 @@ Result<std::unique_ptr<Simulator>> StartSumo(const SumoStartOptions& o) {
     }
     for (const std::vector<std::string>& loops : o.count_loops)
       for (const std::string& loop : loops) libsumo::InductionLoop::getPosition(loop);
+    for (const std::string& edge : o.mainline) libsumo::Edge::getLaneNumber(edge);  // ctor reads
     lane_kmh = libsumo::Lane::getMaxSpeed(o.gantries.front().e1.front() + "_0") * 3.6;
   } catch (const std::exception& e) {
     std::cout.copyfmt(saved);
