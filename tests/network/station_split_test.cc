@@ -65,8 +65,8 @@ TEST(RampSharesFromCounts, AnExchangeLeavesAndReturnsWhereBothKindsLie) {
   SplitCounts a;
   const auto shares =
       RampSharesFromCounts(n, {Flat(1000, 100), Flat(1000, 100), Flat(1000, 100)}, 10, &a);
-  EXPECT_NEAR(shares[0].car_pct[8], 0.0, 1e-9);    // only an on-ramp: no exchange
-  EXPECT_NEAR(shares[1].car_pct[8], 10.0, 1e-9);   // 100 of 1000 leave
+  EXPECT_NEAR(shares[0].car_pct[8], 0.0, 1e-9);          // only an on-ramp: no exchange
+  EXPECT_NEAR(shares[1].car_pct[8], 10.0, 1e-9);         // 100 of 1000 leave
   EXPECT_NEAR(shares[2].car_pct[8], 100.0 / 9.0, 1e-9);  // and 100 return onto 900
   EXPECT_NEAR(FlowAtEnd(n, shares, 1000, false), 1000, 1e-6);
 }
