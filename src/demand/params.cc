@@ -53,6 +53,12 @@ std::string DescribeDemandSource(const DemandSpec& spec) {
     out = fmt::format("{} hourly counts, direction {}, {}", HourlyFileText(spec), spec.direction,
                       DaysText(spec));
   }
+  if (spec.stations.enabled()) {
+    out += fmt::format(
+        "; the road's entry flow; the ramps carry the changes of flow between {} stations along "
+        "the road, each built alike ([demand.stations], docs/networks.md)",
+        spec.stations.numbers.size());
+  }
   if (spec.scale != 1.0) out += fmt::format(", scaled x{}", spec.scale);
   if (spec.heavy_share_pct >= 0)
     out += fmt::format(", heavy share set to {} %", spec.heavy_share_pct);
