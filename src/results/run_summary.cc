@@ -353,7 +353,7 @@ Status ParseGantries(const Json& j, const std::string& path, std::vector<GantryS
 }
 
 // A list of hourly counts (at most kMaxCountHours).
-constexpr std::size_t kMaxCountHours = 24 * 400;
+constexpr std::size_t kMaxCountHours = std::size_t{24} * 400;
 Status ParseHourCounts(const Json& j, const std::string& path, std::vector<std::int64_t>* out) {
   if (!j.is_array() || j.size() > kMaxCountHours)
     return Status::InvalidInput(

@@ -68,6 +68,7 @@ std::string DetectorsXml(const Layout& l) {
 
 std::vector<std::string> CountLoopIds(const network::CountSection& c) {
   std::vector<std::string> out;
+  out.reserve(static_cast<std::size_t>(std::max(c.lanes, 0)));
   for (int k = 0; k < c.lanes; ++k) out.push_back(fmt::format("{}_{}", c.name, k));
   return out;
 }
