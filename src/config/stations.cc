@@ -8,7 +8,6 @@
 
 #include "config/readers.h"
 #include "config/toml_reader.h"
-#include "noisevsl/common/text.h"
 #include "noisevsl/demand/bast.h"
 #include "noisevsl/demand/station_stats.h"
 #include "noisevsl/network/station_split.h"
@@ -93,7 +92,6 @@ std::optional<network::CountPointSpec> CountPoint(const Scenario& s, std::size_t
   network::CountPointSpec c;
   c.station = st.numbers[i];
   c.name = fmt::format("st{}", st.numbers[i]);
-  c.label = EscapeInput((*row)->name, 80);
   c.at_m = *at;
   c.observed_vph = GroupFlows(*profile, s);
   return c;

@@ -213,7 +213,7 @@ TEST(RoadLayout, ADecelerationLaneIsAnExtraLaneBeforeTheDiverge) {
 
 TEST(RoadLayout, CountSectionsLieOnTheEdgeHoldingTheirChainage) {
   NetworkSpec n = Road();
-  n.count_points = {{"st1", 1, "a", 100, {}}, {"st2", 2, "b", 4500, {}}, {"st3", 3, "c", 6000, {}}};
+  n.count_points = {{"st1", 1, 100, {}}, {"st2", 2, 4500, {}}, {"st3", 3, 6000, {}}};
   const Layout l = RoadLayout(n);
   ASSERT_EQ(l.counts.size(), 3u);
   for (const CountSection& c : l.counts) {

@@ -20,7 +20,7 @@ NetworkSpec Road() {
              {"off1", 3500, RampKind::kOff, 1, 250, 80, "", std::nullopt},
              {"on2", 4000, RampKind::kOn, 1, 250, 80, "", std::nullopt}};
   n.gantries = {{"g1", 2000, 1000, 1000}};
-  n.count_points = {{"st1", 1, "a", 500, {}}, {"st2", 2, "b", 2500, {}}, {"st3", 3, "c", 5500, {}}};
+  n.count_points = {{"st1", 1, 500, {}}, {"st2", 2, 2500, {}}, {"st3", 3, 5500, {}}};
   return n;
 }
 

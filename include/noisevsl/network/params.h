@@ -71,7 +71,6 @@ using GroupHourFlows = std::array<std::array<double, 24>, 2>;
 struct CountPointSpec {
   std::string name;          // "st6902": detector ids "<name>_<lane>"
   std::int64_t station = 0;  // DZ_Nr
-  std::string label;         // the station's name (escaped)
   double at_m = 0;
   GroupHourFlows observed_vph{};
 };
